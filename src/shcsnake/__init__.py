@@ -1,0 +1,12 @@
+"""shcsnake: SHC movement primitives for a simulated underwater snake robot.
+
+A reproduction of Mohammadi, Rouse and Daltorio (2025), "Stable heteroclinic channels
+for controlling a simulated aquatic serpentine robot in narrow crevices",
+Frontiers in Electronics, doi:10.3389/felec.2025.1507644.
+"""
+
+__version__ = "0.1.0"
+
+# The study's controllers, in the order used everywhere (tables, plots, categories).
+STUDY_CONTROLLERS = ("serpenoid", "serpenoid_T", "shc_lu", "shc_lu_T", "shc_learned_T")
+ALL_CONTROLLERS = STUDY_CONTROLLERS + ("shc_anguilliform", "shc_learned")

@@ -1,0 +1,69 @@
+"""The ``shcsnake`` command line (SPEC §9).
+
+Each sub-command lives in its own module under ``shcsnake.cli`` and exposes
+``register(subparsers)``, which adds its parser and sets ``func`` to a callable taking the
+parsed namespace and returning an exit code. Usage errors exit with code 2 and a one-line
+message naming the offending argument.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from shcsnake import __version__
+
+# sub-command modules, in --help order
+COMMANDS = (
+    "simulate",
+    "channels",
+    "stats",
+    "learn",
+    "tables",
+    "figures",
+    "report_diff",
+    "animate",
+)
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported on one line, exit code 2."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="shcsnake",
+        description="Simulate, analyse and plot the SHC snake-robot study "
+        "(Frontiers in Electronics, 2025).",
+    )
+    parser.add_argument("--version", action="version", version=f"shcsnake {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            mod = importlib.import_module(f"shcsnake.cli.{name}")
+        except ModuleNotFoundError as exc:  # a command not built yet
+            if exc.name != f"shcsnake.cli.{name}":
+                raise
+            continue
+        mod.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    from shcsnake.config import ConfigError
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except (UsageError, ConfigError) as exc:
+        print(f"shcsnake {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,909 @@
+# JSON Schema (draft 2020-12) of config/config.yaml; used by snakemake.utils.validate
+# and by shcsnake.config. Every key has a type, description (with units), default and bounds.
+$schema: https://json-schema.org/draft/2020-12/schema
+title: shcsnake configuration
+description: Parameters of the paper's Tables 1-3 and experiment sizes. Units SI.
+type: object
+additionalProperties: false
+properties:
+  seed:
+    type: integer
+    description: Root seed of every numpy SeedSequence
+    default: 1507644
+    minimum: 0
+  robot:
+    type: object
+    description: Link geometry, tail (1) to head (6) (Table 3)
+    additionalProperties: false
+    properties:
+      half_length:
+        type: array
+        description: Link half-lengths l_i (m)
+        default:
+        - 0.09
+        - 0.09
+        - 0.09
+        - 0.09
+        - 0.09
+        - 0.11
+        items:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+        minItems: 2
+        maxItems: 20
+      mass:
+        type: array
+        description: Link masses m_i (kg)
+        default:
+        - 0.5
+        - 0.5
+        - 0.5
+        - 0.5
+        - 0.5
+        - 0.94
+        items:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 100
+        minItems: 2
+        maxItems: 20
+      e1:
+        type: number
+        description: Major radius of the elliptic section (m); robot width 2 e1
+        default: 0.09
+        maximum: 1
+        exclusiveMinimum: 0
+      e2:
+        type: number
+        description: Minor radius of the elliptic section (m)
+        default: 0.035
+        maximum: 1
+        exclusiveMinimum: 0
+    required:
+    - half_length
+    - mass
+    - e1
+    - e2
+  fluid:
+    type: object
+    description: Fluid parameters (Kelasidi et al. 2017)
+    additionalProperties: false
+    properties:
+      density:
+        type: number
+        description: Fluid density rho_f (kg/m^3)
+        default: 1000.0
+        exclusiveMinimum: 0
+      C_A:
+        type: number
+        description: Added mass coefficient
+        default: 1.0
+        minimum: 0
+      C_M:
+        type: number
+        description: Added inertia coefficient
+        default: 1.0
+        minimum: 0
+      C_f:
+        type: number
+        description: Drag coefficient along the link axis
+        default: 0.03
+        minimum: 0
+      C_D:
+        type: number
+        description: Drag coefficient perpendicular to the link
+        default: 2.0
+        minimum: 0
+      added_mass:
+        type: boolean
+        description: "Include the normal added mass (SPEC \xA72)"
+        default: true
+    required:
+    - density
+    - C_A
+    - C_M
+    - C_f
+    - C_D
+    - added_mass
+  motor:
+    type: object
+    description: Joint PD motor, Eq. (5)
+    additionalProperties: false
+    properties:
+      k_p:
+        type: number
+        description: Proportional gain (N m/rad)
+        default: 50.0
+        minimum: 0
+      k_d:
+        type: number
+        description: Derivative gain (N m s/rad)
+        default: 0.5
+        minimum: 0
+    required:
+    - k_p
+    - k_d
+  sim:
+    type: object
+    description: Integrator
+    additionalProperties: false
+    properties:
+      dt:
+        type: number
+        description: Time step (s)
+        default: 0.001
+        maximum: 0.1
+        exclusiveMinimum: 0
+      decimation:
+        type: integer
+        description: Keep every n-th step in the time series
+        default: 10
+        minimum: 1
+      gravity:
+        type: number
+        description: G in the cost of transport, Eq. (20) (m/s^2)
+        default: 9.81
+        exclusiveMinimum: 0
+      max_speed:
+        type: number
+        description: A generalised speed above this (m/s, rad/s) marks the run diverged
+        default: 50.0
+        exclusiveMinimum: 0
+    required:
+    - dt
+    - decimation
+    - gravity
+    - max_speed
+  serpenoid:
+    type: object
+    description: Serpenoid controller, Eqs. (1)-(4), (7), Table 1
+    additionalProperties: false
+    properties:
+      alpha_h:
+        type: number
+        description: Joint amplitude alpha_h (rad)
+        default: 0.5235987755982988
+        minimum: 0
+      omega_h:
+        type: number
+        description: Frequency omega_h (rad/s)
+        default: 1.7453292519943295
+        exclusiveMinimum: 0
+      delta_h:
+        type: number
+        description: Phase offset between joints delta_h (rad)
+        default: 0.6981317007977318
+      steering:
+        type: object
+        description: PI heading control, Eqs. (3)-(4)
+        additionalProperties: false
+        properties:
+          delta:
+            type: number
+            description: Look-ahead Delta (m)
+            default: 0.36
+            exclusiveMinimum: 0
+          k_p:
+            type: number
+            description: Proportional gain k_p,0
+            default: 0.2
+            minimum: 0
+          k_i:
+            type: number
+            description: Integral gain k_I,0 (1/s)
+            default: 0.06366197723675814
+            minimum: 0
+        required:
+        - delta
+        - k_p
+        - k_i
+      tactile:
+        type: object
+        description: Amplitude admittance during contact, Eq. (7)
+        additionalProperties: false
+        properties:
+          c_alpha:
+            type: number
+            description: Amplitude damping c_alpha (1/s)
+            default: 1050.0
+            minimum: 0
+          k_alpha:
+            type: number
+            description: Amplitude stiffness k_alpha (1/s^2)
+            default: 1500.0
+            minimum: 0
+          k_T:
+            type: number
+            description: Tactile gain k_T (rad/s^2)
+            default: 500.0
+            minimum: 0
+        required:
+        - c_alpha
+        - k_alpha
+        - k_T
+    required:
+    - alpha_h
+    - omega_h
+    - delta_h
+    - steering
+    - tactile
+  shc:
+    type: object
+    description: Stable heteroclinic channel movement primitives, Eqs. (8)-(14), (18), Table 2
+    additionalProperties: false
+    properties:
+      alpha:
+        type: number
+        description: Growth rate alpha
+        default: 23.2
+        exclusiveMinimum: 0
+      beta:
+        type: number
+        description: Magnitude beta
+        default: 1.0
+        exclusiveMinimum: 0
+      nu:
+        type: number
+        description: Insensitivity to noise nu
+        default: 1.0
+        exclusiveMinimum: 0
+      tau:
+        type: number
+        description: Time scale tau
+        default: 1.0
+        exclusiveMinimum: 0
+      x_min:
+        type: number
+        description: Kernel activity floor
+        default: 0.0004
+        maximum: 0.1
+        exclusiveMinimum: 0
+      x_max:
+        type: number
+        description: Kernel activity ceiling
+        default: 1.0
+        exclusiveMinimum: 0
+      eta:
+        type: number
+        description: Noise magnitude eta
+        default: 1.0e-10
+        minimum: 0
+      x0:
+        type: array
+        description: Initial kernel activity x(0) (clipped to the floor)
+        default:
+        - 0.0093
+        - 0.9756
+        - 0
+        - 0
+        - 0
+        - 0
+        - 0
+        - 0
+        - 0.0093
+        - 0
+        - 0
+        - 0
+        - 0
+        - 0
+        - 0.45
+        - 0.5
+        - 0
+        - 0
+        items:
+          type: number
+          minimum: 0
+          maximum: 1
+        minItems: 18
+        maxItems: 18
+      alpha_phi:
+        type: number
+        description: Movement-primitive damping alpha_phi, Eq. (11)
+        default: 4.0
+        minimum: 0
+      beta_phi:
+        type: number
+        description: Movement-primitive stiffness beta_phi, Eq. (11)
+        default: 1.0
+        minimum: 0
+      phi_goal:
+        type: number
+        description: Joint goal angle phi_goal (rad)
+        default: 0.0
+      lambda:
+        type: array
+        description: Weights lambda_1..4 of Eq. (13)
+        default:
+        - 3.0
+        - 3.0
+        - 7.0
+        - 7.0
+        items:
+          type: number
+        minItems: 4
+        maxItems: 4
+      steering:
+        type: object
+        description: PID heading control inside f(x), Eq. (12)
+        additionalProperties: false
+        properties:
+          delta:
+            type: number
+            description: Look-ahead Delta (m)
+            default: 0.36
+            exclusiveMinimum: 0
+          gains:
+            type: array
+            description: 'Rows of P: [K_p/T_i, K_p, K_p T_d]'
+            default:
+            - 0.8
+            - 0.4
+            - 0.133
+            items:
+              type: number
+              minimum: 0
+            minItems: 3
+            maxItems: 3
+        required:
+        - delta
+        - gains
+      tactile:
+        type: object
+        description: Tactile rate scaling, Eq. (18)
+        additionalProperties: false
+        properties:
+          k_T:
+            type: number
+            description: Tactile gain k_T
+            default: 0.55
+            minimum: 0
+        required:
+        - k_T
+    required:
+    - alpha
+    - beta
+    - nu
+    - tau
+    - x_min
+    - x_max
+    - eta
+    - x0
+    - alpha_phi
+    - beta_phi
+    - phi_goal
+    - lambda
+    - steering
+    - tactile
+  contact:
+    type: object
+    description: "Walls and friction, \xA72.3.2, Eq. (23)"
+    additionalProperties: false
+    properties:
+      k_wall:
+        type: number
+        description: Wall stiffness per unit outline length (N/m^2 x m)
+        default: 30000.0
+        minimum: 0
+      c_wall:
+        type: number
+        description: Wall damping (N s/m)
+        default: 500.0
+        minimum: 0
+      mu_s:
+        type: number
+        description: Static friction coefficient
+        default: 0.8
+        minimum: 0
+      mu_k:
+        type: number
+        description: Kinetic friction coefficient
+        default: 0.6
+        minimum: 0
+      v0:
+        type: number
+        description: Velocity at maximum static friction (m/s)
+        default: 0.001
+        exclusiveMinimum: 0
+      v1:
+        type: number
+        description: Velocity above which only kinetic friction acts (m/s)
+        default: 0.002
+        exclusiveMinimum: 0
+      dx_segment:
+        type: number
+        description: Outline sampling resolution (m)
+        default: 0.01
+        maximum: 0.1
+        exclusiveMinimum: 0
+      substeps:
+        type: integer
+        description: Contact sub-steps per time step
+        default: 1
+        minimum: 1
+        maximum: 100
+    required:
+    - k_wall
+    - c_wall
+    - mu_s
+    - mu_k
+    - v0
+    - v1
+    - dx_segment
+    - substeps
+  controllers:
+    type: object
+    description: Controller parameter sets
+    additionalProperties: false
+    properties:
+      serpenoid:
+        type: object
+        additionalProperties: false
+        properties:
+          family:
+            type: string
+            enum:
+            - serpenoid
+            - shc
+            description: Controller family
+          weights:
+            type: string
+            enum:
+            - lateral_undulation
+            - anguilliform
+            - learned
+            description: SHC weight set
+          tactile:
+            type: boolean
+            description: Tactile adaptation (+T)
+        required:
+        - family
+        - tactile
+      serpenoid_T:
+        type: object
+        additionalProperties: false
+        properties:
+          family:
+            type: string
+            enum:
+            - serpenoid
+            - shc
+            description: Controller family
+          weights:
+            type: string
+            enum:
+            - lateral_undulation
+            - anguilliform
+            - learned
+            description: SHC weight set
+          tactile:
+            type: boolean
+            description: Tactile adaptation (+T)
+        required:
+        - family
+        - tactile
+      shc_lu:
+        type: object
+        additionalProperties: false
+        properties:
+          family:
+            type: string
+            enum:
+            - serpenoid
+            - shc
+            description: Controller family
+          weights:
+            type: string
+            enum:
+            - lateral_undulation
+            - anguilliform
+            - learned
+            description: SHC weight set
+          tactile:
+            type: boolean
+            description: Tactile adaptation (+T)
+        required:
+        - family
+        - tactile
+      shc_lu_T:
+        type: object
+        additionalProperties: false
+        properties:
+          family:
+            type: string
+            enum:
+            - serpenoid
+            - shc
+            description: Controller family
+          weights:
+            type: string
+            enum:
+            - lateral_undulation
+            - anguilliform
+            - learned
+            description: SHC weight set
+          tactile:
+            type: boolean
+            description: Tactile adaptation (+T)
+        required:
+        - family
+        - tactile
+      shc_learned_T:
+        type: object
+        additionalProperties: false
+        properties:
+          family:
+            type: string
+            enum:
+            - serpenoid
+            - shc
+            description: Controller family
+          weights:
+            type: string
+            enum:
+            - lateral_undulation
+            - anguilliform
+            - learned
+            description: SHC weight set
+          tactile:
+            type: boolean
+            description: Tactile adaptation (+T)
+        required:
+        - family
+        - tactile
+      shc_anguilliform:
+        type: object
+        additionalProperties: false
+        properties:
+          family:
+            type: string
+            enum:
+            - serpenoid
+            - shc
+            description: Controller family
+          weights:
+            type: string
+            enum:
+            - lateral_undulation
+            - anguilliform
+            - learned
+            description: SHC weight set
+          tactile:
+            type: boolean
+            description: Tactile adaptation (+T)
+        required:
+        - family
+        - tactile
+      shc_learned:
+        type: object
+        additionalProperties: false
+        properties:
+          family:
+            type: string
+            enum:
+            - serpenoid
+            - shc
+            description: Controller family
+          weights:
+            type: string
+            enum:
+            - lateral_undulation
+            - anguilliform
+            - learned
+            description: SHC weight set
+          tactile:
+            type: boolean
+            description: Tactile adaptation (+T)
+        required:
+        - family
+        - tactile
+    required: &id001
+    - serpenoid
+    - serpenoid_T
+    - shc_lu
+    - shc_lu_T
+    - shc_learned_T
+    - shc_anguilliform
+    - shc_learned
+  metrics:
+    type: object
+    description: "Summary metrics, SPEC \xA75"
+    additionalProperties: false
+    properties:
+      cot_late_start:
+        type: number
+        description: t_start of Table 4's late COT (s)
+        default: 1.0
+        minimum: 0
+      steady_fraction:
+        type: number
+        description: Fraction of the run (at its end) used for amplitudes and phases
+        default: 0.5
+        maximum: 1
+        exclusiveMinimum: 0
+    required:
+    - cot_late_start
+    - steady_fraction
+  open_water:
+    type: object
+    description: "Obstacle-free swimming, \xA72.3.1"
+    additionalProperties: false
+    properties:
+      duration:
+        type: number
+        description: Run length (s)
+        default: 60.0
+        exclusiveMinimum: 0
+      controllers:
+        type: array
+        description: Controllers
+        default:
+        - serpenoid
+        - shc_lu
+        - shc_anguilliform
+        - shc_learned
+        items:
+          type: string
+          enum: *id001
+        minItems: 1
+    required:
+    - duration
+    - controllers
+  straight:
+    type: object
+    description: "Straight channels, \xA72.3.2"
+    additionalProperties: false
+    properties:
+      duration:
+        type: number
+        description: Run length (s)
+        default: 30.0
+        exclusiveMinimum: 0
+      width_min:
+        type: number
+        description: Narrowest channel (m)
+        default: 0.2
+        exclusiveMinimum: 0.18
+      width_max:
+        type: number
+        description: Widest channel (m)
+        default: 0.7
+        exclusiveMinimum: 0
+      width_step:
+        type: number
+        description: Width step (m)
+        default: 0.01
+        exclusiveMinimum: 0
+      controllers:
+        type: array
+        description: Controllers
+        default:
+        - serpenoid
+        - serpenoid_T
+        - shc_lu
+        - shc_lu_T
+        - shc_learned_T
+        items:
+          type: string
+          enum: *id001
+        minItems: 1
+    required:
+    - duration
+    - width_min
+    - width_max
+    - width_step
+    - controllers
+  uneven:
+    type: object
+    description: "Uneven channels, \xA72.3.3"
+    additionalProperties: false
+    properties:
+      duration:
+        type: number
+        description: Run length (s)
+        default: 60.0
+        exclusiveMinimum: 0
+      n_channels:
+        type: integer
+        description: Number of seeded channels
+        default: 65
+        minimum: 1
+        maximum: 10000
+      shards:
+        type: integer
+        description: Jobs per controller
+        default: 5
+        minimum: 1
+      lead_in_length:
+        type: number
+        description: Straight lead-in length (m)
+        default: 1.5
+        exclusiveMinimum: 0
+      lead_in_width:
+        type: number
+        description: Straight lead-in width (m)
+        default: 0.5
+        exclusiveMinimum: 0
+      dx:
+        type: number
+        description: Wall vertex spacing (m)
+        default: 0.025
+        exclusiveMinimum: 0
+      sigma:
+        type: number
+        description: Random-walk step sd (m)
+        default: 0.03
+        minimum: 0
+      width_min:
+        type: number
+        description: Minimum distance to the opposite wall (m)
+        default: 0.3
+        exclusiveMinimum: 0
+      width_max:
+        type: number
+        description: Maximum wall separation (m)
+        default: 0.5
+        exclusiveMinimum: 0
+      length:
+        type: number
+        description: Total channel length (m)
+        default: 14.0
+        exclusiveMinimum: 0
+      stall_distance:
+        type: number
+        description: Forward progress below this is a stall (m)
+        default: 0.1
+        exclusiveMinimum: 0
+      stall_time:
+        type: number
+        description: Stall duration (s)
+        default: 7.2
+        exclusiveMinimum: 0
+      controllers:
+        type: array
+        description: Controllers
+        default:
+        - serpenoid
+        - serpenoid_T
+        - shc_lu
+        - shc_lu_T
+        - shc_learned_T
+        items:
+          type: string
+          enum: *id001
+        minItems: 1
+    required:
+    - duration
+    - n_channels
+    - shards
+    - lead_in_length
+    - lead_in_width
+    - dx
+    - sigma
+    - width_min
+    - width_max
+    - length
+    - stall_distance
+    - stall_time
+    - controllers
+  learning:
+    type: object
+    description: "Gradient descent on the SHC weights, \xA72.2.6"
+    additionalProperties: false
+    properties:
+      duration:
+        type: number
+        description: Evaluation run length (s)
+        default: 10.0
+        exclusiveMinimum: 0
+      learning_rate:
+        type: number
+        description: eta_learn
+        default: 0.01
+        exclusiveMinimum: 0
+      fd_step:
+        type: number
+        description: Central finite-difference step
+        default: 0.01
+        exclusiveMinimum: 0
+      tolerance:
+        type: number
+        description: Stop when max |d lambda| <= this
+        default: 0.01
+        exclusiveMinimum: 0
+      max_iterations:
+        type: integer
+        description: Iteration cap
+        default: 300
+        minimum: 0
+      cost_cot_weight:
+        type: number
+        description: Weight of |COT| in Eq. (21)
+        default: 5000.0
+        minimum: 0
+      cost_velocity_weight:
+        type: number
+        description: Weight of v_avg in Eq. (21)
+        default: 5000.0
+        minimum: 0
+      controller:
+        type: string
+        enum: *id001
+        description: Controller whose weights are learned
+        default: shc_lu_T
+      weights_file:
+        type: string
+        description: Learned weights (JSON) read by the learned controllers
+        default: results/learning/weights.json
+    required:
+    - duration
+    - learning_rate
+    - fd_step
+    - tolerance
+    - max_iterations
+    - cost_cot_weight
+    - cost_velocity_weight
+    - controller
+    - weights_file
+  stats:
+    type: object
+    description: "Statistics, \xA72.3.3"
+    additionalProperties: false
+    properties:
+      n_resamples:
+        type: integer
+        description: Bootstrap resamples
+        default: 10000
+        minimum: 10
+      confidence:
+        type: number
+        description: Confidence level
+        default: 0.95
+        maximum: 0.9999
+        exclusiveMinimum: 0
+      alpha:
+        type: number
+        description: Significance level
+        default: 0.05
+        maximum: 0.5
+        exclusiveMinimum: 0
+      power_effect_size:
+        type: number
+        description: Cohen's f for the power analysis
+        default: 0.25
+        exclusiveMinimum: 0
+      power_target:
+        type: number
+        description: Target power
+        default: 0.95
+        maximum: 0.9999
+        exclusiveMinimum: 0
+      power_alpha:
+        type: number
+        description: Alpha of the power analysis
+        default: 0.05
+        maximum: 0.5
+        exclusiveMinimum: 0
+    required:
+    - n_resamples
+    - confidence
+    - alpha
+    - power_effect_size
+    - power_target
+    - power_alpha
+required:
+- seed
+- robot
+- fluid
+- motor
+- sim
+- serpenoid
+- shc
+- contact
+- controllers
+- metrics
+- open_water
+- straight
+- uneven
+- learning
+- stats

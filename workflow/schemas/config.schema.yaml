@@ -1,0 +1,1 @@
+../../src/shcsnake/data/config.schema.yaml
