@@ -17,7 +17,9 @@ from shcsnake import __version__
 # sub-command modules, in --help order
 COMMANDS = (
     "simulate",
+    "experiment",
     "channels",
+    "aggregate",
     "stats",
     "learn",
     "tables",

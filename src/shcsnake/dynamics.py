@@ -1,0 +1,206 @@
+"""Equations of motion of the planar underwater snake (SPEC §2; Kelasidi et al. 2014).
+
+With q = [θ, p_x, p_y], link-centre velocities ṙ = G(θ) q̇ and accelerations
+r̈ = G q̈ + γ(θ, θ̇), virtual work gives
+
+    (Gᵀ 𝕄 G + blkdiag(J + Λ1, 0₂)) q̈ = Gᵀ (f − 𝕄 γ) + [Dᵀu + τ ; 0₂]
+
+where 𝕄_i = m_i I + μ_n,i n_i n_iᵀ (mass plus normal added mass), f the drag and contact
+forces on each link, τ the fluid and contact torques and u the joint torques.
+(SPEC writes −Dᵀu for Kelasidi's D, whose rows are (1, −1); here D has rows (−1, 1) so
+that φ = Dθ, and the generalised torque is +Dᵀu, the same force.)
+
+Because p is the true centre of mass, mᵀKL = 0 and the mass part decouples:
+Σ m_i G_iᵀG_i = blkdiag(V ∘ cos(θ_j − θ_k), m_t I₂), V = KLᵀ diag(m) KL.
+
+``generalised_acceleration`` is the compiled kernel; ``generalised_acceleration_numpy``
+is a literal transcription of the matrix equation, kept as the test reference.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "generalised_acceleration",
+    "generalised_acceleration_numpy",
+    "link_states",
+]
+
+
+@numba.njit(cache=True)
+def link_states(cs, thetad, px, py, pxd, pyd, kl, xc, yc, vx, vy):
+    """Link-centre positions and velocities (writes xc, yc, vx, vy).
+
+    cs : (2, n) cos θ and sin θ. r_i = KL_i (cos θ, sin θ) + p and ṙ_i = G_i(θ) q̇.
+    """
+    n = thetad.size
+    c = cs[0]
+    s = cs[1]
+    for i in range(n):
+        x = 0.0
+        y = 0.0
+        ax = 0.0
+        ay = 0.0
+        for j in range(n):
+            k = kl[i, j]
+            x += k * c[j]
+            y += k * s[j]
+            a = k * thetad[j]
+            ax -= a * s[j]
+            ay += a * c[j]
+        xc[i] = x + px
+        yc[i] = y + py
+        vx[i] = ax + pxd
+        vy[i] = ay + pyd
+
+
+@numba.njit(cache=True)
+def _cholesky_solve(a, b, out):
+    """Solve a x = b for symmetric positive definite a (overwritten by its factor)."""
+    n = b.size
+    for j in range(n):
+        d = a[j, j]
+        for k in range(j):
+            d -= a[j, k] * a[j, k]
+        if not d > 0.0:
+            for i in range(n):
+                out[i] = np.nan
+            return
+        d = np.sqrt(d)
+        a[j, j] = d
+        for i in range(j + 1, n):
+            s = a[i, j]
+            for k in range(j):
+                s -= a[i, k] * a[j, k]
+            a[i, j] = s / d
+    for i in range(n):
+        s = b[i]
+        for k in range(i):
+            s -= a[i, k] * out[k]
+        out[i] = s / a[i, i]
+    for i in range(n - 1, -1, -1):
+        s = out[i]
+        for k in range(i + 1, n):
+            s -= a[k, i] * out[k]
+        out[i] = s / a[i, i]
+
+
+@numba.njit(cache=True)
+def generalised_acceleration(  # noqa: PLR0913
+    cs, thetad, kl, v, mass, mu_n, j_total, fx, fy, tau, u, mm, rhs, h, qdd
+):
+    """q̈ of the robot; writes qdd (n+2,).
+
+    cs : (2, n) cos θ and sin θ; thetad : (n,) absolute link rates. kl, v : (n, n) constant matrices
+    KL and KLᵀ diag(m) KL. mass, mu_n : (n,) link mass and normal added mass.
+    j_total : (n,) J + λ1. fx, fy, tau : (n,) external force and torque on each link
+    (drag, rotational drag, contact). u : (n−1,) joint torques. mm (n+2, n+2), rhs (n+2,)
+    and h (n, n) are caller-owned scratch arrays.
+    """
+    n = thetad.size
+    c = cs[0]
+    s = cs[1]
+    m_t = 0.0
+    for i in range(n):
+        m_t += mass[i]
+    # right-hand side: Gᵀ(f − 𝕄γ) + Dᵀu + τ
+    for j in range(n):
+        rhs[j] = tau[j]
+    for i in range(n - 1):
+        rhs[i] -= u[i]
+        rhs[i + 1] += u[i]
+    rhs[n] = 0.0
+    rhs[n + 1] = 0.0
+    for i in range(n):
+        gx = 0.0
+        gy = 0.0
+        for j in range(n):
+            w2 = kl[i, j] * thetad[j] * thetad[j]
+            gx -= w2 * c[j]
+            gy -= w2 * s[j]
+        ng = -s[i] * gx + c[i] * gy
+        fex = fx[i] - mass[i] * gx + mu_n[i] * s[i] * ng
+        fey = fy[i] - mass[i] * gy - mu_n[i] * c[i] * ng
+        for j in range(n):
+            rhs[j] += kl[i, j] * (c[j] * fey - s[j] * fex)
+        rhs[n] += fex
+        rhs[n + 1] += fey
+    # mass matrix: V ∘ cos(θ_j − θ_k) + Σ_i μ_i h_iᵀ h_i + diag(J + λ1), h = n_i · G_i
+    for i in range(n):
+        for j in range(n):
+            h[i, j] = kl[i, j] * (c[i] * c[j] + s[i] * s[j])
+    for j in range(n):
+        for k in range(j, n):
+            acc = v[j, k] * (c[j] * c[k] + s[j] * s[k])
+            for i in range(n):
+                acc += mu_n[i] * h[i, j] * h[i, k]
+            mm[j, k] = acc
+            mm[k, j] = acc
+        mm[j, j] += j_total[j]
+        ax = 0.0
+        ay = 0.0
+        for i in range(n):
+            ax -= mu_n[i] * h[i, j] * s[i]
+            ay += mu_n[i] * h[i, j] * c[i]
+        mm[j, n] = ax
+        mm[n, j] = ax
+        mm[j, n + 1] = ay
+        mm[n + 1, j] = ay
+    sxx = 0.0
+    sxy = 0.0
+    syy = 0.0
+    for i in range(n):
+        sxx += mu_n[i] * s[i] * s[i]
+        sxy -= mu_n[i] * s[i] * c[i]
+        syy += mu_n[i] * c[i] * c[i]
+    mm[n, n] = m_t + sxx
+    mm[n, n + 1] = sxy
+    mm[n + 1, n] = sxy
+    mm[n + 1, n + 1] = m_t + syy
+    _cholesky_solve(mm, rhs, qdd)
+
+
+def generalised_acceleration_numpy(
+    theta: NDArray[np.float64],
+    thetad: NDArray[np.float64],
+    kl: NDArray[np.float64],
+    mass: NDArray[np.float64],
+    mu_n: NDArray[np.float64],
+    j_total: NDArray[np.float64],
+    fx: NDArray[np.float64],
+    fy: NDArray[np.float64],
+    tau: NDArray[np.float64],
+    u: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Reference: the matrix equation of the module docstring, built literally."""
+    n = theta.size
+    c, s = np.cos(theta), np.sin(theta)
+    # G: rows (x_1, y_1, x_2, y_2, ...), columns q = [θ, p_x, p_y]
+    g = np.zeros((2 * n, n + 2))
+    g[0::2, :n] = -kl * s[None, :]
+    g[1::2, :n] = kl * c[None, :]
+    g[0::2, n] = 1.0
+    g[1::2, n + 1] = 1.0
+    gamma = np.zeros(2 * n)
+    gamma[0::2] = -(kl * c[None, :]) @ thetad**2
+    gamma[1::2] = -(kl * s[None, :]) @ thetad**2
+    big_m = np.zeros((2 * n, 2 * n))
+    for i in range(n):
+        nv = np.array([-s[i], c[i]])
+        big_m[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = mass[i] * np.eye(2) + mu_n[i] * np.outer(
+            nv, nv
+        )
+    f = np.zeros(2 * n)
+    f[0::2] = fx
+    f[1::2] = fy
+    d = np.zeros((n - 1, n))
+    d[np.arange(n - 1), np.arange(n - 1)] = -1.0
+    d[np.arange(n - 1), np.arange(1, n)] = 1.0
+    lhs = g.T @ big_m @ g
+    lhs[:n, :n] += np.diag(j_total)
+    rhs = g.T @ (f - big_m @ gamma)
+    rhs[:n] += d.T @ u + tau
+    return np.linalg.solve(lhs, rhs)
