@@ -93,6 +93,7 @@ straight:                   # §2.3.2
   width_min: 0.20
   width_max: 0.70
   width_step: 0.01
+  series_width: 0.30        # keep the time series of this width (Fig. 8)
   controllers: [serpenoid, serpenoid_T, shc_lu, shc_lu_T, shc_learned_T]
 
 uneven:                     # §2.3.3
@@ -108,6 +109,8 @@ uneven:                     # §2.3.3
   length: 14.0              # total channel length (m)
   stall_distance: 0.1       # progress categories (m)
   stall_time: 7.2           # s
+  tail_start: 0.1           # x of the tail tip at t = 0 (m); the lead-in spans [0, 1.5]
+  series_every: 10          # thin the kept time series to every 10th sample (0.1 s)
   controllers: [serpenoid, serpenoid_T, shc_lu, shc_lu_T, shc_learned_T]
 
 learning:                   # §2.2.6

@@ -687,12 +687,18 @@ properties:
           type: string
           enum: *id001
         minItems: 1
+      series_width:
+        type: number
+        description: Channel width whose time series is kept for Fig. 8 (m)
+        default: 0.3
+        exclusiveMinimum: 0
     required:
     - duration
     - width_min
     - width_max
     - width_step
     - controllers
+    - series_width
   uneven:
     type: object
     description: "Uneven channels, \xA72.3.3"
@@ -772,6 +778,16 @@ properties:
           type: string
           enum: *id001
         minItems: 1
+      tail_start:
+        type: number
+        description: x of the tail tip at t = 0 (m); the lead-in starts at x = 0
+        default: 0.1
+        minimum: 0
+      series_every:
+        type: integer
+        description: Keep every n-th recorded sample of uneven-channel time series
+        default: 10
+        minimum: 1
     required:
     - duration
     - n_channels
@@ -786,6 +802,8 @@ properties:
     - stall_distance
     - stall_time
     - controllers
+    - tail_start
+    - series_every
   learning:
     type: object
     description: "Gradient descent on the SHC weights, \xA72.2.6"

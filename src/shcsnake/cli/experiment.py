@@ -1,0 +1,77 @@
+"""``shcsnake experiment``: all runs of one controller in one experiment (or shard)."""
+
+from __future__ import annotations
+
+import argparse
+
+from shcsnake import ALL_CONTROLLERS
+from shcsnake.cli import UsageError
+from shcsnake.cli._common import add_config_options, config_from_args
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "experiment",
+        help="run one controller through an experiment (open_water, straight, uneven)",
+        description="Run every environment of an experiment with one controller and "
+        "write the tidy run rows (and the kept time series) as parquet.",
+    )
+    p.add_argument("experiment", choices=["open_water", "straight", "uneven"])
+    p.add_argument(
+        "--controller", required=True, help=f"one of {', '.join(ALL_CONTROLLERS)}"
+    )
+    p.add_argument("--channels", metavar="FILE", help="uneven channels parquet")
+    p.add_argument("--shard", type=int, default=0, help="shard index k (uneven)")
+    p.add_argument(
+        "--n-shards", type=int, default=1, help="number of shards N (uneven)"
+    )
+    p.add_argument(
+        "--weights", metavar="JSON", help="learned weights (for shc_learned*)"
+    )
+    add_config_options(p)
+    p.add_argument("--out", required=True, metavar="RUNS.parquet")
+    p.add_argument("--series", metavar="SERIES.parquet", help="kept time series")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from shcsnake.config import config_hash
+    from shcsnake.experiments import run_experiment
+    from shcsnake.io import write_parquet_atomic
+
+    cfg = config_from_args(args)
+    if args.controller not in ALL_CONTROLLERS:
+        raise UsageError(
+            f"unknown controller '{args.controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
+        )
+    if args.n_shards < 1 or not 0 <= args.shard < args.n_shards:
+        raise UsageError(
+            f"need 0 <= --shard < --n-shards, got {args.shard} of {args.n_shards}"
+        )
+    if args.experiment == "uneven" and not args.channels:
+        raise UsageError("the uneven experiment needs --channels FILE")
+    if args.weights:
+        cfg["learning"]["weights_file"] = args.weights
+    try:
+        runs, series = run_experiment(
+            cfg,
+            args.experiment,
+            args.controller,
+            channels=args.channels,
+            shard=args.shard,
+            n_shards=args.n_shards,
+            progress=not args.quiet,
+        )
+    except FileNotFoundError as exc:
+        raise UsageError(str(exc)) from None
+    meta = {"config_hash": config_hash(cfg), "experiment": args.experiment}
+    write_parquet_atomic(runs, args.out, meta)
+    if args.series:
+        write_parquet_atomic(series, args.series, meta)
+    bad = runs[runs["status"] == "diverged"]
+    for _, r in bad.iterrows():
+        import sys
+
+        print(f"warning: {r['reason']}", file=sys.stderr)
+    return 0

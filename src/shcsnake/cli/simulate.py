@@ -1,0 +1,101 @@
+"""``shcsnake simulate``: one run, summary as one line of JSON on stdout (SPEC §9)."""
+
+from __future__ import annotations
+
+import argparse
+
+from shcsnake import ALL_CONTROLLERS
+from shcsnake.cli import UsageError
+from shcsnake.cli._common import (
+    add_config_options,
+    config_from_args,
+    positive_float,
+    to_json,
+)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "simulate",
+        help="simulate one controller in one environment",
+        description="Simulate one run and print its summary as one line of JSON: "
+        "controller, environment, duration, status, v_avg, cot, cot_after_1s, "
+        "joint_amplitude_deg, joint_phase_offset_deg, contact_fraction, progress.",
+    )
+    p.add_argument(
+        "--controller", required=True, help=f"one of {', '.join(ALL_CONTROLLERS)}"
+    )
+    p.add_argument("--duration", required=True, type=float, help="simulated seconds")
+    p.add_argument(
+        "--environment",
+        default="open",
+        help="open | straight:WIDTH | uneven:FILE#CHANNEL (default: open)",
+    )
+    add_config_options(p)
+    p.add_argument(
+        "--weights", metavar="JSON", help="learned weights (for shc_learned*)"
+    )
+    p.add_argument("--out", metavar="RUN.parquet", help="write the run row here")
+    p.add_argument(
+        "--series", metavar="SERIES.parquet", help="write the time series here"
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from shcsnake.experiments import (
+        EXPERIMENT_IDS,
+        parse_environment,
+        run_environment,
+        run_row,
+    )
+    from shcsnake.io import write_parquet_atomic
+    from shcsnake.sim import SimulationError
+
+    cfg = config_from_args(args)
+    if args.controller not in ALL_CONTROLLERS:
+        raise UsageError(
+            f"unknown controller '{args.controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
+        )
+    positive_float("--duration", args.duration)
+    if args.weights:
+        cfg["learning"]["weights_file"] = args.weights
+    try:
+        env = parse_environment(cfg, args.environment)
+    except (ValueError, KeyError, FileNotFoundError) as exc:
+        raise UsageError(str(exc)) from None
+    if env.experiment == "open_water":  # a single run gets its own seed identity
+        env = type(env)(**{**env.__dict__, "experiment": "single"})
+    assert "single" in EXPERIMENT_IDS
+    try:
+        result = run_environment(cfg, args.controller, env, args.duration)
+    except (SimulationError, FileNotFoundError) as exc:
+        raise UsageError(str(exc)) from None
+    s = result.summary
+    out = {
+        "controller": args.controller,
+        "environment": args.environment,
+        "duration": args.duration,
+        "status": result.status,
+        "v_avg": s["v_avg"],
+        "cot": s["cot"],
+        "cot_after_1s": s["cot_after_1s"],
+        "joint_amplitude_deg": s["joint_amplitude_deg"],
+        "joint_phase_offset_deg": s["joint_phase_offset_deg"],
+        "contact_fraction": s["contact_fraction"],
+    }
+    if env.experiment == "uneven":
+        out["progress"] = s.get("progress")
+        out["t_start"] = s.get("t_start")
+    if s.get("reason"):
+        out["reason"] = s["reason"]
+    if args.out:
+        import pandas as pd
+
+        write_parquet_atomic(
+            pd.DataFrame([run_row(cfg, env, result)]), args.out, result.meta
+        )
+    if args.series:
+        write_parquet_atomic(result.series, args.series, result.meta)
+    print(to_json(out))
+    return 0
