@@ -240,7 +240,8 @@ def _run(  # noqa: PLR0912, PLR0915
             shc.shc_forcing(x, w, s_term, f)
             for i in range(nj):
                 ref_dd[i] = (
-                    par[P_ALPHA_PHI] * (par[P_BETA_PHI] * (par[P_PHI_GOAL] - ref[i]) - ref_d[i])
+                    par[P_ALPHA_PHI]
+                    * (par[P_BETA_PHI] * (par[P_PHI_GOAL] - ref[i]) - ref_d[i])
                     + f[i]
                 )
         # ---- 2. plant --------------------------------------------------------------
@@ -250,10 +251,25 @@ def _run(  # noqa: PLR0912, PLR0915
             for i in range(n):
                 cs[0, i] = np.cos(theta[i])
                 cs[1, i] = np.sin(theta[i])
-            link_states(cs, thetad, q[n], q[n + 1], qd[n], qd[n + 1], kl, xc, yc, vx, vy)
+            link_states(
+                cs, thetad, q[n], q[n + 1], qd[n], qd[n + 1], kl, xc, yc, vx, vy
+            )
             cnt = contact_forces(
-                xc, yc, theta, vx, vy, thetad, l, par[P_HALF_WIDTH], wall_x, wall_lo, wall_hi,
-                cpar, fcx, fcy, tauc,
+                xc,
+                yc,
+                theta,
+                vx,
+                vy,
+                thetad,
+                l,
+                par[P_HALF_WIDTH],
+                wall_x,
+                wall_lo,
+                wall_hi,
+                cpar,
+                fcx,
+                fcy,
+                tauc,
             )
             if cnt > 0:
                 touched = 1
@@ -271,8 +287,24 @@ def _run(  # noqa: PLR0912, PLR0915
             power += p_sub / substeps
             energy += p_sub * h
             if step % decimation == 0 and _sub == 0:
-                _record(rec, r, t, q, phi, ref, u, x, f, z_t, p_sub, energy - p_sub * h,
-                        xc, cs, l, n)
+                _record(
+                    rec,
+                    r,
+                    t,
+                    q,
+                    phi,
+                    ref,
+                    u,
+                    x,
+                    f,
+                    z_t,
+                    p_sub,
+                    energy - p_sub * h,
+                    xc,
+                    cs,
+                    l,
+                    n,
+                )
                 r += 1
             if step == n_steps:
                 break
@@ -301,7 +333,13 @@ def _run(  # noqa: PLR0912, PLR0915
         sstate[steer.S_INTEGRAL] += err[0] * dt
         if family == 0:
             serp.amplitude_step(
-                astate, par[P_ALPHA_H], par[P_C_ALPHA], par[P_K_ALPHA], par[P_KT_SERP], z_t, dt
+                astate,
+                par[P_ALPHA_H],
+                par[P_C_ALPHA],
+                par[P_K_ALPHA],
+                par[P_KT_SERP],
+                z_t,
+                dt,
             )
         else:
             for i in range(nj):
@@ -310,13 +348,27 @@ def _run(  # noqa: PLR0912, PLR0915
             rate = 1.0 + par[P_KT_SHC] * z_t
             if noise.shape[0] > step:
                 shc.shc_step(
-                    x, rho, par[P_SHC_ALPHA], rate, par[P_DT_TAU], noise[step], par[P_XMIN],
-                    par[P_XMAX], xtmp,
+                    x,
+                    rho,
+                    par[P_SHC_ALPHA],
+                    rate,
+                    par[P_DT_TAU],
+                    noise[step],
+                    par[P_XMIN],
+                    par[P_XMAX],
+                    xtmp,
                 )
             else:
                 shc.shc_step(
-                    x, rho, par[P_SHC_ALPHA], rate, par[P_DT_TAU], zero_noise, par[P_XMIN],
-                    par[P_XMAX], xtmp,
+                    x,
+                    rho,
+                    par[P_SHC_ALPHA],
+                    rate,
+                    par[P_DT_TAU],
+                    zero_noise,
+                    par[P_XMIN],
+                    par[P_XMAX],
+                    xtmp,
                 )
         z_t = 1.0 if touched else 0.0
     return status, step, contact_steps, r
@@ -352,7 +404,9 @@ def controller_weights(
         lam = np.asarray(weights, dtype=float)
         expected = (len(cfg["robot"]["half_length"]) - 1, 4)
         if lam.shape != expected or not np.all(np.isfinite(lam)):
-            raise SimulationError(f"weights must be a finite {expected} array, got {lam.shape}")
+            raise SimulationError(
+                f"weights must be a finite {expected} array, got {lam.shape}"
+            )
         return lam
     kind = spec.get("weights", "lateral_undulation")
     lam = shc.lu_lambda(cfg)
@@ -380,7 +434,9 @@ def _pack(
     family = spec["family"]
     par[P_FAMILY] = 0.0 if family == "serpenoid" else 1.0
     par[P_STEER] = 1.0 if steering else 0.0
-    par[P_DELTA] = s["steering"]["delta"] if family == "serpenoid" else h["steering"]["delta"]
+    par[P_DELTA] = (
+        s["steering"]["delta"] if family == "serpenoid" else h["steering"]["delta"]
+    )
     par[P_SERP_KP] = s["steering"]["k_p"]
     par[P_SERP_KI] = s["steering"]["k_i"]
     par[P_ALPHA_H] = s["alpha_h"]
@@ -426,7 +482,15 @@ def _links(cfg: dict[str, Any]) -> tuple[Robot, NDArray[np.float64]]:
 def contact_params(cfg: dict[str, Any]) -> NDArray[np.float64]:
     c = cfg["contact"]
     return np.array(
-        [c["k_wall"], c["c_wall"], c["mu_s"], c["mu_k"], c["v0"], c["v1"], c["dx_segment"]]
+        [
+            c["k_wall"],
+            c["c_wall"],
+            c["mu_s"],
+            c["mu_k"],
+            c["v0"],
+            c["v1"],
+            c["dx_segment"],
+        ]
     )
 
 
@@ -441,6 +505,7 @@ def simulate(
     steering: bool = True,
     seed_key: tuple[int, ...] = (),
     weights: NDArray[np.float64] | None = None,
+    rho: NDArray[np.float64] | None = None,
     record: bool = True,
 ) -> Run:
     """Simulate ``controller`` for ``duration`` seconds.
@@ -456,6 +521,7 @@ def simulate(
     steering : heading control on (off in uneven channels, SPEC §3).
     seed_key : spawn key of the run's ``SeedSequence(cfg["seed"], spawn_key=seed_key)``.
     weights : λ (5 × 4) overriding the controller's SHC weights (used by learning).
+    rho : (18 × 18) inhibition matrix overriding Eqs. (9)–(10) (for experiments on ρ).
     record : keep the time series (every ``sim.decimation`` steps).
     """
     if controller not in cfg["controllers"] or controller not in ALL_CONTROLLERS:
@@ -463,7 +529,9 @@ def simulate(
             f"unknown controller '{controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
         )
     if not (np.isfinite(duration) and duration > 0):
-        raise SimulationError(f"duration must be a positive number of seconds, got {duration}")
+        raise SimulationError(
+            f"duration must be a positive number of seconds, got {duration}"
+        )
     dt = cfg["sim"]["dt"]
     n_steps = int(round(duration / dt))
     decimation = int(cfg["sim"]["decimation"])
@@ -477,10 +545,21 @@ def simulate(
     if family == "shc":
         lam = controller_weights(cfg, controller, weights)
         w = shc.weight_matrix(lam)
-        rho = shc.inhibition_matrix(N_KERNELS // 2, h["alpha"], h["beta"], h["nu"])
+        if rho is None:
+            rho = shc.inhibition_matrix(N_KERNELS // 2, h["alpha"], h["beta"], h["nu"])
+        rho = np.ascontiguousarray(rho, dtype=float)
+        if rho.shape != (N_KERNELS, N_KERNELS):
+            raise SimulationError(f"rho must be {N_KERNELS}x{N_KERNELS}, got {rho.shape}")
         x0 = np.clip(np.asarray(h["x0"], dtype=float), h["x_min"], h["x_max"])
-        rng = np.random.default_rng(np.random.SeedSequence(cfg["seed"], spawn_key=seed_key))
-        noise = h["eta"] * np.sqrt(dt) / h["tau"] * rng.standard_normal((n_steps, N_KERNELS))
+        rng = np.random.default_rng(
+            np.random.SeedSequence(cfg["seed"], spawn_key=seed_key)
+        )
+        noise = (
+            h["eta"]
+            * np.sqrt(dt)
+            / h["tau"]
+            * rng.standard_normal((n_steps, N_KERNELS))
+        )
     else:
         lam = None
         w = np.zeros((robot.n - 1, N_KERNELS))

@@ -1,0 +1,7 @@
+"""``python -m shcsnake`` runs the command line."""
+
+import sys
+
+from shcsnake.cli import main
+
+sys.exit(main())
