@@ -84,6 +84,11 @@ def parse_override(text: str) -> tuple[str, Any]:
         value = yaml.safe_load(raw)
     except yaml.YAMLError as exc:
         raise ConfigError(f"malformed value for '{key}': {raw!r} ({exc})") from None
+    if isinstance(value, str):  # YAML 1.1 reads "1e-9" as a string
+        try:
+            value = float(value)
+        except ValueError:
+            pass
     return key, value
 
 

@@ -190,9 +190,9 @@ def generalised_acceleration_numpy(
     big_m = np.zeros((2 * n, 2 * n))
     for i in range(n):
         nv = np.array([-s[i], c[i]])
-        big_m[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = mass[i] * np.eye(2) + mu_n[i] * np.outer(
-            nv, nv
-        )
+        big_m[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = mass[i] * np.eye(2) + mu_n[
+            i
+        ] * np.outer(nv, nv)
     f = np.zeros(2 * n)
     f[0::2] = fx
     f[1::2] = fy

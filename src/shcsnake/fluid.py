@@ -16,7 +16,12 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["FluidCoefficients", "coefficients", "coefficients_from_config", "drag_forces"]
+__all__ = [
+    "FluidCoefficients",
+    "coefficients",
+    "coefficients_from_config",
+    "drag_forces",
+]
 
 
 class FluidCoefficients(NamedTuple):

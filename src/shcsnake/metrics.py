@@ -75,7 +75,9 @@ def _steady(phi: NDArray[np.float64], steady_fraction: float) -> NDArray[np.floa
     return phi[int(np.floor(n * (1.0 - steady_fraction))) :]
 
 
-def joint_amplitudes_deg(phi: NDArray[np.float64], steady_fraction: float = 0.5) -> list[float]:
+def joint_amplitudes_deg(
+    phi: NDArray[np.float64], steady_fraction: float = 0.5
+) -> list[float]:
     """Half the peak-to-peak of each joint angle (columns of ``phi``) in steady state (deg)."""
     p = _steady(np.asarray(phi, dtype=float), steady_fraction)
     if p.shape[0] < 2:
@@ -115,7 +117,11 @@ def summarise(
     t = series["t"].to_numpy()
     x = series["x_cm"].to_numpy()
     e = series["energy"].to_numpy()
-    phi_cols = [c for c in series.columns if c.startswith("phi_") and not c.startswith("phi_ref")]
+    phi_cols = [
+        c
+        for c in series.columns
+        if c.startswith("phi_") and not c.startswith("phi_ref")
+    ]
     phi = series[phi_cols].to_numpy()
     ok = status == "ok"
     nan = float("nan")
@@ -129,7 +135,9 @@ def summarise(
             if ok
             else nan
         ),
-        "joint_amplitude_deg": joint_amplitudes_deg(phi, steady_fraction) if ok else [nan] * 5,
+        "joint_amplitude_deg": joint_amplitudes_deg(phi, steady_fraction)
+        if ok
+        else [nan] * 5,
         "joint_phase_offset_deg": (
             joint_phase_offsets_deg(phi, steady_fraction) if ok else [nan] * 4
         ),

@@ -33,7 +33,9 @@ def difference_matrix(n: int) -> NDArray[np.float64]:
     return d
 
 
-def kl_matrix(half_length: NDArray[np.float64], mass: NDArray[np.float64]) -> NDArray[np.float64]:
+def kl_matrix(
+    half_length: NDArray[np.float64], mass: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """The constant n×n matrix KL mapping (cos θ, sin θ) to link-centre offsets from the CM."""
     l = np.asarray(half_length, dtype=float)
     m = np.asarray(mass, dtype=float)
@@ -96,7 +98,10 @@ class Robot:
 
 
 def link_centres(
-    theta: NDArray[np.float64], px: NDArray[np.float64], py: NDArray[np.float64], robot: Robot
+    theta: NDArray[np.float64],
+    px: NDArray[np.float64],
+    py: NDArray[np.float64],
+    robot: Robot,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Link centres (…, n) from absolute angles θ (…, n) and the CM (…,)."""
     theta = np.asarray(theta, dtype=float)
@@ -107,7 +112,10 @@ def link_centres(
 
 
 def link_endpoints(
-    theta: NDArray[np.float64], px: NDArray[np.float64], py: NDArray[np.float64], robot: Robot
+    theta: NDArray[np.float64],
+    px: NDArray[np.float64],
+    py: NDArray[np.float64],
+    robot: Robot,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Polyline of the body axis: (…, n+1) x and y, tail tip first, head tip last."""
     x, y = link_centres(theta, px, py, robot)

@@ -30,6 +30,8 @@ def serpenoid_reference(t, alpha, alpha_d, omega, delta, phi0, phi0_d, ref, ref_
 @numba.njit(cache=True)
 def amplitude_step(state, alpha_ref, c_alpha, k_alpha, k_t, z_t, dt):
     """One semi-implicit Euler step of the amplitude admittance, Eq. (7)."""
-    acc = -c_alpha * state[A_ALPHA_D] - k_alpha * (state[A_ALPHA] - alpha_ref) - k_t * z_t
+    acc = (
+        -c_alpha * state[A_ALPHA_D] - k_alpha * (state[A_ALPHA] - alpha_ref) - k_t * z_t
+    )
     state[A_ALPHA_D] += dt * acc
     state[A_ALPHA] += dt * state[A_ALPHA_D]

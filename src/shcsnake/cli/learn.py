@@ -1,0 +1,90 @@
+"""``shcsnake learn``: gradient descent on the SHC weights (§2.2.6, SPEC §6, §9).
+
+    shcsnake learn [--iterations N] --out DIR [--config FILE] [--set KEY=VALUE ...]
+                   [--workers J] [--no-progress]
+
+Writes ``DIR/iterations.parquet`` (after every iteration; an existing one from the same
+configuration is resumed) and ``DIR/weights.json``, then prints the contents of
+``weights.json`` as one line of JSON on stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "learn",
+        help="learn the SHC weights by gradient descent (§2.2.6)",
+        description="Learn the 20 SHC weight parameters lambda (5 joints x 4) by "
+        "central-difference gradient descent on cost = 5000|COT| - 5000 v_avg "
+        "(Eq. 21), starting from the lateral-undulation weights. Resumes "
+        "DIR/iterations.parquet when it was written with the same configuration.",
+    )
+    p.add_argument(
+        "--iterations",
+        type=int,
+        default=None,
+        metavar="N",
+        help="total iteration cap (default: learning.max_iterations)",
+    )
+    p.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        help="output directory for iterations.parquet and weights.json",
+    )
+    p.add_argument(
+        "--config", default=None, metavar="FILE", help="config YAML (default: paper)"
+    )
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a dotted config key (repeatable), e.g. learning.fd_step=0.02",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=1,
+        metavar="J",
+        help="processes evaluating the runs of an iteration (default 1); the "
+        "result does not depend on it",
+    )
+    p.add_argument(
+        "--no-progress",
+        dest="progress",
+        action="store_false",
+        help="no progress bar on stderr",
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from shcsnake.cli import UsageError
+    from shcsnake.config import load_config
+    from shcsnake.learn import learn
+
+    if args.iterations is not None and args.iterations < 0:
+        raise UsageError(f"--iterations must be >= 0, got {args.iterations}")
+    if args.workers < 1:
+        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    cfg = load_config(args.config, args.overrides)
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
+    learn(
+        cfg,
+        iterations=args.iterations,
+        workers=args.workers,
+        out_dir=out,
+        progress=args.progress,
+    )
+    weights = json.loads((out / "weights.json").read_text())
+    print(json.dumps(weights, separators=(", ", ": ")))
+    return 0

@@ -1,0 +1,869 @@
+"""Learned SHC gait: gradient descent on the weight parameters (§2.2.6, SPEC §6).
+
+The 20 parameters are ``lam[i, k]`` = λ_{k+1} of joint i+1 (joint 1 = tail … joint 5 =
+anterior; columns [λ1, λ2, λ3, λ4] of Eq. (13)). Each cost evaluation is a
+``learning.duration`` (10 s) open-water run of ``learning.controller`` (SHC (+T)) with
+those weights, scored by Eq. (21)::
+
+    cost = w_cot |COT| - w_v v_avg          (w_cot = w_v = 5000)
+
+The gradient is approximated by central finite differences and the weights follow
+Eq. (22), λ ← λ − η ∇cost, until max|Δλ| ≤ tolerance (SPEC §6) or an iteration cap.
+
+Two layers:
+
+* :func:`descend` is the generic, simulator-free descent (tested on quadratics).
+* :func:`learn` wires it to :func:`shcsnake.sim.simulate`, a process pool, a progress
+  bar, ``iterations.parquet`` (written after every iteration, resumable) and
+  ``weights.json``.
+
+Weight analyses for Figures 6–7 (SPEC §5, Eqs. (24)–(27)) live here too:
+:func:`weight_amplitude`, :func:`weight_phase_deg`, :func:`weight_phase_offsets_deg`,
+:func:`weight_analysis`.
+
+See ``docs/learning.md`` for the method, seeding, resume rules and conventions.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import json
+import math
+import multiprocessing
+import os
+import sys
+import tempfile
+import warnings
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+__all__ = [
+    "COT_PENALTY",
+    "LEARN_KEY",
+    "IterationRecord",
+    "LearnResult",
+    "descend",
+    "eq21_cost",
+    "frame_to_records",
+    "lambda_columns",
+    "learn",
+    "learning_hash",
+    "load_weights",
+    "parallel_map",
+    "read_iterations",
+    "records_to_frame",
+    "weight_amplitude",
+    "weight_analysis",
+    "weight_phase_deg",
+    "weight_phase_offsets_deg",
+]
+
+#: Spawn key of every learning evaluation: ``simulate(..., seed_key=(LEARN_KEY,))``.
+#: The same key for all evaluations gives common random numbers (CRN): the SHC noise
+#: realisation is identical at λ + h e_k and λ − h e_k, so the finite difference sees
+#: only the effect of the weights. 2206 = §2.2.6.
+LEARN_KEY = 2206
+
+#: COT substituted in Eq. (21) when a run's COT is undefined (NaN: net progress ≤ 0,
+#: SPEC §5) or the run diverged. Typical COT values are ≈ 0.1, so this is a large but
+#: finite penalty (cost ≈ 5000 × 10 = 5e4 against ≈ −1000 for a swimming robot).
+COT_PENALTY = 10.0
+
+N_JOINTS = 5
+N_LAMBDA = 4
+_LAMBDA_SHAPE = (N_JOINTS, N_LAMBDA)
+
+# Parquet metadata key holding the provenance / resume information.
+_META_KEY = b"shcsnake.learning"
+
+
+def lambda_columns(prefix: str = "lambda") -> list[str]:
+    """Names of the 20 λ columns, joint-major: ``lambda1_joint1 … lambda4_joint5``.
+
+    The order is ``lam.ravel()`` of the (5, 4) array: joint 1 (tail) λ1..λ4 first.
+
+    >>> lambda_columns()[:5]
+    ['lambda1_joint1', 'lambda2_joint1', 'lambda3_joint1', 'lambda4_joint1', 'lambda1_joint2']
+    """
+    return [
+        f"{prefix}{k}_joint{i}"
+        for i in range(1, N_JOINTS + 1)
+        for k in range(1, N_LAMBDA + 1)
+    ]
+
+
+# --------------------------------------------------------------------------- descent
+
+
+@dataclass(frozen=True)
+class IterationRecord:
+    """One descent iteration.
+
+    Attributes
+    ----------
+    iteration : int
+        0-based; iteration k is evaluated at λ_k (after k updates, λ_0 = start).
+    lam : ndarray
+        λ_k, the parameters *before* this iteration's update (shape of ``lam0``).
+    cost, v_avg, cot : float
+        Eq. (21) cost, mean speed (m/s) and COT at λ_k (the learning curve).
+    grad : ndarray
+        Central finite-difference gradient at λ_k (shape of ``lam0``).
+    grad_norm : float
+        Euclidean norm of ``grad``.
+    max_step : float
+        max|Δλ| = η max|grad|, the stop criterion.
+    n_penalized : int
+        Evaluations of this iteration (of 2N + 1) whose COT or v_avg was not finite,
+        i.e. scored with :data:`COT_PENALTY`.
+    """
+
+    iteration: int
+    lam: np.ndarray
+    cost: float
+    v_avg: float
+    cot: float
+    grad: np.ndarray
+    grad_norm: float
+    max_step: float
+    n_penalized: int = 0
+
+
+@dataclass(frozen=True)
+class LearnResult:
+    """Outcome of :func:`descend` / :func:`learn`.
+
+    ``lam``, ``cost``, ``v_avg`` and ``cot`` belong to the last *evaluated* iteration
+    (the final update, at most ``tolerance`` in size when converged, is not applied),
+    so the stored weights and their performance always match.
+    """
+
+    lam: np.ndarray
+    cost: float
+    v_avg: float
+    cot: float
+    iterations: int
+    converged: bool
+    records: tuple[IterationRecord, ...]
+
+    @property
+    def history(self) -> pd.DataFrame:
+        """The records as a DataFrame (see :func:`records_to_frame`)."""
+        return records_to_frame(self.records)
+
+
+CostFn = Callable[[np.ndarray], tuple[float, float, float]]
+MapFn = Callable[..., Iterable[Any]]
+
+
+def _validate_lam0(lam0: Any) -> np.ndarray:
+    lam = np.array(lam0, dtype=np.float64)
+    if lam.size == 0 or not np.all(np.isfinite(lam)):
+        raise ValueError(
+            f"lam0 must be a non-empty finite array, got shape {lam.shape}: {lam0!r}"
+        )
+    return lam
+
+
+def _stencil(lam: np.ndarray, h: float) -> list[np.ndarray]:
+    """[λ, λ + h e_0, λ − h e_0, λ + h e_1, …]: 2N + 1 points, in this fixed order."""
+    points = [lam.copy()]
+    flat = lam.ravel()
+    for k in range(flat.size):
+        for sign in (1.0, -1.0):
+            p = flat.copy()
+            p[k] = flat[k] + sign * h
+            points.append(p.reshape(lam.shape))
+    return points
+
+
+def _finite(x: float) -> bool:
+    return isinstance(x, int | float | np.floating) and math.isfinite(x)
+
+
+def descend(
+    cost_fn: CostFn,
+    lam0: Any,
+    *,
+    learning_rate: float,
+    fd_step: float,
+    tolerance: float,
+    max_iterations: int,
+    map_fn: MapFn = map,
+    start: LearnResult | Sequence[IterationRecord] | None = None,
+    on_iteration: Callable[[IterationRecord, tuple[IterationRecord, ...]], None]
+    | None = None,
+) -> LearnResult:
+    """Gradient descent with central finite differences, Eq. (22).
+
+    Each iteration evaluates ``cost_fn`` at the 2N + 1 points λ, λ ± h e_k (one
+    ``map_fn`` call, results in input order), sets g_k = (c⁺_k − c⁻_k)/(2h) and
+    Δλ = −η g. It stops at the first iteration with max|Δλ| ≤ ``tolerance``
+    (converged; that final step is not applied) or after ``max_iterations``
+    iterations.
+
+    Parameters
+    ----------
+    cost_fn : callable(lam) -> (cost, v_avg, cot)
+        Must be picklable when ``map_fn`` runs in other processes.
+    lam0 : array_like(float)
+        Starting parameters, any shape (N entries); (5, 4) for the SHC weights.
+    learning_rate : float
+        η_learn of Eq. (22).
+    fd_step : float
+        h > 0 of the central difference.
+    tolerance : float
+        Stop when max|Δλ| ≤ tolerance.
+    max_iterations : int
+        Cap on the total number of iterations, resumed ones included (≥ 0).
+    map_fn : callable(fn, iterable) -> iterable, optional(default=map)
+        Evaluation map, e.g. ``ProcessPoolExecutor.map``; must keep input order.
+    start : LearnResult or sequence of IterationRecord, optional
+        Earlier iterations to resume from. The run continues exactly as an
+        uninterrupted one would: λ = λ_last − η g_last. Records past the first
+        converged one or beyond ``max_iterations`` are dropped.
+    on_iteration : callable(record, records), optional
+        Called after every new iteration (e.g. to checkpoint).
+
+    Returns
+    -------
+    LearnResult
+
+    Examples
+    --------
+    >>> res = descend(lambda x: (float(0.5 * (x[0] - 2) ** 2), 0.0, 0.0), [0.0],
+    ...               learning_rate=0.5, fd_step=0.1, tolerance=1e-3, max_iterations=50)
+    >>> res.converged, round(float(res.lam[0]), 3)
+    (True, 1.998)
+    """
+    lam = _validate_lam0(lam0)
+    if not fd_step > 0:
+        raise ValueError(f"fd_step must be > 0, got {fd_step!r}")
+    if not learning_rate > 0:
+        raise ValueError(f"learning_rate must be > 0, got {learning_rate!r}")
+    if not tolerance >= 0:
+        raise ValueError(f"tolerance must be >= 0, got {tolerance!r}")
+    if int(max_iterations) != max_iterations or max_iterations < 0:
+        raise ValueError(
+            f"max_iterations must be an integer >= 0, got {max_iterations!r}"
+        )
+    max_iterations = int(max_iterations)
+
+    prior = start.records if isinstance(start, LearnResult) else tuple(start or ())
+    records: list[IterationRecord] = []
+    for rec in prior[:max_iterations]:
+        if rec.lam.shape != lam.shape:
+            raise ValueError(
+                f"start record {rec.iteration} has lam of shape {rec.lam.shape}, "
+                f"expected {lam.shape}"
+            )
+        records.append(rec)
+        if rec.max_step <= tolerance:
+            break
+    for k, rec in enumerate(records):
+        if rec.iteration != k:
+            raise ValueError(
+                f"start records must be iterations 0, 1, 2, …; record {k} is "
+                f"iteration {rec.iteration}"
+            )
+
+    converged = bool(records) and records[-1].max_step <= tolerance
+    if records and not converged:
+        last = records[-1]
+        lam = last.lam - learning_rate * last.grad
+
+    while not converged and len(records) < max_iterations:
+        points = _stencil(lam, fd_step)
+        results = list(map_fn(cost_fn, points))
+        if len(results) != len(points):
+            raise RuntimeError(
+                f"map_fn returned {len(results)} results for {len(points)} points"
+            )
+        costs = np.array([float(r[0]) for r in results])
+        if not np.all(np.isfinite(costs)):
+            bad = int(np.flatnonzero(~np.isfinite(costs))[0])
+            raise RuntimeError(
+                f"cost_fn returned a non-finite cost {costs[bad]} at {points[bad]!r}"
+            )
+        n_pen = sum(1 for r in results if not (_finite(r[1]) and _finite(r[2])))
+        grad = ((costs[1::2] - costs[2::2]) / (2.0 * fd_step)).reshape(lam.shape)
+        step = learning_rate * grad
+        max_step = float(np.max(np.abs(step)))
+        rec = IterationRecord(
+            iteration=len(records),
+            lam=lam.copy(),
+            cost=float(costs[0]),
+            v_avg=float(results[0][1]),
+            cot=float(results[0][2]),
+            grad=grad,
+            grad_norm=float(np.linalg.norm(grad)),
+            max_step=max_step,
+            n_penalized=int(n_pen),
+        )
+        records.append(rec)
+        if on_iteration is not None:
+            on_iteration(rec, tuple(records))
+        if max_step <= tolerance:
+            converged = True
+        else:
+            lam = lam - step
+
+    if records:
+        last = records[-1]
+        return LearnResult(
+            lam=last.lam.copy(),
+            cost=last.cost,
+            v_avg=last.v_avg,
+            cot=last.cot,
+            iterations=len(records),
+            converged=converged,
+            records=tuple(records),
+        )
+    return LearnResult(
+        lam=lam.copy(),
+        cost=math.nan,
+        v_avg=math.nan,
+        cot=math.nan,
+        iterations=0,
+        converged=False,
+        records=(),
+    )
+
+
+# ---------------------------------------------------------------- history <-> frame
+
+_SCALAR_COLUMNS = [
+    "iteration",
+    "cost",
+    "v_avg",
+    "cot",
+    "grad_norm",
+    "max_step",
+    "n_penalized",
+]
+
+
+def records_to_frame(records: Sequence[IterationRecord]) -> pd.DataFrame:
+    """One row per iteration: ``iteration, cost, v_avg, cot, grad_norm, max_step,
+    n_penalized``, the 20 ``lambda{k}_joint{i}`` (λ at which the row was evaluated)
+    and the 20 ``grad_lambda{k}_joint{i}`` (its gradient). Records must hold (5, 4)
+    λ arrays."""
+    lam_cols, grad_cols = lambda_columns(), lambda_columns("grad_lambda")
+    rows = []
+    for r in records:
+        if r.lam.shape != _LAMBDA_SHAPE:
+            raise ValueError(f"records_to_frame needs (5, 4) lam, got {r.lam.shape}")
+        row = {
+            "iteration": r.iteration,
+            "cost": r.cost,
+            "v_avg": r.v_avg,
+            "cot": r.cot,
+            "grad_norm": r.grad_norm,
+            "max_step": r.max_step,
+            "n_penalized": r.n_penalized,
+        }
+        row.update(zip(lam_cols, r.lam.ravel().tolist(), strict=True))
+        row.update(zip(grad_cols, r.grad.ravel().tolist(), strict=True))
+        rows.append(row)
+    df = pd.DataFrame(rows, columns=_SCALAR_COLUMNS + lam_cols + grad_cols)
+    df = df.astype(dict.fromkeys(lam_cols + grad_cols, "float64"))
+    return df.astype(
+        {
+            "iteration": "int64",
+            "n_penalized": "int64",
+            "cost": "float64",
+            "v_avg": "float64",
+            "cot": "float64",
+            "grad_norm": "float64",
+            "max_step": "float64",
+        }
+    )
+
+
+def frame_to_records(df: pd.DataFrame) -> tuple[IterationRecord, ...]:
+    """Inverse of :func:`records_to_frame` (bit-exact for float64)."""
+    lam_cols, grad_cols = lambda_columns(), lambda_columns("grad_lambda")
+    missing = [c for c in _SCALAR_COLUMNS + lam_cols + grad_cols if c not in df]
+    if missing:
+        raise ValueError(f"iterations table lacks columns {missing}")
+    lam = df[lam_cols].to_numpy(np.float64).reshape(-1, *_LAMBDA_SHAPE)
+    grad = df[grad_cols].to_numpy(np.float64).reshape(-1, *_LAMBDA_SHAPE)
+    return tuple(
+        IterationRecord(
+            iteration=int(row.iteration),
+            lam=lam[j].copy(),
+            cost=float(row.cost),
+            v_avg=float(row.v_avg),
+            cot=float(row.cot),
+            grad=grad[j].copy(),
+            grad_norm=float(row.grad_norm),
+            max_step=float(row.max_step),
+            n_penalized=int(row.n_penalized),
+        )
+        for j, row in enumerate(df.itertuples(index=False))
+    )
+
+
+# ------------------------------------------------------------------------ simulator
+
+
+def eq21_cost(
+    v_avg: float, cot: float, *, cot_weight: float, velocity_weight: float
+) -> float:
+    """Eq. (21): ``cot_weight·|COT| − velocity_weight·v_avg``.
+
+    A non-finite COT (undefined: net progress ≤ 0) is replaced by :data:`COT_PENALTY`
+    and a non-finite v_avg by 0, so the cost stays finite.
+
+    >>> round(eq21_cost(0.28, 0.088, cot_weight=5000.0, velocity_weight=5000.0), 6)
+    -960.0
+    """
+    c = abs(cot) if math.isfinite(cot) else COT_PENALTY
+    v = v_avg if math.isfinite(v_avg) else 0.0
+    return float(cot_weight * c - velocity_weight * v)
+
+
+class SimulatorCost:
+    """Picklable Eq. (21) cost of one open-water run (the evaluation of :func:`learn`).
+
+    ``SimulatorCost(cfg)(lam) -> (cost, v_avg, cot)`` runs
+    ``simulate(cfg, learning.controller, learning.duration, seed_key=(LEARN_KEY,),
+    weights=lam, record=False)``. A diverged run is scored like an undefined COT
+    (v_avg and cot are then reported as NaN).
+    """
+
+    def __init__(self, cfg: Mapping[str, Any]):
+        self.cfg = copy.deepcopy(dict(cfg))
+        lc = self.cfg["learning"]
+        self.controller = str(lc["controller"])
+        self.duration = float(lc["duration"])
+        self.cot_weight = float(lc["cost_cot_weight"])
+        self.velocity_weight = float(lc["cost_velocity_weight"])
+
+    def __call__(self, lam: np.ndarray) -> tuple[float, float, float]:
+        from shcsnake.sim import simulate
+
+        run = simulate(
+            self.cfg,
+            self.controller,
+            self.duration,
+            seed_key=(LEARN_KEY,),
+            weights=np.asarray(lam, dtype=np.float64),
+            record=False,
+        )
+        s = run.summary
+        if s.get("status", "ok") != "ok":
+            v, cot = math.nan, math.nan
+        else:
+            v, cot = float(s["v_avg"]), float(s["cot"])
+        cost = eq21_cost(
+            v, cot, cot_weight=self.cot_weight, velocity_weight=self.velocity_weight
+        )
+        return cost, v, cot
+
+
+@contextlib.contextmanager
+def parallel_map(workers: int) -> Iterator[MapFn]:
+    """An order-preserving map over ``workers`` processes (builtin ``map`` for 1).
+
+    Uses a ``spawn`` ProcessPoolExecutor (no inherited threads or numba state; the
+    jitted kernels are ``cache=True`` so workers load them from the cache).
+    """
+    if int(workers) != workers or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    if workers == 1:
+        yield map
+        return
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=int(workers), mp_context=ctx) as pool:
+        yield pool.map
+
+
+_HASH_EXCLUDED_SECTIONS = ("open_water", "straight", "uneven", "stats")
+_HASH_EXCLUDED_LEARNING = ("max_iterations", "tolerance", "weights_file")
+
+
+def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
+    """12-hex hash of everything that determines the descent trajectory.
+
+    The config without the sections that only configure other experiments
+    (``open_water``, ``straight``, ``uneven``, ``stats``) and without
+    ``learning.max_iterations``, ``learning.tolerance`` and ``learning.weights_file``
+    (they decide where the trajectory stops, not its course), plus ``lam0``.
+    """
+    from shcsnake.config import config_hash
+
+    c = {k: v for k, v in copy.deepcopy(dict(cfg)).items()}
+    for key in _HASH_EXCLUDED_SECTIONS:
+        c.pop(key, None)
+    for key in _HASH_EXCLUDED_LEARNING:
+        c.get("learning", {}).pop(key, None)
+    c["__lam0__"] = np.asarray(lam0, dtype=np.float64).tolist()
+    return config_hash(c)
+
+
+def _atomic_write_bytes(path: Path, write: Callable[[str], None]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def _write_iterations(
+    path: Path, records: Sequence[IterationRecord], meta: Mapping[str, Any]
+) -> None:
+    table = pa.Table.from_pandas(records_to_frame(records), preserve_index=False)
+    md = dict(table.schema.metadata or {})
+    md[_META_KEY] = json.dumps(dict(meta), sort_keys=True).encode()
+    table = table.replace_schema_metadata(md)
+    _atomic_write_bytes(path, lambda tmp: pq.write_table(table, tmp))
+
+
+def read_iterations(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """Read ``iterations.parquet``: (table, learning metadata dict)."""
+    table = pq.read_table(path)
+    raw = (table.schema.metadata or {}).get(_META_KEY)
+    meta = json.loads(raw) if raw else {}
+    return table.to_pandas(), meta
+
+
+def _json_float(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _lu_lambda(cfg: Mapping[str, Any]) -> np.ndarray:
+    from shcsnake.control.shc import lu_lambda
+
+    return np.asarray(lu_lambda(cfg), dtype=np.float64)
+
+
+def learn(
+    cfg: Mapping[str, Any],
+    *,
+    iterations: int | None = None,
+    workers: int = 1,
+    out_dir: str | Path,
+    progress: bool = True,
+    lam0: Any = None,
+    cost_fn: CostFn | None = None,
+) -> LearnResult:
+    """Learn the SHC weights λ (5, 4) by gradient descent (§2.2.6, SPEC §6).
+
+    Parameters
+    ----------
+    cfg : dict
+        Validated config; uses the ``learning`` section.
+    iterations : int, optional
+        Total iteration cap (default ``learning.max_iterations``).
+    workers : int, optional(default=1)
+        Processes evaluating the 41 runs of an iteration. The result does not depend
+        on it (results are gathered in input order).
+    out_dir : path
+        Receives ``iterations.parquet`` (rewritten atomically after every iteration)
+        and ``weights.json`` (at the end). An existing ``iterations.parquet`` written
+        with the same :func:`learning_hash` is resumed; otherwise (with a warning) the
+        descent starts over.
+    progress : bool, optional(default=True)
+        tqdm progress bar on stderr.
+    lam0 : array_like (5, 4), optional
+        Starting λ (default: the lateral-undulation λ, ``control.shc.lu_lambda``).
+    cost_fn : callable, optional
+        Replaces the simulator evaluation (testing); default :class:`SimulatorCost`.
+
+    Returns
+    -------
+    LearnResult
+    """
+    lc = cfg["learning"]
+    n_max = int(lc["max_iterations"]) if iterations is None else iterations
+    if int(n_max) != n_max or n_max < 0:
+        raise ValueError(f"iterations must be an integer >= 0, got {iterations!r}")
+    lam_start = _lu_lambda(cfg) if lam0 is None else np.array(lam0, dtype=np.float64)
+    if lam_start.shape != _LAMBDA_SHAPE:
+        raise ValueError(f"lam0 must have shape (5, 4), got {lam_start.shape}")
+    fn = SimulatorCost(cfg) if cost_fn is None else cost_fn
+
+    from shcsnake import __version__
+    from shcsnake.config import config_hash
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    it_path, w_path = out / "iterations.parquet", out / "weights.json"
+    meta = {
+        "learning_hash": learning_hash(cfg, lam_start),
+        "config_hash": config_hash(dict(cfg)),
+        "version": __version__,
+        "seed_key": [LEARN_KEY],
+        "lam0": lam_start.tolist(),
+    }
+
+    start: tuple[IterationRecord, ...] = ()
+    if it_path.exists():
+        try:
+            df, old = read_iterations(it_path)
+            if old.get("learning_hash") == meta["learning_hash"]:
+                start = frame_to_records(df)
+            else:
+                warnings.warn(
+                    f"{it_path} was written with a different configuration "
+                    f"(hash {old.get('learning_hash')!r} != {meta['learning_hash']!r}); "
+                    "starting the descent over",
+                    stacklevel=2,
+                )
+        except (OSError, ValueError, pa.ArrowException) as exc:
+            warnings.warn(
+                f"cannot resume from {it_path} ({exc}); starting the descent over",
+                stacklevel=2,
+            )
+
+    from tqdm import tqdm
+
+    bar = tqdm(
+        total=n_max,
+        initial=min(len(start), n_max),
+        desc="learn",
+        unit="it",
+        file=sys.stderr,
+        disable=not progress,
+        dynamic_ncols=True,
+    )
+
+    def checkpoint(rec: IterationRecord, records: tuple[IterationRecord, ...]) -> None:
+        _write_iterations(it_path, records, meta)
+        bar.update(1)
+        bar.set_postfix(
+            cost=f"{rec.cost:.1f}",
+            v=f"{rec.v_avg:.3f}",
+            cot=f"{rec.cot:.3f}",
+            step=f"{rec.max_step:.3g}",
+        )
+        if rec.n_penalized:
+            warnings.warn(
+                f"iteration {rec.iteration}: {rec.n_penalized} evaluations had an "
+                f"undefined COT or diverged and were scored with COT = {COT_PENALTY}",
+                stacklevel=2,
+            )
+
+    try:
+        with parallel_map(workers) as map_fn:
+            result = descend(
+                fn,
+                lam_start,
+                learning_rate=float(lc["learning_rate"]),
+                fd_step=float(lc["fd_step"]),
+                tolerance=float(lc["tolerance"]),
+                max_iterations=n_max,
+                map_fn=map_fn,
+                start=start,
+                on_iteration=checkpoint,
+            )
+    finally:
+        bar.close()
+
+    # final rewrite: covers resumed records truncated by a smaller cap or a looser
+    # tolerance, and a run without iterations (or a stale file of another config)
+    _write_iterations(it_path, result.records, meta)
+    weights = {
+        "lambda": result.lam.tolist(),
+        "iterations": result.iterations,
+        "converged": result.converged,
+        "cost": _json_float(result.cost),
+        "v_avg": _json_float(result.v_avg),
+        "cot": _json_float(result.cot),
+        "config_hash": meta["config_hash"],
+        "learning_hash": meta["learning_hash"],
+        "controller": str(lc["controller"]),
+        "seed_key": [LEARN_KEY],
+        "version": __version__,
+    }
+    text = json.dumps(weights, indent=2) + "\n"
+    _atomic_write_bytes(w_path, lambda tmp: Path(tmp).write_text(text))
+    return result
+
+
+def load_weights(path: str | Path) -> np.ndarray:
+    """Read the learned λ (5, 4) from a ``weights.json`` written by :func:`learn`.
+
+    Raises
+    ------
+    FileNotFoundError
+        No such file (the message says how to create it).
+    ValueError
+        Not JSON, no ``lambda`` key, or not a finite 5-by-4 array.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except FileNotFoundError:
+        raise FileNotFoundError(
+            f"learned weights not found: {p}; run `shcsnake learn --out {p.parent}` "
+            f"or `snakemake results/learning/weights.json` first"
+        ) from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"learned weights file {p} is not valid JSON: {exc}") from None
+    if not isinstance(data, dict) or "lambda" not in data:
+        raise ValueError(f"learned weights file {p} has no 'lambda' key")
+    try:
+        lam = np.array(data["lambda"], dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"learned weights file {p}: 'lambda' must be a 5-by-4 array of numbers, "
+            f"got {data['lambda']!r}"
+        ) from None
+    if lam.shape != _LAMBDA_SHAPE:
+        raise ValueError(
+            f"learned weights file {p}: 'lambda' must have shape (5, 4) "
+            f"(joints x [lambda1..lambda4]), got {lam.shape}"
+        )
+    if not np.all(np.isfinite(lam)):
+        raise ValueError(f"learned weights file {p}: 'lambda' has non-finite values")
+    return lam
+
+
+# ----------------------------------------------------------------- weight analyses
+
+
+def _validate_w(w: Any) -> np.ndarray:
+    arr = np.asarray(w, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[1] < 2 or arr.shape[1] % 2:
+        raise ValueError(
+            "w must be a joints-by-K weight matrix with K even (e.g. 5-by-18), "
+            f"got shape {arr.shape}"
+        )
+    return arr
+
+
+def _wrap_deg(d: np.ndarray) -> np.ndarray:
+    """Wrap angles to (−180, 180]."""
+    r = np.mod(np.asarray(d, dtype=np.float64) + 180.0, 360.0) - 180.0
+    return np.where(r <= -180.0, r + 360.0, r)
+
+
+def weight_amplitude(w: Any) -> np.ndarray:
+    """Weight amplitude of each joint: the maximum of row j of w (SPEC §5, Fig. 7).
+
+    Parameters
+    ----------
+    w : array_like(float, ndim=2)
+        Weight matrix, joints-by-K (5-by-18, Eq. (14)).
+
+    Returns
+    -------
+    ndarray (joints,)
+
+    >>> weight_amplitude([[0, 3, 7, 7, 3, 0], [1, -5, 0, 0, 0, 0]])
+    array([7., 1.])
+    """
+    return _validate_w(w).max(axis=1)
+
+
+def weight_phase_deg(w: Any) -> np.ndarray:
+    """Phase of each joint's weight distribution by the centroid method, Eqs. (24)–(27).
+
+    Over the first K/2 (counter-clockwise) kernels, δ_k = 360(k − 1)/(K/2) (k = 1 …
+    K/2), x = Σ w cos δ_k / Σ w, y = Σ w sin δ_k / Σ w and δ^w = atan2(y, x), in
+    degrees, wrapped to (−180, 180]. A row whose first K/2 weights sum to zero (or
+    whose centroid is at the origin) gives NaN.
+
+    Convention: the kernels fire in *descending* index order (SPEC §3), so a larger
+    kernel index fires earlier and a larger δ^w means an earlier peak: the phase
+    leads, as in sin(ω t + δ). With the lateral-undulation weights row i is centred
+    on kernel ≈ i + 0.5, so δ^w_i = 40(i − 0.5)° and joint i+1 leads joint i by +40°.
+
+    Parameters
+    ----------
+    w : array_like(float, ndim=2)
+        Weight matrix, joints-by-K, K even (5-by-18).
+
+    Returns
+    -------
+    ndarray (joints,), degrees
+
+    >>> w = np.zeros((1, 18)); w[0, 2] = 1.0     # kernel k = 3
+    >>> weight_phase_deg(w)
+    array([80.])
+    """
+    arr = _validate_w(w)
+    half = arr.shape[1] // 2
+    ws = arr[:, :half]
+    delta = np.deg2rad(360.0 * np.arange(half) / half)  # Eq. (24), k − 1 = 0 … K/2 − 1
+    total = ws.sum(axis=1)
+    re = (ws * np.cos(delta)).sum(axis=1)
+    im = (ws * np.sin(delta)).sum(axis=1)
+    # a zero sum or a centroid at the origin has no phase
+    bad = (total == 0.0) | (np.hypot(re, im) <= 1e-12 * np.abs(ws).sum(axis=1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = re / np.where(bad, 1.0, total)  # Eq. (25)
+        y = im / np.where(bad, 1.0, total)  # Eq. (26)
+    phase = np.rad2deg(np.arctan2(y, x))  # Eq. (27), with atan2
+    # round away floating-point dust (e.g. -179.99999999999997 for a 180° centroid)
+    phase = _wrap_deg(np.round(phase, 9) + 0.0)
+    return np.where(bad, np.nan, phase)
+
+
+def weight_phase_offsets_deg(w: Any) -> np.ndarray:
+    """Weight phase offsets Δδ^w_j = δ^w_j − δ^w_{j−1}, j = 2 … joints, in (−180, 180].
+
+    Positive means joint j leads joint j − 1 (see :func:`weight_phase_deg`); the
+    lateral-undulation weights give +40° for every pair (Fig. 6E: "peak weights are
+    consistently 40° apart").
+
+    Returns
+    -------
+    ndarray (joints − 1,), degrees
+    """
+    return _wrap_deg(np.diff(weight_phase_deg(w)))
+
+
+def weight_analysis(weight_sets: Mapping[str, Any]) -> pd.DataFrame:
+    """Tidy weight amplitudes and phases for Figures 6E and 7.
+
+    Parameters
+    ----------
+    weight_sets : dict[str, array_like (joints, K)]
+        Named weight matrices w (not λ), e.g. ``{"shc_lu": weight_matrix(lam)}``.
+
+    Returns
+    -------
+    DataFrame
+        One row per (weights, joint): ``weights`` (name, categorical in the dict's
+        order), ``joint`` (1 = tail), ``amplitude``, ``phase`` (deg) and
+        ``phase_offset`` (deg, δ_j − δ_{j−1}; NaN for joint 1).
+    """
+    frames = []
+    for name, w in weight_sets.items():
+        amp = weight_amplitude(w)
+        phase = weight_phase_deg(w)
+        offs = np.concatenate([[np.nan], weight_phase_offsets_deg(w)])
+        frames.append(
+            pd.DataFrame(
+                {
+                    "weights": name,
+                    "joint": np.arange(1, amp.size + 1, dtype=np.int64),
+                    "amplitude": amp,
+                    "phase": phase,
+                    "phase_offset": offs,
+                }
+            )
+        )
+    cols = ["weights", "joint", "amplitude", "phase", "phase_offset"]
+    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=cols)
+    df["weights"] = pd.Categorical(df["weights"], categories=list(weight_sets))
+    return df[cols]
