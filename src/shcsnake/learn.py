@@ -71,7 +71,7 @@ __all__ = [
 #: The same key for all evaluations gives common random numbers (CRN): the SHC noise
 #: realisation is identical at λ + h e_k and λ − h e_k, so the finite difference sees
 #: only the effect of the weights. 2206 = §2.2.6.
-LEARN_KEY = 2206
+LEARN_KEY = 4  # experiments.EXPERIMENT_IDS["learning"]
 
 #: COT substituted in Eq. (21) when a run's COT is undefined (NaN: net progress ≤ 0,
 #: SPEC §5) or the run diverged. Typical COT values are ≈ 0.1, so this is a large but

@@ -1,0 +1,179 @@
+"""``shcsnake stats``: Kruskal--Wallis, Dunn--Šidák and BCa intervals of one metric.
+
+SPEC §9::
+
+    shcsnake stats RUNS.parquet --value COLUMN --group COLUMN --out DIR
+        [--seed N] [--n-resamples B] [--confidence C] [--alpha A]
+        [--query PANDAS_QUERY] [--order G1,G2,...] [--config FILE] [--set KEY=VALUE]
+
+writes ``DIR/kruskal.csv``, ``DIR/dunn.csv`` and ``DIR/bca.csv`` (see
+:func:`shcsnake.stats.run_stats`) and prints one line of JSON with the Kruskal--Wallis
+result. The seed, resamples, confidence and alpha default to the config's ``seed`` and
+``stats.n_resamples``, ``stats.confidence``, ``stats.alpha`` (packaged config unless
+``--config``; ``--set`` overrides keys).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from shcsnake.cli import UsageError
+from shcsnake.cli._common import add_config_options, config_from_args, to_json
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``stats`` parser to the ``shcsnake`` sub-commands."""
+    p = subparsers.add_parser(
+        "stats",
+        help="Kruskal-Wallis, Dunn-Sidak and BCa intervals of one metric",
+        description="Kruskal-Wallis test, Dunn post-hoc with Sidak adjustment and BCa "
+        "bootstrap intervals of the mean of one metric per group (paper §3.3, "
+        "Table 5). Writes kruskal.csv, dunn.csv and bca.csv to --out.",
+    )
+    p.add_argument("runs", metavar="RUNS.parquet", help="run table (parquet)")
+    p.add_argument("--value", required=True, metavar="COLUMN", help="numeric metric")
+    p.add_argument("--group", required=True, metavar="COLUMN", help="grouping column")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    p.add_argument(
+        "--n-resamples",
+        type=int,
+        default=None,
+        metavar="B",
+        help="bootstrap resamples (default: config stats.n_resamples)",
+    )
+    p.add_argument(
+        "--confidence",
+        type=float,
+        default=None,
+        metavar="C",
+        help="BCa confidence level (default: config stats.confidence)",
+    )
+    p.add_argument(
+        "--alpha",
+        type=float,
+        default=None,
+        metavar="A",
+        help="family-wise level of the Dunn intervals (default: config stats.alpha)",
+    )
+    p.add_argument(
+        "--query",
+        default=None,
+        metavar="PANDAS_QUERY",
+        help="keep only rows matching this DataFrame.query expression",
+    )
+    p.add_argument(
+        "--order",
+        default=None,
+        metavar="G1,G2,...",
+        help="comma-separated group order (default: categorical order or first "
+        "appearance)",
+    )
+    add_config_options(p)  # --config, --set, --seed
+    p.set_defaults(func=run)
+
+
+def _read_runs(path: Path) -> pd.DataFrame:
+    if not path.is_file():
+        raise UsageError(f"RUNS.parquet not found: {path}")
+    try:
+        return pd.read_parquet(path)
+    except Exception as exc:  # pyarrow raises several types for a bad file
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise UsageError(f"cannot read {path} as parquet: {msg}") from None
+
+
+def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
+    for option, name in (("--value", value), ("--group", group)):
+        if name not in df.columns:
+            cols = ", ".join(map(str, df.columns))
+            raise UsageError(f"{option}: unknown column '{name}' (columns: {cols})")
+    col = df[value]
+    if not pd.api.types.is_numeric_dtype(col) or pd.api.types.is_bool_dtype(col):
+        raise UsageError(
+            f"--value: column '{value}' is not numeric (dtype {col.dtype})"
+        )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``shcsnake stats``; return the exit code."""
+    from shcsnake.stats import run_stats
+
+    df = _read_runs(Path(args.runs))
+    if args.query:
+        try:
+            df = df.query(args.query)
+        except Exception as exc:  # pandas raises many types for a bad expression
+            msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise UsageError(f"--query {args.query!r} failed: {msg}") from None
+    _check_columns(df, args.value, args.group)
+
+    cfg = config_from_args(args)  # validates --seed and --set
+    st = cfg["stats"]
+    seed = cfg["seed"]
+    n_resamples = (
+        args.n_resamples if args.n_resamples is not None else st["n_resamples"]
+    )
+    confidence = args.confidence if args.confidence is not None else st["confidence"]
+    alpha = args.alpha if args.alpha is not None else st["alpha"]
+    if n_resamples < 1:
+        raise UsageError(f"--n-resamples must be a positive integer, got {n_resamples}")
+    if not 0.0 < confidence < 1.0:
+        raise UsageError(f"--confidence must be in (0, 1), got {confidence}")
+    if not 0.0 < alpha < 1.0:
+        raise UsageError(f"--alpha must be in (0, 1), got {alpha}")
+
+    order = None
+    if args.order:
+        order = _parse_order(args.order, df[args.group])
+
+    try:
+        res = run_stats(
+            df,
+            args.value,
+            args.group,
+            args.out,
+            seed=seed,
+            n_resamples=n_resamples,
+            confidence=confidence,
+            alpha=alpha,
+            order=order,
+        )
+    except OSError as exc:
+        raise UsageError(
+            f"--out {args.out}: cannot write ({exc.strerror or exc})"
+        ) from None
+    kw = res.kruskal
+    summary = {
+        "value": args.value,
+        "group": args.group,
+        "H": kw.H,
+        "p": kw.p,
+        "df": kw.df,
+        "n_total": kw.n_total,
+        "seed": seed,
+        "n_resamples": n_resamples,
+        "reason": kw.reason,
+        "out": str(Path(args.out)),
+    }
+    print(to_json(summary))
+    return 0
+
+
+def _parse_order(text: str, col: pd.Series) -> list[Any]:
+    """Split ``--order`` and map each name onto the column's labels (by their text)."""
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if len(set(names)) != len(names):
+        raise UsageError(f"--order repeats a group: {text!r}")
+    labels = {str(v): v for v in pd.unique(col.dropna())}
+    if isinstance(col.dtype, pd.CategoricalDtype):
+        labels = {str(c): c for c in col.dtype.categories} | labels
+    unknown = [s for s in names if s not in labels]
+    if unknown:
+        raise UsageError(f"--order: unknown group(s) {', '.join(unknown)}")
+    return [labels[s] for s in names]

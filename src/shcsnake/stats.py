@@ -1,0 +1,959 @@
+"""Statistics of the uneven-channel experiment (paper §2.3.3, §3.3, Table 5; SPEC §7).
+
+* :func:`kruskal_wallis` -- Kruskal--Wallis H test per metric (``scipy.stats.kruskal``).
+* :func:`dunn_sidak` -- Dunn's post-hoc test with the Šidák adjustment
+  (``scikit_posthocs.posthoc_dunn(p_adjust="sidak")``) as a tidy, MATLAB
+  ``multcompare(..., "CriticalValueType", "dunn-sidak")``-style pair table.
+* :func:`bca_interval`, :func:`bca_by_group` -- bias-corrected and accelerated (BCa)
+  bootstrap interval of the mean (``scipy.stats.bootstrap(method="BCa")``).
+* :func:`bootstrap_convergence` -- percentile and BCa intervals on prefixes of one
+  bootstrap distribution (Supplementary Figures S2--S3), using
+  :func:`bca_from_distribution` and :func:`percentile_from_distribution`.
+* :func:`anova_sample_size`, :func:`anova_power` -- the G*Power one-way ANOVA
+  calculation of §2.3.3 (``statsmodels`` ``FTestAnovaPower``).
+* :func:`run_stats` -- all of the above for one metric, written to CSV files.
+
+Degenerate input (an empty group, a single value, constant data, NaN values such as an
+undefined COT) never raises from inside scipy: the affected numbers are NaN and a
+``reason`` string says why. Non-finite values are dropped and counted (``n_dropped``).
+A ``reason`` of ``""`` means the result is regular.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import warnings
+from collections.abc import Hashable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import pandas as pd
+import scikit_posthocs as sp
+from numpy.typing import ArrayLike
+from scipy import special, stats
+from statsmodels.stats.power import FTestAnovaPower
+
+__all__ = [
+    "BCaResult",
+    "DunnResult",
+    "Interval",
+    "KruskalResult",
+    "PowerResult",
+    "StatsResult",
+    "anova_power",
+    "anova_sample_size",
+    "bca_by_group",
+    "bca_from_distribution",
+    "bca_interval",
+    "bootstrap_convergence",
+    "dunn_sidak",
+    "group_order",
+    "group_rng",
+    "kruskal_wallis",
+    "percentile_from_distribution",
+    "run_stats",
+]
+
+DUNN_COLUMNS = (
+    "group_a",
+    "group_b",
+    "n_a",
+    "n_b",
+    "mean_rank_a",
+    "mean_rank_b",
+    "mean_rank_diff",
+    "se",
+    "lower",
+    "upper",
+    "z",
+    "p",
+    "p_adj",
+    "significant",
+    "reason",
+)
+
+
+# --------------------------------------------------------------------------- results
+@dataclass(frozen=True)
+class KruskalResult:
+    """Kruskal--Wallis H test of one metric across groups (paper §3.3).
+
+    ``H`` and ``p`` are NaN (and ``reason`` says why) when fewer than two groups have
+    values or when every value is identical. Groups without finite values are left
+    out of the test (``df`` counts the groups tested) and named in ``reason``.
+    """
+
+    H: float
+    p: float
+    df: int
+    groups: tuple[Hashable, ...]
+    n: tuple[int, ...]
+    n_dropped: tuple[int, ...]
+    n_total: int
+    reason: str = ""
+
+    @property
+    def statistic(self) -> float:
+        """Alias of ``H``."""
+        return self.H
+
+    @property
+    def pvalue(self) -> float:
+        """Alias of ``p``."""
+        return self.p
+
+
+@dataclass(frozen=True)
+class DunnResult:
+    """Dunn--Šidák post-hoc comparison of all group pairs (paper §3.3).
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per pair (``group_a`` before ``group_b`` in the group order), columns
+        ``DUNN_COLUMNS``: sizes, mean ranks, ``mean_rank_diff = mean_rank_a -
+        mean_rank_b``, its standard error ``se``, the simultaneous interval
+        ``[lower, upper] = mean_rank_diff -/+ z_crit * se``, the signed ``z =
+        mean_rank_diff / se``, the unadjusted two-sided ``p`` and the Šidák-adjusted
+        ``p_adj`` (both from ``posthoc_dunn``), ``significant = p_adj < alpha``, and a
+        per-pair ``reason``.
+    alpha : float
+        Family-wise significance level.
+    m : int
+        Number of pairs compared (pairs of groups that have values).
+    z_crit : float
+        Normal critical value at the Šidák level ``1 - (1 - alpha)**(1/m)``.
+    tie_correction : float
+        ``sum(t**3 - t) / (12 (N - 1))`` over tie groups of size ``t``.
+    n_total : int
+        Number of values ranked.
+    reason : str
+        Why the whole table is NaN or empty, ``""`` otherwise.
+    """
+
+    table: pd.DataFrame
+    alpha: float
+    m: int
+    z_crit: float
+    tie_correction: float
+    n_total: int
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class BCaResult:
+    """BCa bootstrap confidence interval of one group's mean (Figure 10C-D, Table 5)."""
+
+    group: Hashable
+    n: int
+    n_dropped: int
+    mean: float
+    lower: float
+    upper: float
+    reason: str = ""
+
+
+class Interval(NamedTuple):
+    """``(lower, upper)`` of a confidence interval."""
+
+    lower: float
+    upper: float
+
+
+@dataclass(frozen=True)
+class PowerResult:
+    """A priori sample size of a one-way ANOVA (paper §2.3.3).
+
+    ``nobs_total`` is the (fractional) total sample size that reaches ``power``;
+    ``n_per_group = ceil(nobs_total / k_groups)``; ``achieved_power`` is the power
+    with ``n_per_group * k_groups`` observations.
+    """
+
+    effect_size: float
+    alpha: float
+    power: float
+    k_groups: int
+    nobs_total: float
+    n_per_group: int
+    achieved_power: float
+
+
+@dataclass(frozen=True)
+class StatsResult:
+    """Everything :func:`run_stats` computed and the files it wrote."""
+
+    kruskal: KruskalResult
+    dunn: DunnResult
+    bca: tuple[BCaResult, ...]
+    paths: dict[str, Path]
+
+
+# --------------------------------------------------------------------------- groups
+@dataclass(frozen=True)
+class _Groups:
+    labels: tuple[Hashable, ...]
+    values: tuple[np.ndarray, ...]
+    n_dropped: tuple[int, ...]
+
+
+def group_order(
+    df: pd.DataFrame, group: str, order: Sequence[Hashable] | None = None
+) -> tuple[Hashable, ...]:
+    """The order of the groups of ``df[group]``.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+    group : str
+        Name of the grouping column.
+    order : sequence, optional
+        Explicit order. Rows of other groups are ignored by the functions of this
+        module; listed groups without rows are empty groups.
+
+    Returns
+    -------
+    tuple
+        ``order`` if given; else the category order of an *ordered* categorical column
+        (restricted to the categories that occur); else the order of first appearance.
+        Missing group labels are never a group.
+    """
+    _require_column(df, group, "group")
+    if order is not None:
+        order = tuple(order)
+        if len(set(order)) != len(order):
+            raise ValueError(f"order must not repeat a group, got {order!r}")
+        return order
+    col = df[group]
+    present = pd.unique(col.dropna())
+    if isinstance(col.dtype, pd.CategoricalDtype) and col.dtype.ordered:
+        seen = set(present)
+        return tuple(c for c in col.dtype.categories if c in seen)
+    return tuple(present)
+
+
+STATS_KEY = 6  # spawn-key prefix of the bootstrap streams (see experiments.EXPERIMENT_IDS)
+
+
+def group_rng(seed: int, k: int) -> np.random.Generator:
+    """Generator of group ``k``: ``default_rng(SeedSequence(seed, spawn_key=(6, k)))``.
+
+    Each group's bootstrap stream depends only on the root ``seed`` and the group's
+    index ``k`` in the group order, never on the other groups' data; the prefix keeps it
+    apart from the channel and run streams.
+    """
+    return np.random.default_rng(
+        np.random.SeedSequence(seed, spawn_key=(STATS_KEY, int(k)))
+    )
+
+
+def _require_column(df: pd.DataFrame, name: str, what: str) -> None:
+    if not isinstance(df, pd.DataFrame):
+        raise TypeError(f"df must be a pandas DataFrame, got {type(df).__name__}")
+    if name not in df.columns:
+        raise ValueError(
+            f"{what} column {name!r} not in the data (columns: {', '.join(map(str, df.columns))})"
+        )
+
+
+def _split_groups(
+    df: pd.DataFrame, value: str, group: str, order: Sequence[Hashable] | None
+) -> _Groups:
+    """Finite values of each group in ``group_order``; non-finite values dropped."""
+    _require_column(df, value, "value")
+    labels = group_order(df, group, order)
+    col = df[value]
+    if not pd.api.types.is_numeric_dtype(col) or pd.api.types.is_bool_dtype(col):
+        raise ValueError(
+            f"value column {value!r} must be numeric, got dtype {col.dtype}"
+        )
+    x = col.to_numpy(dtype=float, na_value=np.nan)
+    g = df[group].to_numpy(dtype=object)
+    values, dropped = [], []
+    for label in labels:
+        xi = x[g == label]
+        finite = np.isfinite(xi)
+        values.append(xi[finite])
+        dropped.append(int(xi.size - finite.sum()))
+    return _Groups(labels, tuple(values), tuple(dropped))
+
+
+def _constant(x: np.ndarray) -> bool:
+    return x.size > 0 and bool(np.all(x == x[0]))
+
+
+# --------------------------------------------------------------------------- Kruskal
+def kruskal_wallis(
+    df: pd.DataFrame,
+    value: str,
+    group: str,
+    order: Sequence[Hashable] | None = None,
+) -> KruskalResult:
+    """Kruskal--Wallis H test of ``df[value]`` across ``df[group]`` (paper §3.3).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        One row per run.
+    value : str
+        Numeric metric column (``v_avg``, ``cot``); NaN and infinite values are dropped
+        and counted in ``n_dropped``.
+    group : str
+        Grouping column (``controller``).
+    order : sequence, optional
+        Group order, see :func:`group_order`.
+
+    Returns
+    -------
+    KruskalResult
+        ``H`` (tie-corrected), ``p`` (chi-squared, ``df = k - 1``), group sizes.
+
+    Examples
+    --------
+    >>> d = pd.DataFrame({"g": list("aaabbbcc"), "v": [1, 2, 2, 3, 3, 4, 5, 6]})
+    >>> round(kruskal_wallis(d, "v", "g").H, 6)
+    6.402439
+    """
+    gr = _split_groups(df, value, group, order)
+    n = tuple(int(v.size) for v in gr.values)
+    tested = [v for v in gr.values if v.size]
+    empty = [lab for lab, v in zip(gr.labels, gr.values, strict=True) if not v.size]
+    k = len(tested)
+    n_total = int(sum(n))
+    reasons = []
+    if empty:
+        reasons.append(
+            f"no finite values in group(s) {', '.join(map(repr, empty))}; "
+            f"tested the other {k}"
+        )
+    H = p = math.nan
+    if k < 2:
+        reasons.append(f"need at least 2 groups with values, got {k}")
+    elif _constant(np.concatenate(tested)):
+        reasons.append("all values are identical")
+    else:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            res = stats.kruskal(*tested)
+        H, p = float(res.statistic), float(res.pvalue)
+    return KruskalResult(
+        H=H,
+        p=p,
+        df=max(k - 1, 0),
+        groups=gr.labels,
+        n=n,
+        n_dropped=gr.n_dropped,
+        n_total=n_total,
+        reason="; ".join(reasons),
+    )
+
+
+# --------------------------------------------------------------------------- Dunn
+def dunn_sidak(
+    df: pd.DataFrame,
+    value: str,
+    group: str,
+    order: Sequence[Hashable] | None = None,
+    alpha: float = 0.05,
+) -> DunnResult:
+    """Dunn's test of all group pairs with the Šidák adjustment (paper §3.3).
+
+    The adjusted p-values are those of
+    ``scikit_posthocs.posthoc_dunn(..., p_adjust="sidak")``. The interval is MATLAB's
+    ``multcompare`` one: ``mean_rank_diff -/+ z_crit * se`` with ``z_crit`` the normal
+    quantile ``1 - alpha_s / 2`` at the Šidák level ``alpha_s = 1 - (1 - alpha)**(1/m)``
+    over the ``m`` pairs, and
+
+    ``se = sqrt((N (N + 1) / 12 - sum(t**3 - t) / (12 (N - 1))) (1/n_a + 1/n_b))``,
+
+    the tie-corrected standard error of ``posthoc_dunn`` (Glantz 2012; equal to
+    MATLAB's ``N (N + 1) / 12 * (1 - sum(t**3 - t) / (N**3 - N))``). Hence the
+    interval excludes 0 exactly when ``p_adj < alpha``.
+
+    Parameters
+    ----------
+    df, value, group, order
+        As in :func:`kruskal_wallis`.
+    alpha : float, optional
+        Family-wise significance level (default 0.05).
+
+    Returns
+    -------
+    DunnResult
+        The pair table and the constants used.
+
+    Examples
+    --------
+    >>> d = pd.DataFrame({"g": list("aaabbbcc"), "v": [1, 2, 2, 3, 3, 4, 5, 6]})
+    >>> t = dunn_sidak(d, "v", "g").table
+    >>> t[["group_a", "group_b", "mean_rank_diff"]].values.tolist()
+    [['a', 'b', -3.0], ['a', 'c', -5.5], ['b', 'c', -2.5]]
+    """
+    if not 0.0 < alpha < 1.0:
+        raise ValueError(f"alpha must be in (0, 1), got {alpha!r}")
+    gr = _split_groups(df, value, group, order)
+    present = [i for i, v in enumerate(gr.values) if v.size]
+    m = len(present) * (len(present) - 1) // 2
+    pooled = np.concatenate(gr.values) if gr.values else np.empty(0)
+    n_total = int(pooled.size)
+
+    # mean ranks and the tie correction, from the pooled ranking
+    ranks = stats.rankdata(pooled) if n_total else pooled
+    bounds = np.cumsum([0] + [v.size for v in gr.values])
+    mean_rank = [
+        float(ranks[a:b].mean()) if b > a else math.nan
+        for a, b in zip(bounds[:-1], bounds[1:], strict=True)
+    ]
+    _, t = np.unique(pooled, return_counts=True)
+    ties = (
+        float(np.sum(t.astype(float) ** 3 - t)) / (12.0 * (n_total - 1))
+        if n_total > 1
+        else 0.0
+    )
+    variance = n_total * (n_total + 1) / 12.0 - ties
+
+    reason = ""
+    if len(present) < 2:
+        reason = f"need at least 2 groups with values, got {len(present)}"
+    elif _constant(pooled) or variance <= 0.0:
+        reason = "all values are identical"
+
+    z_crit = math.nan
+    p_raw = p_adj = None
+    if m and not reason:
+        alpha_s = -math.expm1(math.log1p(-alpha) / m)
+        z_crit = float(stats.norm.isf(alpha_s / 2.0))
+        long = pd.DataFrame(
+            {
+                "value": pooled,
+                "group": np.repeat(
+                    np.arange(len(gr.labels)), [v.size for v in gr.values]
+                ),
+            }
+        )
+        p_raw = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust=None)
+        p_adj = sp.posthoc_dunn(
+            long, val_col="value", group_col="group", p_adjust="sidak"
+        )
+
+    rows = []
+    n = [v.size for v in gr.values]
+    for i in range(len(gr.labels)):
+        for j in range(i + 1, len(gr.labels)):
+            row = {
+                "group_a": gr.labels[i],
+                "group_b": gr.labels[j],
+                "n_a": n[i],
+                "n_b": n[j],
+                "mean_rank_a": mean_rank[i],
+                "mean_rank_b": mean_rank[j],
+                "mean_rank_diff": mean_rank[i] - mean_rank[j],
+                "se": math.nan,
+                "lower": math.nan,
+                "upper": math.nan,
+                "z": math.nan,
+                "p": math.nan,
+                "p_adj": math.nan,
+                "significant": False,
+                "reason": reason,
+            }
+            if not n[i] or not n[j]:
+                missing = gr.labels[i] if not n[i] else gr.labels[j]
+                row["reason"] = f"no finite values in group {missing!r}"
+            elif p_adj is not None:
+                se = math.sqrt(variance * (1.0 / n[i] + 1.0 / n[j]))
+                d = row["mean_rank_diff"]
+                row.update(
+                    se=se,
+                    lower=d - z_crit * se,
+                    upper=d + z_crit * se,
+                    z=d / se,
+                    p=float(p_raw.loc[i, j]),
+                    p_adj=float(p_adj.loc[i, j]),
+                )
+                row["significant"] = bool(row["p_adj"] < alpha)
+            rows.append(row)
+    table = pd.DataFrame(rows, columns=list(DUNN_COLUMNS))
+    return DunnResult(
+        table=table,
+        alpha=float(alpha),
+        m=m,
+        z_crit=z_crit,
+        tie_correction=ties,
+        n_total=n_total,
+        reason=reason,
+    )
+
+
+# --------------------------------------------------------------------------- bootstrap
+def _degenerate_reason(x: np.ndarray) -> str:
+    if x.size == 0:
+        return "no finite values"
+    if x.size == 1:
+        return "only one value"
+    if _constant(x):
+        return "constant data (all values equal)"
+    return ""
+
+
+def _finite(x: ArrayLike, name: str = "x") -> tuple[np.ndarray, int]:
+    a = np.asarray(x, dtype=float)
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
+    keep = np.isfinite(a)
+    return a[keep], int(a.size - keep.sum())
+
+
+def _check_confidence(confidence: float) -> float:
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+    return float(confidence)
+
+
+def _check_n_resamples(n_resamples: int) -> int:
+    if (
+        isinstance(n_resamples, bool)
+        or int(n_resamples) != n_resamples
+        or n_resamples < 1
+    ):
+        raise ValueError(f"n_resamples must be a positive integer, got {n_resamples!r}")
+    return int(n_resamples)
+
+
+def bca_interval(
+    x: ArrayLike,
+    *,
+    rng: np.random.Generator,
+    n_resamples: int = 10_000,
+    confidence: float = 0.95,
+    group: Hashable = None,
+) -> BCaResult:
+    """BCa bootstrap interval of the mean of ``x`` (paper §3.3, Figure 10C-D, Table 5).
+
+    Calls ``scipy.stats.bootstrap((x,), np.mean, method="BCa", n_resamples=...,
+    random_state=rng)``.
+
+    Parameters
+    ----------
+    x : array_like(float, ndim=1)
+        Values; NaN and infinite values are dropped and counted.
+    rng : numpy.random.Generator
+        Seeded generator (see :func:`group_rng`).
+    n_resamples : int, optional
+        Bootstrap resamples B (paper: 10 000).
+    confidence : float, optional
+        Two-sided confidence level (default 0.95).
+    group : hashable, optional
+        Label copied into the result.
+
+    Returns
+    -------
+    BCaResult
+        ``lower`` and ``upper`` are NaN, with a ``reason``, for fewer than two values,
+        constant data or a degenerate bootstrap distribution; ``mean`` is NaN only
+        without values.
+    """
+    n_resamples = _check_n_resamples(n_resamples)
+    confidence = _check_confidence(confidence)
+    x, n_dropped = _finite(x)
+    mean = float(x.mean()) if x.size else math.nan
+    lower = upper = math.nan
+    reason = _degenerate_reason(x)
+    if not reason:
+        try:
+            with warnings.catch_warnings(), np.errstate(all="ignore"):
+                warnings.simplefilter("ignore")
+                res = stats.bootstrap(
+                    (x,),
+                    np.mean,
+                    method="BCa",
+                    n_resamples=n_resamples,
+                    confidence_level=confidence,
+                    random_state=rng,
+                )
+            lower = float(res.confidence_interval.low)
+            upper = float(res.confidence_interval.high)
+            if not (math.isfinite(lower) and math.isfinite(upper)):
+                lower = upper = math.nan
+                reason = "BCa interval undefined (degenerate bootstrap distribution)"
+        except ValueError as exc:  # defensive: scipy input validation
+            reason = f"bootstrap failed: {exc}"
+    return BCaResult(
+        group=group,
+        n=int(x.size),
+        n_dropped=n_dropped,
+        mean=mean,
+        lower=lower,
+        upper=upper,
+        reason=reason,
+    )
+
+
+def bca_by_group(
+    df: pd.DataFrame,
+    value: str,
+    group: str,
+    *,
+    seed: int,
+    n_resamples: int = 10_000,
+    confidence: float = 0.95,
+    order: Sequence[Hashable] | None = None,
+) -> tuple[BCaResult, ...]:
+    """:func:`bca_interval` of every group, group ``k`` drawing from ``group_rng(seed, k)``.
+
+    Parameters
+    ----------
+    df, value, group, order
+        As in :func:`kruskal_wallis`.
+    seed : int
+        Root seed.
+    n_resamples, confidence
+        As in :func:`bca_interval`.
+
+    Returns
+    -------
+    tuple of BCaResult
+        In group order; ``n_dropped`` counts the group's non-finite values.
+    """
+    gr = _split_groups(df, value, group, order)
+    out = []
+    for k, (label, x, dropped) in enumerate(
+        zip(gr.labels, gr.values, gr.n_dropped, strict=True)
+    ):
+        r = bca_interval(
+            x,
+            rng=group_rng(seed, k),
+            n_resamples=n_resamples,
+            confidence=confidence,
+            group=label,
+        )
+        out.append(
+            BCaResult(
+                group=r.group,
+                n=r.n,
+                n_dropped=dropped,
+                mean=r.mean,
+                lower=r.lower,
+                upper=r.upper,
+                reason=r.reason,
+            )
+        )
+    return tuple(out)
+
+
+def percentile_from_distribution(
+    theta_b: ArrayLike, confidence: float = 0.95
+) -> Interval:
+    """Percentile interval from a bootstrap distribution ``theta_b`` (Efron & Tibshirani 1993, §13.3).
+
+    The ``(1 -/+ confidence) / 2`` quantiles of ``theta_b`` (linear interpolation, as
+    ``scipy.stats.bootstrap``).
+    """
+    confidence = _check_confidence(confidence)
+    tb = np.asarray(theta_b, dtype=float)
+    if tb.size == 0 or not np.all(np.isfinite(tb)):
+        return Interval(math.nan, math.nan)
+    alpha = (1.0 - confidence) / 2.0
+    lo, hi = np.quantile(tb, [alpha, 1.0 - alpha])
+    return Interval(float(lo), float(hi))
+
+
+def _acceleration(x: np.ndarray) -> float:
+    """Jackknife acceleration ``a = sum(d**3) / (6 sum(d**2)**1.5)`` of the mean."""
+    jack = (x.sum() - x) / (x.size - 1)  # leave-one-out means
+    d = jack.mean() - jack
+    den = 6.0 * float(np.sum(d**2)) ** 1.5
+    return float(np.sum(d**3)) / den if den > 0 else math.nan
+
+
+def bca_from_distribution(
+    x: ArrayLike, theta_b: ArrayLike, confidence: float = 0.95
+) -> Interval:
+    """BCa interval of the mean of ``x`` from a given bootstrap distribution.
+
+    Efron & Tibshirani (1993), §14.3, Eqs. (14.9)--(14.15), as in
+    ``scipy.stats.bootstrap``:
+
+    * ``z0 = Phi^-1(p0)``, ``p0`` the fraction of ``theta_b`` below ``mean(x)``, ties
+      counting one half;
+    * ``a = sum(d**3) / (6 sum(d**2)**1.5)``, ``d_i = mean(theta_(.)) - theta_(i)``
+      over the jackknife (leave-one-out) means ``theta_(i)``;
+    * ``alpha_1,2 = Phi(z0 + (z0 + z) / (1 - a (z0 + z)))`` with ``z = -/+
+      Phi^-1((1 + confidence) / 2)``; the interval is the ``alpha_1``, ``alpha_2``
+      quantiles of ``theta_b`` (linear interpolation).
+
+    Parameters
+    ----------
+    x : array_like(float, ndim=1)
+        The sample (finite values).
+    theta_b : array_like(float, ndim=1)
+        Bootstrap means of ``x``.
+    confidence : float, optional
+        Two-sided confidence level.
+
+    Returns
+    -------
+    Interval
+        NaN bounds when the interval is undefined (fewer than 2 values, constant data,
+        ``p0`` of 0 or 1).
+    """
+    confidence = _check_confidence(confidence)
+    x = np.asarray(x, dtype=float)
+    tb = np.asarray(theta_b, dtype=float)
+    if x.ndim != 1 or tb.ndim != 1:
+        raise ValueError(f"x and theta_b must be 1-D, got shapes {x.shape}, {tb.shape}")
+    if _degenerate_reason(x) or tb.size == 0 or not np.all(np.isfinite(tb)):
+        return Interval(math.nan, math.nan)
+    theta_hat = x.mean()
+    p0 = (np.count_nonzero(tb < theta_hat) + np.count_nonzero(tb <= theta_hat)) / (
+        2.0 * tb.size
+    )
+    a = _acceleration(x)
+    return _bca_quantiles(tb, p0, a, confidence)
+
+
+def _bca_quantiles(tb: np.ndarray, p0: float, a: float, confidence: float) -> Interval:
+    z0 = special.ndtri(p0)
+    z = special.ndtri((1.0 - confidence) / 2.0)
+    with np.errstate(all="ignore"):
+        n1, n2 = z0 + z, z0 - z
+        a1 = special.ndtr(z0 + n1 / (1.0 - a * n1))
+        a2 = special.ndtr(z0 + n2 / (1.0 - a * n2))
+    if not (np.isfinite(a1) and np.isfinite(a2)):
+        return Interval(math.nan, math.nan)
+    lo, hi = np.quantile(tb, [a1, a2])
+    return Interval(float(lo), float(hi))
+
+
+def bootstrap_convergence(
+    x: ArrayLike,
+    *,
+    rng: np.random.Generator,
+    n_resamples: int = 10_000,
+    step: int = 100,
+    confidence: float = 0.95,
+) -> pd.DataFrame:
+    """Percentile and BCa intervals on prefixes of one bootstrap distribution.
+
+    Supplementary Figures S2--S3: one distribution of ``n_resamples`` bootstrap means
+    is drawn (``scipy.stats.bootstrap`` with ``random_state=rng``, so with the same
+    generator its last BCa row equals :func:`bca_interval`), then the intervals of its
+    first ``step, 2 step, ...`` resamples are computed with
+    :func:`percentile_from_distribution` and :func:`bca_from_distribution`.
+
+    Parameters
+    ----------
+    x : array_like(float, ndim=1)
+        Values; non-finite values are dropped.
+    rng : numpy.random.Generator
+        Seeded generator.
+    n_resamples : int, optional
+        Length B of the distribution; always the last prefix.
+    step : int, optional
+        Prefix increment.
+    confidence : float, optional
+        Two-sided confidence level.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Tidy: columns ``n_resamples``, ``method`` (``"percentile"`` | ``"BCa"``),
+        ``lower``, ``upper``, ``reason``; NaN bounds for degenerate data.
+    """
+    n_resamples = _check_n_resamples(n_resamples)
+    step = _check_n_resamples(step)
+    confidence = _check_confidence(confidence)
+    x, _ = _finite(x)
+    sizes = np.arange(step, n_resamples + 1, step)
+    if sizes.size == 0 or sizes[-1] != n_resamples:
+        sizes = np.append(sizes, n_resamples)
+    reason = _degenerate_reason(x)
+    rows = []
+    if reason:
+        for b in sizes:
+            for method in ("percentile", "BCa"):
+                rows.append((int(b), method, math.nan, math.nan, reason))
+        return pd.DataFrame(
+            rows, columns=["n_resamples", "method", "lower", "upper", "reason"]
+        )
+    res = stats.bootstrap(
+        (x,), np.mean, method="percentile", n_resamples=n_resamples, random_state=rng
+    )
+    tb = np.asarray(res.bootstrap_distribution, dtype=float)
+    theta_hat = x.mean()
+    below = np.cumsum(tb < theta_hat)
+    at_or_below = np.cumsum(tb <= theta_hat)
+    a = _acceleration(x)
+    for b in sizes:
+        prefix = tb[:b]
+        p0 = (below[b - 1] + at_or_below[b - 1]) / (2.0 * b)
+        pct = percentile_from_distribution(prefix, confidence)
+        bca = _bca_quantiles(prefix, p0, a, confidence)
+        rows.append((int(b), "percentile", pct.lower, pct.upper, ""))
+        why = (
+            "" if math.isfinite(bca.lower) else "BCa interval undefined for this prefix"
+        )
+        rows.append((int(b), "BCa", bca.lower, bca.upper, why))
+    return pd.DataFrame(
+        rows, columns=["n_resamples", "method", "lower", "upper", "reason"]
+    )
+
+
+# --------------------------------------------------------------------------- power
+def anova_power(
+    nobs_total: float,
+    effect_size: float = 0.25,
+    alpha: float = 0.05,
+    k_groups: int = 5,
+) -> float:
+    """Power of a one-way ANOVA with ``nobs_total`` observations (paper §2.3.3).
+
+    ``statsmodels`` ``FTestAnovaPower().power``; Cohen's ``f = effect_size``.
+
+    Examples
+    --------
+    >>> round(anova_power(305), 3)
+    0.952
+    """
+    return float(
+        FTestAnovaPower().power(
+            effect_size=effect_size, nobs=nobs_total, alpha=alpha, k_groups=k_groups
+        )
+    )
+
+
+def anova_sample_size(
+    effect_size: float = 0.25,
+    alpha: float = 0.05,
+    power: float = 0.95,
+    k_groups: int = 5,
+) -> PowerResult:
+    """Sample size of a one-way ANOVA, the paper's G*Power calculation (§2.3.3).
+
+    ``FTestAnovaPower().solve_power(effect_size, alpha=alpha, power=power,
+    k_groups=k_groups)`` gives the total; the paper's n_channels,min is its per-group
+    ceiling.
+
+    Examples
+    --------
+    >>> r = anova_sample_size()
+    >>> round(r.nobs_total, 1), r.n_per_group, round(r.achieved_power, 3)
+    (301.9, 61, 0.952)
+    """
+    nobs = float(
+        FTestAnovaPower().solve_power(
+            effect_size=effect_size,
+            nobs=None,
+            alpha=alpha,
+            power=power,
+            k_groups=k_groups,
+        )
+    )
+    per_group = math.ceil(nobs / k_groups)
+    return PowerResult(
+        effect_size=float(effect_size),
+        alpha=float(alpha),
+        power=float(power),
+        k_groups=int(k_groups),
+        nobs_total=nobs,
+        n_per_group=per_group,
+        achieved_power=anova_power(per_group * k_groups, effect_size, alpha, k_groups),
+    )
+
+
+# --------------------------------------------------------------------------- files
+def _write_csv_atomic(frame: pd.DataFrame, path: Path) -> None:
+    """Write ``frame`` to ``path`` via a temporary file in the same directory."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            frame.to_csv(fh, index=False)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def run_stats(
+    df: pd.DataFrame,
+    value: str,
+    group: str,
+    out_dir: str | os.PathLike[str],
+    seed: int,
+    n_resamples: int,
+    confidence: float = 0.95,
+    alpha: float = 0.05,
+    order: Sequence[Hashable] | None = None,
+) -> StatsResult:
+    """Kruskal--Wallis, Dunn--Šidák and BCa intervals of one metric, written as CSV.
+
+    Paper §3.3 and Table 5; SPEC §7, §9. Writes, each atomically:
+
+    * ``out_dir/kruskal.csv``: one row, ``H, p, df, n_total, n_groups, n_dropped,
+      reason``;
+    * ``out_dir/dunn.csv``: one row per pair, the columns of :class:`DunnResult`;
+    * ``out_dir/bca.csv``: one row per group, ``group, n, n_dropped, mean, lower,
+      upper, reason``.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Run rows, already filtered (e.g. uneven channels with status ``ok``).
+    value, group, order
+        As in :func:`kruskal_wallis`.
+    out_dir : path
+        Output directory, created if needed.
+    seed : int
+        Root seed; group ``k`` bootstraps with :func:`group_rng` ``(seed, k)``.
+    n_resamples : int
+        Bootstrap resamples.
+    confidence : float, optional
+        Level of the BCa intervals.
+    alpha : float, optional
+        Family-wise level of the Dunn intervals.
+
+    Returns
+    -------
+    StatsResult
+    """
+    order = group_order(df, group, order)
+    kw = kruskal_wallis(df, value, group, order)
+    dunn = dunn_sidak(df, value, group, order, alpha=alpha)
+    bca = bca_by_group(
+        df,
+        value,
+        group,
+        seed=seed,
+        n_resamples=n_resamples,
+        confidence=confidence,
+        order=order,
+    )
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {name: out / f"{name}.csv" for name in ("kruskal", "dunn", "bca")}
+    kw_frame = pd.DataFrame(
+        [
+            {
+                "H": kw.H,
+                "p": kw.p,
+                "df": kw.df,
+                "n_total": kw.n_total,
+                "n_groups": len(kw.groups),
+                "n_dropped": sum(kw.n_dropped),
+                "reason": kw.reason,
+            }
+        ]
+    )
+    bca_frame = pd.DataFrame(
+        [asdict(r) for r in bca],
+        columns=["group", "n", "n_dropped", "mean", "lower", "upper", "reason"],
+    )
+    _write_csv_atomic(kw_frame, paths["kruskal"])
+    _write_csv_atomic(dunn.table, paths["dunn"])
+    _write_csv_atomic(bca_frame, paths["bca"])
+    return StatsResult(kruskal=kw, dunn=dunn, bca=bca, paths=paths)
