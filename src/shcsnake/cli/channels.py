@@ -1,0 +1,62 @@
+"""``shcsnake channels``: generate seeded uneven channels to parquet (SPEC §9, §4).
+
+    shcsnake channels --n N --seed S --out FILE.parquet [--config FILE]
+
+Writes one row per wall vertex (``channel``, ``x``, ``y_lower``, ``y_upper``, ``seed``)
+with the seed and generator parameters in the parquet metadata, and prints one line
+of JSON (``out``, ``n``, ``seed``, ``rows``) on stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from shcsnake.cli import UsageError
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "channels",
+        help="generate seeded uneven channels (parquet)",
+        description="Generate uneven channels (§2.3.3): one parquet row per wall vertex.",
+    )
+    p.add_argument(
+        "--n",
+        type=int,
+        default=None,
+        help="number of channels (default: uneven.n_channels)",
+    )
+    p.add_argument(
+        "--seed", type=int, default=None, help="root seed (default: the config's seed)"
+    )
+    p.add_argument("--out", required=True, help="output parquet file")
+    p.add_argument("--config", default=None, help="config YAML (default: packaged)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from shcsnake.channels import generate_uneven_channels, write_channels
+    from shcsnake.config import load_config
+
+    cfg = load_config(args.config)
+    n = cfg["uneven"]["n_channels"] if args.n is None else args.n
+    seed = cfg["seed"] if args.seed is None else args.seed
+    if n < 1:
+        raise UsageError(f"--n must be a positive integer, got {n}")
+    if seed < 0:
+        raise UsageError(f"--seed must be a non-negative integer, got {seed}")
+    if not args.out:
+        raise UsageError("--out must name a file")
+    params = {k: cfg["uneven"][k] for k in cfg["uneven"]}
+    try:
+        df = generate_uneven_channels(n, seed, params, progress=n >= 10)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    path = write_channels(df, args.out)
+    print(
+        json.dumps({"out": str(path), "n": int(n), "seed": int(seed), "rows": len(df)})
+    )
+    sys.stdout.flush()
+    return 0

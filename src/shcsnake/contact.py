@@ -1,0 +1,660 @@
+"""Wall contact: penalty normal force and friction with stiction (§2.3.2, Eq. (23)).
+
+Each link i is a 2 l_i × 2 e1 rectangle in plan view (SPEC §1), centred on its CM and
+with long axis t_i = (cos θ_i, sin θ_i). Its outline is sampled every ``dx_segment``
+(§2.3.2; SPEC §4 sets 0.01 m). Each point p with velocity v_p = v_c + θ̇ ẑ × r
+(r = p − r_c) that lies inside an obstacle (y < y_lower(x) or y > y_upper(x)) feels
+
+* the normal force F_N = max(0, k_wall d_N + c_wall v_N) · Δs along the inward wall
+  normal n. Here d_N > 0 is the penetration along the nearest wall segment's normal
+  and v_N = −v_p · n is the penetration rate (positive moving deeper).
+* the friction of Eq. (23) along the segment tangent t, *opposing* the tangential
+  velocity v_T = v_p · t (SPEC §4). With F_S = μ_s F_N and F_C = μ_k F_N,
+  |F_t| = (|v_T|/v0) F_S for |v_T| ≤ v0, F_S − (|v_T| − v0)/(v1 − v0) (F_S − F_C) for
+  v0 < |v_T| < v1, and F_C for |v_T| ≥ v1.
+
+The kernel sums these forces per link and also sums their moments about the link CM,
+τ = r × F (z-component).
+
+Point sampling
+    Each side of the rectangle is split into ``ceil(side / dx_segment)`` equal intervals
+    (spacing h ≤ dx_segment). The points are the interval ends, corners included once.
+    They run counter-clockwise from the body-frame corner (−l, −e1). A point stands for
+    the outline length Δs around it: h on a side and the mean of the two spacings at a
+    corner. With the default geometry (2l = 0.18, 0.22 m; 2e1 = 0.18 m;
+    dx_segment = 0.01 m) every spacing equals dx_segment, so Δs = dx_segment exactly
+    as in §2.3.2. The Δs add up to the perimeter, so the force per unit length of
+    outline does not depend on dx_segment (SPEC §4).
+Nearest segment
+    The candidates are the segment under the point (found by bisection on the wall x,
+    or by one step from the previous point's segment) and its two neighbours. Past
+    the wall ends the candidates are the flat extensions, treated as rays. The
+    nearest by Euclidean distance wins. Distances to a clamped end are measured to
+    the vertex itself, so segments that share the nearest vertex tie exactly; such a
+    tie (a point under a valley vertex) goes to the larger d_N, then to the segment
+    under the point. A neighbour is skipped when its x-gap alone is already farther.
+    d_N is the signed distance to the winner's line, and a point with d_N ≤ 0 exerts
+    no force. Each wall is tested on its own.
+Contact count
+    The kernel returns the number of points with d_N > 0, whether or not the damping
+    clips F_N to zero. The caller sets z_T = 1 when it is positive.
+Fast bound
+    Each link's axis-aligned bounding box is tested against the highest lower-wall
+    point and the lowest upper-wall point over its x-interval (found by bisection plus
+    a short scan). A link that cannot reach a wall costs about 40 ns, and within a link
+    a point beyond that bound skips the wall lookup.
+
+Notes
+-----
+Benchmarks (``benchmarks/bench_contact.py``, one core, numba 0.68, called from jitted
+code). A 6-link robot pressed flat 0.5 mm into the wall of a 0.25 m straight channel
+(118 contact points) takes ≈ 2.1 µs per call. Resting on a wall of seeded uneven
+channel 0 (8–15 points) it takes ≈ 1.4–1.5 µs, and free in a 0.7 m channel ≈ 0.2 µs.
+A call from Python adds ≈ 1 µs of dispatch. The NumPy reference takes ≈ 1 ms.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any, NamedTuple
+
+import numba
+import numpy as np
+
+__all__ = [
+    "PARAM_NAMES",
+    "ContactForces",
+    "contact_forces",
+    "contact_forces_numpy",
+    "contact_params",
+    "friction_eq23",
+    "friction_eq23_numpy",
+    "link_contact_forces",
+    "link_outline",
+]
+
+#: Order of the ``params`` array of :func:`contact_forces`.
+PARAM_NAMES = ("k_wall", "c_wall", "mu_s", "mu_k", "v0", "v1", "dx_segment")
+
+_PAD = 1e-9  # m, widens the bounding box against rounding
+
+
+class ContactForces(NamedTuple):
+    """Per-link contact load. fx, fy : (n,) N; tau : (n,) N m about the link CM."""
+
+    fx: np.ndarray
+    fy: np.ndarray
+    tau: np.ndarray
+    n_contact: int
+
+
+def contact_params(contact: Mapping[str, Any]) -> np.ndarray:
+    """The kernel's ``params`` array from ``config["contact"]`` (order: PARAM_NAMES)."""
+    try:
+        p = np.array([float(contact[k]) for k in PARAM_NAMES], dtype=np.float64)
+    except KeyError as exc:
+        raise ValueError(f"contact config lacks key {exc.args[0]!r}") from None
+    _validate_params(p)
+    return p
+
+
+def _validate_params(p: np.ndarray) -> None:
+    if p.shape != (len(PARAM_NAMES),):
+        raise ValueError(f"params must have shape ({len(PARAM_NAMES)},), got {p.shape}")
+    k, c, mus, muk, v0, v1, dxs = p
+    if not np.isfinite(p).all():
+        raise ValueError(f"params must be finite, got {p}")
+    if k < 0 or c < 0 or mus < 0 or muk < 0:
+        raise ValueError(f"k_wall, c_wall, mu_s, mu_k must be >= 0, got {p[:4]}")
+    if not (0 < v0 < v1):
+        raise ValueError(f"need 0 < v0 < v1, got v0={v0}, v1={v1}")
+    if not dxs > 0:
+        raise ValueError(f"dx_segment must be positive, got {dxs}")
+
+
+# --------------------------------------------------------------------------- kernel
+
+
+@numba.njit(cache=True)
+def friction_eq23(vt_abs, f_s, f_c, v0, v1):
+    """Magnitude of the friction force of Eq. (23) at tangential speed ``vt_abs``.
+
+    Linear ramp to the stiction force ``f_s`` at ``v0``, linear blend to the Coulomb
+    force ``f_c`` at ``v1``, then constant (Marques et al. 2016). The direction
+    opposes the tangential velocity (SPEC §4) and is applied by the caller.
+    """
+    if vt_abs <= v0:
+        return vt_abs / v0 * f_s
+    if vt_abs < v1:
+        return f_s - (vt_abs - v0) / (v1 - v0) * (f_s - f_c)
+    return f_c
+
+
+@numba.njit(cache=True)
+def _n_intervals(side, dx):
+    """Number of equal intervals of length <= dx on a side (tolerant to rounding)."""
+    r = side / dx
+    n = int(math.ceil(r - 1e-9 * max(1.0, r)))
+    return max(n, 1)
+
+
+@numba.njit(cache=True)
+def _bisect(wx, x, lo, hi):
+    """Largest k in [lo, hi) with wx[k] <= x, given wx[lo] <= x < wx[hi].
+
+    Index −1 stands for −inf and ``wx.size`` for +inf, so k = −1 means left of the
+    first vertex and k = m − 1 right of the last (the flat extensions).
+    """
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        if wx[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@numba.njit(cache=True)
+def _locate(wx, x, k, k0, k1):
+    """Segment under x, known to lie in [k0, k1]: a neighbour of the previous
+    segment k when x has just crossed one vertex (the usual case along an outline
+    side), otherwise bisection. k = −2 means no previous segment.
+    """
+    m = wx.size
+    if k >= -1:
+        if k + 1 < m and x >= wx[k + 1] and (k + 2 >= m or x < wx[k + 2]):
+            return k + 1
+        if k >= 0 and x < wx[k] and (k == 0 or x >= wx[k - 1]):
+            return k - 1
+    return _bisect(wx, x, k0, k1 + 1)
+
+
+@numba.njit(cache=True)
+def _vertex_pair(j, m):
+    """Start and end vertex of segment j; the end rays j = −1, m − 1 have one vertex."""
+    if j < 0:
+        return 0, 0
+    if j >= m - 1:
+        return m - 1, m - 1
+    return j, j + 1
+
+
+@numba.njit(cache=True)
+def _seg_geom(j, m, xa, ya, xb, yb):
+    """Unit tangent (tx, ty), parameter range [s0, s1] and slope of segment j.
+
+    Points of the segment are a + s t. The flat extension left of the first vertex
+    (j = −1) has s in [−inf, 0] and a = b = that vertex. The extension right of the
+    last vertex (j = m − 1) has s in [0, inf].
+    """
+    if j < 0:
+        return 1.0, 0.0, -np.inf, 0.0, 0.0
+    if j >= m - 1:
+        return 1.0, 0.0, 0.0, np.inf, 0.0
+    dx = xb - xa
+    dy = yb - ya
+    L = math.sqrt(dx * dx + dy * dy)
+    return dx / L, dy / L, 0.0, L, dy / dx
+
+
+@numba.njit(cache=True)
+def _seg_d2_dn(px, py, xa, ya, xb, yb, tx, ty, s0, s1, side):
+    """Squared distance from p to a segment and penetration d_N along its normal.
+
+    A clamped foot is replaced by the vertex itself, so two segments sharing the
+    nearest vertex tie exactly. The inward normal is n = side · (−ty, tx): up for
+    the lower wall (side = +1) and down for the upper one (side = −1).
+    """
+    s = (px - xa) * tx + (py - ya) * ty
+    if s <= s0:
+        ex = px - xa
+        ey = py - ya
+    elif s >= s1:
+        ex = px - xb
+        ey = py - yb
+    else:
+        ex = px - xa - s * tx
+        ey = py - ya - s * ty
+    d_n = side * ((px - xa) * ty - (py - ya) * tx)
+    return ex * ex + ey * ey, d_n
+
+
+@numba.njit(cache=True)
+def _nearer(j, m, xa, ya, xb, yb, px, py, side, best, d_n, tx, ty):
+    """Keep (best d², d_N, tangent) or take segment j's if nearer (tie: larger d_N)."""
+    gx, gy, g0, g1, _ = _seg_geom(j, m, xa, ya, xb, yb)
+    d2, dn2 = _seg_d2_dn(px, py, xa, ya, xb, yb, gx, gy, g0, g1, side)
+    if d2 < best or (d2 == best and dn2 > d_n):
+        return d2, dn2, gx, gy
+    return best, d_n, tx, ty
+
+
+@numba.njit(cache=True)
+def _point_force(d_n, tx, ty, vx, vy, ds, side, params, inv_v0, inv_dv):
+    """Normal force plus Eq. (23) friction on one outline point (§2.3.2, SPEC §4).
+
+    F_N = max(0, k_wall d_N + c_wall v_N) Δs along n, and friction along t opposing
+    v_T. The reciprocals 1/v0 and 1/(v1 − v0) are hoisted by the caller.
+    """
+    nx = -side * ty
+    ny = side * tx
+    v_n = -(vx * nx + vy * ny)
+    f_n = params[0] * d_n + params[1] * v_n
+    if f_n < 0.0:
+        f_n = 0.0
+    f_n *= ds
+    v_t = vx * tx + vy * ty
+    va = abs(v_t)
+    f_s = params[2] * f_n
+    if va <= params[4]:
+        f_t = va * inv_v0 * f_s
+    elif va < params[5]:
+        f_t = f_s - (va - params[4]) * inv_dv * (f_s - params[3] * f_n)
+    else:
+        f_t = params[3] * f_n
+    if v_t > 0.0:
+        f_t = -f_t
+    elif v_t == 0.0:
+        f_t = 0.0
+    return f_n * nx + f_t * tx, f_n * ny + f_t * ty
+
+
+@numba.njit(cache=True)
+def _side(side, l, e1, n_l, n_s, h_l, h_s):
+    """Side ``side`` of the outline: start corner, step per point, points, spacing.
+
+    Counter-clockwise from the body-frame corner (−l, −e1).
+    """
+    if side == 0:
+        return -l, -e1, 2.0 * l / n_l, 0.0, n_l, h_l
+    if side == 1:
+        return l, -e1, 0.0, 2.0 * e1 / n_s, n_s, h_s
+    if side == 2:
+        return l, e1, -2.0 * l / n_l, 0.0, n_l, h_l
+    return -l, e1, 0.0, -2.0 * e1 / n_s, n_s, h_s
+
+
+@numba.njit(cache=True)
+def _wall_at(k, m, x, wx, wy):
+    """Wall ordinate at x on segment k (flat outside the vertices, like np.interp)."""
+    if k < 0:
+        return wy[0]
+    if k >= m - 1:
+        return wy[m - 1]
+    slope = (wy[k + 1] - wy[k]) / (wx[k + 1] - wx[k])
+    return slope * (x - wx[k]) + wy[k]
+
+
+@numba.njit(cache=True)
+def contact_forces(
+    xc,
+    yc,
+    theta,
+    vxc,
+    vyc,
+    thetad,
+    half_length,
+    half_width,
+    wall_x,
+    wall_lo,
+    wall_hi,
+    params,
+    fx,
+    fy,
+    tau,
+):
+    """Wall contact force and moment on every link (§2.3.2, Eq. (23), SPEC §4).
+
+    Allocation-free; skips validation. See the module docstring for the model.
+
+    Parameters
+    ----------
+    xc, yc : (n,) float64, m
+        Link CM positions.
+    theta : (n,) float64, rad
+        Absolute link angles.
+    vxc, vyc : (n,) float64, m/s
+        Link CM velocities.
+    thetad : (n,) float64, rad/s
+        Link angular velocities.
+    half_length : (n,) float64, m
+        Link half-lengths l_i.
+    half_width : float, m
+        e1; each link is a 2 l_i × 2 e1 rectangle.
+    wall_x, wall_lo, wall_hi : (m,) float64, m
+        :class:`shcsnake.channels.Walls` arrays; ``m == 0`` is open water.
+    params : (7,) float64
+        [k_wall (N/m²), c_wall (N s/m²), mu_s, mu_k, v0 (m/s), v1 (m/s),
+        dx_segment (m)] (:data:`PARAM_NAMES`).
+    fx, fy, tau : (n,) float64, out
+        Overwritten with the total contact force (N) and its moment about the link
+        CM (N m, z-component of r × F).
+
+    Returns
+    -------
+    int
+        Number of outline points in contact (d_N > 0).
+    """
+    n = xc.size
+    for i in range(n):
+        fx[i] = 0.0
+        fy[i] = 0.0
+        tau[i] = 0.0
+    m = wall_x.size
+    if m == 0:
+        return 0
+    dxs = params[6]
+    inv_v0 = 1.0 / params[4]
+    inv_dv = 1.0 / (params[5] - params[4])
+    e1 = half_width
+    count = 0
+    for i in range(n):
+        l = half_length[i]
+        c = math.cos(theta[i])
+        s = math.sin(theta[i])
+        ex = l * abs(c) + e1 * abs(s) + _PAD
+        ey = l * abs(s) + e1 * abs(c) + _PAD
+        x0 = xc[i] - ex
+        x1 = xc[i] + ex
+        # fast bound: the link's bounding box against the walls' extremes over it
+        k0 = _bisect(wall_x, x0, -1, m)
+        k1 = _bisect(wall_x, x1, k0, m)
+        lo_max = max(_wall_at(k0, m, x0, wall_x, wall_lo),
+                     _wall_at(k1, m, x1, wall_x, wall_lo))  # fmt: skip
+        hi_min = min(_wall_at(k0, m, x0, wall_x, wall_hi),
+                     _wall_at(k1, m, x1, wall_x, wall_hi))  # fmt: skip
+        for j in range(k0 + 1, k1 + 1):
+            lo_max = max(lo_max, wall_lo[j])
+            hi_min = min(hi_min, wall_hi[j])
+        touch_lo = yc[i] - ey < lo_max
+        touch_hi = yc[i] + ey > hi_min
+        if not (touch_lo or touch_hi):
+            continue
+        n_l = _n_intervals(2.0 * l, dxs)
+        n_s = _n_intervals(2.0 * e1, dxs)
+        h_l = 2.0 * l / n_l
+        h_s = 2.0 * e1 / n_s
+        h_c = 0.5 * (h_l + h_s)
+        f_x = 0.0
+        f_y = 0.0
+        t_z = 0.0
+        for wall in range(2):
+            if wall == 0:
+                if not touch_lo:
+                    continue
+                wy = wall_lo
+                sgn = 1.0
+                bound = lo_max
+            else:
+                if not touch_hi:
+                    continue
+                wy = wall_hi
+                sgn = -1.0
+                bound = hi_min
+            # segment under the previous point, reused while the points stay on it
+            kc = -2
+            x_lo = x_hi = xa = ya = xb = yb = tx = ty = s0 = s1 = slope = 0.0
+            geom = False
+            for side in range(4):
+                a1, b1, sa, sb, ns, h = _side(side, l, e1, n_l, n_s, h_l, h_s)
+                for j in range(ns):
+                    a = a1 + j * sa
+                    b = b1 + j * sb
+                    rx = a * c - b * s
+                    ry = a * s + b * c
+                    py = yc[i] + ry
+                    if sgn * (bound - py) <= 0.0:  # beyond the wall's extreme
+                        continue
+                    px = xc[i] + rx
+                    if kc == -2 or not (x_lo <= px < x_hi):
+                        kc = _locate(wall_x, px, kc, k0, k1)
+                        ia, ib = _vertex_pair(kc, m)
+                        xa, ya, xb, yb = wall_x[ia], wy[ia], wall_x[ib], wy[ib]
+                        inner = 0 <= kc < m - 1
+                        slope = (yb - ya) / (xb - xa) if inner else 0.0
+                        x_lo = xa if kc >= 0 else -np.inf
+                        x_hi = xb if kc < m - 1 else np.inf
+                        geom = False  # tangent computed on the first contact only
+                    if sgn * (slope * (px - xa) + ya - py) <= 0.0:  # not inside
+                        continue
+                    if not geom:
+                        tx, ty, s0, s1, _ = _seg_geom(kc, m, xa, ya, xb, yb)
+                        geom = True
+                    # nearest of segments kc, kc - 1, kc + 1 (ties: larger d_N); a
+                    # neighbour lies beyond a vertex, so its x-gap bounds its distance
+                    best, d_n = _seg_d2_dn(px, py, xa, ya, xb, yb, tx, ty, s0, s1, sgn)
+                    ntx = tx
+                    nty = ty
+                    if kc >= 0 and (px - xa) * (px - xa) <= best:
+                        ja, jb = _vertex_pair(kc - 1, m)
+                        best, d_n, ntx, nty = _nearer(
+                            kc - 1, m, wall_x[ja], wy[ja], wall_x[jb], wy[jb],
+                            px, py, sgn, best, d_n, ntx, nty,
+                        )  # fmt: skip
+                    if kc + 1 <= m - 1 and (xb - px) * (xb - px) <= best:
+                        ja, jb = _vertex_pair(kc + 1, m)
+                        best, d_n, ntx, nty = _nearer(
+                            kc + 1, m, wall_x[ja], wy[ja], wall_x[jb], wy[jb],
+                            px, py, sgn, best, d_n, ntx, nty,
+                        )  # fmt: skip
+                    if not d_n > 0.0:
+                        continue
+                    vx = vxc[i] - thetad[i] * ry
+                    vy = vyc[i] + thetad[i] * rx
+                    ds = h_c if j == 0 else h
+                    fpx, fpy = _point_force(
+                        d_n, ntx, nty, vx, vy, ds, sgn, params, inv_v0, inv_dv
+                    )
+                    count += 1
+                    f_x += fpx
+                    f_y += fpy
+                    t_z += rx * fpy - ry * fpx
+        fx[i] = f_x
+        fy[i] = f_y
+        tau[i] = t_z
+    return count
+
+
+# --------------------------------------------------------------------------- wrapper
+
+
+def link_contact_forces(
+    xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params
+) -> ContactForces:
+    """Validated, allocating front end of :func:`contact_forces`.
+
+    ``walls`` is a :class:`shcsnake.channels.Walls` or ``None`` (open water);
+    ``params`` a (7,) array (:func:`contact_params`) or a ``config["contact"]`` mapping.
+
+    >>> from shcsnake.channels import straight_channel
+    >>> p = np.array([3e4, 500.0, 0.8, 0.6, 1e-3, 2e-3, 0.01])
+    >>> z = np.zeros(1)
+    >>> r = link_contact_forces(z, np.array([-0.061]), z, z, z, z, np.array([0.09]),
+    ...                         0.09, straight_channel(0.3), p)
+    >>> r.n_contact, round(float(r.fy[0]), 6)  # 19 points 1 mm deep: 19 k d dx
+    (19, 5.7)
+    """
+    arrs = [
+        np.ascontiguousarray(a, dtype=np.float64) for a in (xc, yc, theta, vxc, vyc)
+    ]
+    arrs += [np.ascontiguousarray(a, dtype=np.float64) for a in (thetad, half_length)]
+    n = arrs[0].shape
+    if len(n) != 1:
+        raise ValueError(f"xc must be 1-D, got shape {n}")
+    names = ("xc", "yc", "theta", "vxc", "vyc", "thetad", "half_length")
+    for name, a in zip(names, arrs, strict=True):
+        if a.shape != n:
+            raise ValueError(f"{name} must have shape {n}, got {a.shape}")
+    if isinstance(params, Mapping):
+        p = contact_params(params)
+    else:
+        p = np.ascontiguousarray(params, dtype=np.float64)
+        _validate_params(p)
+    if walls is None:
+        wx = wl = wh = np.empty(0)
+    else:
+        from shcsnake.channels import validate_walls
+
+        wx, wl, wh = validate_walls(walls)
+    out = [np.empty(n) for _ in range(3)]
+    count = contact_forces(*arrs, float(half_width), wx, wl, wh, p, *out)
+    return ContactForces(out[0], out[1], out[2], int(count))
+
+
+# --------------------------------------------------------------------------- NumPy
+
+
+def friction_eq23_numpy(vt_abs, f_s, f_c, v0, v1):
+    """Vectorised Eq. (23) magnitude (reference for :func:`friction_eq23`)."""
+    vt_abs, f_s, f_c = np.broadcast_arrays(*map(np.asarray, (vt_abs, f_s, f_c)))
+    ramp = vt_abs / v0 * f_s
+    blend = f_s - (vt_abs - v0) / (v1 - v0) * (f_s - f_c)
+    return np.where(vt_abs <= v0, ramp, np.where(vt_abs < v1, blend, f_c))
+
+
+def link_outline(half_length, half_width, dx_segment):
+    """Body-frame outline points of one link and the outline length each stands for.
+
+    Returns ``(a, b, ds)``: (p,) coordinates along the link axis and across it (m)
+    and Δs (m), counter-clockwise from corner (−l, −e1), corners once.
+    """
+    l, e1 = float(half_length), float(half_width)
+
+    def n_int(side):
+        r = side / dx_segment
+        return max(int(math.ceil(r - 1e-9 * max(1.0, r))), 1)
+
+    n_l, n_s = n_int(2 * l), n_int(2 * e1)
+    h_l, h_s = 2 * l / n_l, 2 * e1 / n_s
+    sides = [
+        (-l, -e1, l, -e1, n_l, h_l),
+        (l, -e1, l, e1, n_s, h_s),
+        (l, e1, -l, e1, n_l, h_l),
+        (-l, e1, -l, -e1, n_s, h_s),
+    ]
+    a, b, ds = [], [], []
+    for a1, b1, a2, b2, ns, h in sides:
+        j = np.arange(ns)
+        a.append(a1 + j * ((a2 - a1) / ns))
+        b.append(b1 + j * ((b2 - b1) / ns))
+        w = np.full(ns, h)
+        w[0] = 0.5 * (h_l + h_s)
+        ds.append(w)
+    return np.concatenate(a), np.concatenate(b), np.concatenate(ds)
+
+
+def _candidates_numpy(j, px, py, wx, wy, side):
+    """Vectorised _seg_d2_dn over candidate segments j (any shape, broadcast)."""
+    m = wx.size
+    real = (j >= 0) & (j <= m - 2)
+    left = j < 0
+    ia = np.where(left, 0, np.minimum(j, m - 1))
+    ib = np.where(real, np.minimum(j + 1, m - 1), ia)
+    ax, ay, bx, by = wx[ia], wy[ia], wx[ib], wy[ib]
+    dx, dy = bx - ax, by - ay
+    L = np.where(real, np.sqrt(dx * dx + dy * dy), np.inf)
+    safe = np.where(real, L, 1.0)
+    tx = np.where(real, dx / safe, 1.0)
+    ty = np.where(real, dy / safe, 0.0)
+    L = np.where(left, 0.0, L)
+    s0 = np.where(left, -np.inf, 0.0)
+    s = (px - ax) * tx + (py - ay) * ty
+    ex = np.where(s <= s0, px - ax, np.where(s >= L, px - bx, px - ax - s * tx))
+    ey = np.where(s <= s0, py - ay, np.where(s >= L, py - by, py - ay - s * ty))
+    d_n = side * ((px - ax) * ty - (py - ay) * tx)
+    return ex * ex + ey * ey, d_n, tx, ty
+
+
+def _wall_forces_numpy(px, py, vx, vy, ds, wx, wy, side, params):
+    """Per-point contact force for points already known to be inside wall ``wy``."""
+    k_wall, c_wall, mu_s, mu_k, v0, v1, _ = params
+    m = wx.size
+    k = np.searchsorted(wx, px, side="right") - 1
+    cand = np.stack([k, np.maximum(k - 1, -1), np.minimum(k + 1, m - 1)])
+    d2, d_n, tx, ty = _candidates_numpy(cand, px, py, wx, wy, side)
+    # nearest first, then the larger d_N, then the order k, k-1, k+1
+    near = d2 == d2.min(axis=0)
+    best = np.argmax(np.where(near, d_n, -np.inf), axis=0)[None, :]
+    d_n, tx, ty = (np.take_along_axis(a, best, 0)[0] for a in (d_n, tx, ty))
+    nx, ny = -side * ty, side * tx
+    hit = d_n > 0
+    v_n = -(vx * nx + vy * ny)
+    f_n = np.maximum(0.0, k_wall * d_n + c_wall * v_n) * ds * hit
+    v_t = vx * tx + vy * ty
+    f_t = -np.sign(v_t) * friction_eq23_numpy(
+        np.abs(v_t), mu_s * f_n, mu_k * f_n, v0, v1
+    )
+    return f_n * nx + f_t * tx, f_n * ny + f_t * ty, hit
+
+
+def contact_forces_numpy(
+    xc,
+    yc,
+    theta,
+    vxc,
+    vyc,
+    thetad,
+    half_length,
+    half_width,
+    wall_x,
+    wall_lo,
+    wall_hi,
+    params,
+    fx=None,
+    fy=None,
+    tau=None,
+):
+    """Plain NumPy reference of :func:`contact_forces` (no bounds, no early exits).
+
+    Same arguments; ``fx``, ``fy``, ``tau`` are optional and filled when given.
+    Returns ``(fx, fy, tau, count)``. §2.3.2, Eq. (23).
+    """
+    xc, yc, theta, vxc, vyc, thetad, half_length = (
+        np.asarray(a, dtype=np.float64)
+        for a in (xc, yc, theta, vxc, vyc, thetad, half_length)
+    )
+    wall_x, wall_lo, wall_hi, params = (
+        np.asarray(a, dtype=np.float64) for a in (wall_x, wall_lo, wall_hi, params)
+    )
+    n = xc.size
+    out_x, out_y, out_t = np.zeros(n), np.zeros(n), np.zeros(n)
+    count = 0
+    if wall_x.size > 0:
+        m = wall_x.size
+        for i in range(n):
+            a, b, ds = link_outline(half_length[i], half_width, params[6])
+            c, s = np.cos(theta[i]), np.sin(theta[i])
+            rx, ry = a * c - b * s, a * s + b * c
+            px, py = xc[i] + rx, yc[i] + ry
+            vx, vy = vxc[i] - thetad[i] * ry, vyc[i] + thetad[i] * rx
+            k = np.searchsorted(wall_x, px, side="right") - 1
+            kk = np.clip(k, 0, max(m - 2, 0))
+            inner = (k >= 0) & (k <= m - 2)
+
+            def wall_at(wy, k=k, kk=kk, inner=inner, px=px):
+                if m < 2:
+                    return np.full(px.shape, wy[0])
+                slope = (wy[kk + 1] - wy[kk]) / (wall_x[kk + 1] - wall_x[kk])
+                y = slope * (px - wall_x[kk]) + wy[kk]
+                return np.where(inner, y, np.where(k < 0, wy[0], wy[m - 1]))
+
+            in_lo = py < wall_at(wall_lo)
+            in_hi = py > wall_at(wall_hi)
+            f_px, f_py = np.zeros(px.size), np.zeros(px.size)
+            for mask, wy, side in ((in_lo, wall_lo, 1.0), (in_hi, wall_hi, -1.0)):
+                if not mask.any():
+                    continue
+                gx, gy, hit = _wall_forces_numpy(
+                    px[mask], py[mask], vx[mask], vy[mask], ds[mask],
+                    wall_x, wy, side, params,
+                )  # fmt: skip
+                f_px[mask], f_py[mask] = gx, gy
+                count += int(hit.sum())
+            out_x[i] = f_px.sum()
+            out_y[i] = f_py.sum()
+            out_t[i] = (rx * f_py - ry * f_px).sum()
+    for dst, src in ((fx, out_x), (fy, out_y), (tau, out_t)):
+        if dst is not None:
+            dst[:] = src
+    return out_x, out_y, out_t, count

@@ -1,0 +1,1 @@
+"""Figures of the paper, one module per figure (no file I/O, no global rcParams)."""
