@@ -24,6 +24,7 @@ COMMANDS = (
     "learn",
     "tables",
     "figures",
+    "scorecard",
     "report_diff",
     "animate",
 )

@@ -1,0 +1,118 @@
+"""``shcsnake animate VIDEO --out PATH``: Supplementary Videos S1–S3.
+
+VIDEO is ``open_water`` (S1), ``channel`` (S2) or ``uneven`` (S3); see
+:mod:`shcsnake.animate`. MP4 needs ``ffmpeg`` on PATH; without it a ``.gif`` is written
+beside the requested ``.mp4`` (with a warning on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from shcsnake.cli import UsageError
+from shcsnake.cli._common import add_config_options, config_from_args
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    from shcsnake.animate import DEFAULT_FPS, VIDEOS
+
+    p = subparsers.add_parser(
+        "animate",
+        help="render Supplementary Videos S1-S3 (MP4 with ffmpeg, else GIF)",
+        description="Simulate and animate a supplementary video: open_water (S1: LU "
+        "SHC vs serpenoid), channel (S2: 0.3 m channel, LU SHC with and without "
+        "sensing and serpenoid (+T)), uneven (S3: LU SHC (+T) in one uneven channel). "
+        "Writes MP4 when ffmpeg is on PATH, otherwise GIF.",
+    )
+    p.add_argument("video", choices=list(VIDEOS), help="which video")
+    p.add_argument("--out", required=True, metavar="PATH", help="output .mp4 or .gif")
+    p.add_argument(
+        "--duration",
+        type=float,
+        metavar="S",
+        help="simulated seconds (default: the experiment's duration in the config)",
+    )
+    p.add_argument(
+        "--fps",
+        type=int,
+        default=DEFAULT_FPS,
+        help=f"frames per second (default {DEFAULT_FPS})",
+    )
+    p.add_argument(
+        "--channels", metavar="FILE", help="uneven channels parquet (video uneven)"
+    )
+    p.add_argument(
+        "--channel",
+        type=int,
+        default=0,
+        metavar="N",
+        help="uneven channel number (default 0; generated from the config's seed "
+        "unless --channels is given)",
+    )
+    p.add_argument(
+        "--controllers",
+        metavar="C1,C2",
+        help="comma-separated controllers replacing the video's default panels",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    add_config_options(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from shcsnake import ALL_CONTROLLERS
+    from shcsnake.animate import animate, choose_output
+
+    if args.duration is not None and not (
+        math.isfinite(args.duration) and args.duration > 0
+    ):
+        raise UsageError(
+            f"--duration must be a positive number of seconds, got {args.duration}"
+        )
+    if args.fps < 1:
+        raise UsageError(f"--fps must be a positive integer, got {args.fps}")
+    if args.channel < 0:
+        raise UsageError(
+            f"--channel must be a non-negative integer, got {args.channel}"
+        )
+    try:
+        choose_output(args.out)
+    except ValueError as exc:
+        raise UsageError(f"--out: {exc}") from None
+    controllers = None
+    if args.controllers:
+        controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+        bad = [c for c in controllers if c not in ALL_CONTROLLERS]
+        if bad or not controllers:
+            raise UsageError(
+                f"unknown controller '{','.join(bad) or args.controllers}' "
+                f"(choose from {', '.join(ALL_CONTROLLERS)})"
+            )
+    channels = None
+    if args.channels:
+        if args.video != "uneven":
+            raise UsageError("--channels only applies to the uneven video")
+        if not Path(args.channels).is_file():
+            raise UsageError(f"--channels file not found: {args.channels}")
+        channels = args.channels
+    cfg = config_from_args(args)
+    try:
+        path = animate(
+            cfg,
+            args.video,
+            args.out,
+            duration=args.duration,
+            fps=args.fps,
+            channels=channels,
+            channel=args.channel,
+            controllers=controllers,
+            progress=not args.quiet,
+        )
+    except (ValueError, FileNotFoundError) as exc:
+        raise UsageError(str(exc)) from None
+    print(f"wrote {path}")
+    return 0
