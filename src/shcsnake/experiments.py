@@ -159,8 +159,10 @@ def _uneven_summary(cfg: dict[str, Any], run: Run) -> dict[str, Any]:
         out.update(status="excluded", reason="never entered the uneven section")
         return out
     i0 = int(np.argmax(inside))
-    if not inside[i0:].all():
-        out.update(status="excluded", reason="left the uneven section backwards")
+    # "remain within the uneven portion": the CM must not fall back into the lead-in
+    # (the tail tip may swing back a few cm while the body undulates, SPEC §5)
+    if (s["x_cm"].to_numpy()[i0:] <= u["lead_in_length"]).any():
+        out.update(status="excluded", reason="fell back into the lead-in")
     elif (s["x_head"].to_numpy()[i0:] > channel_end).any():
         out.update(status="excluded", reason="reached the end of the channel")
     t0 = float(t[i0])

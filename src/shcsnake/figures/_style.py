@@ -1,0 +1,371 @@
+"""Shared look of Figures 4–10 and S1–S3: controller colours and labels, panel letters,
+a local rc context and :func:`save_figure`.
+
+The figure modules never touch the global ``matplotlib.rcParams``: they build a
+:class:`matplotlib.figure.Figure` (no pyplot state) inside :func:`style_context`, a
+temporary :func:`matplotlib.rc_context`. Only :func:`save_figure` writes files.
+
+Controllers appear in the study's order everywhere (SPEC §3):
+``serpenoid, serpenoid_T, shc_lu, shc_lu_T, shc_learned_T, shc_anguilliform,
+shc_learned``. Colours follow the Okabe–Ito colour-blind-safe palette; the pairs with
+and without tactile sensing share a hue (lighter without, darker with).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Iterable, Iterator, Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib as mpl
+import numpy as np
+import pandas as pd
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from shcsnake import ALL_CONTROLLERS
+from shcsnake.io import atomic_path
+
+__all__ = [
+    "CONTROLLERS",
+    "CONTROLLER_COLORS",
+    "CONTROLLER_LABELS",
+    "CONTROLLER_SHORT_LABELS",
+    "JOINT_LABELS",
+    "KERNEL_NEGATIVE",
+    "KERNEL_POSITIVE",
+    "PROGRESS_COLORS",
+    "PROGRESS_ORDER",
+    "controller_color",
+    "controller_label",
+    "controller_linestyle",
+    "controllers_present",
+    "draw_robot",
+    "draw_walls",
+    "joint_colors",
+    "new_figure",
+    "panel_label",
+    "require_columns",
+    "save_figure",
+    "shade_contact",
+    "style_context",
+]
+
+#: The study's controllers in the order used in every table and plot.
+CONTROLLERS: tuple[str, ...] = tuple(ALL_CONTROLLERS)
+
+CONTROLLER_LABELS: dict[str, str] = {
+    "serpenoid": "Serpenoid",
+    "serpenoid_T": "Serpenoid (+T)",
+    "shc_lu": "Lateral undulation SHC",
+    "shc_lu_T": "Lateral undulation SHC (+T)",
+    "shc_learned_T": "Learned SHC (+T)",
+    "shc_anguilliform": "Anguilliform SHC",
+    "shc_learned": "Learned SHC",
+}
+
+#: Two-line labels for crowded categorical axes (Fig. 10B–D).
+CONTROLLER_SHORT_LABELS: dict[str, str] = {
+    "serpenoid": "Serp.",
+    "serpenoid_T": "Serp.\n(+T)",
+    "shc_lu": "LU\nSHC",
+    "shc_lu_T": "LU\nSHC\n(+T)",
+    "shc_learned_T": "Learned\nSHC\n(+T)",
+    "shc_anguilliform": "Angu.\nSHC",
+    "shc_learned": "Learned\nSHC",
+}
+
+# Okabe–Ito: orange/vermillion (serpenoid), sky blue/blue (LU SHC), bluish green
+# (learned), reddish purple (anguilliform).
+CONTROLLER_COLORS: dict[str, str] = {
+    "serpenoid": "#E69F00",
+    "serpenoid_T": "#D55E00",
+    "shc_lu": "#56B4E9",
+    "shc_lu_T": "#0072B2",
+    "shc_learned_T": "#009E73",
+    "shc_anguilliform": "#CC79A7",
+    "shc_learned": "#009E73",
+}
+
+#: Kernel colours of Figs. 6A and 8C: positive (counter-clockwise) and negative cycle.
+KERNEL_POSITIVE = "#00BCD4"  # cyan
+KERNEL_NEGATIVE = "#E0119D"  # magenta
+
+#: Progress categories of Fig. 10B (Table 5 order) and their colours.
+PROGRESS_ORDER: tuple[str, ...] = ("continual", "intermittent", "ceased")
+PROGRESS_COLORS: dict[str, str] = {
+    "continual": "black",
+    "intermittent": "#1F4FD8",  # blue
+    "ceased": "#D62728",  # red
+}
+
+JOINT_LABELS: tuple[str, ...] = (
+    "joint 1 (tail)",
+    "joint 2",
+    "joint 3",
+    "joint 4",
+    "joint 5 (head)",
+)
+
+_RC: dict[str, Any] = {
+    "font.size": 8.0,
+    "axes.titlesize": 8.5,
+    "axes.labelsize": 8.0,
+    "xtick.labelsize": 7.0,
+    "ytick.labelsize": 7.0,
+    "legend.fontsize": 6.5,
+    "legend.frameon": False,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "axes.linewidth": 0.6,
+    "lines.linewidth": 1.1,
+    "lines.markersize": 3.5,
+    "xtick.major.width": 0.6,
+    "ytick.major.width": 0.6,
+    "figure.dpi": 100.0,
+    "savefig.dpi": 200.0,
+    "pdf.fonttype": 42,
+}
+
+
+def style_context() -> contextlib.AbstractContextManager[None]:
+    """A temporary rc context with the figures' fonts and line widths.
+
+    The global ``rcParams`` are restored on exit; artists created inside keep the
+    style.
+    """
+    return mpl.rc_context(_RC)
+
+
+def new_figure(width: float, height: float, **kwargs: Any) -> Figure:
+    """A pyplot-free :class:`~matplotlib.figure.Figure` of ``width`` × ``height`` inches
+    with the constrained layout engine."""
+    kwargs.setdefault("layout", "constrained")
+    return Figure(figsize=(width, height), **kwargs)
+
+
+def controller_label(controller: str) -> str:
+    """Display name of a controller (the paper's wording); unknown names pass through."""
+    return CONTROLLER_LABELS.get(str(controller), str(controller))
+
+
+def controller_color(controller: str) -> str:
+    """Colour of a controller; grey for unknown names."""
+    return CONTROLLER_COLORS.get(str(controller), "#555555")
+
+
+def controller_linestyle(controller: str) -> str:
+    """Solid with tactile sensing (+T), dashed without (Figs. 8B, 9)."""
+    return "-" if str(controller).endswith("_T") else "--"
+
+
+def controllers_present(values: Iterable[Any]) -> list[str]:
+    """The distinct controllers in ``values``, in the study's order (unknown ones last,
+    in order of appearance)."""
+    seen = [str(v) for v in pd.unique(pd.Series(list(values), dtype=object).dropna())]
+    known = [c for c in CONTROLLERS if c in seen]
+    return known + [c for c in seen if c not in CONTROLLERS]
+
+
+def joint_colors(n: int = 5) -> list[tuple[float, float, float, float]]:
+    """``n`` colours from tail (light) to head (dark) of the viridis map."""
+    cmap = mpl.colormaps["viridis"]
+    return [cmap(v) for v in np.linspace(0.85, 0.05, n)]
+
+
+def panel_label(ax: Axes, letter: str, *, x: float = -0.12, y: float = 1.04) -> None:
+    """Bold panel letter (A, B, …) at the top left of ``ax`` (axes coordinates)."""
+    ax.text(
+        x,
+        y,
+        letter,
+        transform=ax.transAxes,
+        fontsize=10,
+        fontweight="bold",
+        va="bottom",
+        ha="right",
+    )
+
+
+def shade_contact(
+    ax: Axes, t: Sequence[float], z_t: Sequence[float], **kwargs: Any
+) -> None:
+    """Shade the intervals where the tactile signal z_T is 1 (grey spans)."""
+    t = np.asarray(t, dtype=float)
+    z = np.asarray(z_t, dtype=float) > 0.5
+    if t.size == 0 or not z.any():
+        return
+    kwargs.setdefault("color", "0.85")
+    kwargs.setdefault("lw", 0)
+    kwargs.setdefault("zorder", 0)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], z.astype(int), [0]])))
+    dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+    for start, stop in zip(edges[::2], edges[1::2], strict=True):
+        ax.axvspan(t[start], t[stop - 1] + dt, **kwargs)
+
+
+def draw_robot(
+    ax: Axes,
+    theta: Sequence[float],
+    px: float,
+    py: float,
+    robot: Any,
+    *,
+    color: str = "0.5",
+    edgecolor: str = "k",
+    alpha: float = 0.85,
+    lw: float = 0.5,
+    zorder: float = 3,
+) -> None:
+    """Draw the robot in plan view: one 2l_i × 2e1 rectangle per link (SPEC §1).
+
+    Parameters
+    ----------
+    theta : (n,) float, rad
+        Absolute link angles, tail first.
+    px, py : float, m
+        Centre of mass.
+    robot : shcsnake.robot.Robot
+    """
+    from matplotlib.patches import Polygon
+
+    from shcsnake.robot import link_endpoints
+
+    th = np.asarray(theta, dtype=float)
+    xs, ys = link_endpoints(th, float(px), float(py), robot)
+    nx, ny = -np.sin(th) * robot.e1, np.cos(th) * robot.e1
+    for i in range(th.size):
+        corners = np.array(
+            [
+                [xs[i] + nx[i], ys[i] + ny[i]],
+                [xs[i + 1] + nx[i], ys[i + 1] + ny[i]],
+                [xs[i + 1] - nx[i], ys[i + 1] - ny[i]],
+                [xs[i] - nx[i], ys[i] - ny[i]],
+            ]
+        )
+        head = i == th.size - 1
+        ax.add_patch(
+            Polygon(
+                corners,
+                closed=True,
+                facecolor=color,
+                edgecolor=edgecolor,
+                alpha=alpha if not head else min(1.0, alpha + 0.15),
+                lw=lw,
+                zorder=zorder,
+            )
+        )
+    ax.plot(xs, ys, color="k", lw=0.4, zorder=zorder + 0.1)
+    ax.plot(xs[-1], ys[-1], "o", color="k", ms=1.5, zorder=zorder + 0.2)
+
+
+def draw_walls(
+    ax: Axes,
+    x: Sequence[float],
+    y_lower: Sequence[float],
+    y_upper: Sequence[float],
+    *,
+    y_offset: float = 0.0,
+    depth: float = 0.06,
+    color: str = "0.35",
+) -> None:
+    """Draw channel walls as polylines with a shaded band outside the channel."""
+    x = np.asarray(x, dtype=float)
+    lo = np.asarray(y_lower, dtype=float) + y_offset
+    hi = np.asarray(y_upper, dtype=float) + y_offset
+    ax.fill_between(x, lo - depth, lo, color="0.8", lw=0, zorder=1)
+    ax.fill_between(x, hi, hi + depth, color="0.8", lw=0, zorder=1)
+    ax.plot(x, lo, color=color, lw=0.8, zorder=2)
+    ax.plot(x, hi, color=color, lw=0.8, zorder=2)
+
+
+def require_columns(df: pd.DataFrame, columns: Iterable[str], what: str) -> None:
+    """Raise ``ValueError`` naming the missing columns of ``df`` (called ``what``)."""
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise ValueError(f"{what} lacks column(s) {', '.join(missing)}")
+
+
+def _umask_mode() -> int:
+    """0o666 minus the process umask: the mode an ordinary ``open`` would give."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def _png_writer(fig: Figure, dpi: float | None) -> Any:
+    def write(tmp: Path) -> None:
+        fig.savefig(
+            tmp,
+            format="png",
+            dpi=dpi if dpi is not None else _RC["savefig.dpi"],
+            metadata={"Software": None},
+        )
+        os.chmod(tmp, _umask_mode())  # mkstemp creates 0600 files
+
+    return write
+
+
+def _pdf_writer(fig: Figure) -> Any:
+    def write(tmp: Path) -> None:
+        fig.savefig(
+            tmp,
+            format="pdf",
+            metadata={"CreationDate": None, "ModDate": None, "Producer": None},
+        )
+        os.chmod(tmp, _umask_mode())
+
+    return write
+
+
+@contextlib.contextmanager
+def _pdf_fonttype() -> Iterator[None]:
+    with mpl.rc_context({"pdf.fonttype": 42}):
+        yield
+
+
+def _freeze_layout(fig: Figure) -> None:
+    """Run the figure's layout engine once, then fix the axes where it put them."""
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    engine = fig.get_layout_engine()
+    if engine is None or isinstance(engine, PlaceHolderLayoutEngine):
+        return
+    fig.draw_without_rendering()
+    fig.set_layout_engine("none")
+
+
+def save_figure(
+    fig: Figure, path: str | Path, *, dpi: float | None = None
+) -> tuple[Path, Path]:
+    """Write ``fig`` as PNG and PDF side by side (same stem), deterministically.
+
+    Each file is written atomically (:func:`shcsnake.io.atomic_path`) with the
+    time-dependent metadata removed (no PNG ``Software``, no PDF ``CreationDate``,
+    ``ModDate``, ``Producer``). The layout engine (constrained layout) is run once
+    and then frozen (``fig.set_layout_engine("none")``): a constrained layout
+    re-run at another resolution starts from the previous one, so without freezing
+    a second save of the same figure would differ in the last pixel. Saving the same
+    figure again therefore gives the same bytes.
+
+    Parameters
+    ----------
+    fig : Figure
+    path : path
+        Target; its suffix is replaced by ``.png`` and ``.pdf``.
+    dpi : float, optional
+        PNG resolution (default 200).
+
+    Returns
+    -------
+    (png, pdf) : tuple of Path
+    """
+    path = Path(path)
+    png, pdf = path.with_suffix(".png"), path.with_suffix(".pdf")
+    _freeze_layout(fig)
+    atomic_path(png, _png_writer(fig, dpi))
+    with _pdf_fonttype():
+        atomic_path(pdf, _pdf_writer(fig))
+    return png, pdf

@@ -1,0 +1,202 @@
+"""Figure 5: obstacle-free swimming (paper §3.1.1, Table 4).
+
+(A) Joint angles φ_1…φ_5 of the serpenoid controller from rest, (B) the same for the
+lateral-undulation SHC controller, (C) centre-of-mass paths of every open-water
+controller, (D) cost of transport as a function of t_start (Eq. 20 from t_start to the
+end of the run).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from shcsnake.figures._style import (
+    JOINT_LABELS,
+    controller_color,
+    controller_label,
+    controllers_present,
+    joint_colors,
+    new_figure,
+    panel_label,
+    require_columns,
+    style_context,
+)
+from shcsnake.metrics import average_velocity, cost_of_transport
+
+__all__ = ["cot_vs_t_start", "plot_fig05"]
+
+N_JOINTS = 5
+
+
+def cot_vs_t_start(
+    series: pd.DataFrame,
+    t_starts: Sequence[float],
+    *,
+    m_total: float,
+    gravity: float = 9.81,
+) -> pd.DataFrame:
+    """COT (Eq. 20) of each controller's run for every t_start (Fig. 5D).
+
+    Parameters
+    ----------
+    series : DataFrame
+        Open-water time series with ``controller, t, x_cm, energy``.
+    t_starts : sequence of float, s
+    m_total : float, kg
+        Total robot mass.
+    gravity : float, m/s²
+
+    Returns
+    -------
+    DataFrame
+        ``controller, t_start, cot`` (NaN where the net progress is ≤ 0).
+    """
+    require_columns(series, ["controller", "t", "x_cm", "energy"], "series")
+    rows = []
+    for c in controllers_present(series["controller"]):
+        s = series[series["controller"].astype(str) == c].sort_values("t")
+        t = s["t"].to_numpy(float)
+        x = s["x_cm"].to_numpy(float)
+        e = s["energy"].to_numpy(float)
+        for t0 in t_starts:
+            cot = cost_of_transport(t, x, e, m_total, gravity, float(t0))
+            rows.append((c, float(t0), cot))
+    return pd.DataFrame(rows, columns=["controller", "t_start", "cot"])
+
+
+def _joints_panel(ax, s: pd.DataFrame, t_max: float, title: str) -> None:
+    s = s[s["t"] <= t_max + 1e-9]
+    for i, col in enumerate(joint_colors(N_JOINTS)):
+        ax.plot(
+            s["t"],
+            np.degrees(s[f"phi_{i + 1}"]),
+            color=col,
+            lw=1.0,
+            label=JOINT_LABELS[i],
+        )
+    ax.plot(
+        s["t"],
+        np.degrees(s[f"phi_ref_{N_JOINTS}"]),
+        color="k",
+        lw=0.8,
+        ls=":",
+        label=r"$\phi_5^*$ (reference)",
+    )
+    ax.axhline(0.0, color="0.6", lw=0.5, zorder=0)
+    ax.set_xlim(0.0, t_max)
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel(r"Joint angle $\phi_i$ (°)")
+    ax.set_title(title)
+
+
+def plot_fig05(
+    series: pd.DataFrame,
+    *,
+    m_total: float = 3.44,
+    gravity: float = 9.81,
+    t_max: float = 8.0,
+    t_starts: Sequence[float] | None = None,
+    trajectory_controllers: tuple[str, str] = ("serpenoid", "shc_lu"),
+) -> Figure:
+    """Figure 5 from the open-water time series.
+
+    Parameters
+    ----------
+    series : DataFrame
+        Concatenated open-water series (``results/open_water/*_series.parquet``):
+        ``controller, t, x_cm, y_cm, phi_1..5, phi_ref_5, energy``.
+    m_total : float, kg
+        Total mass for the COT (SPEC §5: 3.44 kg).
+    gravity : float, m/s²
+    t_max : float, s
+        End of the joint-trajectory window of panels A–B (from rest at t = 0).
+    t_starts : sequence of float, s, optional
+        t_start values of panel D (default 0 … 5 s every 0.1 s).
+    trajectory_controllers : (str, str)
+        Controllers of panels A and B.
+
+    Returns
+    -------
+    Figure
+        Four axes, panels A–D.
+    """
+    cols = ["controller", "t", "x_cm", "y_cm", "energy"]
+    cols += [f"phi_{i + 1}" for i in range(N_JOINTS)] + [f"phi_ref_{N_JOINTS}"]
+    require_columns(series, cols, "series")
+    if t_starts is None:
+        t_starts = np.round(np.arange(0.0, 5.0 + 1e-9, 0.1), 6)
+    ctrl = series["controller"].astype(str)
+    present = controllers_present(ctrl)
+
+    with style_context():
+        fig = new_figure(7.2, 5.6)
+        gs = fig.add_gridspec(2, 2)
+        ax_a = fig.add_subplot(gs[0, 0])
+        ax_b = fig.add_subplot(gs[0, 1], sharey=ax_a)
+        ax_c = fig.add_subplot(gs[1, 0])
+        ax_d = fig.add_subplot(gs[1, 1])
+
+        for ax, c in zip((ax_a, ax_b), trajectory_controllers, strict=True):
+            s = series[ctrl == c].sort_values("t")
+            if s.empty:
+                ax.text(
+                    0.5, 0.5, f"no series for {c}", ha="center", transform=ax.transAxes
+                )
+                ax.set_xlabel("Time (s)")
+                ax.set_ylabel(r"Joint angle $\phi_i$ (°)")
+                continue
+            _joints_panel(ax, s, t_max, controller_label(c))
+        handles, labels = ax_a.get_legend_handles_labels()
+        if handles:
+            ax_b.legend(
+                handles,
+                labels,
+                loc="upper left",
+                bbox_to_anchor=(1.01, 1.0),
+                fontsize=6,
+            )
+
+        for c in present:
+            s = series[ctrl == c].sort_values("t")
+            t, x = s["t"].to_numpy(float), s["x_cm"].to_numpy(float)
+            v = average_velocity(t, x)
+            ax_c.plot(
+                x,
+                s["y_cm"].to_numpy(float),
+                color=controller_color(c),
+                label=f"{controller_label(c)} ({v:.3f} m/s)",
+            )
+            ax_c.plot(x[-1], s["y_cm"].iloc[-1], "o", color=controller_color(c), ms=3)
+        ax_c.plot(0.0, 0.0, "k+", ms=6)
+        ax_c.set_xlabel(r"$X_{CM}$ (m)")
+        ax_c.set_ylabel(r"$Y_{CM}$ (m)")
+        ax_c.set_title("Centre-of-mass paths")
+        ax_c.legend(loc="upper left", fontsize=6)
+        ylo, yhi = ax_c.get_ylim()
+        half = max(abs(ylo), abs(yhi), 0.25)
+        ax_c.set_ylim(-half, 1.6 * half)
+
+        cot = cot_vs_t_start(series, t_starts, m_total=m_total, gravity=gravity)
+        for c in present:
+            d = cot[cot["controller"] == c]
+            ax_d.plot(
+                d["t_start"],
+                d["cot"],
+                color=controller_color(c),
+                marker=".",
+                ms=3,
+                label=controller_label(c),
+            )
+        ax_d.set_xlabel(r"$t_{start}$ (s)")
+        ax_d.set_ylabel("Cost of transport")
+        ax_d.set_title(r"COT from $t_{start}$ to the end of the run")
+        ax_d.set_xlim(min(t_starts), max(t_starts))
+        ax_d.legend(loc="upper right", fontsize=6)
+
+        for ax, letter in zip((ax_a, ax_b, ax_c, ax_d), "ABCD", strict=True):
+            panel_label(ax, letter)
+    return fig

@@ -1,0 +1,363 @@
+"""Figure 10: the uneven channels (paper §3.3, Table 5).
+
+(A) Example runs of the five study controllers in one uneven channel: walls, robot
+snapshots and centre-of-mass path; (B) progress categories per controller (continual
+black, intermittent blue, ceased red; SPEC §5); (C) velocity and (D) COT distributions
+over the channels (dots and violins) with the 95 % BCa intervals of the mean (black).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from matplotlib import cbook, mlab
+from matplotlib.figure import Figure
+
+from shcsnake.figures._style import (
+    CONTROLLER_SHORT_LABELS,
+    PROGRESS_COLORS,
+    PROGRESS_ORDER,
+    controller_color,
+    controller_label,
+    controllers_present,
+    draw_robot,
+    draw_walls,
+    new_figure,
+    panel_label,
+    require_columns,
+    style_context,
+)
+
+__all__ = ["example_channel", "plot_fig10", "progress_table"]
+
+N_LINKS = 6
+
+
+def _uneven_ok(runs: pd.DataFrame) -> pd.DataFrame:
+    df = runs
+    if "experiment" in df.columns:
+        df = df[df["experiment"].astype(str) == "uneven"]
+    if "status" in df.columns:
+        df = df[df["status"].astype(str) == "ok"]
+    return df
+
+
+def progress_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """Percentage of included runs per progress category and controller (Table 5).
+
+    Parameters
+    ----------
+    runs : DataFrame
+        Run rows with ``controller, progress`` (uneven rows with ``status == "ok"``
+        are used when those columns exist).
+
+    Returns
+    -------
+    DataFrame
+        Index: controllers in study order; columns ``continual, intermittent, ceased``
+        (percent of that controller's runs) and ``n``.
+    """
+    require_columns(runs, ["controller", "progress"], "runs")
+    df = _uneven_ok(runs)
+    ctrl = df["controller"].astype(str)
+    rows = {}
+    for c in controllers_present(ctrl):
+        p = df.loc[ctrl == c, "progress"].astype(str)
+        n = int(p.size)
+        rows[c] = {
+            k: 100.0 * float((p == k).sum()) / n if n else np.nan
+            for k in PROGRESS_ORDER
+        } | {"n": n}
+    out = pd.DataFrame.from_dict(rows, orient="index")
+    return out.reindex(columns=[*PROGRESS_ORDER, "n"])
+
+
+def _series_channel(series: pd.DataFrame) -> pd.Series:
+    if "channel" in series.columns:
+        return pd.to_numeric(series["channel"], errors="coerce")
+    env = series["environment"].astype(str)
+    return pd.to_numeric(env.str.partition(":")[2], errors="coerce")
+
+
+def example_channel(runs: pd.DataFrame, series: pd.DataFrame) -> int:
+    """Default channel of panel A: one where every controller's run is kept, ok, and
+    the spread of the controllers' velocities is largest (ties: lowest channel id)."""
+    ch = _series_channel(series)
+    ctrl = series["controller"].astype(str)
+    have = {c: set(ch[ctrl == c].dropna().astype(int)) for c in pd.unique(ctrl)}
+    common = set.intersection(*have.values()) if have else set()
+    if not common:
+        raise ValueError("no channel has a kept time series for every controller")
+    ok = _uneven_ok(runs)
+    if {"channel", "v_avg"} <= set(ok.columns) and not ok.empty:
+        ok = ok[ok["channel"].isin(common)]
+        counts = ok.groupby("channel")["controller"].nunique()
+        full = counts[counts == len(have)].index
+        if len(full):
+            spread = ok[ok["channel"].isin(full)].groupby("channel")["v_avg"]
+            rng = (spread.max() - spread.min()).sort_index()
+            return int(rng.idxmax())
+    return int(min(common))
+
+
+def _strip(ax, groups, values, bca: pd.DataFrame | None, log: bool) -> None:
+    """Violins, jittered dots and BCa intervals of ``values`` (list per group)."""
+    rng = np.random.default_rng(0)  # fixed jitter: deterministic figure
+    pos = np.arange(len(groups))
+    for i, (c, v) in enumerate(zip(groups, values, strict=True)):
+        v = np.asarray(v, dtype=float)
+        v = v[np.isfinite(v) & ((v > 0) if log else True)]
+        col = controller_color(c)
+        if v.size >= 2 and np.ptp(v) > 0:
+            # the density is estimated in log space for a log axis, drawn in data space
+            data = np.log10(v) if log else v
+            vp = cbook.violin_stats(
+                data, lambda x, coords: mlab.GaussianKDE(x, "scott").evaluate(coords)
+            )
+            if log:
+                for st in vp:
+                    st["coords"] = 10.0 ** st["coords"]
+            parts = ax.violin(vp, positions=[i], widths=0.8, showextrema=False)
+            for body in parts["bodies"]:
+                body.set_facecolor(col)
+                body.set_edgecolor("none")
+                body.set_alpha(0.25)
+        jit = rng.uniform(-0.18, 0.18, v.size)
+        ax.plot(
+            i + jit,
+            v,
+            "o",
+            ms=2.6,
+            color=col,
+            mec="white",
+            mew=0.3,
+            alpha=0.9,
+            zorder=3,
+        )
+    if bca is not None and not bca.empty:
+        b = bca.set_index(bca["group"].astype(str))
+        for i, c in enumerate(groups):
+            if c not in b.index:
+                continue
+            r = b.loc[c]
+            lo, hi, m = float(r["lower"]), float(r["upper"]), float(r["mean"])
+            if np.isfinite(lo) and np.isfinite(hi):
+                ax.plot(
+                    [i + 0.3, i + 0.3],
+                    [lo, hi],
+                    color="k",
+                    lw=1.6,
+                    solid_capstyle="butt",
+                    zorder=4,
+                )
+                for y in (lo, hi):
+                    ax.plot([i + 0.24, i + 0.36], [y, y], color="k", lw=1.0, zorder=4)
+            if np.isfinite(m):
+                ax.plot(i + 0.3, m, "o", color="k", ms=3, zorder=5)
+    ax.set_xticks(pos, [CONTROLLER_SHORT_LABELS.get(c, c) for c in groups])
+    ax.tick_params(axis="x", labelsize=6)
+    ax.set_xlim(-0.6, len(groups) - 0.4)
+    if log:
+        ax.set_yscale("log")
+
+
+def plot_fig10(
+    runs: pd.DataFrame,
+    channels: pd.DataFrame,
+    series: pd.DataFrame,
+    bca_v_avg: pd.DataFrame | None = None,
+    bca_cot: pd.DataFrame | None = None,
+    *,
+    robot: Any,
+    channel: int | None = None,
+    snapshot_every: float = 10.0,
+    cot_log: bool = True,
+) -> Figure:
+    """Figure 10 from the uneven-channel run rows, walls, series and BCa intervals.
+
+    Parameters
+    ----------
+    runs : DataFrame
+        Run rows (``controller, channel, status, progress, v_avg, cot``); uneven rows
+        with ``status == "ok"`` enter panels B–D.
+    channels : DataFrame
+        Wall vertices ``channel, x, y_lower, y_upper`` (results/channels/uneven.parquet).
+    series : DataFrame
+        Thinned uneven series (``controller, environment, t, x_cm, y_cm, theta_1..6``).
+    bca_v_avg, bca_cot : DataFrame, optional
+        ``results/stats/{v_avg,cot}/bca.csv``: ``group, mean, lower, upper``.
+    robot : shcsnake.robot.Robot
+        Link geometry for the snapshots.
+    channel : int, optional
+        Channel of panel A (default :func:`example_channel`).
+    snapshot_every : float, s
+        Time between robot snapshots in panel A.
+    cot_log : bool
+        Logarithmic COT axis.
+
+    Returns
+    -------
+    Figure
+        One axis per controller in panel A, then B, C, D.
+    """
+    require_columns(runs, ["controller", "progress", "v_avg", "cot"], "runs")
+    require_columns(channels, ["channel", "x", "y_lower", "y_upper"], "channels")
+    cols = ["controller", "t", "x_cm", "y_cm"] + [
+        f"theta_{i + 1}" for i in range(N_LINKS)
+    ]
+    require_columns(series, cols, "series")
+    if "channel" not in series.columns:
+        require_columns(series, ["environment"], "series")
+    if channel is None:
+        channel = example_channel(runs, series)
+    s_ch = _series_channel(series)
+    s_ctrl = series["controller"].astype(str)
+    ok = _uneven_ok(runs)
+    ok_ctrl = ok["controller"].astype(str)
+    groups = controllers_present(list(ok_ctrl) + list(s_ctrl))
+    example = [c for c in groups if ((s_ctrl == c) & (s_ch == channel)).any()]
+    walls = channels[channels["channel"] == channel].sort_values("x")
+    if walls.empty:
+        raise ValueError(f"channel {channel} not in the channels table")
+
+    with style_context():
+        n_a = max(len(example), 1)
+        fig = new_figure(7.2, 1.05 * n_a + 3.4)
+        gs = fig.add_gridspec(2, 1, height_ratios=[1.05 * n_a, 3.0])
+        gs_a = gs[0].subgridspec(n_a, 1)
+        gs_b = gs[1].subgridspec(1, 3, width_ratios=[1.0, 1.1, 1.1])
+
+        # --- A: example runs
+        x_hi = 0.0
+        for c in example:
+            s = series[(s_ctrl == c) & (s_ch == channel)]
+            x_hi = max(x_hi, float(s["x_cm"].max()) + 0.5 * robot.length + 0.3)
+        x_lo = -0.1
+        sel = (walls["x"] >= x_lo - 0.1) & (walls["x"] <= x_hi + 0.1)
+        wx = walls.loc[sel, "x"].to_numpy(float)
+        wlo = walls.loc[sel, "y_lower"].to_numpy(float)
+        whi = walls.loc[sel, "y_upper"].to_numpy(float)
+        axes_a = []
+        for k, c in enumerate(example):
+            ax = fig.add_subplot(gs_a[k], sharex=axes_a[0] if axes_a else None)
+            axes_a.append(ax)
+            s = series[(s_ctrl == c) & (s_ch == channel)].sort_values("t")
+            draw_walls(ax, wx, wlo, whi, depth=0.05)
+            t = s["t"].to_numpy(float)
+            snaps = np.arange(0.0, t[-1] + 1e-9, snapshot_every) if t.size else []
+            for j, tk in enumerate(snaps):
+                i = int(np.argmin(np.abs(t - tk)))
+                r = s.iloc[i]
+                theta = [float(r[f"theta_{m + 1}"]) for m in range(N_LINKS)]
+                alpha = 0.25 + 0.6 * (j + 1) / len(snaps)
+                draw_robot(
+                    ax,
+                    theta,
+                    float(r["x_cm"]),
+                    float(r["y_cm"]),
+                    robot,
+                    color=controller_color(c),
+                    alpha=alpha,
+                    lw=0.3,
+                )
+            ax.plot(s["x_cm"], s["y_cm"], color="k", lw=0.7, zorder=6)
+            row = (
+                ok[(ok_ctrl == c) & (ok["channel"] == channel)]
+                if "channel" in ok
+                else ok.iloc[:0]
+            )
+            if not row.empty:
+                r0 = row.iloc[0]
+                info = f"{r0['progress']}, {float(r0['v_avg']):.3f} m/s"
+            else:
+                full = runs[(runs["controller"].astype(str) == c)]
+                if "channel" in full.columns:
+                    full = full[full["channel"] == channel]
+                info = f"{full.iloc[0]['status']}" if not full.empty else ""
+            ax.set_title(
+                f"{controller_label(c)}: {info}", loc="left", fontsize=7, pad=2
+            )
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.set_ylabel("y (m)")
+            if k < len(example) - 1:
+                ax.tick_params(labelbottom=False)
+        if axes_a:
+            axes_a[0].set_xlim(x_lo, x_hi)
+            axes_a[-1].set_xlabel(
+                f"x (m); channel {channel}, snapshots every {snapshot_every:g} s, "
+                "line: centre-of-mass path"
+            )
+            panel_label(axes_a[0], "A", x=-0.05)
+        else:
+            ax = fig.add_subplot(gs_a[0])
+            ax.text(
+                0.5,
+                0.5,
+                f"no series for channel {channel}",
+                ha="center",
+                transform=ax.transAxes,
+            )
+            panel_label(ax, "A", x=-0.05)
+
+        # --- B: progress categories
+        ax_b = fig.add_subplot(gs_b[0])
+        table = progress_table(runs)
+        groups_b = [c for c in groups if c in table.index]
+        bottom = np.zeros(len(groups_b))
+        for cat in PROGRESS_ORDER:
+            vals = table.loc[groups_b, cat].fillna(0.0).to_numpy(float)
+            ax_b.bar(
+                np.arange(len(groups_b)),
+                vals,
+                bottom=bottom,
+                width=0.7,
+                color=PROGRESS_COLORS[cat],
+                label=cat,
+                edgecolor="white",
+                lw=0.4,
+            )
+            bottom += vals
+        ax_b.set_xticks(
+            np.arange(len(groups_b)),
+            [CONTROLLER_SHORT_LABELS.get(c, c) for c in groups_b],
+        )
+        ax_b.tick_params(axis="x", labelsize=6)
+        for i, c in enumerate(groups_b):
+            ax_b.text(
+                i,
+                101,
+                f"n={int(table.loc[c, 'n'])}",
+                ha="center",
+                va="bottom",
+                fontsize=5.5,
+            )
+        ax_b.set_ylim(0, 118)
+        ax_b.set_yticks([0, 25, 50, 75, 100])
+        ax_b.set_ylabel("Runs (%)")
+        ax_b.legend(
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.2),
+            ncol=3,
+            fontsize=6,
+            handlelength=1.0,
+            columnspacing=0.8,
+        )
+        ax_b.set_title("Progress", loc="left")
+
+        # --- C, D: distributions and BCa intervals
+        ax_c = fig.add_subplot(gs_b[1])
+        ax_d = fig.add_subplot(gs_b[2])
+        for ax, col, bca, log, lab in (
+            (ax_c, "v_avg", bca_v_avg, False, r"Average velocity $v_{avg}$ (m/s)"),
+            (ax_d, "cot", bca_cot, cot_log, "Cost of transport"),
+        ):
+            vals = [ok.loc[ok_ctrl == c, col].to_numpy(float) for c in groups]
+            _strip(ax, groups, vals, bca, log)
+            ax.set_ylabel(lab)
+        ax_c.set_title("Velocity (black: mean, 95 % BCa)", loc="left")
+        ax_d.set_title("COT (black: mean, 95 % BCa)", loc="left")
+        for ax, letter in zip((ax_b, ax_c, ax_d), "BCD", strict=True):
+            panel_label(ax, letter)
+    return fig
