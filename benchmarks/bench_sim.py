@@ -32,7 +32,11 @@ IMPORT_AND_RUN = (
 def _fresh_process_seconds(cache_dir: str) -> float:
     env = {**os.environ, "NUMBA_CACHE_DIR": cache_dir}
     out = subprocess.run(
-        [sys.executable, "-c", IMPORT_AND_RUN], env=env, capture_output=True, text=True, check=True
+        [sys.executable, "-c", IMPORT_AND_RUN],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     return float(out.stdout.strip().splitlines()[-1])
 
@@ -79,7 +83,9 @@ def main() -> None:
     }
     duration = 60.0
     n_steps = int(duration / cfg["sim"]["dt"])
-    print(f"\n{'environment':<16} {'controller':<17} {'µs/step':>8} {'s/60 s run':>11} contact")
+    print(
+        f"\n{'environment':<16} {'controller':<17} {'µs/step':>8} {'s/60 s run':>11} contact"
+    )
     for name, env in envs.items():
         for c in controllers:
             run_environment(cfg, c, env, 0.1, record=False)  # warm-up (JIT)
@@ -90,8 +96,14 @@ def main() -> None:
 
             secs = _time(once, repeats)
             frac = result["run"].summary["contact_fraction"]
-            print(f"{name:<16} {c:<17} {1e6 * secs / n_steps:8.2f} {secs:11.3f} {frac:7.0%}")
-    print("\n(best of", repeats, "repeats; one core; includes noise generation and metrics)")
+            print(
+                f"{name:<16} {c:<17} {1e6 * secs / n_steps:8.2f} {secs:11.3f} {frac:7.0%}"
+            )
+    print(
+        "\n(best of",
+        repeats,
+        "repeats; one core; includes noise generation and metrics)",
+    )
 
 
 if __name__ == "__main__":

@@ -55,11 +55,30 @@ def test_simulate_set_override_changes_result(capsys):
     [
         (["--controller", "nope", "--duration", "1"], "nope"),
         (["--controller", "shc_lu", "--duration", "-1"], "--duration"),
-        (["--controller", "shc_lu", "--duration", "1", "--set", "shc.nope=1"], "shc.nope"),
-        (["--controller", "shc_lu", "--duration", "1", "--set", "sim.dt=abc"], "sim.dt"),
+        (
+            ["--controller", "shc_lu", "--duration", "1", "--set", "shc.nope=1"],
+            "shc.nope",
+        ),
+        (
+            ["--controller", "shc_lu", "--duration", "1", "--set", "sim.dt=abc"],
+            "sim.dt",
+        ),
         (["--controller", "shc_lu", "--duration", "1", "--set", "sim.dt"], "sim.dt"),
-        (["--controller", "shc_lu", "--duration", "1", "--environment", "moon"], "moon"),
-        (["--controller", "shc_lu", "--duration", "1", "--environment", "straight:x"], "width"),
+        (
+            ["--controller", "shc_lu", "--duration", "1", "--environment", "moon"],
+            "moon",
+        ),
+        (
+            [
+                "--controller",
+                "shc_lu",
+                "--duration",
+                "1",
+                "--environment",
+                "straight:x",
+            ],
+            "width",
+        ),
     ],
 )
 def test_simulate_bad_input_exits_2_naming_it(capsys, args, needle):

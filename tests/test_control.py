@@ -100,8 +100,12 @@ class TestSerpenoid:
         assert np.allclose(ref, a * np.sin(d * np.arange(5)))  # φ*(0) ≠ 0: no ramp-in
         h = 1e-6
         r1, r2, dummy = np.zeros(5), np.zeros(5), np.zeros(5)
-        serp.serpenoid_reference(1.3 - h, a - 0.2 * h, 0.2, w, d, 0.1 - 0.3 * h, 0.3, r1, dummy)
-        serp.serpenoid_reference(1.3 + h, a + 0.2 * h, 0.2, w, d, 0.1 + 0.3 * h, 0.3, r2, dummy)
+        serp.serpenoid_reference(
+            1.3 - h, a - 0.2 * h, 0.2, w, d, 0.1 - 0.3 * h, 0.3, r1, dummy
+        )
+        serp.serpenoid_reference(
+            1.3 + h, a + 0.2 * h, 0.2, w, d, 0.1 + 0.3 * h, 0.3, r2, dummy
+        )
         serp.serpenoid_reference(1.3, a, 0.2, w, d, 0.1, 0.3, ref, ref_d)
         assert np.allclose((r2 - r1) / (2 * h), ref_d, atol=1e-6)
 
@@ -110,8 +114,12 @@ class TestSerpenoid:
         a0 = cfg["serpenoid"]["alpha_h"]
         state = np.array([a0, 0.0])
         for _ in range(20000):
-            serp.amplitude_step(state, a0, t["c_alpha"], t["k_alpha"], t["k_T"], 1.0, 1e-3)
+            serp.amplitude_step(
+                state, a0, t["c_alpha"], t["k_alpha"], t["k_T"], 1.0, 1e-3
+            )
         assert state[0] == pytest.approx(a0 - t["k_T"] / t["k_alpha"], rel=1e-6)
         for _ in range(20000):
-            serp.amplitude_step(state, a0, t["c_alpha"], t["k_alpha"], t["k_T"], 0.0, 1e-3)
+            serp.amplitude_step(
+                state, a0, t["c_alpha"], t["k_alpha"], t["k_T"], 0.0, 1e-3
+            )
         assert state[0] == pytest.approx(a0, rel=1e-6)

@@ -70,7 +70,9 @@ def _qdd(theta, thetad, kl, mass, mu, jt, fx, fy, tau, u):
     cs = np.vstack([np.cos(theta), np.sin(theta)])
     v = kl.T @ np.diag(mass) @ kl
     mm, rhs, h, out = _scratch(n)
-    generalised_acceleration(cs, thetad, kl, v, mass, mu, jt, fx, fy, tau, u, mm, rhs, h, out)
+    generalised_acceleration(
+        cs, thetad, kl, v, mass, mu, jt, fx, fy, tau, u, mm, rhs, h, out
+    )
     return out
 
 
@@ -86,7 +88,9 @@ class TestGeneralisedAcceleration:
         fx, fy, tau = rng.normal(size=n), rng.normal(size=n), rng.normal(size=n) * 0.1
         u = rng.normal(size=n - 1)
         got = _qdd(theta, thetad, kl, m, mu, jt, fx, fy, tau, u)
-        ref = generalised_acceleration_numpy(theta, thetad, kl, m, mu, jt, fx, fy, tau, u)
+        ref = generalised_acceleration_numpy(
+            theta, thetad, kl, m, mu, jt, fx, fy, tau, u
+        )
         assert np.allclose(got, ref, rtol=1e-10, atol=1e-10)
 
     def test_identical_links_reduce_to_kelasidi_closed_form(self, rng):
@@ -147,7 +151,21 @@ def _free_motion(cfg, q0, qd0, steps, dt=1e-3, added_mass=False):
         )
         ang.append(np.sum(robot.mass * (xc * vy - yc * vx) + jt * qd[:n]))
         generalised_acceleration(
-            cs, qd[:n], kl, v, robot.mass, mu, jt, z, z, z, np.zeros(n - 1), mm, rhs, h, qdd
+            cs,
+            qd[:n],
+            kl,
+            v,
+            robot.mass,
+            mu,
+            jt,
+            z,
+            z,
+            z,
+            np.zeros(n - 1),
+            mm,
+            rhs,
+            h,
+            qdd,
         )
         qd += dt * qdd
         q += dt * qd
@@ -193,8 +211,12 @@ class TestDragDecay:
         xc, yc, vx, vy, fx, fy, tau = (np.zeros(n) for _ in range(7))
         for _ in range(int(round(t_end / dt))):
             cs[0], cs[1] = np.cos(q[:n]), np.sin(q[:n])
-            link_states(cs, qd[:n], q[n], q[n + 1], qd[n], qd[n + 1], kl, xc, yc, vx, vy)
-            drag_forces(cs, vx, vy, qd[:n], fc.c_t, fc.c_n, fc.lambda2, fc.lambda3, fx, fy, tau)
+            link_states(
+                cs, qd[:n], q[n], q[n + 1], qd[n], qd[n + 1], kl, xc, yc, vx, vy
+            )
+            drag_forces(
+                cs, vx, vy, qd[:n], fc.c_t, fc.c_n, fc.lambda2, fc.lambda3, fx, fy, tau
+            )
             generalised_acceleration(
                 cs, qd[:n], kl, v, robot.mass, fc.mu_n, robot.inertia + fc.lambda1,
                 fx, fy, tau, np.zeros(n - 1), mm, rhs, h, qdd,
@@ -216,5 +238,7 @@ class TestDragDecay:
         got, theta = self._coast(cfg, v0, direction, t_end=t)
         expected = 1.0 / ((1.0 + 1.0 / v0) * np.exp(c_sum * t / m_eff) - 1.0)
         assert got == pytest.approx(expected, rel=5e-3)
-        if direction == 0:  # axial flow exerts no moment; across it, the heavier head lags
+        if (
+            direction == 0
+        ):  # axial flow exerts no moment; across it, the heavier head lags
             assert np.allclose(theta, 0.0, atol=1e-12)

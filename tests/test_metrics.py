@@ -26,7 +26,9 @@ def test_cost_of_transport_hand_made():
     t = np.arange(5.0)
     x = np.array([0.0, 0.1, 0.4, 0.5, 0.9])
     energy = 2.0 * t
-    assert cost_of_transport(t, x, energy, 3.44, 9.81) == pytest.approx(8 / (9.81 * 3.44 * 0.9))
+    assert cost_of_transport(t, x, energy, 3.44, 9.81) == pytest.approx(
+        8 / (9.81 * 3.44 * 0.9)
+    )
     assert cost_of_transport(t, x, energy, 3.44, 9.81, 1.0) == pytest.approx(
         6 / (9.81 * 3.44 * 0.8)
     )

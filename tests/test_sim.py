@@ -12,12 +12,16 @@ from shcsnake.sim import SimulationError, series_columns, simulate
 
 @pytest.fixture(scope="module")
 def open_runs(cfg):
-    return {c: simulate(cfg, c, 30.0) for c in ("serpenoid", "shc_lu", "shc_anguilliform")}
+    return {
+        c: simulate(cfg, c, 30.0) for c in ("serpenoid", "shc_lu", "shc_anguilliform")
+    }
 
 
 class TestOpenWater:
     @pytest.mark.parametrize("controller", ["serpenoid", "shc_lu"])
-    def test_head_leads_by_about_40_degrees_and_robot_swims_forward(self, open_runs, controller):
+    def test_head_leads_by_about_40_degrees_and_robot_swims_forward(
+        self, open_runs, controller
+    ):
         run = open_runs[controller]
         offsets = np.array(run.summary["joint_phase_offset_deg"])
         assert np.all(np.abs(offsets - 40.0) < 8.0), offsets
@@ -48,9 +52,11 @@ class TestOpenWater:
         g = shc.anguilliform_scale(6)
         assert an[4] / lu[4] == pytest.approx(g[4], rel=0.2)
         assert np.all(np.diff(an) < 0)  # amplitudes fall from tail to head
-        assert 0 < open_runs["shc_anguilliform"].summary["v_avg"] < open_runs[
-            "shc_lu"
-        ].summary["v_avg"]
+        assert (
+            0
+            < open_runs["shc_anguilliform"].summary["v_avg"]
+            < open_runs["shc_lu"].summary["v_avg"]
+        )
 
     def test_serpenoid_transient_costs_more_than_shc(self, open_runs):
         # the serpenoid starts with φ*(0) ≠ 0; the SHC reference starts from rest (§3.1.1)

@@ -116,7 +116,11 @@ def apply_overrides(cfg: dict[str, Any], overrides: list[str]) -> dict[str, Any]
             raise ConfigError(
                 f"malformed value for '{key}': {value!r} (expected {type(old).__name__})"
             )
-        if isinstance(old, float) and isinstance(value, int) and not isinstance(value, bool):
+        if (
+            isinstance(old, float)
+            and isinstance(value, int)
+            and not isinstance(value, bool)
+        ):
             value = float(value)
         node[parts[-1]] = value
     return out

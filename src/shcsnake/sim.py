@@ -549,7 +549,9 @@ def simulate(
             rho = shc.inhibition_matrix(N_KERNELS // 2, h["alpha"], h["beta"], h["nu"])
         rho = np.ascontiguousarray(rho, dtype=float)
         if rho.shape != (N_KERNELS, N_KERNELS):
-            raise SimulationError(f"rho must be {N_KERNELS}x{N_KERNELS}, got {rho.shape}")
+            raise SimulationError(
+                f"rho must be {N_KERNELS}x{N_KERNELS}, got {rho.shape}"
+            )
         x0 = np.clip(np.asarray(h["x0"], dtype=float), h["x_min"], h["x_max"])
         rng = np.random.default_rng(
             np.random.SeedSequence(cfg["seed"], spawn_key=seed_key)

@@ -92,7 +92,9 @@ def table4(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def table5(runs: pd.DataFrame, bca_cot: pd.DataFrame, bca_v: pd.DataFrame) -> pd.DataFrame:
+def table5(
+    runs: pd.DataFrame, bca_cot: pd.DataFrame, bca_v: pd.DataFrame
+) -> pd.DataFrame:
     """Table 5 from uneven-channel run rows and the BCa intervals of ``shcsnake stats``."""
     un = runs[runs["experiment"] == "uneven"]
     rows = []
@@ -136,7 +138,10 @@ def _fmt(v: Any) -> str:
 def format_markdown(df: pd.DataFrame, title: str = "") -> str:
     head = "| " + " | ".join(df.columns) + " |"
     sep = "|" + "|".join("---" for _ in df.columns) + "|"
-    body = ["| " + " | ".join(_fmt(v) for v in row) + " |" for row in df.itertuples(index=False)]
+    body = [
+        "| " + " | ".join(_fmt(v) for v in row) + " |"
+        for row in df.itertuples(index=False)
+    ]
     text = "\n".join([head, sep, *body]) + "\n"
     return (f"## {title}\n\n" if title else "") + text
 
@@ -161,7 +166,9 @@ def format_latex(df: pd.DataFrame, caption: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_table(df: pd.DataFrame, out_dir: str | Path, name: str, title: str) -> list[Path]:
+def write_table(
+    df: pd.DataFrame, out_dir: str | Path, name: str, title: str
+) -> list[Path]:
     """Write ``name``.csv, .md and .tex atomically into ``out_dir``."""
     out = Path(out_dir)
     csv = df.to_csv(index=False, float_format="%.6g", lineterminator="\n")

@@ -15,8 +15,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="write Tables 4 and 5 (CSV, Markdown, LaTeX) from pipeline results",
         description="Tables 4 and 5 with the paper's values in adjacent columns.",
     )
-    p.add_argument("--runs", required=True, metavar="RUNS.parquet", help="aggregated runs")
-    p.add_argument("--stats", metavar="DIR", help="stats dir with v_avg/ and cot/ (Table 5)")
+    p.add_argument(
+        "--runs", required=True, metavar="RUNS.parquet", help="aggregated runs"
+    )
+    p.add_argument(
+        "--stats", metavar="DIR", help="stats dir with v_avg/ and cot/ (Table 5)"
+    )
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--only", choices=["4", "5"], help="write just one table")
     p.set_defaults(func=run_tables)
@@ -27,9 +31,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Run the open-water experiment (or read --runs) and write "
         "table4.csv/.md/.tex. Learned rows read 'pending' until weights exist.",
     )
-    q.add_argument("--runs", metavar="RUNS.parquet", help="use these runs instead of simulating")
+    q.add_argument(
+        "--runs", metavar="RUNS.parquet", help="use these runs instead of simulating"
+    )
     q.add_argument("--out", default="results/tables", metavar="DIR")
-    q.add_argument("--weights", metavar="JSON", help="learned weights (default: config's)")
+    q.add_argument(
+        "--weights", metavar="JSON", help="learned weights (default: config's)"
+    )
     add_config_options(q)
     q.set_defaults(func=run_table4)
 
@@ -51,7 +59,9 @@ def run_tables(args: argparse.Namespace) -> int:
         write_table(table4(runs), args.out, "table4", "Table 4: obstacle-free swimming")
     if args.only in (None, "5"):
         if not args.stats:
-            raise UsageError("Table 5 needs --stats DIR (with v_avg/bca.csv and cot/bca.csv)")
+            raise UsageError(
+                "Table 5 needs --stats DIR (with v_avg/bca.csv and cot/bca.csv)"
+            )
         bca_cot = _read(str(Path(args.stats) / "cot" / "bca.csv"))
         bca_v = _read(str(Path(args.stats) / "v_avg" / "bca.csv"))
         write_table(
@@ -74,9 +84,10 @@ def run_table4(args: argparse.Namespace) -> int:
             cfg["learning"]["weights_file"] = args.weights
         frames = []
         for c in TABLE4_ORDER:
-            if cfg["controllers"][c].get("weights") == "learned" and not Path(
-                cfg["learning"]["weights_file"]
-            ).exists():
+            if (
+                cfg["controllers"][c].get("weights") == "learned"
+                and not Path(cfg["learning"]["weights_file"]).exists()
+            ):
                 continue  # stays 'pending'
             frames.append(run_experiment(cfg, "open_water", c, progress=False)[0])
         runs = pd.concat(frames, ignore_index=True)
