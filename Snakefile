@@ -1,0 +1,44 @@
+# shcsnake: the whole paper (Mohammadi, Rouse and Daltorio 2025) from one command.
+#
+#   snakemake --cores 2                                  full reproduction
+#   snakemake --cores 2 --configfile config/quick.yaml   CI scale
+#   snakemake --report reports/report.html               HTML report
+#
+# The DAG, the outputs and the profiles are described in docs/workflow.md.
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/channels.smk"
+include: "workflow/rules/open_water.smk"
+include: "workflow/rules/learning.smk"
+include: "workflow/rules/straight.smk"
+include: "workflow/rules/uneven.smk"
+include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/stats.smk"
+include: "workflow/rules/tables.smk"
+include: "workflow/rules/figures.smk"
+
+
+localrules:
+    all,
+    merge_uneven_shards,
+    aggregate_runs,
+
+
+rule all:
+    default_target: True
+    input:
+        get_final_output(),

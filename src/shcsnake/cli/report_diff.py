@@ -1,0 +1,85 @@
+"""``shcsnake report-diff REFERENCE_DIR NEW_DIR [--rtol R] [--bootstrap-rtol R]``.
+
+Exit 0 when nothing changed beyond tolerance, 1 when something did (the Markdown table
+on stdout says what), 2 on unusable input. ``--update`` instead makes REFERENCE_DIR
+hold NEW_DIR's tables and statistics CSVs (exit 0).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from shcsnake.cli import UsageError
+
+
+def _tolerance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not value >= 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0: {text!r}")
+    return value
+
+
+def register(subparsers) -> None:
+    from shcsnake.reportdiff import DEFAULT_BOOTSTRAP_RTOL, DEFAULT_RTOL
+
+    p = subparsers.add_parser(
+        "report-diff",
+        help="compare result CSVs with a reference",
+        description="Compare every CSV under REFERENCE_DIR with the CSV at the same "
+        "relative path under NEW_DIR (e.g. reports/reference and results). "
+        "Deterministic numbers must agree within --rtol, bootstrap interval bounds "
+        "(columns named lower/upper/ci) within --bootstrap-rtol, text exactly. "
+        "Prints a Markdown table of the changes. Exit 0: no change, 1: changes, "
+        "2: unusable input (missing directory or file, unreadable CSV).",
+    )
+    p.add_argument("reference", metavar="REFERENCE_DIR")
+    p.add_argument("new", metavar="NEW_DIR")
+    p.add_argument(
+        "--rtol",
+        type=_tolerance,
+        default=DEFAULT_RTOL,
+        help=f"relative tolerance of deterministic numbers (default {DEFAULT_RTOL})",
+    )
+    p.add_argument(
+        "--bootstrap-rtol",
+        type=_tolerance,
+        default=DEFAULT_BOOTSTRAP_RTOL,
+        help="relative tolerance of bootstrap bounds "
+        f"(default {DEFAULT_BOOTSTRAP_RTOL})",
+    )
+    p.add_argument(
+        "--update",
+        action="store_true",
+        help="copy NEW_DIR's *.csv, tables/*.csv and stats/*/*.csv into "
+        "REFERENCE_DIR (removing reference CSVs NEW_DIR no longer has) "
+        "instead of comparing",
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from shcsnake.reportdiff import (
+        ReportDiffError,
+        compare_dirs,
+        format_markdown,
+        update_reference,
+    )
+
+    try:
+        if args.update:
+            for line in update_reference(args.reference, args.new):
+                print(line)
+            return 0
+        result = compare_dirs(
+            args.reference,
+            args.new,
+            rtol=args.rtol,
+            bootstrap_rtol=args.bootstrap_rtol,
+        )
+    except ReportDiffError as exc:
+        raise UsageError(str(exc)) from None
+    print(format_markdown(result), end="")
+    return 1 if result.changed else 0

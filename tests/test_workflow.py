@@ -1,0 +1,543 @@
+"""Tests of the Snakemake workflow (Snakefile, workflow/rules/*.smk, config/quick.yaml).
+
+The fast tests build the DAG with dry-runs in a temporary working directory
+(``--directory``), so nothing is written under the repository's results/. The tests
+marked slow run the quick configuration for real and need the simulator, the
+statistics, tables and figures commands: ``pytest -m slow tests/test_workflow.py``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEFILE = REPO / "Snakefile"
+FULL = REPO / "config" / "config.yaml"
+QUICK = REPO / "config" / "quick.yaml"
+BIN = Path(sys.executable).parent
+
+SIMULATION_RULES = {
+    "generate_channels",
+    "simulate_open_water",
+    "learn_weights",
+    "simulate_straight",
+    "simulate_uneven_shard",
+}
+FIGURES = [f"fig{n:02d}" for n in range(4, 11)] + ["figS1", "figS2", "figS3"]
+
+
+def _env(bin_dir: Path = BIN) -> dict[str, str]:
+    """The environment of the snakemake runs: ``shcsnake`` is found in ``bin_dir``."""
+    env = dict(os.environ)
+    env["PATH"] = f"{bin_dir}{os.pathsep}{env.get('PATH', '')}"
+    env.pop("SNAKEMAKE_PROFILE", None)
+    return env
+
+
+def snakemake(
+    workdir: Path,
+    *args: str,
+    configfiles=(QUICK,),
+    timeout: float = 600,
+    bin_dir: Path = BIN,
+) -> subprocess.CompletedProcess:
+    """Run snakemake on the repository's Snakefile in ``workdir``; never raises."""
+    cmd = [sys.executable, "-m", "snakemake", *args, "-s", str(SNAKEFILE)]
+    cmd += ["--directory", str(workdir)]
+    if configfiles:
+        cmd += ["--configfile", *map(str, configfiles)]
+    return subprocess.run(
+        cmd,
+        cwd=REPO,
+        env=_env(bin_dir),
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """The 'Job stats' table of a snakemake run (first occurrence)."""
+    lines = output.splitlines()
+    try:
+        start = lines.index("Job stats:")
+    except ValueError:
+        return {}
+    counts = {}
+    for line in lines[start + 3 :]:
+        m = re.match(r"^(\w+)\s+(\d+)$", line.strip())
+        if not m:
+            break
+        counts[m.group(1)] = int(m.group(2))
+    return counts
+
+
+def shell_commands(output: str) -> list[str]:
+    """The shell commands a ``snakemake -n -p`` run prints."""
+    marker = "Shell command: "
+    cmds = [
+        ln.split(marker, 1)[1].strip() for ln in output.splitlines() if marker in ln
+    ]
+    return [c for c in cmds if c != "None"]
+
+
+def _keys(node, prefix=""):
+    if isinstance(node, dict):
+        out = set()
+        for k, v in node.items():
+            out |= {f"{prefix}{k}"} | _keys(v, f"{prefix}{k}.")
+        return out
+    return set()
+
+
+# ---------------------------------------------------------------- fast tests
+
+
+class TestDag:
+    def test_dry_run_full_config_builds_dag(self, tmp_path):
+        res = snakemake(tmp_path, "-n", "--cores", "1", configfiles=(FULL,))
+        assert res.returncode == 0, res.stderr + res.stdout
+        counts = job_counts(res.stdout + res.stderr)
+        cfg = yaml.safe_load(FULL.read_text())
+        n_uneven = len(cfg["uneven"]["controllers"]) * cfg["uneven"]["shards"]
+        assert counts["simulate_uneven_shard"] == n_uneven
+        assert counts["merge_uneven_shards"] == len(cfg["uneven"]["controllers"])
+        assert counts["simulate_open_water"] == len(cfg["open_water"]["controllers"])
+        assert counts["simulate_straight"] == len(cfg["straight"]["controllers"])
+        for rule in ("generate_channels", "learn_weights", "aggregate_runs"):
+            assert counts[rule] == 1
+        assert counts["compute_stats"] == 2
+        assert counts["make_tables"] == 1
+        for fig in FIGURES:
+            assert counts[f"plot_{fig}"] == 1
+        # the dry run touched nothing but the effective config
+        assert [p.name for p in (tmp_path / "results").iterdir()] == [
+            "config.effective.yaml"
+        ]
+
+    @pytest.mark.parametrize(
+        ("target", "expected"),
+        [
+            (
+                "results/uneven/shc_lu_T.parquet",
+                {"generate_channels", "simulate_uneven_shard", "merge_uneven_shards"},
+            ),
+            ("results/figures/fig04.png", {"generate_channels", "plot_fig04"}),
+            ("results/figures/figS1.png", {"learn_weights", "plot_figS1"}),
+        ],
+    )
+    def test_single_target_builds_only_its_upstream(self, tmp_path, target, expected):
+        res = snakemake(tmp_path, target, "-n", "--cores", "1")
+        assert res.returncode == 0, res.stderr
+        counts = job_counts(res.stdout)
+        assert set(counts) - {"total"} == expected
+
+    def test_single_figure_target_fig09(self, tmp_path):
+        res = snakemake(tmp_path, "results/figures/fig09.png", "-n", "--cores", "1")
+        assert res.returncode == 0, res.stderr
+        counts = job_counts(res.stdout)
+        assert counts["plot_fig09"] == 1 and counts["aggregate_runs"] == 1
+        assert not any(k.startswith("plot_") and k != "plot_fig09" for k in counts)
+
+    def test_learned_controllers_get_the_weights(self, tmp_path):
+        res = snakemake(
+            tmp_path,
+            "results/open_water/shc_learned.parquet",
+            "results/open_water/serpenoid.parquet",
+            "-n",
+            "-p",
+            "--cores",
+            "2",
+        )
+        assert res.returncode == 0, res.stderr
+        cmds = [c for c in shell_commands(res.stdout) if "shcsnake experiment" in c]
+        learned = [c for c in cmds if "--controller shc_learned " in c]
+        plain = [c for c in cmds if "--controller serpenoid " in c]
+        assert learned and "--weights results/learning/weights.json" in learned[0]
+        assert plain and "--weights" not in plain[0]
+        assert job_counts(res.stdout)["learn_weights"] == 1
+        assert "--workers 2" in res.stdout  # learning uses the threads it gets
+
+    def test_quick_dry_run_commands_and_effective_config(self, tmp_path):
+        res = snakemake(tmp_path, "-n", "-p", "--cores", "1")
+        assert res.returncode == 0, res.stderr
+        counts = job_counts(res.stdout)
+        assert counts["simulate_uneven_shard"] == 5 * 2
+        cmds = shell_commands(res.stdout)
+        assert len(cmds) == counts["total"] - 1  # rule all has no command
+        for cmd in cmds:
+            if cmd.split()[1] in ("channels", "experiment", "learn", "aggregate"):
+                assert "--config results/config.effective.yaml" in cmd, cmd
+        path = tmp_path / "results" / "config.effective.yaml"
+        assert yaml.safe_load(path.read_text()) == yaml.safe_load(QUICK.read_text())
+        # rewritten only when the config changes
+        first = path.stat().st_mtime_ns
+        time.sleep(0.05)
+        assert snakemake(tmp_path, "-n", "--cores", "1").returncode == 0
+        assert path.stat().st_mtime_ns == first
+        res = snakemake(tmp_path, "-n", "--cores", "1", "--config", "seed=11")
+        assert res.returncode == 0, res.stderr
+        assert yaml.safe_load(path.read_text())["seed"] == 11
+
+
+class TestConfig:
+    @pytest.mark.parametrize(
+        ("overlay", "name"),
+        [
+            ({"uneven": {"n_chanels": 3}}, "n_chanels"),
+            ({"stats": {"n_resamples": "many"}}, "n_resamples"),
+        ],
+    )
+    def test_bad_config_stops_before_any_job(self, tmp_path, overlay, name):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(yaml.safe_dump(overlay))
+        work = tmp_path / "work"
+        work.mkdir()
+        res = snakemake(work, "--cores", "1", configfiles=(QUICK, bad))
+        out = res.stdout + res.stderr
+        assert res.returncode != 0
+        assert name in out
+        assert "rule " not in out and "Job stats" not in out
+        assert not (work / "results").exists()
+
+    def test_cross_field_check_stops_before_any_job(self, tmp_path):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(yaml.safe_dump({"robot": {"mass": [0.5, 0.5]}}))
+        res = snakemake(tmp_path, "-n", "--cores", "1", configfiles=(QUICK, bad))
+        assert res.returncode != 0
+        assert "robot.mass" in res.stdout + res.stderr
+
+    def test_quick_config_is_a_full_copy_at_ci_scale(self):
+        from shcsnake.config import load_config
+
+        full = yaml.safe_load(FULL.read_text())
+        quick = load_config(QUICK)
+        assert _keys(quick) == _keys(full)
+        assert quick["uneven"]["n_channels"] == 6
+        assert quick["uneven"]["shards"] == 2
+        assert quick["uneven"]["duration"] == 20
+        assert quick["open_water"]["duration"] == 10
+        assert quick["straight"]["duration"] == 10
+        assert quick["straight"]["width_step"] == 0.05
+        assert quick["straight"]["width_min"] == 0.20
+        assert quick["straight"]["width_max"] == 0.70
+        assert quick["learning"]["max_iterations"] == 5
+        assert quick["stats"]["n_resamples"] == 1000
+        # everything else is the paper's
+        for section in ("robot", "fluid", "motor", "sim", "shc", "contact"):
+            assert quick[section] == full[section]
+
+
+class TestLint:
+    def test_snakemake_lint_is_clean(self, tmp_path):
+        res = snakemake(tmp_path, "--lint", configfiles=(FULL,))
+        assert res.returncode == 0, res.stdout + res.stderr
+
+    def test_snakefmt_check_is_clean(self):
+        exe = shutil.which("snakefmt", path=str(BIN)) or shutil.which("snakefmt")
+        if exe is None:
+            pytest.skip("snakefmt not installed")
+        res = subprocess.run(
+            [exe, "--check", "Snakefile", "workflow/"],
+            cwd=REPO,
+            capture_output=True,
+            text=True,
+        )
+        assert res.returncode == 0, res.stderr
+
+    def test_every_report_item_has_a_caption(self):
+        report = REPO / "workflow" / "report"
+        for name in ["workflow", "table4", "table5", *FIGURES]:
+            text = (report / f"{name}.rst").read_text().strip()
+            assert text and "TODO" not in text, name
+
+
+# ------------------------------------------------- workflow mechanics, stubbed
+# A stand-in for the shcsnake CLI that writes every output the rules declare (its
+# content is the command line, so it is deterministic). It runs the whole DAG in
+# seconds, without the simulator, to test reruns, targets and the report.
+
+STUB = """#!{python}
+import sys
+from pathlib import Path
+
+cmd, args = sys.argv[1], sys.argv[2:]
+opt = dict(zip(args[::2], args[1::2]))
+line = " ".join(sys.argv[1:]) + "\\n"
+
+
+def write(path, text=line):
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(text)
+
+
+out = Path(args[args.index("--out") + 1])
+if cmd in ("channels", "aggregate"):
+    write(out)
+elif cmd == "experiment":
+    write(out)
+    write(opt.get("--series", args[args.index("--series") + 1]))
+elif cmd == "learn":
+    write(out / "iterations.parquet")
+    write(out / "weights.json", "{{}}")
+elif cmd == "stats":
+    for name in ("kruskal", "dunn", "bca"):
+        write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
+elif cmd == "tables":
+    for name in ("table4", "table5"):
+        for ext in ("csv", "md", "tex"):
+            write(out / f"{{name}}.{{ext}}", "a,b\\n1,2\\n")
+elif cmd == "figures":
+    write(out, "png")
+    write(out.with_suffix(".pdf"), "pdf")
+else:
+    sys.exit(2)
+"""
+
+RUNS_DEPENDANTS = {
+    "merge_uneven_shards",
+    "aggregate_runs",
+    "compute_stats",
+    "make_tables",
+    *(f"plot_{f}" for f in ("fig06", "fig09", "fig10")),
+    "plot_figS2",
+    "plot_figS3",
+}
+
+
+@pytest.fixture(scope="module")
+def stub_bin(tmp_path_factory) -> Path:
+    bin_dir = tmp_path_factory.mktemp("stub-bin")
+    exe = bin_dir / "shcsnake"
+    exe.write_text(STUB.format(python=sys.executable))
+    exe.chmod(0o755)
+    return bin_dir
+
+
+@pytest.fixture(scope="module")
+def stub_run(tmp_path_factory, stub_bin) -> Path:
+    """The quick workflow run once with the stub commands; tests copy it."""
+    work = tmp_path_factory.mktemp("stub-run")
+    res = snakemake(work, "--cores", "2", bin_dir=stub_bin)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return work
+
+
+def _planned(work: Path, bin_dir: Path, configfiles=(QUICK,)) -> set[str]:
+    res = snakemake(
+        work, "-n", "--cores", "2", configfiles=configfiles, bin_dir=bin_dir
+    )
+    assert res.returncode == 0, res.stderr
+    return set(job_counts(res.stdout)) - {"total", "all"}
+
+
+class TestMechanics:
+    def test_stub_run_then_delete_rebuilds_only_dependants(
+        self, stub_run, stub_bin, tmp_path
+    ):
+        work = _copy_run(stub_run, tmp_path / "w")
+        assert _planned(work, stub_bin) == set()
+        before = _mtimes(work)
+        (work / "results" / "uneven" / "shc_lu_T.parquet").unlink()
+        assert _planned(work, stub_bin) == RUNS_DEPENDANTS
+        assert snakemake(work, "--cores", "2", bin_dir=stub_bin).returncode == 0
+        after = _mtimes(work)
+        rebuilt = {p for p in before if after[p] != before[p]}
+        sims = [p for p in before if "/shard" in p or "/open_water/" in p]
+        assert sims and not rebuilt & set(sims)
+        assert "results/runs.parquet" in rebuilt
+        assert "results/figures/fig04.png" not in rebuilt
+
+    def test_stub_deleted_figure_is_the_only_job(self, stub_run, stub_bin, tmp_path):
+        work = _copy_run(stub_run, tmp_path / "w")
+        (work / "results" / "figures" / "fig09.png").unlink()
+        assert _planned(work, stub_bin) == {"plot_fig09"}
+
+    def test_stub_config_change_reruns_only_affected_rules(
+        self, stub_run, stub_bin, tmp_path
+    ):
+        work = _copy_run(stub_run, tmp_path / "w")
+        overlay = tmp_path / "ow.yaml"
+        overlay.write_text("open_water:\n  duration: 12.0\n")
+        planned = _planned(work, stub_bin, configfiles=(QUICK, overlay))
+        assert "simulate_open_water" in planned
+        assert planned.isdisjoint(SIMULATION_RULES - {"simulate_open_water"})
+        overlay.write_text("stats:\n  n_resamples: 500\n")
+        planned = _planned(work, stub_bin, configfiles=(QUICK, overlay))
+        assert "compute_stats" in planned and "plot_figS2" in planned
+        assert planned.isdisjoint(SIMULATION_RULES)
+        # the results of the original config are still up to date
+        assert _planned(work, stub_bin) == set()
+
+    def test_stub_report_is_built(self, stub_run, stub_bin):
+        (stub_run / "reports").mkdir(exist_ok=True)
+        res = snakemake(stub_run, "--report", "reports/report.html", bin_dir=stub_bin)
+        assert res.returncode == 0, res.stderr[-3000:]
+        html = (stub_run / "reports" / "report.html").read_text()
+        assert "Uneven channel performance" in html
+
+
+# ---------------------------------------------------------------- slow tests
+# These run the quick configuration for real (about a minute each on 2 cores).
+
+TABLE_GLOBS = ("results/tables/*.csv", "results/stats/*/*.csv")
+
+
+def _outputs(work: Path) -> dict[str, bytes]:
+    return {
+        p.relative_to(work).as_posix(): p.read_bytes()
+        for pattern in TABLE_GLOBS
+        for p in sorted(work.glob(pattern))
+    }
+
+
+def _mtimes(work: Path) -> dict[str, int]:
+    return {
+        p.relative_to(work).as_posix(): p.stat().st_mtime_ns
+        for p in (work / "results").rglob("*")
+        if p.is_file()
+    }
+
+
+def _run_quick(work: Path, cores: int = 2) -> subprocess.CompletedProcess:
+    res = snakemake(work, "--cores", str(cores), timeout=1800)
+    assert res.returncode == 0, res.stderr[-5000:]
+    return res
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory) -> Path:
+    """The quick workflow, run once with --cores 2."""
+    work = tmp_path_factory.mktemp("quick")
+    _run_quick(work)
+    return work
+
+
+def _copy_run(src: Path, dst: Path) -> Path:
+    shutil.copytree(src, dst, symlinks=True)  # copy2 keeps the mtimes
+    return dst
+
+
+@pytest.mark.slow
+def test_quick_workflow_runs_end_to_end(quick_run):
+    from shcsnake.aggregate import read_provenance, read_runs
+
+    res = snakemake(quick_run, "-n", "--cores", "2")
+    assert "Nothing to be done" in res.stdout + res.stderr
+    for t in ("table4", "table5"):
+        for ext in ("csv", "md", "tex"):
+            assert (quick_run / "results" / "tables" / f"{t}.{ext}").is_file()
+    for fig in FIGURES:
+        for ext in ("png", "pdf"):
+            assert (quick_run / "results" / "figures" / f"{fig}.{ext}").is_file()
+    runs = read_runs(quick_run / "results" / "runs.parquet")
+    assert set(runs["experiment"].astype(str)) == {"open_water", "straight", "uneven"}
+    assert (runs["experiment"] == "uneven").sum() == 5 * 6
+    prov = read_provenance(quick_run / "results" / "runs.parquet")
+    assert {"config_hash", "git_commit", "versions"} <= set(prov)
+
+
+@pytest.mark.slow
+def test_quick_workflow_matches_reference(quick_run):
+    reference = REPO / "reports" / "reference"
+    if not any(reference.rglob("*.csv")):
+        pytest.skip("no committed reference yet")
+    res = subprocess.run(
+        [str(BIN / "shcsnake"), "report-diff", str(reference), "results"],
+        cwd=quick_run,
+        capture_output=True,
+        text=True,
+    )
+    assert res.returncode == 0, res.stdout + res.stderr
+
+
+@pytest.mark.slow
+def test_report_is_built(quick_run, tmp_path):
+    work = _copy_run(quick_run, tmp_path / "w")
+    (work / "reports").mkdir()
+    res = snakemake(work, "--report", "reports/report.html")
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert (work / "reports" / "report.html").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_rerun_after_delete_rebuilds_only_dependants(quick_run, tmp_path):
+    work = _copy_run(quick_run, tmp_path / "w")
+    before = _mtimes(work)
+    (work / "results" / "uneven" / "shc_lu_T.parquet").unlink()
+    dry = snakemake(work, "-n", "--cores", "2")
+    planned = set(job_counts(dry.stdout)) - {"total", "all"}
+    assert planned.isdisjoint(SIMULATION_RULES), planned
+    assert job_counts(dry.stdout)["merge_uneven_shards"] == 1
+    _run_quick(work)
+    after = _mtimes(work)
+    rebuilt = {p for p in before if after.get(p) != before[p]}
+    assert "results/uneven/shc_lu_T.parquet" in after
+    assert "results/runs.parquet" in rebuilt
+    untouched = [
+        p
+        for p in before
+        if p.startswith(
+            ("results/open_water/", "results/straight/", "results/learning/")
+        )
+        or "/shard" in p
+        or p
+        in (
+            "results/channels/uneven.parquet",
+            "results/figures/fig04.png",
+            "results/figures/fig07.png",
+            "results/figures/figS1.png",
+        )
+    ]
+    assert untouched and not (set(untouched) & rebuilt), set(untouched) & rebuilt
+    assert _outputs(work) == _outputs(quick_run)
+
+
+@pytest.mark.slow
+def test_one_and_two_cores_give_identical_tables(quick_run, tmp_path):
+    work = tmp_path / "one"
+    work.mkdir()
+    _run_quick(work, cores=1)
+    assert _outputs(work) == _outputs(quick_run)
+    assert _outputs(work)
+
+
+@pytest.mark.slow
+def test_interrupted_run_resumes_to_identical_outputs(quick_run, tmp_path):
+    work = tmp_path / "w"
+    work.mkdir()
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "-s", str(SNAKEFILE)]
+    cmd += ["--directory", str(work), "--configfile", str(QUICK)]
+    proc = subprocess.Popen(
+        cmd,
+        cwd=REPO,
+        env=_env(),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and proc.poll() is None:
+        if list((work / "results").glob("uneven/*/shard*.parquet")):
+            break
+        time.sleep(0.2)
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGINT)  # the group of the process started here
+        try:
+            proc.wait(timeout=120)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    res = snakemake(work, "--cores", "2", "--rerun-incomplete", timeout=1800)
+    assert res.returncode == 0, res.stderr[-5000:]
+    assert _outputs(work) == _outputs(quick_run)

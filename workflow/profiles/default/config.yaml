@@ -1,0 +1,8 @@
+# Local profile: snakemake --profile workflow/profiles/default
+# (with the Snakefile at the repository root it is not picked up implicitly).
+cores: 2                 # this machine; raise on a bigger one (or pass --cores N)
+printshellcmds: true
+rerun-incomplete: true   # redo jobs an interrupted run left half-done
+keep-going: false        # stop at the first failing job
+latency-wait: 5          # s to wait for outputs to appear
+show-failed-logs: true

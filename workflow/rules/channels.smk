@@ -1,0 +1,24 @@
+# Stage 1: the seeded uneven channels (SPEC §4), one table of wall vertices.
+
+
+rule generate_channels:
+    input:
+        config=ancient(EFFECTIVE_CONFIG),
+    output:
+        channels=CHANNELS,
+    log:
+        "logs/channels/uneven.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    params:
+        n=lookup(dpath="uneven/n_channels", within=config),
+        seed=lookup(dpath="seed", within=config),
+        geometry=channel_geometry(),
+        version=VERSION,
+    shell:
+        "shcsnake channels --n {params.n} --seed {params.seed}"
+        " --config {input.config} --out {output.channels} > {log} 2>&1"

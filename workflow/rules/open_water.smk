@@ -1,0 +1,28 @@
+# Stage 2: obstacle-free swimming (paper §2.3.1), one job per controller.
+
+
+rule simulate_open_water:
+    input:
+        config=ancient(EFFECTIVE_CONFIG),
+        weights=get_weights,
+    output:
+        runs="results/open_water/{controller}.parquet",
+        series="results/open_water/{controller}_series.parquet",
+    log:
+        "logs/open_water/{controller}.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=2000,
+    params:
+        weights=get_weights_arg,
+        seed=lookup(dpath="seed", within=config),
+        physics=PHYSICS_HASH,
+        experiment=section_json("open_water"),
+        version=VERSION,
+    shell:
+        "shcsnake experiment open_water --controller {wildcards.controller}"
+        " --config {input.config} {params.weights}"
+        " --out {output.runs} --series {output.series} > {log} 2>&1"

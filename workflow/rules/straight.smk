@@ -1,0 +1,28 @@
+# Stage 4: straight channels of every width (paper §2.3.2), one job per controller.
+
+
+rule simulate_straight:
+    input:
+        config=ancient(EFFECTIVE_CONFIG),
+        weights=get_weights,
+    output:
+        runs="results/straight/{controller}.parquet",
+        series="results/straight/{controller}_series.parquet",
+    log:
+        "logs/straight/{controller}.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    params:
+        weights=get_weights_arg,
+        seed=lookup(dpath="seed", within=config),
+        physics=PHYSICS_HASH,
+        experiment=section_json("straight"),
+        version=VERSION,
+    shell:
+        "shcsnake experiment straight --controller {wildcards.controller}"
+        " --config {input.config} {params.weights}"
+        " --out {output.runs} --series {output.series} > {log} 2>&1"

@@ -1,0 +1,54 @@
+# Stage 5: the uneven channels (paper §2.3.3), one job per controller and shard of
+# channels, merged per controller.
+
+
+rule simulate_uneven_shard:
+    input:
+        config=ancient(EFFECTIVE_CONFIG),
+        channels=rules.generate_channels.output.channels,
+        weights=get_weights,
+    output:
+        runs="results/uneven/{controller}/shard{shard}.parquet",
+        series="results/uneven/{controller}/shard{shard}_series.parquet",
+    log:
+        "logs/uneven/{controller}/shard{shard}.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=120,
+        mem_mb=2000,
+    params:
+        weights=get_weights_arg,
+        n_shards=lookup(dpath="uneven/shards", within=config),
+        seed=lookup(dpath="seed", within=config),
+        physics=PHYSICS_HASH,
+        experiment=section_json("uneven"),
+        version=VERSION,
+    shell:
+        "shcsnake experiment uneven --controller {wildcards.controller}"
+        " --config {input.config} --channels {input.channels}"
+        " --shard {wildcards.shard} --n-shards {params.n_shards} {params.weights}"
+        " --out {output.runs} --series {output.series} > {log} 2>&1"
+
+
+rule merge_uneven_shards:
+    input:
+        config=ancient(EFFECTIVE_CONFIG),
+        shards=get_uneven_shards,
+    output:
+        runs="results/uneven/{controller}.parquet",
+    log:
+        "logs/uneven/{controller}.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        config_hash=CONFIG_HASH,
+        version=VERSION,
+    shell:
+        "shcsnake aggregate {input.shards} --config {input.config}"
+        " --out {output.runs} > {log} 2>&1"
