@@ -289,4 +289,5 @@ def get_final_output():
         + stats_files()
         + expand("results/tables/{t}.{ext}", t=TABLES, ext=TABLE_FORMATS)
         + expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=("png", "pdf"))
+        + ["results/fidelity.md", "results/fidelity.csv"]
     )

@@ -37,3 +37,34 @@ rule make_tables:
     shell:
         "shcsnake tables --runs {input.runs} --stats results/stats"
         " --out results/tables > {log} 2>&1"
+
+
+rule make_scorecard:
+    input:
+        runs=RUNS,
+        stats=stats_files(),
+        weights=WEIGHTS_FILE,
+        channels=CHANNELS,
+        config=ancient(EFFECTIVE_CONFIG),
+    output:
+        md=report(
+            "results/fidelity.md",
+            caption="../report/fidelity.rst",
+            category="Fidelity",
+            labels={"table": "Scorecard"},
+        ),
+        csv="results/fidelity.csv",
+    log:
+        "logs/tables/scorecard.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        version=VERSION,
+        config_hash=CONFIG_HASH,
+    shell:
+        "shcsnake scorecard --results results --config {input.config}"
+        " --out {output.md} > {log} 2>&1"
