@@ -300,6 +300,9 @@ elif cmd == "tables":
 elif cmd == "figures":
     write(out, "png")
     write(out.with_suffix(".pdf"), "pdf")
+elif cmd == "scorecard":
+    write(out)
+    write(out.with_suffix(".csv"))
 else:
     sys.exit(2)
 """
@@ -309,6 +312,7 @@ RUNS_DEPENDANTS = {
     "aggregate_runs",
     "compute_stats",
     "make_tables",
+    "make_scorecard",
     *(f"plot_{f}" for f in ("fig06", "fig09", "fig10")),
     "plot_figS2",
     "plot_figS3",
