@@ -235,7 +235,8 @@ def group_order(
     return tuple(present)
 
 
-STATS_KEY = 6  # spawn-key prefix of the bootstrap streams (see experiments.EXPERIMENT_IDS)
+# spawn-key prefix of the bootstrap streams (see experiments.EXPERIMENT_IDS)
+STATS_KEY = 6
 
 
 def group_rng(seed: int, k: int) -> np.random.Generator:

@@ -40,7 +40,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Simulate, analyse and plot the SHC snake-robot study "
         "(Frontiers in Electronics, 2025).",
     )
-    parser.add_argument("--version", action="version", version=f"shcsnake {__version__}")
+    parser.add_argument(
+        "--version", action="version", version=f"shcsnake {__version__}"
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         try:
