@@ -30,10 +30,12 @@ include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/stats.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/videos.smk"
 
 
 localrules:
     all,
+    videos,
     merge_uneven_shards,
     aggregate_runs,
 

@@ -4,6 +4,7 @@
 
 import json
 import os
+import shutil
 from pathlib import Path
 
 import yaml
@@ -70,7 +71,13 @@ UNEVEN_CONTROLLERS = config["uneven"]["controllers"]
 UNEVEN_SHARDS = list(range(config["uneven"]["shards"]))
 
 
+# Supplementary videos: MP4 through ffmpeg when it is installed, GIF otherwise.
+VIDEOS = ("open_water", "channel", "uneven")
+VIDEO_EXT = "mp4" if shutil.which("ffmpeg") else "gif"
+
+
 wildcard_constraints:
+    video="|".join(VIDEOS),
     controller="|".join(shcsnake.ALL_CONTROLLERS),
     shard=r"\d+",
     metric="|".join(STATS_METRICS),
