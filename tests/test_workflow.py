@@ -17,6 +17,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -463,6 +464,27 @@ def test_quick_workflow_matches_reference(quick_run):
         text=True,
     )
     assert res.returncode == 0, res.stdout + res.stderr
+
+
+FIGURE_TOLERANCE = 0.01  # mean absolute pixel difference, on a 0–1 scale
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "name", sorted(p.name for p in (REPO / "reports/reference/figures").glob("*.png"))
+)
+def test_quick_figures_match_reference_images(quick_run, name):
+    """Image regression: each quick-run figure is within tolerance of the committed one.
+
+    Update after an intended change: ``cp results/figures/*.png reports/reference/figures/``.
+    """
+    from matplotlib.image import imread
+
+    ref = imread(REPO / "reports" / "reference" / "figures" / name)
+    new = imread(quick_run / "results" / "figures" / name)
+    assert new.shape == ref.shape, f"{name}: size {new.shape} != reference {ref.shape}"
+    diff = float(np.abs(new[..., :3] - ref[..., :3]).mean())
+    assert diff <= FIGURE_TOLERANCE, f"{name}: mean pixel difference {diff:.4f}"
 
 
 @pytest.mark.slow

@@ -5,6 +5,7 @@
 import json
 import os
 import shutil
+import sys
 from pathlib import Path
 
 import yaml
@@ -19,6 +20,11 @@ try:
     validate_config(config)
 except ConfigError as exc:
     raise WorkflowError(str(exc)) from None
+
+
+# Rules call the shcsnake CLI through shell:. Put the interpreter's bin directory first
+# on PATH so `.venv/bin/snakemake ...` works without activating the environment.
+os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"]
 
 
 ##### constants #####
