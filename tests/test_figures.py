@@ -241,7 +241,7 @@ class TestStyle:
             "shc_lu",
             "x",
         ]
-        assert controller_label("shc_lu_T") == "Lateral undulation SHC (+T)"
+        assert controller_label("shc_lu_T") == "Lateral Undulation SHC (+T)"
 
     def test_save_figure_writes_png_and_pdf_deterministically(self, tmp_path):
         fig = plot_fig09(_runs())

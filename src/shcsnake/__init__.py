@@ -10,3 +10,14 @@ __version__ = "0.1.0"
 # The study's controllers, in the order used everywhere (tables, plots, categories).
 STUDY_CONTROLLERS = ("serpenoid", "serpenoid_T", "shc_lu", "shc_lu_T", "shc_learned_T")
 ALL_CONTROLLERS = STUDY_CONTROLLERS + ("shc_anguilliform", "shc_learned")
+
+# Display names, as in the paper's tables.
+CONTROLLER_LABELS = {
+    "serpenoid": "Serpenoid",
+    "serpenoid_T": "Serpenoid (+T)",
+    "shc_lu": "Lateral Undulation SHC",
+    "shc_lu_T": "Lateral Undulation SHC (+T)",
+    "shc_learned_T": "Learned SHC (+T)",
+    "shc_anguilliform": "Anguilliform SHC",
+    "shc_learned": "Learned SHC",
+}

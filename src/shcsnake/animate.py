@@ -30,6 +30,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from shcsnake import CONTROLLER_LABELS
+
 __all__ = [
     "DEFAULT_FPS",
     "VIDEOS",
@@ -71,15 +73,7 @@ VIDEOS: dict[str, VideoSpec] = {
     ),
 }
 
-_LABELS = {
-    "serpenoid": "Serpenoid",
-    "serpenoid_T": "Serpenoid (+T)",
-    "shc_lu": "Lateral undulation SHC",
-    "shc_lu_T": "Lateral undulation SHC (+T)",
-    "shc_learned_T": "Learned SHC (+T)",
-    "shc_anguilliform": "Anguilliform SHC",
-    "shc_learned": "Learned SHC",
-}
+_LABELS = CONTROLLER_LABELS
 
 
 @dataclass

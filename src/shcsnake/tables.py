@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shcsnake import ALL_CONTROLLERS, STUDY_CONTROLLERS
+from shcsnake import ALL_CONTROLLERS, CONTROLLER_LABELS, STUDY_CONTROLLERS
 from shcsnake.io import write_text_atomic
 
 __all__ = [
@@ -26,15 +26,7 @@ __all__ = [
     "write_table",
 ]
 
-LABELS = {
-    "serpenoid": "Serpenoid",
-    "serpenoid_T": "Serpenoid (+T)",
-    "shc_lu": "Lateral Undulation SHC",
-    "shc_lu_T": "Lateral Undulation SHC (+T)",
-    "shc_learned_T": "Learned SHC (+T)",
-    "shc_anguilliform": "Anguilliform SHC",
-    "shc_learned": "Learned SHC",
-}
+LABELS = CONTROLLER_LABELS
 
 # Table 4 of the paper: (average velocity m/s, overall COT, COT after t = 1 s)
 PAPER_TABLE4 = {

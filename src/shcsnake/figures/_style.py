@@ -26,6 +26,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from shcsnake import ALL_CONTROLLERS
+from shcsnake import CONTROLLER_LABELS as _PAPER_LABELS
 from shcsnake.io import atomic_path
 
 __all__ = [
@@ -36,6 +37,8 @@ __all__ = [
     "JOINT_LABELS",
     "KERNEL_NEGATIVE",
     "KERNEL_POSITIVE",
+    "N_KERNELS",
+    "plot_kernels",
     "PROGRESS_COLORS",
     "PROGRESS_ORDER",
     "controller_color",
@@ -56,15 +59,7 @@ __all__ = [
 #: The study's controllers in the order used in every table and plot.
 CONTROLLERS: tuple[str, ...] = tuple(ALL_CONTROLLERS)
 
-CONTROLLER_LABELS: dict[str, str] = {
-    "serpenoid": "Serpenoid",
-    "serpenoid_T": "Serpenoid (+T)",
-    "shc_lu": "Lateral undulation SHC",
-    "shc_lu_T": "Lateral undulation SHC (+T)",
-    "shc_learned_T": "Learned SHC (+T)",
-    "shc_anguilliform": "Anguilliform SHC",
-    "shc_learned": "Learned SHC",
-}
+CONTROLLER_LABELS: dict[str, str] = dict(_PAPER_LABELS)
 
 #: Two-line labels for crowded categorical axes (Fig. 10B–D).
 CONTROLLER_SHORT_LABELS: dict[str, str] = {
@@ -279,6 +274,32 @@ def draw_walls(
     ax.fill_between(x, hi, hi + depth, color="0.8", lw=0, zorder=1)
     ax.plot(x, lo, color=color, lw=0.8, zorder=2)
     ax.plot(x, hi, color=color, lw=0.8, zorder=2)
+
+
+N_KERNELS = 18
+
+
+def plot_kernels(
+    ax: Axes, frame: pd.DataFrame, kernels: Iterable[int], lw: float
+) -> None:
+    """Kernel activity x_k over time: positive cycle (1–9) cyan, negative (10–18) magenta."""
+    drawn = {True: False, False: False}
+    for k in kernels:
+        col = f"x_{k}"
+        if col not in frame.columns:
+            continue
+        positive = k <= N_KERNELS // 2
+        label = None
+        if not drawn[positive]:
+            label = "positive kernels" if positive else "negative kernels"
+            drawn[positive] = True
+        ax.plot(
+            frame["t"],
+            frame[col],
+            lw=lw,
+            label=label,
+            color=KERNEL_POSITIVE if positive else KERNEL_NEGATIVE,
+        )
 
 
 def require_columns(df: pd.DataFrame, columns: Iterable[str], what: str) -> None:

@@ -17,13 +17,13 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from shcsnake.figures._style import (
-    KERNEL_NEGATIVE,
-    KERNEL_POSITIVE,
+    N_KERNELS,
     controller_color,
     controller_label,
     controllers_present,
     new_figure,
     panel_label,
+    plot_kernels,
     require_columns,
     style_context,
 )
@@ -32,7 +32,6 @@ from shcsnake.learn import weight_amplitude, weight_phase_offsets_deg
 __all__ = ["plot_fig06"]
 
 N_JOINTS = 5
-N_KERNELS = 18
 _MARKERS = {
     "serpenoid": "s",
     "shc_lu": "o",
@@ -127,24 +126,7 @@ def plot_fig06(
             kernels = [k + 1 for k in range(row.size) if row[k] != 0]
         else:
             kernels = list(range(1, N_KERNELS + 1))
-        half = N_KERNELS // 2
-        drawn = {True: False, False: False}
-        for k in kernels:
-            col = f"x_{k}"
-            if col not in s0.columns:
-                continue
-            positive = k <= half
-            lab = None
-            if not drawn[positive]:
-                lab = "positive kernels" if positive else "negative kernels"
-                drawn[positive] = True
-            ax_ak.plot(
-                s0["t"],
-                s0[col],
-                lw=0.9,
-                label=lab,
-                color=KERNEL_POSITIVE if positive else KERNEL_NEGATIVE,
-            )
+        plot_kernels(ax_ak, s0, kernels, lw=0.9)
         ax_ak.set_ylabel("Kernel activity $x$")
         ax_ak.set_ylim(-0.05, 1.45)
         ax_ak.set_yticks([0.0, 0.5, 1.0])

@@ -18,8 +18,6 @@ from matplotlib.figure import Figure
 
 from shcsnake.figures._style import (
     JOINT_LABELS,
-    KERNEL_NEGATIVE,
-    KERNEL_POSITIVE,
     controller_color,
     controller_label,
     controller_linestyle,
@@ -29,6 +27,7 @@ from shcsnake.figures._style import (
     joint_colors,
     new_figure,
     panel_label,
+    plot_kernels,
     require_columns,
     shade_contact,
     style_context,
@@ -39,7 +38,6 @@ __all__ = ["plot_fig08"]
 
 N_LINKS = 6
 N_JOINTS = 5
-N_KERNELS = 18
 
 
 def _nearest_rows(s: pd.DataFrame, times: Sequence[float]) -> list[pd.Series]:
@@ -206,24 +204,7 @@ def plot_fig08(
         win = s_c[(s_c["t"] >= t_window[0]) & (s_c["t"] <= t_window[1])]
         ref = of(reference_controller) if reference_controller else s_c.iloc[:0]
         ref = ref[(ref["t"] >= t_window[0]) & (ref["t"] <= t_window[1])]
-        half = N_KERNELS // 2
-        drawn = {True: False, False: False}
-        for k in kernels:
-            col = f"x_{k}"
-            if col not in win.columns:
-                continue
-            positive = k <= half
-            lab = None
-            if not drawn[positive]:
-                lab = "positive kernels" if positive else "negative kernels"
-                drawn[positive] = True
-            ax_ck.plot(
-                win["t"],
-                win[col],
-                lw=0.8,
-                label=lab,
-                color=KERNEL_POSITIVE if positive else KERNEL_NEGATIVE,
-            )
+        plot_kernels(ax_ck, win, kernels, lw=0.8)
         ax_ck.set_ylim(-0.05, 1.45)
         ax_ck.set_yticks([0.0, 0.5, 1.0])
         ax_ck.set_ylabel("Kernel activity $x$")
