@@ -79,10 +79,21 @@ class TestShcDynamics:
         assert p1 / p2 == pytest.approx(1.0 + k_t, rel=0.01)
 
     def test_shc_step_clips_to_floor_and_ceiling(self):
-        x = np.array([0.5, 1e-6, 2.0])
-        rho = np.zeros((3, 3))
-        shc.shc_step(x, rho, 0.0, 1.0, 1e-3, np.zeros(3), 4e-4, 1.0, np.zeros(3))
-        assert np.allclose(x, [0.5, 4e-4, 1.0])
+        x = np.array([0.5, 1e-6, 2.0, 0.3])
+        rho = np.zeros((4, 4))
+        shc.shc_step(x, rho, 0.0, 1.0, 1e-3, np.zeros(4), 4e-4, 1.0, np.zeros(4))
+        assert np.allclose(x, [0.5, 4e-4, 1.0, 0.3])
+
+    def test_shc_step_matches_full_matrix_product(self, cfg, rng):
+        h = cfg["shc"]
+        rho = shc.inhibition_matrix(9, h["alpha"], h["beta"], h["nu"])
+        x = rng.uniform(0.001, 1.0, 18)
+        noise = rng.normal(0, 1e-6, 18)
+        expected = np.clip(
+            x + x * 1.3 * (h["alpha"] - x @ rho) * 1e-3 + noise, 4e-4, 1.0
+        )
+        shc.shc_step(x, rho, h["alpha"], 1.3, 1e-3, noise, 4e-4, 1.0, np.zeros(18))
+        assert np.allclose(x, expected, rtol=1e-14, atol=1e-15)
 
     def test_shc_forcing_normalises_by_total_activity(self):
         x = np.array([1.0, 1.0, 2.0])

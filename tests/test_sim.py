@@ -96,3 +96,5 @@ class TestRunMechanics:
             simulate(cfg, "shc_lu", -1.0)
         with pytest.raises(SimulationError, match="weights"):
             simulate(cfg, "shc_lu", 1.0, weights=np.ones((4, 4)))
+        with pytest.raises(SimulationError, match="block-diagonal"):
+            simulate(cfg, "shc_lu", 1.0, rho=np.ones((18, 18)))

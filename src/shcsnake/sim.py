@@ -552,6 +552,11 @@ def simulate(
             raise SimulationError(
                 f"rho must be {N_KERNELS}x{N_KERNELS}, got {rho.shape}"
             )
+        half = N_KERNELS // 2
+        if np.any(rho[:half, half:]) or np.any(rho[half:, :half]):
+            raise SimulationError(
+                "rho must be block-diagonal (Eq. 10: two independent cycles)"
+            )
         x0 = np.clip(np.asarray(h["x0"], dtype=float), h["x_min"], h["x_max"])
         rng = np.random.default_rng(
             np.random.SeedSequence(cfg["seed"], spawn_key=seed_key)

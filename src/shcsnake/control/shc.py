@@ -81,14 +81,18 @@ def anguilliform_scale(n_links: int) -> NDArray[np.float64]:
 def shc_step(x, rho, alpha, rate, dt_over_tau, noise, x_min, x_max, tmp):
     """One Euler–Maruyama step of Eq. (18), in place. ``noise`` = η√dt 𝒩(0,1) per kernel.
 
-    rate = 1 + k_T z_T. ``tmp`` (K,) is scratch for xρ.
+    rate = 1 + k_T z_T. ``tmp`` (K,) is scratch for xρ. ρ is block-diagonal (Eq. 10):
+    only its two K/2 × K/2 diagonal blocks are read.
     """
     k = x.size
-    for j in range(k):
-        acc = 0.0
-        for i in range(k):
-            acc += x[i] * rho[i, j]
-        tmp[j] = acc
+    half = k // 2
+    for b in range(2):
+        lo = b * half
+        for j in range(lo, lo + half):
+            acc = 0.0
+            for i in range(lo, lo + half):
+                acc += x[i] * rho[i, j]
+            tmp[j] = acc
     for j in range(k):
         xn = x[j] + x[j] * rate * (alpha - tmp[j]) * dt_over_tau + noise[j]
         if xn < x_min:
