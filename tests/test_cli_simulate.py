@@ -92,3 +92,27 @@ def test_console_entry_point_help():
         [sys.executable, "-m", "shcsnake.cli", "--help"], capture_output=True, text=True
     )
     assert out.returncode == 0 and "simulate" in out.stdout
+
+
+def test_simulate_uneven_channel_from_file(capsys, tmp_path):
+    path = tmp_path / "channels.parquet"
+    assert main(["channels", "--n", "3", "--seed", "11", "--out", str(path)]) == 0
+    capsys.readouterr()
+    rc = main(["simulate", "--controller", "shc_lu_T", "--duration", "20",
+               "--environment", f"uneven:{path}#2"])  # fmt: skip
+    assert rc == 0
+    d = _json(capsys)
+    assert d["environment"] == f"uneven:{path}#2"
+    assert d["status"] in ("ok", "excluded")
+    assert d["progress"] in ("continual", "intermittent", "ceased")
+
+
+def test_simulate_uneven_missing_channel_exits_2(capsys, tmp_path):
+    path = tmp_path / "channels.parquet"
+    main(["channels", "--n", "1", "--seed", "11", "--out", str(path)])
+    capsys.readouterr()
+    assert main(["simulate", "--controller", "shc_lu", "--duration", "1",
+                 "--environment", f"uneven:{path}#7"]) == 2  # fmt: skip
+    assert "7" in capsys.readouterr().err
+    assert main(["simulate", "--controller", "shc_lu", "--duration", "1",
+                 "--environment", f"uneven:{tmp_path}/nope.parquet#0"]) == 2  # fmt: skip
