@@ -24,7 +24,12 @@ except ConfigError as exc:
 
 # Rules call the shcsnake CLI through shell:. Put the interpreter's bin directory first
 # on PATH so `.venv/bin/snakemake ...` works without activating the environment.
-os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"]
+envvars:
+    "PATH",
+
+
+_PATH = os.environ["PATH"]
+os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), _PATH])
 
 
 ##### constants #####
