@@ -18,10 +18,8 @@ follows the robot. Output is written atomically: MP4 through matplotlib's
 
 from __future__ import annotations
 
-import os
 import shutil
 import sys
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from shcsnake import CONTROLLER_LABELS
+from shcsnake.io import atomic_path
 
 __all__ = [
     "DEFAULT_FPS",
@@ -288,25 +287,16 @@ def render(
             )
 
     out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(
-        prefix=f".{out.stem}.", suffix=out.suffix, dir=out.parent
-    )
-    os.close(fd)
     w = FFMpegWriter(fps=fps) if writer == "ffmpeg" else PillowWriter(fps=fps)
-    try:
-        with w.saving(fig, tmp, dpi):
+
+    def render_to(tmp: Path) -> None:
+        with w.saving(fig, str(tmp), dpi):
             for f in tqdm(range(n_frames), desc="frames", unit="frame", file=sys.stderr,
                           disable=not progress):  # fmt: skip
                 draw(f)
                 w.grab_frame()
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; honour the umask
-        os.replace(tmp, out)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+
+    atomic_path(out, render_to, suffix=out.suffix)
     return out
 
 

@@ -25,11 +25,17 @@ __all__ = [
 ]
 
 
-def atomic_path(path: str | Path, writer: Callable[[Path], None]) -> Path:
-    """Call ``writer(tmp)`` on a temporary path in the target's directory, then move it."""
+def atomic_path(
+    path: str | Path, writer: Callable[[Path], None], suffix: str = ".tmp"
+) -> Path:
+    """Call ``writer(tmp)`` on a temporary path in the target's directory, then move it.
+
+    ``suffix`` is the temporary file's extension, for writers that infer the format from
+    it (e.g. matplotlib's animation writers). The result gets the usual umask mode.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
     os.close(fd)
     umask = os.umask(0)
     os.umask(umask)

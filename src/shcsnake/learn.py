@@ -31,9 +31,7 @@ import copy
 import json
 import math
 import multiprocessing
-import os
 import sys
-import tempfile
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -45,6 +43,8 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
+
+from shcsnake.io import atomic_path
 
 __all__ = [
     "COT_PENALTY",
@@ -512,16 +512,7 @@ def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
 
 
 def _atomic_write_bytes(path: Path, write: Callable[[str], None]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+    atomic_path(path, lambda tmp: write(str(tmp)))
 
 
 def _write_iterations(

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 import warnings
 from collections.abc import Hashable, Sequence
 from dataclasses import asdict, dataclass
@@ -36,6 +35,8 @@ import scikit_posthocs as sp
 from numpy.typing import ArrayLike
 from scipy import special, stats
 from statsmodels.stats.power import FTestAnovaPower
+
+from shcsnake.io import write_text_atomic
 
 __all__ = [
     "BCaResult",
@@ -868,16 +869,7 @@ def anova_sample_size(
 # --------------------------------------------------------------------------- files
 def _write_csv_atomic(frame: pd.DataFrame, path: Path) -> None:
     """Write ``frame`` to ``path`` via a temporary file in the same directory."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            frame.to_csv(fh, index=False)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_text_atomic(path, frame.to_csv(index=False, lineterminator="\n"))
 
 
 def run_stats(

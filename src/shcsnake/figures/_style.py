@@ -14,7 +14,6 @@ and without tactile sensing share a hue (lighter without, darker with).
 from __future__ import annotations
 
 import contextlib
-import os
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -309,13 +308,6 @@ def require_columns(df: pd.DataFrame, columns: Iterable[str], what: str) -> None
         raise ValueError(f"{what} lacks column(s) {', '.join(missing)}")
 
 
-def _umask_mode() -> int:
-    """0o666 minus the process umask: the mode an ordinary ``open`` would give."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
 def _png_writer(fig: Figure, dpi: float | None) -> Any:
     def write(tmp: Path) -> None:
         fig.savefig(
@@ -324,7 +316,6 @@ def _png_writer(fig: Figure, dpi: float | None) -> Any:
             dpi=dpi if dpi is not None else _RC["savefig.dpi"],
             metadata={"Software": None},
         )
-        os.chmod(tmp, _umask_mode())  # mkstemp creates 0600 files
 
     return write
 
@@ -336,7 +327,6 @@ def _pdf_writer(fig: Figure) -> Any:
             format="pdf",
             metadata={"CreationDate": None, "ModDate": None, "Producer": None},
         )
-        os.chmod(tmp, _umask_mode())
 
     return write
 
