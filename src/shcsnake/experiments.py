@@ -143,7 +143,9 @@ def seed_key(env: Environment, controller: str) -> tuple[int, int, int]:
     )
 
 
-def _uneven_summary(cfg: dict[str, Any], run: Run) -> dict[str, Any]:
+def _uneven_summary(
+    cfg: dict[str, Any], run: Run, channel_end: float
+) -> dict[str, Any]:
     """t_start, exclusion and progress for an uneven-channel run (SPEC §5)."""
     from shcsnake.progress import progress_category
 
@@ -154,7 +156,6 @@ def _uneven_summary(cfg: dict[str, Any], run: Run) -> dict[str, Any]:
         return out
     t = s["t"].to_numpy()
     inside = s["x_tail"].to_numpy() > u["lead_in_length"]
-    channel_end = float(np.max(run.meta.get("wall_x_end", np.inf)))
     if not inside.any():
         out.update(status="excluded", reason="never entered the uneven section")
         return out
@@ -202,8 +203,7 @@ def run_environment(
         record=True,
     )
     if env.experiment == "uneven":
-        run.meta["wall_x_end"] = float(env.walls.x[-1])
-        extra = _uneven_summary(cfg, run)
+        extra = _uneven_summary(cfg, run, float(env.walls.x[-1]))
         run.summary.update(extra)
         run.status = run.summary["status"]
     if not record:

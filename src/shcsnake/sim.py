@@ -91,32 +91,25 @@ def series_columns(n_links: int = 6) -> list[str]:
 
 
 @numba.njit(cache=True)
+def _put(rec, r, c, values):
+    """Write ``values`` into row r of ``rec`` from column c; return the next column."""
+    for i in range(values.size):
+        rec[r, c + i] = values[i]
+    return c + values.size
+
+
+@numba.njit(cache=True)
 def _record(rec, r, t, q, phi, ref, u, x, f, z_t, power, energy, xc, cs, l, theta_n):
     n = theta_n
-    nj = n - 1
-    c = 0
-    rec[r, c] = t
+    rec[r, 0] = t
     rec[r, 1] = q[n]
     rec[r, 2] = q[n + 1]
-    c = 3
-    for i in range(n):
-        rec[r, c + i] = q[i]
-    c += n
-    for i in range(nj):
-        rec[r, c + i] = phi[i]
-    c += nj
-    for i in range(nj):
-        rec[r, c + i] = ref[i]
-    c += nj
-    for i in range(nj):
-        rec[r, c + i] = u[i]
-    c += nj
-    for k in range(x.size):
-        rec[r, c + k] = x[k]
-    c += x.size
-    for i in range(nj):
-        rec[r, c + i] = f[i]
-    c += nj
+    c = _put(rec, r, 3, q[:n])
+    c = _put(rec, r, c, phi)
+    c = _put(rec, r, c, ref)
+    c = _put(rec, r, c, u)
+    c = _put(rec, r, c, x)
+    c = _put(rec, r, c, f)
     rec[r, c] = z_t
     rec[r, c + 1] = power
     rec[r, c + 2] = energy

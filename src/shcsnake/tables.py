@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shcsnake import ALL_CONTROLLERS, CONTROLLER_LABELS, STUDY_CONTROLLERS
+from shcsnake import CONTROLLER_LABELS, STUDY_CONTROLLERS
 from shcsnake.io import write_text_atomic
 
 __all__ = [
@@ -169,7 +169,3 @@ def write_table(
         write_text_atomic(out / f"{name}.md", format_markdown(df, title)),
         write_text_atomic(out / f"{name}.tex", format_latex(df, title)),
     ]
-
-
-def controller_order(values: Any) -> list[str]:
-    return [c for c in ALL_CONTROLLERS if c in set(map(str, values))]

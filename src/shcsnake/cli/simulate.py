@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 from shcsnake import ALL_CONTROLLERS
 from shcsnake.cli import UsageError
@@ -44,7 +45,6 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from shcsnake.experiments import (
-        EXPERIMENT_IDS,
         parse_environment,
         run_environment,
         run_row,
@@ -65,8 +65,7 @@ def run(args: argparse.Namespace) -> int:
     except (ValueError, KeyError, FileNotFoundError) as exc:
         raise UsageError(str(exc)) from None
     if env.experiment == "open_water":  # a single run gets its own seed identity
-        env = type(env)(**{**env.__dict__, "experiment": "single"})
-    assert "single" in EXPERIMENT_IDS
+        env = dataclasses.replace(env, experiment="single")
     try:
         result = run_environment(cfg, args.controller, env, args.duration)
     except (SimulationError, FileNotFoundError) as exc:

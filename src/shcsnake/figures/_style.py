@@ -37,6 +37,7 @@ __all__ = [
     "KERNEL_NEGATIVE",
     "KERNEL_POSITIVE",
     "N_KERNELS",
+    "plot_joint_angles",
     "plot_kernels",
     "PROGRESS_COLORS",
     "PROGRESS_ORDER",
@@ -298,6 +299,20 @@ def plot_kernels(
             lw=lw,
             label=label,
             color=KERNEL_POSITIVE if positive else KERNEL_NEGATIVE,
+        )
+
+
+def plot_joint_angles(
+    ax: Axes, frame: pd.DataFrame, lw: float, n_joints: int = 5
+) -> None:
+    """φ_1 … φ_n over time in degrees, one colour per joint (tail light, head dark)."""
+    for i, col in enumerate(joint_colors(n_joints)):
+        ax.plot(
+            frame["t"],
+            np.degrees(frame[f"phi_{i + 1}"]),
+            color=col,
+            lw=lw,
+            label=JOINT_LABELS[i],
         )
 
 

@@ -15,13 +15,12 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from shcsnake.figures._style import (
-    JOINT_LABELS,
     controller_color,
     controller_label,
     controllers_present,
-    joint_colors,
     new_figure,
     panel_label,
+    plot_joint_angles,
     require_columns,
     style_context,
 )
@@ -70,14 +69,7 @@ def cot_vs_t_start(
 
 def _joints_panel(ax, s: pd.DataFrame, t_max: float, title: str) -> None:
     s = s[s["t"] <= t_max + 1e-9]
-    for i, col in enumerate(joint_colors(N_JOINTS)):
-        ax.plot(
-            s["t"],
-            np.degrees(s[f"phi_{i + 1}"]),
-            color=col,
-            lw=1.0,
-            label=JOINT_LABELS[i],
-        )
+    plot_joint_angles(ax, s, lw=1.0, n_joints=N_JOINTS)
     ax.plot(
         s["t"],
         np.degrees(s[f"phi_ref_{N_JOINTS}"]),

@@ -17,16 +17,15 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from shcsnake.figures._style import (
-    JOINT_LABELS,
     controller_color,
     controller_label,
     controller_linestyle,
     controllers_present,
     draw_robot,
     draw_walls,
-    joint_colors,
     new_figure,
     panel_label,
+    plot_joint_angles,
     plot_kernels,
     require_columns,
     shade_contact,
@@ -240,14 +239,7 @@ def plot_fig08(
         ax_cf.tick_params(labelbottom=False)
 
         # --- D: joint trajectories
-        for i, colr in enumerate(joint_colors(N_JOINTS)):
-            ax_d.plot(
-                win["t"],
-                np.degrees(win[f"phi_{i + 1}"]),
-                color=colr,
-                lw=0.9,
-                label=JOINT_LABELS[i],
-            )
+        plot_joint_angles(ax_d, win, lw=0.9, n_joints=N_JOINTS)
         if not ref.empty:
             ax_d.plot(
                 ref["t"],
