@@ -19,7 +19,7 @@ import numpy as np
 
 from shcsnake.channels import straight_channel, uneven_channel
 from shcsnake.config import load_config
-from shcsnake.contact import contact_forces, contact_forces_numpy, contact_params
+from shcsnake.contact import contact_forces, contact_forces_numpy, pack
 
 
 @numba.njit
@@ -73,7 +73,7 @@ def main(argv=None) -> None:
     cfg = load_config()
     hl = np.asarray(cfg["robot"]["half_length"], dtype=np.float64)
     e1 = float(cfg["robot"]["e1"])
-    p = contact_params(cfg["contact"])
+    p = pack(cfg["contact"])
     rng = np.random.default_rng(0)
     n = hl.size
     uneven = uneven_channel(0, cfg["seed"], cfg["uneven"])

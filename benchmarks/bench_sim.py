@@ -67,6 +67,7 @@ def main() -> None:
         open_environment,
         run_environment,
         straight_environment,
+        learned_weights,
         uneven_environment,
     )
 
@@ -88,11 +89,14 @@ def main() -> None:
     )
     for name, env in envs.items():
         for c in controllers:
-            run_environment(cfg, c, env, 0.1, record=False)  # warm-up (JIT)
+            w = learned_weights(cfg, c)
+            run_environment(cfg, c, env, 0.1, weights=w, record=False)  # warm-up
             result = {}
 
-            def once(c=c, env=env, result=result):
-                result["run"] = run_environment(cfg, c, env, duration, record=False)
+            def once(c=c, env=env, result=result, w=w):
+                result["run"] = run_environment(
+                    cfg, c, env, duration, weights=w, record=False
+                )
 
             secs = _time(once, repeats)
             frac = result["run"].summary["contact_fraction"]

@@ -9,18 +9,18 @@ import pytest
 
 from shcsnake.channels import Walls, straight_channel, uneven_channel
 from shcsnake.contact import (
-    PARAM_NAMES,
+    ContactParams,
     contact_forces,
     contact_forces_numpy,
-    contact_params,
     friction_eq23,
     friction_eq23_numpy,
     link_contact_forces,
     link_outline,
+    pack,
 )
 
 K, C, MU_S, MU_K, V0, V1, DX = 3e4, 500.0, 0.8, 0.6, 1e-3, 2e-3, 0.01
-P = np.array([K, C, MU_S, MU_K, V0, V1, DX])
+P = ContactParams(K, C, MU_S, MU_K, V0, V1, DX, 0.0)
 L = 0.09  # link half-length (m)
 E1 = 0.09  # half-width (m)
 D = 1e-3  # penetration (m)
@@ -63,12 +63,13 @@ class TestFrictionEq23:
         ],
     )
     def test_friction_eq23_regimes(self, vt, expected):
-        assert friction_eq23(vt, 0.8, 0.6, V0, V1) == pytest.approx(expected, abs=1e-15)
+        got = friction_eq23(vt, 0.8, 0.6, V0, V1, 1.0 / V0, 1.0 / (V1 - V0))
+        assert got == pytest.approx(expected, abs=1e-15)
 
     def test_friction_eq23_numpy_matches_kernel(self, rng):
         v = rng.uniform(0, 4e-3, 200)
         ref = friction_eq23_numpy(v, 0.8, 0.6, V0, V1)
-        got = [friction_eq23(x, 0.8, 0.6, V0, V1) for x in v]
+        got = [friction_eq23(x, 0.8, 0.6, V0, V1, 1 / V0, 1 / (V1 - V0)) for x in v]
         np.testing.assert_allclose(got, ref, rtol=1e-14, atol=1e-16)
 
 
@@ -249,8 +250,7 @@ class TestContactForces:
 
     def test_contact_forces_dx_segment_barely_changes_total(self):
         walls = straight_channel(2 * HALF)
-        fine = P.copy()
-        fine[6] = 0.005
+        fine = P._replace(dx_segment=0.005)
         _, fy1, _, n1 = _call(walls, 0.0, _pressed_flat())
         _, fy2, _, n2 = _call(walls, 0.0, _pressed_flat(), params=fine)
         assert (n1, n2) == (19, 37)
@@ -291,8 +291,7 @@ class TestContactForcesAgainstNumpy:
                 np.array([-0.2, -0.1, -0.25, -0.2]),
                 np.array([0.2, 0.25, 0.1, 0.2]),
             )
-        p = P.copy()
-        p[6] = dx_segment
+        p = P._replace(dx_segment=dx_segment)
         e1 = float(cfg["robot"]["e1"])
         total = 0
         for _ in range(25):
@@ -347,16 +346,47 @@ class TestLinkContactForces:
         with pytest.raises(ValueError, match="yc must have shape"):
             link_contact_forces(z, np.zeros(3), z, z, z, z, z, E1, None, P)
         with pytest.raises(ValueError, match="v0 < v1"):
-            link_contact_forces(z, z, z, z, z, z, z, E1, None, P[[0, 1, 2, 3, 5, 4, 6]])
+            link_contact_forces(z, z, z, z, z, z, z, E1, None, P._replace(v0=V1, v1=V0))
 
 
 class TestContactParams:
-    def test_contact_params_order_from_config(self, cfg):
-        p = contact_params(cfg["contact"])
-        assert p.dtype == np.float64 and p.shape == (7,)
-        for k, name in enumerate(PARAM_NAMES):
-            assert p[k] == cfg["contact"][name]
+    def test_pack_reads_every_field_from_config(self, cfg):
+        p = pack(cfg["contact"])
+        for name in ContactParams._fields[:-1]:
+            assert getattr(p, name) == cfg["contact"][name]
+        assert p.force_factor == 0.0  # "spacing": force per unit length (SPEC §4)
 
-    def test_contact_params_missing_key(self):
+    def test_pack_missing_key(self):
         with pytest.raises(ValueError, match="dx_segment"):
-            contact_params({k: 1.0 for k in PARAM_NAMES[:-1]})
+            pack({k: 1.0 for k in ContactParams._fields[:-2]})
+
+    @pytest.mark.parametrize("bad", [-0.01, "per-point"])
+    def test_pack_rejects_bad_force_factor(self, cfg, bad):
+        with pytest.raises(ValueError, match="force_factor|numbers"):
+            pack({**cfg["contact"], "force_factor": bad})
+
+
+class TestForceFactorReading:
+    """§2.3.2 "points spaced dx_segment = 0.001 m" with F_N = (...)·dx_segment, Table 3
+    dx_segment 0.01 m: the factor 0.01 at spacing 0.001 makes walls 10× stiffer."""
+
+    def test_literal_factor_is_ten_times_the_per_length_force(self):
+        walls = straight_channel(2 * HALF)
+        spacing = P._replace(dx_segment=0.001)
+        literal = spacing._replace(force_factor=0.01)
+        _, fy1, _, n1 = _call(walls, 0.0, _pressed_flat(), params=spacing)
+        _, fy2, _, n2 = _call(walls, 0.0, _pressed_flat(), params=literal)
+        assert n1 == n2 == 181  # the same points touch, 1 mm apart
+        assert fy2[0] / fy1[0] == pytest.approx(10.0, rel=1e-12)
+
+    def test_factor_matches_numpy_twin(self):
+        walls = straight_channel(2 * HALF)
+        p = P._replace(dx_segment=0.001, force_factor=0.01)
+        fx, fy, tau, n = _call(walls, 0.0, _pressed_flat(), params=p)
+        z = np.zeros(1)
+        ref = contact_forces_numpy(
+            z, np.array([_pressed_flat()]), z, z, z, z, np.array([L]), E1,
+            walls.x, walls.y_lower, walls.y_upper, p,
+        )  # fmt: skip
+        assert ref[3] == n
+        assert np.allclose(ref[1], fy, rtol=1e-12)

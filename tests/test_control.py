@@ -1,12 +1,22 @@
-"""Controllers: SHC matrices and dynamics, serpenoid reference and amplitude admittance."""
+"""Controllers: SHC matrices and dynamics, serpenoid reference and amplitude admittance,
+the steering law, the PD motors, every kernel against its NumPy twin, and the family
+registry (a toy family added with one module and one registration)."""
 
 from __future__ import annotations
+
+import copy
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from shcsnake import control
+from shcsnake.control import motor, shc, steering
 from shcsnake.control import serpenoid as serp
-from shcsnake.control import shc
 
 
 class TestInhibitionMatrix:
@@ -47,17 +57,24 @@ class TestWeightMatrix:
         assert np.allclose(g, [5 / 7, 4 / 7, 3 / 7, 2 / 7, 1 / 7])
         assert g[-1] == pytest.approx(0.14, abs=0.005)  # "g5 = 14 %" (§3.1.2)
 
+    def test_learned_controller_needs_explicit_weights(self, cfg):
+        spec = cfg["controllers"]["shc_learned_T"]
+        with pytest.raises(ValueError, match="learned controller needs its weights"):
+            shc.controller_lambda(cfg, spec)
+        lam = np.full((5, 4), 2.0)
+        assert np.array_equal(shc.controller_lambda(cfg, spec, lam), lam)
+
 
 def _shc_period(rate, cfg, t_end=30.0, dt=1e-3):
     h = cfg["shc"]
     rho = shc.inhibition_matrix(9, h["alpha"], h["beta"], h["nu"])
     x = np.clip(np.array(h["x0"], float), h["x_min"], 1.0)
     tmp = np.zeros(18)
-    zero = np.zeros(18)
+    rng = np.random.default_rng(0)
     n = int(t_end / dt)
     win = np.empty(n, int)
     for k in range(n):
-        shc.shc_step(x, rho, h["alpha"], rate, dt, zero, h["x_min"], 1.0, tmp)
+        shc.shc_step(x, rho, h["alpha"], rate, dt, 0.0, rng, h["x_min"], 1.0, tmp)
         win[k] = np.argmax(x[:9])
     change = np.flatnonzero(np.diff(win) != 0) + 1
     order = win[change]
@@ -80,20 +97,37 @@ class TestShcDynamics:
 
     def test_shc_step_clips_to_floor_and_ceiling(self):
         x = np.array([0.5, 1e-6, 2.0, 0.3])
-        rho = np.zeros((4, 4))
-        shc.shc_step(x, rho, 0.0, 1.0, 1e-3, np.zeros(4), 4e-4, 1.0, np.zeros(4))
+        rng = np.random.default_rng(0)
+        shc.shc_step(
+            x, np.zeros((4, 4)), 0.0, 1.0, 1e-3, 0.0, rng, 4e-4, 1.0, np.zeros(4)
+        )
         assert np.allclose(x, [0.5, 4e-4, 1.0, 0.3])
 
-    def test_shc_step_matches_full_matrix_product(self, cfg, rng):
+    def test_shc_step_matches_full_matrix_product_with_the_same_draws(self, cfg, rng):
         h = cfg["shc"]
         rho = shc.inhibition_matrix(9, h["alpha"], h["beta"], h["nu"])
         x = rng.uniform(0.001, 1.0, 18)
-        noise = rng.normal(0, 1e-6, 18)
-        expected = np.clip(
-            x + x * 1.3 * (h["alpha"] - x @ rho) * 1e-3 + noise, 4e-4, 1.0
-        )
-        shc.shc_step(x, rho, h["alpha"], 1.3, 1e-3, noise, 4e-4, 1.0, np.zeros(18))
+        noise = 1e-6 * np.random.default_rng(7).standard_normal(18)
+        expected = shc.shc_step_numpy(x, rho, h["alpha"], 1.3, 1e-3, noise, 4e-4, 1.0)
+        shc.shc_step(
+            x, rho, h["alpha"], 1.3, 1e-3, 1e-6, np.random.default_rng(7), 4e-4, 1.0,
+            np.zeros(18),
+        )  # fmt: skip
         assert np.allclose(x, expected, rtol=1e-14, atol=1e-15)
+
+    def test_shc_noise_is_drawn_in_the_order_of_a_steps_by_kernels_array(self):
+        # the in-loop draws reproduce rng.standard_normal((n_steps, K)) row by row
+        x = np.full(18, 0.5)
+        rho = np.zeros((18, 18))
+        tmp = np.zeros(18)
+        rng = np.random.default_rng(11)
+        got = []
+        for _ in range(3):
+            before = x.copy()
+            shc.shc_step(x, rho, 0.0, 1.0, 1e-3, 1e-3, rng, -10.0, 10.0, tmp)
+            got.append((x - before) / 1e-3)
+        expected = np.random.default_rng(11).standard_normal((3, 18))
+        assert np.allclose(got, expected, rtol=1e-9)
 
     def test_shc_forcing_normalises_by_total_activity(self):
         x = np.array([1.0, 1.0, 2.0])
@@ -103,34 +137,193 @@ class TestShcDynamics:
         assert f[0] == pytest.approx((4 + 2) / 4 + 0.25)
 
 
+def _serpenoid(cfg, tactile=False):
+    return serp.pack(cfg, {"tactile": tactile})
+
+
 class TestSerpenoid:
-    def test_serpenoid_reference_and_exact_derivative(self):
-        ref, ref_d = np.zeros(5), np.zeros(5)
-        a, w, d = np.pi / 6, 5 * np.pi / 9, 2 * np.pi / 9
-        serp.serpenoid_reference(0.0, a, 0.0, w, d, 0.0, 0.0, ref, ref_d)
+    def test_serpenoid_reference_and_exact_derivative(self, cfg):
+        p = _serpenoid(cfg)._replace(k_p0=0.3, k_i0=0.0)
+        st = steering.init_state()
+        a, d = p.alpha_ref, p.delta_h
+
+        def at(t, alpha, alpha_d, e, e_d):
+            s = serp.State(np.array([alpha]), np.array([alpha_d]))
+            ref, ref_d = np.zeros(5), np.zeros(5)
+            serp.reference(p, s, st, np.array([e, e_d, 0.0]), t, ref, ref_d)
+            return ref, ref_d
+
+        ref, _ = at(0.0, a, 0.0, 0.0, 0.0)
         assert np.allclose(ref, a * np.sin(d * np.arange(5)))  # φ*(0) ≠ 0: no ramp-in
-        h = 1e-6
-        r1, r2, dummy = np.zeros(5), np.zeros(5), np.zeros(5)
-        serp.serpenoid_reference(
-            1.3 - h, a - 0.2 * h, 0.2, w, d, 0.1 - 0.3 * h, 0.3, r1, dummy
-        )
-        serp.serpenoid_reference(
-            1.3 + h, a + 0.2 * h, 0.2, w, d, 0.1 + 0.3 * h, 0.3, r2, dummy
-        )
-        serp.serpenoid_reference(1.3, a, 0.2, w, d, 0.1, 0.3, ref, ref_d)
+        h = 1e-6  # α̇ = 0.2 and ė = 1 (so φ̇0 = 0.3): the derivative includes both
+        r1, _ = at(1.3 - h, a - 0.2 * h, 0.2, 0.1 - h, 1.0)
+        r2, _ = at(1.3 + h, a + 0.2 * h, 0.2, 0.1 + h, 1.0)
+        _, ref_d = at(1.3, a, 0.2, 0.1, 1.0)
         assert np.allclose((r2 - r1) / (2 * h), ref_d, atol=1e-6)
 
+    def test_pi_steering_uses_integral_and_error_with_plus_signs(self, cfg):
+        p = _serpenoid(cfg)
+        st = steering.init_state()
+        st.integral[0] = 0.5
+        s = serp.init_state(p, 5)
+        ref, ref_d = np.zeros(5), np.zeros(5)
+        serp.reference(p, s, st, np.array([0.2, 0.0, 0.0]), 0.0, ref, ref_d)
+        phi0 = p.k_i0 * 0.5 + p.k_p0 * 0.2  # Eq. (4), both terms + (SPEC §3)
+        assert ref[0] == pytest.approx(phi0)
+
     def test_amplitude_admittance_settles_at_alpha_ref_minus_kt_over_kalpha(self, cfg):
-        t = cfg["serpenoid"]["tactile"]
-        a0 = cfg["serpenoid"]["alpha_h"]
-        state = np.array([a0, 0.0])
+        p = _serpenoid(cfg, tactile=True)
+        s = serp.init_state(p, 5)
+        rng = np.random.default_rng(0)
+        z = np.zeros(5)
         for _ in range(20000):
-            serp.amplitude_step(
-                state, a0, t["c_alpha"], t["k_alpha"], t["k_T"], 1.0, 1e-3
-            )
-        assert state[0] == pytest.approx(a0 - t["k_T"] / t["k_alpha"], rel=1e-6)
+            serp.advance(p, s, 1.0, 1e-3, z, z, rng)
+        assert s.alpha[0] == pytest.approx(p.alpha_ref - p.k_T / p.k_alpha, rel=1e-6)
         for _ in range(20000):
-            serp.amplitude_step(
-                state, a0, t["c_alpha"], t["k_alpha"], t["k_T"], 0.0, 1e-3
-            )
-        assert state[0] == pytest.approx(a0, rel=1e-6)
+            serp.advance(p, s, 0.0, 1e-3, z, z, rng)
+        assert s.alpha[0] == pytest.approx(p.alpha_ref, rel=1e-6)
+
+
+class TestSteering:
+    def test_heading_error_derivatives_are_backward_differences(self):
+        p = steering.SteeringParams(True, 0.36)
+        s = steering.init_state()
+        theta, thetad = np.full(6, 0.1), np.full(6, 0.5)
+        err = np.zeros(3)
+        ys = [0.01, 0.02, 0.04]
+        psi_ref = [-np.arctan(y / 0.36) for y in ys]
+        for y in ys:
+            steering.heading_error(p, s, theta, thetad, y, 1e-3, err)
+        assert err[0] == pytest.approx(psi_ref[2] - 0.1)  # Eq. (3) minus Eq. (2)
+        d1 = (psi_ref[2] - psi_ref[1]) / 1e-3
+        d0 = (psi_ref[1] - psi_ref[0]) / 1e-3
+        assert err[1] == pytest.approx(d1 - 0.5)  # ψ̇ = mean θ̇
+        assert err[2] == pytest.approx((d1 - d0) / 1e-3)  # ψ̈ = 0 so far
+
+    def test_heading_error_subtracts_psi_dd_of_the_previous_solve(self):
+        # the ψ̈ term of z = [ψ, ψ̇, ψ̈] (Eq. 12): deleting it changes ë by ψ̈
+        p = steering.SteeringParams(True, 0.36)
+        s = steering.init_state()
+        qdd = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.0, 0.0])
+        steering.advance(s, np.zeros(3), qdd, 6, 1e-3)
+        assert s.psi_dd[0] == pytest.approx(3.5)  # mean θ̈, not the CM rows
+        err = np.zeros(3)
+        steering.heading_error(p, s, np.zeros(6), np.zeros(6), 0.0, 1e-3, err)
+        assert err[2] == pytest.approx(-3.5)
+
+    def test_steering_off_gives_zero_error_and_keeps_state(self):
+        p = steering.SteeringParams(False, 0.36)
+        s = steering.init_state()
+        err = np.ones(3)
+        steering.heading_error(p, s, np.ones(6), np.ones(6), 0.3, 1e-3, err)
+        assert np.all(err == 0) and s.steps[0] == 0
+
+    def test_integral_accumulates_error(self):
+        s = steering.init_state()
+        for _ in range(10):
+            steering.advance(s, np.array([0.2, 0, 0]), np.zeros(8), 6, 1e-3)
+        assert s.integral[0] == pytest.approx(2e-3)
+
+
+class TestMotor:
+    def test_pd_torques_eq5_and_power(self, rng):
+        p = motor.MotorParams(50.0, 0.5)
+        theta, thetad = rng.normal(size=6), rng.normal(size=6)
+        ref, ref_d = rng.normal(size=5), rng.normal(size=5)
+        phi, phid, u, power = (np.zeros(5) for _ in range(4))
+        total = motor.pd_torques(p, theta, thetad, ref, ref_d, phi, phid, u, power)
+        e_phi, e_phid, e_u = motor.pd_torques_numpy(p, theta, thetad, ref, ref_d)
+        assert np.allclose(phi, theta[1:] - theta[:-1])  # φ_i = θ_{i+1} − θ_i
+        assert np.allclose(u, 50 * (ref - phi) + 0.5 * (ref_d - phid))
+        assert np.allclose([phid, u], [e_phid, e_u], rtol=1e-14)
+        assert total == pytest.approx(np.sum(np.abs(u * phid)))
+        assert np.allclose(power, np.abs(u * phid))
+
+
+def _family_params(cfg, controller):
+    spec = cfg["controllers"][controller]
+    kw = {"weights": np.full((5, 4), 4.0)} if "learned" in controller else {}
+    return control.FAMILIES[spec["family"]].pack(cfg, spec, **kw)
+
+
+@pytest.mark.parametrize("controller", ["serpenoid_T", "shc_lu_T", "shc_anguilliform"])
+class TestFamilyKernelsMatchTwins:
+    """reference, then advance, over random states: compiled kernel vs NumPy twin."""
+
+    def test_reference_and_advance_match_twins(self, cfg, rng, controller):
+        p = _family_params(cfg, controller)
+        s1 = control.init_state(p, 5)
+        for field in s1:
+            field[:] = rng.uniform(0.01, 0.5, field.shape)
+        s2 = copy.deepcopy(s1)
+        st = steering.init_state()
+        st.integral[0] = 0.05
+        err = rng.normal(0, 0.1, 3)
+        ref1, refd1 = rng.normal(size=5), rng.normal(size=5)
+        ref2, refd2 = ref1.copy(), refd1.copy()
+        module = control.family_of(p)
+        module.reference(p, s1, st, err, 0.7, ref1, refd1)
+        control.twin(p, "reference")(p, s2, st, err, 0.7, ref2, refd2)
+        module.advance(p, s1, 1.0, 1e-3, ref1, refd1, np.random.default_rng(3))
+        control.twin(p, "advance")(
+            p, s2, 1.0, 1e-3, ref2, refd2, np.random.default_rng(3)
+        )
+        names = list(s1._fields) + ["ref", "ref_d"]
+        got, expected = list(s1) + [ref1, refd1], list(s2) + [ref2, refd2]
+        for name, a, b in zip(names, got, expected, strict=True):
+            if name != "tmp":  # the compiled kernel's scratch
+                assert np.allclose(a, b, rtol=1e-12, atol=1e-15), name
+
+
+TOY_RUN = """
+import copy, json, sys
+import numpy as np
+import toy_family
+from shcsnake import control
+from shcsnake.config import load_config
+from shcsnake.sim import simulate
+
+control.register("toy", toy_family)  # the one registration
+cfg = copy.deepcopy(load_config())
+cfg["controllers"]["toy"] = {"family": "toy", "tactile": False, "amplitude": 0.3,
+                             "omega": 2.0}
+run = simulate(cfg, "toy", 8.0, steering=False)
+print(json.dumps({"status": run.status, "f_1": sorted(set(run.series["f_1"])),
+                  **{k: run.summary[k] for k in ("joint_phase_offset_deg",
+                                                 "joint_amplitude_deg")}}))
+"""
+
+
+class TestRegistry:
+    def test_toy_family_needs_one_module_and_one_registration(self, tmp_path):
+        # in a fresh process with its own numba cache: the loop specialised for the
+        # toy type must not enter the project's cache index (other processes could
+        # not unpickle it without tests/ on their path)
+        env = {
+            **os.environ,
+            "NUMBA_CACHE_DIR": str(tmp_path),
+            "PYTHONPATH": os.pathsep.join(
+                [str(Path(__file__).parent), os.environ.get("PYTHONPATH", "")]
+            ),
+        }
+        out = subprocess.run(
+            [sys.executable, "-c", TOY_RUN], env=env, capture_output=True, text=True,
+            check=True,
+        )  # fmt: skip
+        s = json.loads(out.stdout.strip().splitlines()[-1])
+        assert s["status"] == "ok"
+        # a standing wave: the joints move in phase, with the commanded amplitude
+        assert np.all(np.abs(s["joint_phase_offset_deg"]) < 10)  # serpenoid: 40°
+        assert np.allclose(s["joint_amplitude_deg"], np.degrees(0.3), rtol=0.15)
+        assert s["f_1"] == [1.0]  # its own observe() is what the recorder logs
+
+    def test_register_rejects_incomplete_module(self):
+        class Incomplete:
+            Params = tuple
+
+        with pytest.raises(TypeError, match="lacks"):
+            control.register("broken", Incomplete)
+
+    def test_unknown_params_type_is_not_a_family(self):
+        with pytest.raises(TypeError, match="not a registered family"):
+            control.family_of((1.0, 2.0))

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import make_body
 
 from shcsnake.config import load_config
 from shcsnake.dynamics import (
-    generalised_acceleration,
+    accelerations,
     generalised_acceleration_numpy,
     link_states,
 )
@@ -61,19 +62,8 @@ class TestKinematics:
         assert off[-1] - off[0] == pytest.approx(0.09 * 8 + 0.09 + 0.11)
 
 
-def _scratch(n):
-    return np.zeros((n + 2, n + 2)), np.zeros(n + 2), np.zeros((n, n)), np.zeros(n + 2)
-
-
 def _qdd(theta, thetad, kl, mass, mu, jt, fx, fy, tau, u):
-    n = theta.size
-    cs = np.vstack([np.cos(theta), np.sin(theta)])
-    v = kl.T @ np.diag(mass) @ kl
-    mm, rhs, h, out = _scratch(n)
-    generalised_acceleration(
-        cs, thetad, kl, v, mass, mu, jt, fx, fy, tau, u, mm, rhs, h, out
-    )
-    return out
+    return accelerations(make_body(kl, mass, mu, jt), theta, thetad, fx, fy, tau, u)
 
 
 class TestGeneralisedAcceleration:
@@ -129,10 +119,9 @@ def _free_motion(cfg, q0, qd0, steps, dt=1e-3, added_mass=False):
     fc = coefficients(robot.half_length, robot.e1, robot.e2)
     mu = fc.mu_n if added_mass else np.zeros(n)
     jt = robot.inertia + fc.lambda1
-    v = kl.T @ np.diag(robot.mass) @ kl
+    body = make_body(kl, robot.mass, mu, jt)
     q, qd = q0.copy(), qd0.copy()
     z = np.zeros(n)
-    mm, rhs, h, qdd = _scratch(n)
     cs = np.zeros((2, n))
     xc, yc, vx, vy = (np.zeros(n) for _ in range(4))
     mom, en, ang = [], [], []
@@ -150,23 +139,7 @@ def _free_motion(cfg, q0, qd0, steps, dt=1e-3, added_mass=False):
             0.5 * np.sum(robot.mass * (vx**2 + vy**2) + mu * vn**2 + jt * qd[:n] ** 2)
         )
         ang.append(np.sum(robot.mass * (xc * vy - yc * vx) + jt * qd[:n]))
-        generalised_acceleration(
-            cs,
-            qd[:n],
-            kl,
-            v,
-            robot.mass,
-            mu,
-            jt,
-            z,
-            z,
-            z,
-            np.zeros(n - 1),
-            mm,
-            rhs,
-            h,
-            qdd,
-        )
+        qdd = accelerations(body, q[:n], qd[:n], z, z, z, np.zeros(n - 1))
         qd += dt * qdd
         q += dt * qd
     return np.array(mom), np.array(en), np.array(ang)
@@ -202,11 +175,10 @@ class TestDragDecay:
         n = robot.n
         fc = coefficients_from_config(cfg)
         kl = robot.kl
-        v = kl.T @ np.diag(robot.mass) @ kl
+        body = make_body(kl, robot.mass, fc.mu_n, robot.inertia + fc.lambda1)
         q = np.zeros(n + 2)
         qd = np.zeros(n + 2)
         qd[n + direction] = v0
-        mm, rhs, h, qdd = _scratch(n)
         cs = np.zeros((2, n))
         xc, yc, vx, vy, fx, fy, tau = (np.zeros(n) for _ in range(7))
         for _ in range(int(round(t_end / dt))):
@@ -214,13 +186,8 @@ class TestDragDecay:
             link_states(
                 cs, qd[:n], q[n], q[n + 1], qd[n], qd[n + 1], kl, xc, yc, vx, vy
             )
-            drag_forces(
-                cs, vx, vy, qd[:n], fc.c_t, fc.c_n, fc.lambda2, fc.lambda3, fx, fy, tau
-            )
-            generalised_acceleration(
-                cs, qd[:n], kl, v, robot.mass, fc.mu_n, robot.inertia + fc.lambda1,
-                fx, fy, tau, np.zeros(n - 1), mm, rhs, h, qdd,
-            )  # fmt: skip
+            drag_forces(cs, vx, vy, qd[:n], fc, fx, fy, tau)
+            qdd = accelerations(body, q[:n], qd[:n], fx, fy, tau, np.zeros(n - 1))
             qd += dt * qdd
             q += dt * qd
         return qd[n + direction], q[:n]

@@ -5,9 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from shcsnake.channels import straight_channel
 from shcsnake.config import load_config
 from shcsnake.control import shc
-from shcsnake.sim import SimulationError, series_columns, simulate
+from shcsnake.sim import (
+    SimulationError,
+    _run,
+    pack_run,
+    run_numpy,
+    series_columns,
+    simulate,
+)
 
 
 @pytest.fixture(scope="module")
@@ -98,3 +106,42 @@ class TestRunMechanics:
             simulate(cfg, "shc_lu", 1.0, weights=np.ones((4, 4)))
         with pytest.raises(SimulationError, match="block-diagonal"):
             simulate(cfg, "shc_lu", 1.0, rho=np.ones((18, 18)))
+        with pytest.raises(SimulationError, match="learned controller needs"):
+            simulate(cfg, "shc_learned_T", 1.0)
+
+    def test_run_too_long_to_record_is_refused_before_allocating(self, cfg):
+        with pytest.raises(SimulationError, match="GiB"):
+            simulate(cfg, "shc_lu", 1e6)
+
+    def test_joint_energies_add_up_to_the_recorded_energy(self, cfg):
+        run = simulate(cfg, "shc_lu", 3.0)
+        total = run.series["energy"].iloc[-1]
+        assert sum(run.summary["joint_energy"]) == pytest.approx(total, rel=1e-12)
+        assert all(e > 0 for e in run.summary["joint_energy"])
+
+
+# ---- the whole step: compiled loop vs its NumPy twin ---------------------------------
+
+_TWIN_CASES = {
+    # environment: (walls, start): the narrow channel is touched from the first step
+    "open water": (None, (0.0, 0.0)),
+    "contact": (straight_channel(0.20), (0.0, 0.015)),
+}
+
+
+@pytest.mark.parametrize("case", list(_TWIN_CASES))
+@pytest.mark.parametrize("controller", ["serpenoid_T", "shc_lu_T", "shc_learned_T"])
+def test_compiled_loop_matches_numpy_twin_step_by_step(cfg, controller, case):
+    walls, start = _TWIN_CASES[case]
+    c = load_config(overrides=["sim.decimation=1"])
+    weights = np.full((5, 4), 4.0) if "learned" in controller else None
+    packed = pack_run(c, controller, 0.3, walls=walls, start=start, weights=weights)
+    n_rec = packed.sim.n_steps + 1
+    rec = np.full((n_rec, len(series_columns())), np.nan)
+    status, _, contact_steps, r, _ = _run(*packed, np.random.default_rng(5), rec)
+    ref = run_numpy(packed, np.random.default_rng(5))
+    assert status == 0 and r == n_rec == ref.shape[0]
+    if case == "contact":
+        assert contact_steps > 100  # the walls were pressed for much of the run
+    scale = np.maximum(np.abs(ref).max(axis=0), 1e-3)
+    assert np.all(np.abs(rec - ref) <= 1e-10 * scale), np.max(np.abs(rec - ref) / scale)

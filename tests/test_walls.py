@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import make_body
 
 from shcsnake.channels import generate_uneven_channels, straight_channel
-from shcsnake.contact import contact_forces
-from shcsnake.dynamics import generalised_acceleration, link_states
+from shcsnake.contact import contact_forces, pack
+from shcsnake.dynamics import accelerations, link_states
 from shcsnake.experiments import run_environment, uneven_environment
 from shcsnake.fluid import coefficients
 from shcsnake.robot import Robot, link_centres
-from shcsnake.sim import contact_params, simulate
+from shcsnake.sim import simulate
 
 
 def _drop_onto_wall(cfg, vy0, t_end=0.6, dt=1e-3, added_mass=True):
@@ -19,19 +20,13 @@ def _drop_onto_wall(cfg, vy0, t_end=0.6, dt=1e-3, added_mass=True):
     robot = Robot.from_config(cfg)
     n = robot.n
     kl = robot.kl
-    v = kl.T @ np.diag(robot.mass) @ kl
     mu = coefficients(robot.half_length, robot.e1, robot.e2).mu_n * added_mass
     jt = robot.inertia
+    body = make_body(kl, robot.mass, mu, jt)
     walls = straight_channel(0.4)
-    cpar = contact_params(cfg)
+    cpar = pack(cfg["contact"])
     q, qd = np.zeros(n + 2), np.zeros(n + 2)
     qd[n + 1] = vy0
-    mm, rhs, h, qdd = (
-        np.zeros((n + 2, n + 2)),
-        np.zeros(n + 2),
-        np.zeros((n, n)),
-        np.zeros(n + 2),
-    )
     cs = np.zeros((2, n))
     xc, yc, vx, vy, fx, fy, tau = (np.zeros(n) for _ in range(7))
     zero_u = np.zeros(n - 1)
@@ -49,9 +44,7 @@ def _drop_onto_wall(cfg, vy0, t_end=0.6, dt=1e-3, added_mass=True):
         )  # fmt: skip
         touched.append(count > 0)
         min_y.append(yc.min())
-        generalised_acceleration(
-            cs, qd[:n], kl, v, robot.mass, mu, jt, fx, fy, tau, zero_u, mm, rhs, h, qdd
-        )
+        qdd = accelerations(body, q[:n], qd[:n], fx, fy, tau, zero_u)
         qd += dt * qdd
         q += dt * qd
     return np.array(min_y), np.array(energy), np.array(touched), qd[n + 1]

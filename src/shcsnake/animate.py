@@ -107,6 +107,7 @@ def simulate_panels(
     from tqdm import tqdm
 
     from shcsnake.experiments import (
+        learned_weights,
         open_environment,
         run_environment,
         straight_environment,
@@ -139,7 +140,7 @@ def simulate_panels(
     for c in tqdm(
         names, desc="simulate", unit="run", file=sys.stderr, disable=not progress
     ):
-        run = run_environment(cfg, c, env, duration)
+        run = run_environment(cfg, c, env, duration, weights=learned_weights(cfg, c))
         label = _LABELS.get(c, c)
         if run.status == "diverged":
             label += " [diverged]"

@@ -6,7 +6,7 @@ with long axis t_i = (cos θ_i, sin θ_i). Its outline is sampled every ``dx_seg
 (r = p − r_c) that lies inside an obstacle (y < y_lower(x) or y > y_upper(x)) feels
 
 * the normal force F_N = max(0, k_wall d_N + c_wall v_N) · Δs along the inward wall
-  normal n. Here d_N > 0 is the penetration along the nearest wall segment's normal
+  normal n (Δs: see *Force factor* below). Here d_N > 0 is the penetration along the nearest wall segment's normal
   and v_N = −v_p · n is the penetration rate (positive moving deeper).
 * the friction of Eq. (23) along the segment tangent t, *opposing* the tangential
   velocity v_T = v_p · t (SPEC §4). With F_S = μ_s F_N and F_C = μ_k F_N,
@@ -25,6 +25,13 @@ Point sampling
     dx_segment = 0.01 m) every spacing equals dx_segment, so Δs = dx_segment exactly
     as in §2.3.2. The Δs add up to the perimeter, so the force per unit length of
     outline does not depend on dx_segment (SPEC §4).
+Force factor (a reading, SPEC §10)
+    §2.3.2 writes "points spaced dx_segment = 0.001 m apart" and "F_N = (k_wall·d_N +
+    c_wall·v_N)·dx_segment", while Table 3 gives "dx_segment 0.01 m". With
+    ``force_factor = "spacing"`` (SPEC's default) the factor is each point's Δs, i.e.
+    a force per unit length of outline. With a number the factor is that length for
+    every point whatever the spacing: ``dx_segment = 0.001`` with ``force_factor =
+    0.01`` reads the text and Table 3 literally (walls 10× stiffer per length).
 Nearest segment
     The candidates are the segment under the point (found by bisection on the wall x,
     or by one step from the previous point's segment) and its two neighbours. Past
@@ -59,23 +66,21 @@ import math
 from collections.abc import Mapping
 from typing import Any, NamedTuple
 
-import numba
 import numpy as np
 
+from shcsnake._jit import kernel
+
 __all__ = [
-    "PARAM_NAMES",
     "ContactForces",
+    "ContactParams",
     "contact_forces",
     "contact_forces_numpy",
-    "contact_params",
     "friction_eq23",
     "friction_eq23_numpy",
     "link_contact_forces",
     "link_outline",
+    "pack",
 ]
-
-#: Order of the ``params`` array of :func:`contact_forces`.
-PARAM_NAMES = ("k_wall", "c_wall", "mu_s", "mu_k", "v0", "v1", "dx_segment")
 
 _PAD = 1e-9  # m, widens the bounding box against rounding
 
@@ -89,49 +94,74 @@ class ContactForces(NamedTuple):
     n_contact: int
 
 
-def contact_params(contact: Mapping[str, Any]) -> np.ndarray:
-    """The kernel's ``params`` array from ``config["contact"]`` (order: PARAM_NAMES)."""
+class ContactParams(NamedTuple):
+    """Wall contact (§2.3.2, Eq. 23, Table 3); built by :func:`pack`."""
+
+    k_wall: float  # N/m (per unit length of outline under the "spacing" factor)
+    c_wall: float  # N s/m
+    mu_s: float  # static friction coefficient
+    mu_k: float  # kinetic friction coefficient
+    v0: float  # m/s, speed of maximum static friction
+    v1: float  # m/s, speed from which friction is kinetic only
+    dx_segment: float  # m, spacing of the outline points
+    force_factor: float  # m, the factor in F_N; 0 means each point's Δs ("spacing")
+
+
+def pack(contact: Mapping[str, Any]) -> ContactParams:
+    """:class:`ContactParams` from ``config["contact"]``, validated.
+
+    ``force_factor`` is ``"spacing"`` (or absent: SPEC's force per unit length) or a
+    length in m (see the module docstring).
+    """
     try:
-        p = np.array([float(contact[k]) for k in PARAM_NAMES], dtype=np.float64)
+        values = {k: contact[k] for k in ContactParams._fields if k != "force_factor"}
     except KeyError as exc:
         raise ValueError(f"contact config lacks key {exc.args[0]!r}") from None
+    factor = contact.get("force_factor", "spacing")
+    values["force_factor"] = 0.0 if factor == "spacing" else factor
+    try:
+        p = ContactParams(**{k: float(v) for k, v in values.items()})
+    except (TypeError, ValueError):
+        raise ValueError(f"contact parameters must be numbers, got {values}") from None
     _validate_params(p)
     return p
 
 
-def _validate_params(p: np.ndarray) -> None:
-    if p.shape != (len(PARAM_NAMES),):
-        raise ValueError(f"params must have shape ({len(PARAM_NAMES)},), got {p.shape}")
-    k, c, mus, muk, v0, v1, dxs = p
-    if not np.isfinite(p).all():
-        raise ValueError(f"params must be finite, got {p}")
-    if k < 0 or c < 0 or mus < 0 or muk < 0:
-        raise ValueError(f"k_wall, c_wall, mu_s, mu_k must be >= 0, got {p[:4]}")
-    if not (0 < v0 < v1):
-        raise ValueError(f"need 0 < v0 < v1, got v0={v0}, v1={v1}")
-    if not dxs > 0:
-        raise ValueError(f"dx_segment must be positive, got {dxs}")
+def _validate_params(p: ContactParams) -> None:
+    if not np.isfinite(np.array(p)).all():
+        raise ValueError(f"contact parameters must be finite, got {p}")
+    if p.k_wall < 0 or p.c_wall < 0 or p.mu_s < 0 or p.mu_k < 0:
+        raise ValueError(f"k_wall, c_wall, mu_s, mu_k must be >= 0, got {p}")
+    if not (0 < p.v0 < p.v1):
+        raise ValueError(f"need 0 < v0 < v1, got v0={p.v0}, v1={p.v1}")
+    if not p.dx_segment > 0:
+        raise ValueError(f"dx_segment must be positive, got {p.dx_segment}")
+    if p.force_factor < 0:
+        raise ValueError(
+            f"force_factor must be 'spacing' or >= 0, got {p.force_factor}"
+        )
 
 
 # --------------------------------------------------------------------------- kernel
 
 
-@numba.njit(cache=True)
-def friction_eq23(vt_abs, f_s, f_c, v0, v1):
+@kernel
+def friction_eq23(vt_abs, f_s, f_c, v0, v1, inv_v0, inv_dv):
     """Magnitude of the friction force of Eq. (23) at tangential speed ``vt_abs``.
 
     Linear ramp to the stiction force ``f_s`` at ``v0``, linear blend to the Coulomb
-    force ``f_c`` at ``v1``, then constant (Marques et al. 2016). The direction
-    opposes the tangential velocity (SPEC §4) and is applied by the caller.
+    force ``f_c`` at ``v1``, then constant (Marques et al. 2016). ``inv_v0`` = 1/v0 and
+    ``inv_dv`` = 1/(v1 − v0) are hoisted by the caller. The direction opposes the
+    tangential velocity (SPEC §4) and is applied by the caller.
     """
     if vt_abs <= v0:
-        return vt_abs / v0 * f_s
+        return vt_abs * inv_v0 * f_s
     if vt_abs < v1:
-        return f_s - (vt_abs - v0) / (v1 - v0) * (f_s - f_c)
+        return f_s - (vt_abs - v0) * inv_dv * (f_s - f_c)
     return f_c
 
 
-@numba.njit(cache=True)
+@kernel
 def _n_intervals(side, dx):
     """Number of equal intervals of length <= dx on a side (tolerant to rounding)."""
     r = side / dx
@@ -139,7 +169,7 @@ def _n_intervals(side, dx):
     return max(n, 1)
 
 
-@numba.njit(cache=True)
+@kernel
 def _bisect(wx, x, lo, hi):
     """Largest k in [lo, hi) with wx[k] <= x, given wx[lo] <= x < wx[hi].
 
@@ -155,7 +185,7 @@ def _bisect(wx, x, lo, hi):
     return lo
 
 
-@numba.njit(cache=True)
+@kernel
 def _locate(wx, x, k, k0, k1):
     """Segment under x, known to lie in [k0, k1]: a neighbour of the previous
     segment k when x has just crossed one vertex (the usual case along an outline
@@ -170,7 +200,7 @@ def _locate(wx, x, k, k0, k1):
     return _bisect(wx, x, k0, k1 + 1)
 
 
-@numba.njit(cache=True)
+@kernel
 def _vertex_pair(j, m):
     """Start and end vertex of segment j; the end rays j = −1, m − 1 have one vertex."""
     if j < 0:
@@ -180,7 +210,7 @@ def _vertex_pair(j, m):
     return j, j + 1
 
 
-@numba.njit(cache=True)
+@kernel
 def _seg_geom(j, m, xa, ya, xb, yb):
     """Unit tangent (tx, ty), parameter range [s0, s1] and slope of segment j.
 
@@ -198,7 +228,7 @@ def _seg_geom(j, m, xa, ya, xb, yb):
     return dx / L, dy / L, 0.0, L, dy / dx
 
 
-@numba.njit(cache=True)
+@kernel
 def _seg_d2_dn(px, py, xa, ya, xb, yb, tx, ty, s0, s1, side):
     """Squared distance from p to a segment and penetration d_N along its normal.
 
@@ -220,7 +250,7 @@ def _seg_d2_dn(px, py, xa, ya, xb, yb, tx, ty, s0, s1, side):
     return ex * ex + ey * ey, d_n
 
 
-@numba.njit(cache=True)
+@kernel
 def _nearer(j, m, xa, ya, xb, yb, px, py, side, best, d_n, tx, ty):
     """Keep (best d², d_N, tangent) or take segment j's if nearer (tie: larger d_N)."""
     gx, gy, g0, g1, _ = _seg_geom(j, m, xa, ya, xb, yb)
@@ -230,29 +260,23 @@ def _nearer(j, m, xa, ya, xb, yb, px, py, side, best, d_n, tx, ty):
     return best, d_n, tx, ty
 
 
-@numba.njit(cache=True)
-def _point_force(d_n, tx, ty, vx, vy, ds, side, params, inv_v0, inv_dv):
+@kernel
+def _point_force(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv):
     """Normal force plus Eq. (23) friction on one outline point (§2.3.2, SPEC §4).
 
-    F_N = max(0, k_wall d_N + c_wall v_N) Δs along n, and friction along t opposing
+    F_N = max(0, k_wall d_N + c_wall v_N) · ds along n, and friction along t opposing
     v_T. The reciprocals 1/v0 and 1/(v1 − v0) are hoisted by the caller.
     """
     nx = -side * ty
     ny = side * tx
     v_n = -(vx * nx + vy * ny)
-    f_n = params[0] * d_n + params[1] * v_n
+    f_n = p.k_wall * d_n + p.c_wall * v_n
     if f_n < 0.0:
         f_n = 0.0
     f_n *= ds
     v_t = vx * tx + vy * ty
     va = abs(v_t)
-    f_s = params[2] * f_n
-    if va <= params[4]:
-        f_t = va * inv_v0 * f_s
-    elif va < params[5]:
-        f_t = f_s - (va - params[4]) * inv_dv * (f_s - params[3] * f_n)
-    else:
-        f_t = params[3] * f_n
+    f_t = friction_eq23(va, p.mu_s * f_n, p.mu_k * f_n, p.v0, p.v1, inv_v0, inv_dv)
     if v_t > 0.0:
         f_t = -f_t
     elif v_t == 0.0:
@@ -260,7 +284,7 @@ def _point_force(d_n, tx, ty, vx, vy, ds, side, params, inv_v0, inv_dv):
     return f_n * nx + f_t * tx, f_n * ny + f_t * ty
 
 
-@numba.njit(cache=True)
+@kernel
 def _side(side, l, e1, n_l, n_s, h_l, h_s):
     """Side ``side`` of the outline: start corner, step per point, points, spacing.
 
@@ -275,7 +299,7 @@ def _side(side, l, e1, n_l, n_s, h_l, h_s):
     return -l, e1, 0.0, -2.0 * e1 / n_s, n_s, h_s
 
 
-@numba.njit(cache=True)
+@kernel
 def _wall_at(k, m, x, wx, wy):
     """Wall ordinate at x on segment k (flat outside the vertices, like np.interp)."""
     if k < 0:
@@ -286,7 +310,7 @@ def _wall_at(k, m, x, wx, wy):
     return slope * (x - wx[k]) + wy[k]
 
 
-@numba.njit(cache=True)
+@kernel
 def contact_forces(
     xc,
     yc,
@@ -324,9 +348,8 @@ def contact_forces(
         e1; each link is a 2 l_i × 2 e1 rectangle.
     wall_x, wall_lo, wall_hi : (m,) float64, m
         :class:`shcsnake.channels.Walls` arrays; ``m == 0`` is open water.
-    params : (7,) float64
-        [k_wall (N/m²), c_wall (N s/m²), mu_s, mu_k, v0 (m/s), v1 (m/s),
-        dx_segment (m)] (:data:`PARAM_NAMES`).
+    params : ContactParams
+        See :func:`pack`.
     fx, fy, tau : (n,) float64, out
         Overwritten with the total contact force (N) and its moment about the link
         CM (N m, z-component of r × F).
@@ -344,9 +367,10 @@ def contact_forces(
     m = wall_x.size
     if m == 0:
         return 0
-    dxs = params[6]
-    inv_v0 = 1.0 / params[4]
-    inv_dv = 1.0 / (params[5] - params[4])
+    dxs = params.dx_segment
+    factor = params.force_factor
+    inv_v0 = 1.0 / params.v0
+    inv_dv = 1.0 / (params.v1 - params.v0)
     e1 = half_width
     count = 0
     for i in range(n):
@@ -442,7 +466,10 @@ def contact_forces(
                         continue
                     vx = vxc[i] - thetad[i] * ry
                     vy = vyc[i] + thetad[i] * rx
-                    ds = h_c if j == 0 else h
+                    if factor > 0.0:
+                        ds = factor
+                    else:
+                        ds = h_c if j == 0 else h
                     fpx, fpy = _point_force(
                         d_n, ntx, nty, vx, vy, ds, sgn, params, inv_v0, inv_dv
                     )
@@ -465,10 +492,10 @@ def link_contact_forces(
     """Validated, allocating front end of :func:`contact_forces`.
 
     ``walls`` is a :class:`shcsnake.channels.Walls` or ``None`` (open water);
-    ``params`` a (7,) array (:func:`contact_params`) or a ``config["contact"]`` mapping.
+    ``params`` a :class:`ContactParams` or a ``config["contact"]`` mapping.
 
     >>> from shcsnake.channels import straight_channel
-    >>> p = np.array([3e4, 500.0, 0.8, 0.6, 1e-3, 2e-3, 0.01])
+    >>> p = ContactParams(3e4, 500.0, 0.8, 0.6, 1e-3, 2e-3, 0.01, 0.0)
     >>> z = np.zeros(1)
     >>> r = link_contact_forces(z, np.array([-0.061]), z, z, z, z, np.array([0.09]),
     ...                         0.09, straight_channel(0.3), p)
@@ -486,11 +513,13 @@ def link_contact_forces(
     for name, a in zip(names, arrs, strict=True):
         if a.shape != n:
             raise ValueError(f"{name} must have shape {n}, got {a.shape}")
-    if isinstance(params, Mapping):
-        p = contact_params(params)
-    else:
-        p = np.ascontiguousarray(params, dtype=np.float64)
+    if isinstance(params, ContactParams):
+        p = params
         _validate_params(p)
+    elif isinstance(params, Mapping):
+        p = pack(params)
+    else:
+        raise TypeError(f"params must be ContactParams or a mapping, got {params!r}")
     if walls is None:
         wx = wl = wh = np.empty(0)
     else:
@@ -506,18 +535,19 @@ def link_contact_forces(
 
 
 def friction_eq23_numpy(vt_abs, f_s, f_c, v0, v1):
-    """Vectorised Eq. (23) magnitude (reference for :func:`friction_eq23`)."""
+    """Vectorised Eq. (23) magnitude (reference for :func:`friction_eq23`), as printed."""
     vt_abs, f_s, f_c = np.broadcast_arrays(*map(np.asarray, (vt_abs, f_s, f_c)))
     ramp = vt_abs / v0 * f_s
     blend = f_s - (vt_abs - v0) / (v1 - v0) * (f_s - f_c)
     return np.where(vt_abs <= v0, ramp, np.where(vt_abs < v1, blend, f_c))
 
 
-def link_outline(half_length, half_width, dx_segment):
-    """Body-frame outline points of one link and the outline length each stands for.
+def link_outline(half_length, half_width, dx_segment, force_factor=0.0):
+    """Body-frame outline points of one link and the factor each point's F_N takes.
 
     Returns ``(a, b, ds)``: (p,) coordinates along the link axis and across it (m)
-    and Δs (m), counter-clockwise from corner (−l, −e1), corners once.
+    and Δs (m), counter-clockwise from corner (−l, −e1), corners once; with
+    ``force_factor > 0`` every point's factor is ``force_factor`` instead of its Δs.
     """
     l, e1 = float(half_length), float(half_width)
 
@@ -540,7 +570,7 @@ def link_outline(half_length, half_width, dx_segment):
         b.append(b1 + j * ((b2 - b1) / ns))
         w = np.full(ns, h)
         w[0] = 0.5 * (h_l + h_s)
-        ds.append(w)
+        ds.append(np.full(ns, force_factor) if force_factor > 0 else w)
     return np.concatenate(a), np.concatenate(b), np.concatenate(ds)
 
 
@@ -568,7 +598,7 @@ def _candidates_numpy(j, px, py, wx, wy, side):
 
 def _wall_forces_numpy(px, py, vx, vy, ds, wx, wy, side, params):
     """Per-point contact force for points already known to be inside wall ``wy``."""
-    k_wall, c_wall, mu_s, mu_k, v0, v1, _ = params
+    k_wall, c_wall, mu_s, mu_k, v0, v1 = params[:6]
     m = wx.size
     k = np.searchsorted(wx, px, side="right") - 1
     cand = np.stack([k, np.maximum(k - 1, -1), np.minimum(k + 1, m - 1)])
@@ -614,8 +644,8 @@ def contact_forces_numpy(
         np.asarray(a, dtype=np.float64)
         for a in (xc, yc, theta, vxc, vyc, thetad, half_length)
     )
-    wall_x, wall_lo, wall_hi, params = (
-        np.asarray(a, dtype=np.float64) for a in (wall_x, wall_lo, wall_hi, params)
+    wall_x, wall_lo, wall_hi = (
+        np.asarray(a, dtype=np.float64) for a in (wall_x, wall_lo, wall_hi)
     )
     n = xc.size
     out_x, out_y, out_t = np.zeros(n), np.zeros(n), np.zeros(n)
@@ -623,7 +653,9 @@ def contact_forces_numpy(
     if wall_x.size > 0:
         m = wall_x.size
         for i in range(n):
-            a, b, ds = link_outline(half_length[i], half_width, params[6])
+            a, b, ds = link_outline(
+                half_length[i], half_width, params.dx_segment, params.force_factor
+            )
             c, s = np.cos(theta[i]), np.sin(theta[i])
             rx, ry = a * c - b * s, a * s + b * c
             px, py = xc[i] + rx, yc[i] + ry

@@ -15,22 +15,179 @@ Because p is the true centre of mass, mᵀKL = 0 and the mass part decouples:
 
 ``generalised_acceleration`` is the compiled kernel; ``generalised_acceleration_numpy``
 is a literal transcription of the matrix equation, kept as the test reference.
+:class:`Body` carries the robot's constant arrays (geometry, inertia, fluid
+coefficients) into the compiled loop; :func:`integrate` is the semi-implicit Euler step.
 """
 
 from __future__ import annotations
 
-import numba
+from typing import Any, NamedTuple
+
 import numpy as np
 from numpy.typing import NDArray
 
+from shcsnake._jit import kernel
+from shcsnake.fluid import coefficients_from_config
+from shcsnake.robot import Robot
+
 __all__ = [
+    "Body",
+    "Scratch",
+    "accelerations",
     "generalised_acceleration",
     "generalised_acceleration_numpy",
+    "integrate",
+    "integrate_numpy",
+    "kinematics",
     "link_states",
+    "link_states_numpy",
+    "pack_body",
 ]
 
 
-@numba.njit(cache=True)
+class Body(NamedTuple):
+    """The robot's constant arrays, (n,) per link unless noted (SPEC §1–2)."""
+
+    half_length: NDArray[np.float64]  # l_i (m)
+    mass: NDArray[np.float64]  # m_i (kg)
+    j_total: NDArray[np.float64]  # J_i + λ1,i (kg m²), rotational inertia with added
+    c_t: NDArray[np.float64]  # tangential drag
+    c_n: NDArray[np.float64]  # normal drag
+    mu_n: NDArray[np.float64]  # normal added mass (kg)
+    lambda2: NDArray[np.float64]  # linear rotational drag
+    lambda3: NDArray[np.float64]  # quadratic rotational drag
+    kl: NDArray[np.float64]  # (n, n) KL, link centres from (cos θ, sin θ)
+    v: NDArray[np.float64]  # (n, n) KLᵀ diag(m) KL
+    half_width: float  # e1 (m): each link is a 2 l_i × 2 e1 rectangle in plan view
+    total_mass: float  # m_total (kg)
+
+
+def pack_body(cfg: dict[str, Any]) -> Body:
+    """:class:`Body` of the config's robot in the config's fluid."""
+    robot = Robot.from_config(cfg)
+    fc = coefficients_from_config(cfg)
+    kl = robot.kl
+    return Body(
+        half_length=robot.half_length,
+        mass=robot.mass,
+        j_total=robot.inertia + fc.lambda1,
+        c_t=fc.c_t,
+        c_n=fc.c_n,
+        mu_n=fc.mu_n,
+        lambda2=fc.lambda2,
+        lambda3=fc.lambda3,
+        kl=kl,
+        v=np.ascontiguousarray(kl.T @ np.diag(robot.mass) @ kl),
+        half_width=robot.e1,
+        total_mass=robot.total_mass,
+    )
+
+
+class Scratch(NamedTuple):
+    """Caller-owned scratch of :func:`generalised_acceleration` for n links."""
+
+    mm: NDArray[np.float64]  # (n+2, n+2) mass matrix
+    rhs: NDArray[np.float64]  # (n+2,)
+    hh: NDArray[np.float64]  # (n, n)
+
+    @classmethod
+    def zeros(cls, n: int) -> Scratch:
+        return cls(np.zeros((n + 2, n + 2)), np.zeros(n + 2), np.zeros((n, n)))
+
+
+def accelerations(
+    body: Body,
+    theta: NDArray[np.float64],
+    thetad: NDArray[np.float64],
+    fx: NDArray[np.float64],
+    fy: NDArray[np.float64],
+    tau: NDArray[np.float64],
+    u: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """q̈ (n+2,) of one state: the allocating front end of :func:`generalised_acceleration`.
+
+    theta, thetad, fx, fy, tau : (n,); u : (n−1,) joint torques.
+    """
+    n = body.kl.shape[0]
+    arrs = [
+        np.ascontiguousarray(a, dtype=np.float64) for a in (theta, thetad, fx, fy, tau)
+    ]
+    for name, a in zip(("theta", "thetad", "fx", "fy", "tau"), arrs, strict=True):
+        if a.shape != (n,):
+            raise ValueError(f"{name} must have shape ({n},), got {a.shape}")
+    u = np.ascontiguousarray(u, dtype=np.float64)
+    if u.shape != (n - 1,):
+        raise ValueError(f"u must have shape ({n - 1},), got {u.shape}")
+    theta, thetad, fx, fy, tau = arrs
+    cs = np.ascontiguousarray(np.vstack([np.cos(theta), np.sin(theta)]))
+    out = np.zeros(n + 2)
+    generalised_acceleration(cs, thetad, body, fx, fy, tau, u, Scratch.zeros(n), out)
+    return out
+
+
+@kernel
+def kinematics(kl, q, qd, cs, xc, yc, vx, vy):
+    """cos θ, sin θ (into cs (2, n)) and the link-centre positions and velocities.
+
+    q, qd : (n+2,) generalised coordinates [θ, p_x, p_y] and their rates.
+    """
+    n = kl.shape[0]
+    for i in range(n):
+        cs[0, i] = np.cos(q[i])
+        cs[1, i] = np.sin(q[i])
+    link_states(cs, qd[:n], q[n], q[n + 1], qd[n], qd[n + 1], kl, xc, yc, vx, vy)
+
+
+@kernel
+def integrate(q, qd, qdd, h, max_speed):
+    """Semi-implicit Euler: q̇ += h q̈, then q += h q̇ (SPEC §2).
+
+    Returns False, leaving q unchanged, when any |q̇| exceeds ``max_speed`` or is
+    not finite (the run has diverged).
+    """
+    ok = True
+    for k in range(q.size):
+        qd[k] += h * qdd[k]
+        if not np.abs(qd[k]) <= max_speed:
+            ok = False
+    if not ok:
+        return False
+    for k in range(q.size):
+        q[k] += h * qd[k]
+    return True
+
+
+def integrate_numpy(q, qd, qdd, h, max_speed) -> bool:
+    """Reference of :func:`integrate`."""
+    qd += h * qdd
+    if not np.all(np.abs(qd) <= max_speed):
+        return False
+    q += h * qd
+    return True
+
+
+def link_states_numpy(
+    theta: NDArray[np.float64],
+    q_dot: NDArray[np.float64],
+    p: NDArray[np.float64],
+    kl: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], ...]:
+    """Reference of :func:`link_states`: r = KL(cos θ, sin θ) + p, ṙ = G(θ) q̇.
+
+    theta (n,), q_dot = [θ̇, ṗ_x, ṗ_y] (n+2,), p = [p_x, p_y]. Returns xc, yc, vx, vy.
+    """
+    n = theta.size
+    c, s = np.cos(theta), np.sin(theta)
+    thetad = q_dot[:n]
+    return (
+        kl @ c + p[0],
+        kl @ s + p[1],
+        -(kl * s[None, :]) @ thetad + q_dot[n],
+        (kl * c[None, :]) @ thetad + q_dot[n + 1],
+    )
+
+
+@kernel
 def link_states(cs, thetad, px, py, pxd, pyd, kl, xc, yc, vx, vy):
     """Link-centre positions and velocities (writes xc, yc, vx, vy).
 
@@ -57,7 +214,7 @@ def link_states(cs, thetad, px, py, pxd, pyd, kl, xc, yc, vx, vy):
         vy[i] = ay + pyd
 
 
-@numba.njit(cache=True)
+@kernel
 def _cholesky_solve(a, b, out):
     """Solve a x = b for symmetric positive definite a (overwritten by its factor)."""
     n = b.size
@@ -88,19 +245,24 @@ def _cholesky_solve(a, b, out):
         out[i] = s / a[i, i]
 
 
-@numba.njit(cache=True)
-def generalised_acceleration(  # noqa: PLR0913
-    cs, thetad, kl, v, mass, mu_n, j_total, fx, fy, tau, u, mm, rhs, h, qdd
-):
+@kernel
+def generalised_acceleration(cs, thetad, body, fx, fy, tau, u, scratch, qdd):
     """q̈ of the robot; writes qdd (n+2,).
 
-    cs : (2, n) cos θ and sin θ; thetad : (n,) absolute link rates. kl, v : (n, n) constant matrices
-    KL and KLᵀ diag(m) KL. mass, mu_n : (n,) link mass and normal added mass.
-    j_total : (n,) J + λ1. fx, fy, tau : (n,) external force and torque on each link
-    (drag, rotational drag, contact). u : (n−1,) joint torques. mm (n+2, n+2), rhs (n+2,)
-    and h (n, n) are caller-owned scratch arrays.
+    cs : (2, n) cos θ and sin θ; thetad : (n,) absolute link rates. body : :class:`Body`
+    (KL, V = KLᵀ diag(m) KL, m, μ_n, J + λ1). fx, fy, tau : (n,) external force and
+    torque on each link (drag, rotational drag, contact). u : (n−1,) joint torques.
+    scratch : a record with caller-owned arrays mm (n+2, n+2), rhs (n+2,), hh (n, n).
     """
     n = thetad.size
+    kl = body.kl
+    v = body.v
+    mass = body.mass
+    mu_n = body.mu_n
+    j_total = body.j_total
+    mm = scratch.mm
+    rhs = scratch.rhs
+    h = scratch.hh
     c = cs[0]
     s = cs[1]
     m_t = 0.0

@@ -25,6 +25,7 @@ __all__ = [
     "EXPERIMENT_IDS",
     "Environment",
     "environments",
+    "learned_weights",
     "open_environment",
     "parse_environment",
     "run_environment",
@@ -135,6 +136,19 @@ def parse_environment(cfg: dict[str, Any], text: str) -> Environment:
     )
 
 
+def learned_weights(
+    cfg: dict[str, Any], controller: str, path: str | None = None
+) -> np.ndarray | None:
+    """λ (5 × 4) a controller needs from outside: the learned weights file for the
+    learned controllers (``path``, else ``learning.weights_file``), None for the others.
+    """
+    if cfg["controllers"][controller].get("weights") != "learned":
+        return None
+    from shcsnake.learn import load_weights
+
+    return load_weights(path or cfg["learning"]["weights_file"])
+
+
 def seed_key(env: Environment, controller: str) -> tuple[int, int, int]:
     return (
         EXPERIMENT_IDS[env.experiment],
@@ -189,7 +203,11 @@ def run_environment(
     weights: np.ndarray | None = None,
     record: bool = True,
 ) -> Run:
-    """One run of ``controller`` in ``env`` with its own seed; uneven rules applied."""
+    """One run of ``controller`` in ``env`` with its own seed; uneven rules applied.
+
+    ``weights``: λ of an SHC controller (required for the learned ones, see
+    :func:`learned_weights`).
+    """
     run = simulate(
         cfg,
         controller,

@@ -12,15 +12,17 @@ from __future__ import annotations
 
 from typing import Any, NamedTuple
 
-import numba
 import numpy as np
 from numpy.typing import NDArray
+
+from shcsnake._jit import kernel
 
 __all__ = [
     "FluidCoefficients",
     "coefficients",
     "coefficients_from_config",
     "drag_forces",
+    "drag_forces_numpy",
 ]
 
 
@@ -79,12 +81,18 @@ def coefficients_from_config(cfg: dict[str, Any]) -> FluidCoefficients:
     return c
 
 
-@numba.njit(cache=True)
-def drag_forces(cs, vx, vy, thetad, c_t, c_n, lambda2, lambda3, fx, fy, tau):  # noqa: PLR0913
+@kernel
+def drag_forces(cs, vx, vy, thetad, coef, fx, fy, tau):
     """Drag force (world frame) and rotational drag torque on each link; writes fx, fy, tau.
 
     cs : (2, n) cos θ, sin θ; vx, vy, thetad : (n,) CM velocity (m/s), angular rate (rad/s).
+    coef : a record with (n,) fields c_t, c_n, lambda2, lambda3 (:class:`FluidCoefficients`
+    or :class:`shcsnake.dynamics.Body`).
     """
+    c_t = coef.c_t
+    c_n = coef.c_n
+    lambda2 = coef.lambda2
+    lambda3 = coef.lambda3
     for i in range(thetad.size):
         c = cs[0, i]
         s = cs[1, i]
@@ -96,3 +104,21 @@ def drag_forces(cs, vx, vy, thetad, c_t, c_n, lambda2, lambda3, fx, fy, tau):  #
         fy[i] = ft * s + fn * c
         w = thetad[i]
         tau[i] = -lambda2[i] * w - lambda3[i] * w * np.abs(w)
+
+
+def drag_forces_numpy(
+    theta: NDArray[np.float64],
+    vx: NDArray[np.float64],
+    vy: NDArray[np.float64],
+    thetad: NDArray[np.float64],
+    c: FluidCoefficients,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Reference of :func:`drag_forces`: (fx, fy, tau), vectorised over links."""
+    t = np.stack([np.cos(theta), np.sin(theta)])
+    nrm = np.stack([-t[1], t[0]])
+    vt = t[0] * vx + t[1] * vy
+    vn = nrm[0] * vx + nrm[1] * vy
+    ft = -c.c_t * (vt + np.sign(vt) * vt**2)
+    fn = -c.c_n * (vn + np.sign(vn) * vn**2)
+    f = ft * t + fn * nrm
+    return f[0], f[1], -c.lambda2 * thetad - c.lambda3 * thetad * np.abs(thetad)

@@ -37,7 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from shcsnake.config import config_hash
-    from shcsnake.experiments import run_experiment
+    from shcsnake.experiments import learned_weights, run_experiment
     from shcsnake.io import write_parquet_atomic
 
     cfg = config_from_args(args)
@@ -51,8 +51,10 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.experiment == "uneven" and not args.channels:
         raise UsageError("the uneven experiment needs --channels FILE")
-    if args.weights:
-        cfg["learning"]["weights_file"] = args.weights
+    try:
+        weights = learned_weights(cfg, args.controller, args.weights)
+    except (FileNotFoundError, ValueError) as exc:
+        raise UsageError(str(exc)) from None
     try:
         runs, series = run_experiment(
             cfg,
@@ -61,6 +63,7 @@ def run(args: argparse.Namespace) -> int:
             channels=args.channels,
             shard=args.shard,
             n_shards=args.n_shards,
+            weights=weights,
             progress=not args.quiet,
         )
     except FileNotFoundError as exc:

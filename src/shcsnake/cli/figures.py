@@ -159,8 +159,7 @@ def _learned_lambda(root: Path) -> np.ndarray:
 
 def _weights(cfg: dict[str, Any], root: Path, controllers: list[str]) -> dict:
     """Weight matrices w (5 × 18) of the SHC controllers among ``controllers``."""
-    from shcsnake.control.shc import weight_matrix
-    from shcsnake.sim import controller_weights
+    from shcsnake.control.shc import controller_lambda, weight_matrix
 
     out = {}
     learned = None
@@ -172,7 +171,7 @@ def _weights(cfg: dict[str, Any], root: Path, controllers: list[str]) -> dict:
         if spec.get("weights") == "learned":
             learned = _learned_lambda(root) if learned is None else learned
             lam = learned
-        out[c] = weight_matrix(controller_weights(cfg, c, lam))
+        out[c] = weight_matrix(controller_lambda(cfg, spec, lam))
     return out
 
 

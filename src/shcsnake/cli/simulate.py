@@ -45,6 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from shcsnake.experiments import (
+        learned_weights,
         parse_environment,
         run_environment,
         run_row,
@@ -58,16 +59,17 @@ def run(args: argparse.Namespace) -> int:
             f"unknown controller '{args.controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
         )
     positive_float("--duration", args.duration)
-    if args.weights:
-        cfg["learning"]["weights_file"] = args.weights
     try:
+        weights = learned_weights(cfg, args.controller, args.weights)
         env = parse_environment(cfg, args.environment)
     except (ValueError, KeyError, FileNotFoundError) as exc:
         raise UsageError(str(exc)) from None
     if env.experiment == "open_water":  # a single run gets its own seed identity
         env = dataclasses.replace(env, experiment="single")
     try:
-        result = run_environment(cfg, args.controller, env, args.duration)
+        result = run_environment(
+            cfg, args.controller, env, args.duration, weights=weights
+        )
     except (SimulationError, FileNotFoundError) as exc:
         raise UsageError(str(exc)) from None
     s = result.summary

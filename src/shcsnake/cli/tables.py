@@ -73,23 +73,22 @@ def run_tables(args: argparse.Namespace) -> int:
 def run_table4(args: argparse.Namespace) -> int:
     import pandas as pd
 
-    from shcsnake.experiments import run_experiment
+    from shcsnake.experiments import learned_weights, run_experiment
     from shcsnake.tables import TABLE4_ORDER, table4, write_table
 
     if args.runs:
         runs = _read(args.runs)
     else:
         cfg = config_from_args(args)
-        if args.weights:
-            cfg["learning"]["weights_file"] = args.weights
         frames = []
         for c in TABLE4_ORDER:
-            if (
-                cfg["controllers"][c].get("weights") == "learned"
-                and not Path(cfg["learning"]["weights_file"]).exists()
-            ):
-                continue  # stays 'pending'
-            frames.append(run_experiment(cfg, "open_water", c, progress=False)[0])
+            try:
+                weights = learned_weights(cfg, c, args.weights)
+            except FileNotFoundError:
+                continue  # a learned controller without weights stays 'pending'
+            frames.append(
+                run_experiment(cfg, "open_water", c, weights=weights, progress=False)[0]
+            )
         runs = pd.concat(frames, ignore_index=True)
     df = table4(runs)
     write_table(df, args.out, "table4", "Table 4: obstacle-free swimming")

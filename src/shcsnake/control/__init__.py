@@ -1,1 +1,129 @@
-"""Controllers: serpenoid (Eqs. 1, 3–5, 7), SHC movement primitives (Eqs. 8–18), steering."""
+"""Controllers: serpenoid (Eqs. 1, 3–5, 7), SHC movement primitives (Eqs. 8–18), steering.
+
+A controller *family* is one module that defines
+
+* ``Params`` — a NamedTuple of its parameters, built once by ``pack(cfg, spec, **kw)``
+  (``spec`` is the controller's entry of ``cfg["controllers"]``; the keywords
+  ``weights=`` and ``rho=`` reach families that use them);
+* ``State`` — a NamedTuple of arrays, made by the compiled ``init_state(p, n_joints)``;
+* the compiled kernels the time loop (:mod:`shcsnake.sim`) calls every step:
+  ``reference(p, s, steer, err, t, ref, ref_d)`` before the plant step (writes the
+  joint reference φ*, φ̇* or advances its own internal signals),
+  ``advance(p, s, z_t, dt, ref, ref_d, rng)`` after it, and
+  ``observe(p, s, x_out, f_out)`` for the recorder (kernel activity, forcing term);
+* optionally NumPy twins ``reference_numpy`` / ``advance_numpy`` (otherwise the
+  interpreter runs the kernel's own ``.py_func``).
+
+``register(name, module)`` is the one registration a new family needs: the loop
+dispatches on the type of ``Params`` at compile time, so the family's kernels are
+inlined into a loop specialised (and cached) for it.
+"""
+
+from __future__ import annotations
+
+from types import ModuleType
+from typing import Any
+
+from numba import types
+from numba.extending import overload
+
+from shcsnake.control import serpenoid, shc
+
+__all__ = [
+    "FAMILIES",
+    "advance",
+    "family_of",
+    "init_state",
+    "observe",
+    "reference",
+    "register",
+    "twin",
+]
+
+#: Registered families by name (the ``family`` key of a controller in the config).
+FAMILIES: dict[str, ModuleType] = {}
+_BY_PARAMS: dict[type, ModuleType] = {}
+
+
+def register(name: str, module: ModuleType) -> None:
+    """Make ``module`` the controller family ``name`` (see the module docstring)."""
+    for attr in ("Params", "State", "pack", "init_state", "reference", "advance"):
+        if not hasattr(module, attr):
+            raise TypeError(f"controller family {name!r} lacks {attr!r}")
+    FAMILIES[name] = module
+    _BY_PARAMS[module.Params] = module
+
+
+def family_of(params: Any) -> ModuleType:
+    """The family module whose ``Params`` type ``params`` is."""
+    try:
+        return _BY_PARAMS[type(params)]
+    except KeyError:
+        raise TypeError(f"{type(params).__name__} is not a registered family") from None
+
+
+def twin(params: Any, kernel: str) -> Any:
+    """The plain-Python/NumPy version of ``kernel`` for the family of ``params``."""
+    module = family_of(params)
+    return getattr(module, f"{kernel}_numpy", None) or getattr(module, kernel).py_func
+
+
+# ---- compile-time dispatch on the Params type (numba overloads) ----------------------
+
+
+def _kernel(p: Any, name: str) -> Any:
+    if isinstance(p, types.BaseNamedTuple):
+        module = _BY_PARAMS.get(p.instance_class)
+        if module is not None:
+            return getattr(module, name)
+    return None
+
+
+def init_state(p, n_joints):  # pragma: no cover - replaced by the overload in jit code
+    return family_of(p).init_state(p, n_joints)
+
+
+def reference(p, s, steer, err, t, ref, ref_d):  # pragma: no cover
+    family_of(p).reference(p, s, steer, err, t, ref, ref_d)
+
+
+def advance(p, s, z_t, dt, ref, ref_d, rng):  # pragma: no cover
+    family_of(p).advance(p, s, z_t, dt, ref, ref_d, rng)
+
+
+def observe(p, s, x_out, f_out):  # pragma: no cover
+    family_of(p).observe(p, s, x_out, f_out)
+
+
+@overload(init_state, jit_options={"cache": True})
+def _init_state(p, n_joints):
+    fn = _kernel(p, "init_state")
+    if fn is not None:
+        return lambda p, n_joints: fn(p, n_joints)
+
+
+@overload(reference, jit_options={"cache": True})
+def _reference(p, s, steer, err, t, ref, ref_d):
+    fn = _kernel(p, "reference")
+    if fn is not None:
+        return lambda p, s, steer, err, t, ref, ref_d: fn(
+            p, s, steer, err, t, ref, ref_d
+        )
+
+
+@overload(advance, jit_options={"cache": True})
+def _advance(p, s, z_t, dt, ref, ref_d, rng):
+    fn = _kernel(p, "advance")
+    if fn is not None:
+        return lambda p, s, z_t, dt, ref, ref_d, rng: fn(p, s, z_t, dt, ref, ref_d, rng)
+
+
+@overload(observe, jit_options={"cache": True})
+def _observe(p, s, x_out, f_out):
+    fn = _kernel(p, "observe")
+    if fn is not None:
+        return lambda p, s, x_out, f_out: fn(p, s, x_out, f_out)
+
+
+register("serpenoid", serpenoid)
+register("shc", shc)

@@ -4,34 +4,109 @@ Eq. (1)  φ*_i = α_h sin(ω_h t + δ_h (i−1)) + φ_0
 Eq. (4)  φ_0 = k_I ∫ e dt + k_p0 e   (both terms +, SPEC §3), e = ψ_ref − ψ
 Eq. (7)  α̈_h + c_α α̇_h + k_α (α_h − α_ref) = −k_T z_T
 φ̇* is the exact time derivative of Eq. (1), including α̇_h and φ̇_0.
+
+A controller family (see :mod:`shcsnake.control`): :class:`Params`, :class:`State`,
+:func:`pack`, and the compiled kernels :func:`reference` (before the plant step),
+:func:`advance` (after it) and :func:`observe` (what the recorder logs), each with a
+NumPy twin.
 """
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numba
 import numpy as np
+from numpy.typing import NDArray
 
-# layout of the serpenoid state vector
-A_ALPHA = 0  # α_h (rad)
-A_ALPHA_D = 1  # α̇_h (rad/s)
-STATE_SIZE = 2
+from shcsnake._jit import kernel
+
+__all__ = ["Params", "State", "advance", "init_state", "observe", "pack", "reference"]
+
+
+class Params(NamedTuple):
+    """Eqs. (1), (4) and (7); k_T = 0 for the controller without tactile sensing."""
+
+    alpha_ref: float  # α_ref = α_h(0) (rad)
+    omega_h: float  # rad/s
+    delta_h: float  # phase offset between joints (rad)
+    k_p0: float  # steering proportional gain, Eq. (4)
+    k_i0: float  # steering integral gain, Eq. (4)
+    c_alpha: float  # amplitude damping, Eq. (7)
+    k_alpha: float  # amplitude stiffness, Eq. (7)
+    k_T: float  # tactile gain, Eq. (7)
+
+
+class State(NamedTuple):
+    """Amplitude admittance state of Eq. (7); each field a (1,) float64 array."""
+
+    alpha: NDArray[np.float64]  # α_h (rad)
+    alpha_d: NDArray[np.float64]  # α̇_h (rad/s)
+
+
+def pack(cfg: dict[str, Any], spec: dict[str, Any], **_: Any) -> Params:
+    """Parameters of the serpenoid controller ``spec`` (a ``cfg['controllers']`` entry)."""
+    s = cfg["serpenoid"]
+    return Params(
+        alpha_ref=float(s["alpha_h"]),
+        omega_h=float(s["omega_h"]),
+        delta_h=float(s["delta_h"]),
+        k_p0=float(s["steering"]["k_p"]),
+        k_i0=float(s["steering"]["k_i"]),
+        c_alpha=float(s["tactile"]["c_alpha"]),
+        k_alpha=float(s["tactile"]["k_alpha"]),
+        k_T=float(s["tactile"]["k_T"]) if spec["tactile"] else 0.0,
+    )
 
 
 @numba.njit(cache=True)
-def serpenoid_reference(t, alpha, alpha_d, omega, delta, phi0, phi0_d, ref, ref_d):
-    """Eq. (1) and its time derivative for every joint (writes ref, ref_d)."""
+def init_state(p, n_joints):
+    """α_h(0) = α_ref, α̇_h(0) = 0."""
+    return State(np.full(1, p.alpha_ref), np.zeros(1))
+
+
+@kernel
+def reference(p, s, steer, err, t, ref, ref_d):
+    """Eq. (1) with φ_0 from Eq. (4), and its exact time derivative (writes ref, ref_d)."""
+    phi0 = p.k_i0 * steer.integral[0] + p.k_p0 * err[0]  # Eq. (4)
+    phi0_d = p.k_i0 * err[0] + p.k_p0 * err[1]
+    alpha = s.alpha[0]
+    alpha_d = s.alpha_d[0]
     for i in range(ref.size):
-        arg = omega * t + delta * i
+        arg = p.omega_h * t + p.delta_h * i
         sn = np.sin(arg)
-        ref[i] = alpha * sn + phi0
-        ref_d[i] = alpha_d * sn + alpha * omega * np.cos(arg) + phi0_d
+        ref[i] = alpha * sn + phi0  # Eq. (1)
+        ref_d[i] = alpha_d * sn + alpha * p.omega_h * np.cos(arg) + phi0_d
 
 
-@numba.njit(cache=True)
-def amplitude_step(state, alpha_ref, c_alpha, k_alpha, k_t, z_t, dt):
+@kernel
+def advance(p, s, z_t, dt, ref, ref_d, rng):
     """One semi-implicit Euler step of the amplitude admittance, Eq. (7)."""
     acc = (
-        -c_alpha * state[A_ALPHA_D] - k_alpha * (state[A_ALPHA] - alpha_ref) - k_t * z_t
+        -p.c_alpha * s.alpha_d[0] - p.k_alpha * (s.alpha[0] - p.alpha_ref) - p.k_T * z_t
     )
-    state[A_ALPHA_D] += dt * acc
-    state[A_ALPHA] += dt * state[A_ALPHA_D]
+    s.alpha_d[0] += dt * acc
+    s.alpha[0] += dt * s.alpha_d[0]
+
+
+@kernel
+def observe(p, s, x_out, f_out):
+    """The serpenoid has no kernels and no forcing term: both are logged as 0."""
+    x_out[:] = 0.0
+    f_out[:] = 0.0
+
+
+# --------------------------------------------------------------------------- NumPy
+# (``advance``, ``observe`` and ``init_state`` are scalar code: their twins are the
+# same functions run by the interpreter, ``advance.py_func`` etc.)
+
+
+def reference_numpy(p, s, steer, err, t, ref, ref_d) -> None:
+    """Reference of :func:`reference` (vectorised over joints)."""
+    phi0 = p.k_i0 * steer.integral[0] + p.k_p0 * err[0]
+    phi0_d = p.k_i0 * err[0] + p.k_p0 * err[1]
+    arg = p.omega_h * t + p.delta_h * np.arange(ref.size)
+    ref[:] = s.alpha[0] * np.sin(arg) + phi0
+    ref_d[:] = (
+        s.alpha_d[0] * np.sin(arg) + s.alpha[0] * p.omega_h * np.cos(arg) + phi0_d
+    )

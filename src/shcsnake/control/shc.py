@@ -9,24 +9,44 @@ Eq. (15),(17) anguilliform: w^a_ij = w_ij g(i, n), g(i, n) = (n − i)/(n + 1)
 
 Read literally (SPEC §3), ρ^s_ij = 0 for i = j ⊕ 1 so kernel j+1 does not inhibit kernel j:
 kernels fire in descending index order, joint i+1 leads joint i by 360°/(K/2) = 40°.
+
+A controller family (see :mod:`shcsnake.control`): :class:`Params`, :class:`State`,
+:func:`pack`, and the compiled kernels :func:`reference` (Eqs. 11–12, before the plant
+step), :func:`advance` (Eqs. 11 and 18, after it) and :func:`observe`. The SHC noise
+η√dt 𝒩(0, 1) is drawn inside the loop from the run's seeded ``numpy.random.Generator``,
+kernel by kernel, in the order ``rng.standard_normal((n_steps, K))`` would fill it.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from shcsnake._jit import kernel
+
 __all__ = [
+    "N_KERNELS",
+    "Params",
+    "State",
+    "advance",
     "anguilliform_scale",
+    "controller_lambda",
     "inhibition_matrix",
+    "init_state",
     "lu_lambda",
+    "observe",
+    "pack",
+    "reference",
     "shc_forcing",
     "shc_step",
     "weight_matrix",
 ]
+
+#: K, the number of kernels: two cycles of 9 (§2.2.3.1).
+N_KERNELS = 18
 
 
 def inhibition_matrix(
@@ -77,12 +97,136 @@ def anguilliform_scale(n_links: int) -> NDArray[np.float64]:
     return (n_links - i) / (n_links + 1.0)
 
 
-@numba.njit(cache=True)
-def shc_step(x, rho, alpha, rate, dt_over_tau, noise, x_min, x_max, tmp):
-    """One Euler–Maruyama step of Eq. (18), in place. ``noise`` = η√dt 𝒩(0,1) per kernel.
+def controller_lambda(
+    cfg: dict[str, Any],
+    spec: dict[str, Any],
+    weights: NDArray[np.float64] | None = None,
+) -> NDArray[np.float64]:
+    """λ (n_joints × 4) of an SHC controller: LU, anguilliform (Eq. 17) or learned.
 
-    rate = 1 + k_T z_T. ``tmp`` (K,) is scratch for xρ. ρ is block-diagonal (Eq. 10):
-    only its two K/2 × K/2 diagonal blocks are read.
+    ``weights`` overrides the controller's own λ (learning evaluates trial weights this
+    way) and is required for the learned controllers, whose λ are data
+    (:mod:`shcsnake.learn` writes them; the experiment layer reads and passes them).
+    """
+    n_joints = len(cfg["robot"]["half_length"]) - 1
+    kind = spec.get("weights", "lateral_undulation")
+    if weights is not None:
+        lam = np.asarray(weights, dtype=float)
+        if lam.shape != (n_joints, 4) or not np.all(np.isfinite(lam)):
+            raise ValueError(
+                f"weights must be a finite {(n_joints, 4)} array, got {lam.shape}"
+            )
+        return lam
+    if kind == "learned":
+        raise ValueError(
+            "a learned controller needs its weights: pass weights= (the λ array of "
+            "results/learning/weights.json, read with shcsnake.learn.load_weights)"
+        )
+    lam = lu_lambda(cfg)
+    if kind == "anguilliform":
+        lam = lam * anguilliform_scale(n_joints + 1)[:, None]
+    return lam
+
+
+# ------------------------------------------------------------------- the family
+
+
+class Params(NamedTuple):
+    """Eqs. (8)–(14), (18) and the steering PID of Eq. (12); k_T = 0 without sensing."""
+
+    alpha: float  # growth rate α (uniform)
+    dt_over_tau: float  # dt / τ
+    x_min: float  # kernel floor
+    x_max: float  # kernel ceiling
+    noise_scale: float  # η √dt / τ
+    alpha_phi: float  # Eq. (11)
+    beta_phi: float
+    phi_goal: float
+    k_T: float  # tactile gain, Eq. (18)
+    gains: tuple[float, float, float]  # every row of P, Eq. (12)
+    w: NDArray[np.float64]  # (n_joints, K) weight matrix, Eq. (14)
+    rho: NDArray[np.float64]  # (K, K) block-diagonal inhibition matrix, Eq. (10)
+    x0: NDArray[np.float64]  # (K,) initial kernel activity, clipped to the bounds
+
+
+class State(NamedTuple):
+    """Kernel activity, its scratch, the forcing term and the reference acceleration."""
+
+    x: NDArray[np.float64]  # (K,) kernel activity
+    tmp: NDArray[np.float64]  # (K,) scratch for xρ
+    f: NDArray[np.float64]  # (n_joints,) forcing term f(x), Eq. (12)
+    ref_dd: NDArray[np.float64]  # (n_joints,) φ̈*, Eq. (11)
+
+
+def pack(
+    cfg: dict[str, Any],
+    spec: dict[str, Any],
+    *,
+    weights: NDArray[np.float64] | None = None,
+    rho: NDArray[np.float64] | None = None,
+    **_: Any,
+) -> Params:
+    """Parameters of the SHC controller ``spec`` (a ``cfg['controllers']`` entry).
+
+    ``weights`` : λ overriding the controller's own (required for learned controllers);
+    ``rho`` : (K × K) inhibition matrix overriding Eqs. (9)–(10).
+    """
+    h = cfg["shc"]
+    dt = cfg["sim"]["dt"]
+    w = weight_matrix(controller_lambda(cfg, spec, weights))
+    if rho is None:
+        rho = inhibition_matrix(N_KERNELS // 2, h["alpha"], h["beta"], h["nu"])
+    rho = np.ascontiguousarray(rho, dtype=float)
+    if rho.shape != (N_KERNELS, N_KERNELS):
+        raise ValueError(f"rho must be {N_KERNELS}x{N_KERNELS}, got {rho.shape}")
+    half = N_KERNELS // 2
+    if np.any(rho[:half, half:]) or np.any(rho[half:, :half]):
+        raise ValueError("rho must be block-diagonal (Eq. 10: two independent cycles)")
+    g0, g1, g2 = (float(g) for g in h["steering"]["gains"])
+    return Params(
+        alpha=float(h["alpha"]),
+        dt_over_tau=float(dt / h["tau"]),
+        x_min=float(h["x_min"]),
+        x_max=float(h["x_max"]),
+        noise_scale=float(h["eta"] * np.sqrt(dt) / h["tau"]),
+        alpha_phi=float(h["alpha_phi"]),
+        beta_phi=float(h["beta_phi"]),
+        phi_goal=float(h["phi_goal"]),
+        k_T=float(h["tactile"]["k_T"]) if spec["tactile"] else 0.0,
+        gains=(g0, g1, g2),
+        w=np.ascontiguousarray(w),
+        rho=rho,
+        x0=np.clip(np.asarray(h["x0"], dtype=float), h["x_min"], h["x_max"]),
+    )
+
+
+@numba.njit(cache=True)
+def init_state(p, n_joints):
+    """x(0) from Table 2 (clipped); the movement primitive starts at rest."""
+    k = p.x0.size
+    return State(p.x0.copy(), np.zeros(k), np.zeros(n_joints), np.zeros(n_joints))
+
+
+@kernel
+def shc_forcing(x, w, steer, f):
+    """Eq. (12): f_j = Σ_k x_k w_jk / Σ_k x_k + steer (every row of P is the same)."""
+    total = 0.0
+    for k in range(x.size):
+        total += x[k]
+    for j in range(f.size):
+        acc = 0.0
+        for k in range(x.size):
+            acc += x[k] * w[j, k]
+        f[j] = acc / total + steer
+
+
+@kernel
+def shc_step(x, rho, alpha, rate, dt_over_tau, noise_scale, rng, x_min, x_max, tmp):
+    """One Euler–Maruyama step of Eq. (18), in place; rate = 1 + k_T z_T.
+
+    The noise η√dt 𝒩(0, 1) is ``noise_scale * rng.standard_normal()``, drawn kernel by
+    kernel. ``tmp`` (K,) is scratch for xρ. ρ is block-diagonal (Eq. 10): only its two
+    K/2 × K/2 diagonal blocks are read.
     """
     k = x.size
     half = k // 2
@@ -94,7 +238,8 @@ def shc_step(x, rho, alpha, rate, dt_over_tau, noise, x_min, x_max, tmp):
                 acc += x[i] * rho[i, j]
             tmp[j] = acc
     for j in range(k):
-        xn = x[j] + x[j] * rate * (alpha - tmp[j]) * dt_over_tau + noise[j]
+        noise = noise_scale * rng.standard_normal()
+        xn = x[j] + x[j] * rate * (alpha - tmp[j]) * dt_over_tau + noise
         if xn < x_min:
             xn = x_min
         elif xn > x_max:
@@ -102,14 +247,71 @@ def shc_step(x, rho, alpha, rate, dt_over_tau, noise, x_min, x_max, tmp):
         x[j] = xn
 
 
-@numba.njit(cache=True)
-def shc_forcing(x, w, steer, f):
-    """Eq. (12): f_j = Σ_k x_k w_jk / Σ_k x_k + steer (every row of P is the same)."""
-    total = 0.0
-    for k in range(x.size):
-        total += x[k]
-    for j in range(f.size):
-        acc = 0.0
-        for k in range(x.size):
-            acc += x[k] * w[j, k]
-        f[j] = acc / total + steer
+@kernel
+def reference(p, s, steer, err, t, ref, ref_d):
+    """Eqs. (12) and (11): f(x) with the steering term, then φ̈*; ref, ref_d are kept.
+
+    ref and ref_d are the movement primitive's own state (φ*, φ̇*), integrated by
+    :func:`advance`; the steering term P(z_ref − z) = 0.8e + 0.4ė + 0.133ë.
+    """
+    g0, g1, g2 = p.gains
+    s_term = g0 * err[0] + g1 * err[1] + g2 * err[2]
+    shc_forcing(s.x, p.w, s_term, s.f)
+    for i in range(ref.size):
+        s.ref_dd[i] = (
+            p.alpha_phi * (p.beta_phi * (p.phi_goal - ref[i]) - ref_d[i]) + s.f[i]
+        )
+
+
+@kernel
+def advance(p, s, z_t, dt, ref, ref_d, rng):
+    """Explicit Euler on the movement primitive (Eq. 11), then the kernels (Eq. 18)."""
+    for i in range(ref.size):
+        ref[i] += dt * ref_d[i]
+        ref_d[i] += dt * s.ref_dd[i]
+    rate = 1.0 + p.k_T * z_t
+    shc_step(
+        s.x, p.rho, p.alpha, rate, p.dt_over_tau, p.noise_scale, rng, p.x_min,
+        p.x_max, s.tmp,
+    )  # fmt: skip
+
+
+@kernel
+def observe(p, s, x_out, f_out):
+    """Logged: the kernel activity x and the forcing term f(x)."""
+    for k in range(x_out.size):
+        x_out[k] = s.x[k]
+    for j in range(f_out.size):
+        f_out[j] = s.f[j]
+
+
+# --------------------------------------------------------------------------- NumPy
+# (``observe`` and ``init_state`` are trivial: their twins are ``.py_func``.)
+
+
+def shc_forcing_numpy(x, w, steer) -> NDArray[np.float64]:
+    """Reference of :func:`shc_forcing`: f = x wᵀ / Σx + steer."""
+    return np.asarray(w) @ np.asarray(x) / np.sum(x) + steer
+
+
+def shc_step_numpy(x, rho, alpha, rate, dt_over_tau, noise, x_min, x_max):
+    """Reference of :func:`shc_step` with the full ρ: x + x⊙rate(α − xρ)dt/τ + noise."""
+    x = np.asarray(x, dtype=float)
+    return np.clip(x + x * rate * (alpha - x @ rho) * dt_over_tau + noise, x_min, x_max)
+
+
+def reference_numpy(p, s, steer, err, t, ref, ref_d) -> None:
+    """Reference of :func:`reference`."""
+    s_term = float(np.dot(p.gains, err))
+    s.f[:] = shc_forcing_numpy(s.x, p.w, s_term)
+    s.ref_dd[:] = p.alpha_phi * (p.beta_phi * (p.phi_goal - ref) - ref_d) + s.f
+
+
+def advance_numpy(p, s, z_t, dt, ref, ref_d, rng) -> None:
+    """Reference of :func:`advance`; draws the K noise values with one call."""
+    ref += dt * ref_d
+    ref_d += dt * s.ref_dd
+    noise = p.noise_scale * rng.standard_normal(s.x.size)
+    s.x[:] = shc_step_numpy(
+        s.x, p.rho, p.alpha, 1.0 + p.k_T * z_t, p.dt_over_tau, noise, p.x_min, p.x_max
+    )
