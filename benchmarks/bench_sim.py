@@ -64,10 +64,10 @@ def main() -> None:
 
     from shcsnake.channels import generate_uneven_channels
     from shcsnake.experiments import (
+        learned_weights,
         open_environment,
         run_environment,
         straight_environment,
-        learned_weights,
         uneven_environment,
     )
 
@@ -106,7 +106,7 @@ def main() -> None:
     print(
         "\n(best of",
         repeats,
-        "repeats; one core; includes noise generation and metrics)",
+        "repeats; one core; includes the in-loop noise draws and the metrics)",
     )
 
 
