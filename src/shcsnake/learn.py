@@ -45,6 +45,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from shcsnake.io import atomic_path
+from shcsnake.metrics import wrap_deg
 
 __all__ = [
     "COT_PENALTY",
@@ -741,12 +742,6 @@ def _validate_w(w: Any) -> np.ndarray:
     return arr
 
 
-def _wrap_deg(d: np.ndarray) -> np.ndarray:
-    """Wrap angles to (−180, 180]."""
-    r = np.mod(np.asarray(d, dtype=np.float64) + 180.0, 360.0) - 180.0
-    return np.where(r <= -180.0, r + 360.0, r)
-
-
 def weight_amplitude(w: Any) -> np.ndarray:
     """Weight amplitude of each joint: the maximum of row j of w (SPEC §5, Fig. 7).
 
@@ -805,7 +800,7 @@ def weight_phase_deg(w: Any) -> np.ndarray:
         y = im / np.where(bad, 1.0, total)  # Eq. (26)
     phase = np.rad2deg(np.arctan2(y, x))  # Eq. (27), with atan2
     # round away floating-point dust (e.g. -179.99999999999997 for a 180° centroid)
-    phase = _wrap_deg(np.round(phase, 9) + 0.0)
+    phase = wrap_deg(np.round(phase, 9) + 0.0)
     return np.where(bad, np.nan, phase)
 
 
@@ -820,7 +815,7 @@ def weight_phase_offsets_deg(w: Any) -> np.ndarray:
     -------
     ndarray (joints − 1,), degrees
     """
-    return _wrap_deg(np.diff(weight_phase_deg(w)))
+    return wrap_deg(np.diff(weight_phase_deg(w)))
 
 
 def weight_analysis(weight_sets: Mapping[str, Any]) -> pd.DataFrame:

@@ -470,7 +470,8 @@ def _learned_offsets(inp: Inputs) -> Ours:
 
 def _phase_prediction(c: str, w_fn: Callable[[Inputs], np.ndarray]):
     def f(inp: Inputs) -> Ours:
-        from shcsnake.learn import _wrap_deg, weight_phase_offsets_deg
+        from shcsnake.learn import weight_phase_offsets_deg
+        from shcsnake.metrics import wrap_deg as _wrap_deg
 
         wo = weight_phase_offsets_deg(w_fn(inp))
         jo = _ow_vec(inp, c, "phase", 4)
