@@ -6,12 +6,16 @@
 #
 # The DAG, the outputs and the profiles are described in docs/workflow.md.
 
+import os
+
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+# The paper's config; --configfile overlays (config/quick.yaml) are merged over it. The
+# path is the Snakefile's own, so --directory elsewhere still finds it.
+configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
 validate(config, "workflow/schemas/config.schema.yaml")
@@ -21,6 +25,7 @@ report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/config.smk"
 include: "workflow/rules/channels.smk"
 include: "workflow/rules/open_water.smk"
 include: "workflow/rules/learning.smk"

@@ -131,3 +131,6 @@ stats:                      # §2.3.3, §3.3
   power_effect_size: 0.25
   power_target: 0.95
   power_alpha: 0.05
+
+# videos:                   # Supplementary Videos S1-S3 (snakemake videos), optional
+#   format: mp4             # gif (default) or mp4 (needs ffmpeg)

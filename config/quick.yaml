@@ -1,135 +1,24 @@
-# shcsnake — quick (CI) scale of config/config.yaml: 6 uneven channels in 2 shards,
-# 10 s open-water and straight runs (20 s uneven), widths every 0.05 m, 5 learning
-# iterations, 1,000 bootstrap resamples. Everything else is the paper's, so this is a
-# full copy: keep it in step with config/config.yaml (tests/test_workflow.py checks the
-# keys match). Drives CI and the committed reference under reports/reference/:
+# shcsnake — quick (CI) scale: only the keys that differ from config/config.yaml, which
+# Snakemake (and the shcsnake commands' --config) merge this file over. 6 uneven
+# channels in 2 shards, 10 s open-water and straight runs (20 s uneven), widths every
+# 0.05 m, 5 learning iterations, 1,000 bootstrap resamples; everything else is the
+# paper's. Drives CI and the committed reference under reports/reference/:
 #   snakemake --cores 2 --configfile config/quick.yaml
 
-seed: 1507644               # root of every SeedSequence (doi suffix of the paper)
-
-robot:                      # Table 3; links numbered tail (1) -> head (6)
-  half_length: [0.09, 0.09, 0.09, 0.09, 0.09, 0.11]   # l_i (m)
-  mass: [0.5, 0.5, 0.5, 0.5, 0.5, 0.94]               # m_i (kg)
-  e1: 0.09                  # major radius (m); robot width 2 e1
-  e2: 0.035                 # minor radius (m)
-
-fluid:                      # Table 3, Kelasidi et al. (2017)
-  density: 1000.0           # rho_f (kg/m^3)
-  C_A: 1.0                  # added mass coefficient
-  C_M: 1.0                  # added inertia coefficient
-  C_f: 0.03                 # drag coefficient along the link axis
-  C_D: 2.0                  # drag coefficient perpendicular to the link
-  added_mass: true          # SPEC §2 configurable: normal added mass on/off
-
-motor:                      # Eq. (5)
-  k_p: 50.0
-  k_d: 0.5
-
-sim:
-  dt: 0.001                 # s; plant, SHC and movement primitive share it
-  decimation: 10            # keep every 10th step in the time series
-  gravity: 9.81             # G in Eq. (20)
-  max_speed: 50.0           # |q̇| above this (m/s or rad/s) = diverged
-
-serpenoid:                  # Eq. (1), Table 1
-  alpha_h: 0.5235987755982988   # pi/6 rad
-  omega_h: 1.7453292519943295   # 5 pi/9 rad/s
-  delta_h: 0.6981317007977318   # 2 pi/9 rad
-  steering:                 # Eqs. (3)-(4), PI
-    delta: 0.36             # Delta = 4 l (m)
-    k_p: 0.2
-    k_i: 0.06366197723675814    # 0.2/pi
-  tactile:                  # Eq. (7)
-    c_alpha: 1050.0
-    k_alpha: 1500.0
-    k_T: 500.0
-
-shc:                        # Eqs. (8)-(14), (18), Table 2
-  alpha: 23.2               # growth rate
-  beta: 1.0                 # magnitude
-  nu: 1.0                   # insensitivity to noise
-  tau: 1.0                  # time scale
-  x_min: 0.0004             # kernel floor (Table 2; the text says 0.0005)
-  x_max: 1.0
-  eta: 1.0e-10              # noise magnitude
-  x0: [0.0093, 0.9756, 0, 0, 0, 0, 0, 0, 0.0093, 0, 0, 0, 0, 0, 0.45, 0.5, 0, 0]
-  alpha_phi: 4.0            # Eq. (11)
-  beta_phi: 1.0
-  phi_goal: 0.0
-  lambda: [3.0, 3.0, 7.0, 7.0]  # lambda_1..4 of Eq. (13) (the text's values)
-  steering:                 # Eq. (12), PID gains [K_p/T_i, K_p, K_p T_d]
-    delta: 0.36
-    gains: [0.8, 0.4, 0.133]
-  tactile:
-    k_T: 0.55               # Eq. (18)
-
-contact:                    # §2.3.2, Eq. (23), Table 3
-  k_wall: 30000.0           # N/m (per unit length of outline)
-  c_wall: 500.0             # N s/m
-  mu_s: 0.8
-  mu_k: 0.6
-  v0: 0.001                 # m/s
-  v1: 0.002                 # m/s
-  dx_segment: 0.01          # outline sampling (m)
-  substeps: 1               # contact sub-steps per dt
-
-controllers:                # parameter sets, in the paper's order
-  serpenoid:        {family: serpenoid, tactile: false}
-  serpenoid_T:      {family: serpenoid, tactile: true}
-  shc_lu:           {family: shc, weights: lateral_undulation, tactile: false}
-  shc_lu_T:         {family: shc, weights: lateral_undulation, tactile: true}
-  shc_learned_T:    {family: shc, weights: learned, tactile: true}
-  shc_anguilliform: {family: shc, weights: anguilliform, tactile: false}
-  shc_learned:      {family: shc, weights: learned, tactile: false}
-
-metrics:
-  cot_late_start: 1.0       # s; Table 4's "COT after t = 1 s"
-  steady_fraction: 0.5      # amplitudes/phases from the last half of a run
-
-open_water:                 # §2.3.1
+open_water:
   duration: 10.0
-  controllers: [serpenoid, shc_lu, shc_anguilliform, shc_learned]
 
-straight:                   # §2.3.2
+straight:
   duration: 10.0
-  width_min: 0.20
-  width_max: 0.70
   width_step: 0.05
-  series_width: 0.30        # keep the time series of this width (Fig. 8)
-  controllers: [serpenoid, serpenoid_T, shc_lu, shc_lu_T, shc_learned_T]
 
-uneven:                     # §2.3.3
+uneven:
   duration: 20.0
   n_channels: 6
-  shards: 2                 # channels per controller are split into this many jobs
-  lead_in_length: 1.5
-  lead_in_width: 0.5
-  dx: 0.025
-  sigma: 0.03
-  width_min: 0.30
-  width_max: 0.50
-  length: 14.0              # total channel length (m)
-  stall_distance: 0.1       # progress categories (m)
-  stall_time: 7.2           # s
-  tail_start: 0.1           # x of the tail tip at t = 0 (m); the lead-in spans [0, 1.5]
-  series_every: 10          # thin the kept time series to every 10th sample (0.1 s)
-  controllers: [serpenoid, serpenoid_T, shc_lu, shc_lu_T, shc_learned_T]
+  shards: 2
 
-learning:                   # §2.2.6
-  duration: 10.0
-  learning_rate: 0.01
-  fd_step: 0.01
-  tolerance: 0.01
+learning:
   max_iterations: 5
-  cost_cot_weight: 5000.0
-  cost_velocity_weight: 5000.0
-  controller: shc_lu_T
-  weights_file: results/learning/weights.json
 
-stats:                      # §2.3.3, §3.3
+stats:
   n_resamples: 1000
-  confidence: 0.95
-  alpha: 0.05
-  power_effect_size: 0.25
-  power_target: 0.95
-  power_alpha: 0.05

@@ -471,7 +471,7 @@ class TestCli:
             ]
         )
         assert rc == 2
-        assert "shard*_series.parquet" in capsys.readouterr().err
+        assert "shard0_series.parquet" in capsys.readouterr().err
 
     def test_fig09_writes_png_and_pdf(self, tmp_path, capsys, runs):
         runs.to_parquet(tmp_path / "runs.parquet")

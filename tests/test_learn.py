@@ -323,6 +323,19 @@ class TestLearnIO:
         wb = json.loads((tmp_path / "b" / "weights.json").read_text())
         assert wa == wb
 
+    def test_learn_resumes_after_its_outputs_are_deleted(self, cfg, tmp_path):
+        """Snakemake deletes a killed job's outputs; the checkpoint is not one."""
+        kw = dict(out_dir=tmp_path, progress=False, lam0=LU)
+        L.learn(cfg, iterations=3, cost_fn=QuadCost(STAR), **kw)
+        for name in ("iterations.parquet", "weights.json"):
+            (tmp_path / name).unlink()
+        counting = CountingCost(STAR)
+        res = L.learn(cfg, iterations=4, cost_fn=counting, **kw)
+        assert counting.calls == 41  # only the one missing iteration ran
+        assert res.iterations == 4
+        assert (tmp_path / L.CHECKPOINT).is_file()
+        assert len(pd.read_parquet(tmp_path / "iterations.parquet")) == 4
+
     def test_learn_restarts_on_config_mismatch(self, cfg, tmp_path):
         L.learn(
             cfg, iterations=2, out_dir=tmp_path, progress=False, lam0=LU,

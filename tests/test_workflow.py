@@ -121,10 +121,13 @@ class TestDag:
         assert counts["make_tables"] == 1
         for fig in FIGURES:
             assert counts[f"plot_{fig}"] == 1
-        # the dry run touched nothing but the effective config
-        assert [p.name for p in (tmp_path / "results").iterdir()] == [
-            "config.effective.yaml"
-        ]
+        # parsing writes nothing into results/ (issue 12 §1)
+        assert not (tmp_path / "results").exists()
+
+    def test_dry_run_without_configfile_uses_the_papers_config(self, tmp_path):
+        res = snakemake(tmp_path, "-n", "--cores", "1", configfiles=())
+        assert res.returncode == 0, res.stderr + res.stdout
+        assert job_counts(res.stdout)["simulate_uneven_shard"] == 5 * 5
 
     @pytest.mark.parametrize(
         ("target", "expected"),
@@ -169,26 +172,61 @@ class TestDag:
         assert job_counts(res.stdout)["learn_weights"] == 1
         assert "--workers 2" in res.stdout  # learning uses the threads it gets
 
-    def test_quick_dry_run_commands_and_effective_config(self, tmp_path):
+    def test_quick_dry_run_commands_read_the_effective_config(self, tmp_path):
+        from shcsnake.config import config_hash, load_config
+
         res = snakemake(tmp_path, "-n", "-p", "--cores", "1")
         assert res.returncode == 0, res.stderr
         counts = job_counts(res.stdout)
         assert counts["simulate_uneven_shard"] == 5 * 2
         cmds = shell_commands(res.stdout)
         assert len(cmds) == counts["total"] - 1  # rule all has no command
+        effective = f"results/config/{config_hash(load_config(QUICK))}.yaml"
         for cmd in cmds:
-            if cmd.split()[1] in ("channels", "experiment", "learn", "aggregate"):
-                assert "--config results/config.effective.yaml" in cmd, cmd
-        path = tmp_path / "results" / "config.effective.yaml"
-        assert yaml.safe_load(path.read_text()) == yaml.safe_load(QUICK.read_text())
-        # rewritten only when the config changes
-        first = path.stat().st_mtime_ns
-        time.sleep(0.05)
-        assert snakemake(tmp_path, "-n", "--cores", "1").returncode == 0
-        assert path.stat().st_mtime_ns == first
-        res = snakemake(tmp_path, "-n", "--cores", "1", "--config", "seed=11")
+            if cmd.split()[1] in ("channels", "experiment", "learn", "figures"):
+                assert f"--config {effective}" in cmd, cmd
+        assert not (tmp_path / "results").exists()
+
+    def test_effective_config_is_written_when_jobs_start(self, tmp_path, stub_bin):
+        from shcsnake.config import config_hash, load_config
+
+        def configs():
+            found = (tmp_path / "results" / "config").glob("*.yaml")
+            return {p.name: p.read_bytes() for p in found}
+
+        target = "results/channels/uneven.parquet"
+        res = snakemake(tmp_path, target, "--cores", "1", bin_dir=stub_bin)
         assert res.returncode == 0, res.stderr
-        assert yaml.safe_load(path.read_text())["seed"] == 11
+        quick = load_config(QUICK)
+        written = configs()
+        assert list(written) == [f"{config_hash(quick)}.yaml"]
+        assert yaml.safe_load(next(iter(written.values()))) == quick
+        # a dry run with another config plans a rerun but writes nothing
+        other = ("--config", "seed=11")
+        res = snakemake(tmp_path, target, "-n", "--cores", "1", *other)
+        assert res.returncode == 0, res.stderr
+        assert job_counts(res.stdout)["generate_channels"] == 1
+        assert configs() == written
+        # a run with it writes its own file and leaves the first one alone
+        res = snakemake(tmp_path, target, "--cores", "1", *other, bin_dir=stub_bin)
+        assert res.returncode == 0, res.stderr
+        assert len(configs()) == 2
+        assert {k: v for k, v in configs().items() if k in written} == written
+
+    @pytest.mark.parametrize(
+        ("overlay", "ext"), [({}, "gif"), ({"format": "mp4"}, "mp4")]
+    )
+    def test_video_format_is_a_config_choice(self, tmp_path, overlay, ext):
+        files = [QUICK]
+        if overlay:
+            files.append(tmp_path / "videos.yaml")
+            files[-1].write_text(yaml.safe_dump({"videos": overlay}))
+        work = tmp_path / "w"
+        work.mkdir()
+        res = snakemake(work, "videos", "-n", "--cores", "1", configfiles=files)
+        assert res.returncode == 0, res.stderr
+        outputs = set(re.findall(r"results/videos/\w+\.(\w+)", res.stdout))
+        assert outputs == {ext}
 
 
 class TestConfig:
@@ -218,10 +256,15 @@ class TestConfig:
         assert res.returncode != 0
         assert "robot.mass" in res.stdout + res.stderr
 
-    def test_quick_config_is_a_full_copy_at_ci_scale(self):
+    def test_quick_config_is_an_overlay_of_what_differs(self):
         from shcsnake.config import load_config
 
         full = yaml.safe_load(FULL.read_text())
+        overlay = yaml.safe_load(QUICK.read_text())
+        assert _keys(overlay) <= _keys(full)
+        for section, values in overlay.items():
+            for key, value in values.items():
+                assert value != full[section][key], f"{section}.{key} is the paper's"
         quick = load_config(QUICK)
         assert _keys(quick) == _keys(full)
         assert quick["uneven"]["n_channels"] == 6
@@ -335,6 +378,8 @@ def stub_run(tmp_path_factory, stub_bin) -> Path:
     work = tmp_path_factory.mktemp("stub-run")
     res = snakemake(work, "--cores", "2", bin_dir=stub_bin)
     assert res.returncode == 0, res.stderr[-3000:]
+    # the shcsnake on PATH ran (the workflow does not put its own first)
+    assert (work / "results" / "runs.parquet").read_text().startswith("aggregate ")
     return work
 
 
@@ -381,6 +426,9 @@ class TestMechanics:
         planned = _planned(work, stub_bin, configfiles=(QUICK, overlay))
         assert "compute_stats" in planned and "plot_figS2" in planned
         assert planned.isdisjoint(SIMULATION_RULES)
+        # each rule's params hold only what affects it (issue 12 §6)
+        assert planned.isdisjoint({"merge_uneven_shards", "aggregate_runs"})
+        assert "plot_fig09" not in planned
         # the results of the original config are still up to date
         assert _planned(work, stub_bin) == set()
 
@@ -567,3 +615,53 @@ def test_interrupted_run_resumes_to_identical_outputs(quick_run, tmp_path):
     res = snakemake(work, "--cores", "2", "--rerun-incomplete", timeout=1800)
     assert res.returncode == 0, res.stderr[-5000:]
     assert _outputs(work) == _outputs(quick_run)
+
+
+def _result_files(work: Path) -> dict[str, bytes]:
+    """Every file under results/ (outputs and the effective config), by content."""
+    root = work / "results"
+    return {
+        p.relative_to(root).as_posix(): p.read_bytes()
+        for p in sorted(root.rglob("*"))
+        if p.is_file()
+    }
+
+
+@pytest.mark.slow
+def test_second_snakemake_does_not_change_a_run_in_progress(quick_run, tmp_path):
+    """Issue 12 §1: a dry run with another config during a run leaves it unchanged.
+
+    ``snakemake --forcerun learn_weights`` on a finished quick run, and while it runs
+    ``snakemake -n`` with the full config: the outputs must equal the clean run's.
+    """
+    work = _copy_run(quick_run, tmp_path / "w")
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "-s", str(SNAKEFILE)]
+    cmd += ["--directory", str(work), "--configfile", str(QUICK)]
+    cmd += ["--forcerun", "learn_weights"]
+    started = time.time()
+    proc = subprocess.Popen(
+        cmd,
+        cwd=REPO,
+        env=_env(),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    try:
+        deadline = time.monotonic() + 120
+        log = work / "logs" / "learning" / "learn.log"
+        while time.monotonic() < deadline and proc.poll() is None:
+            if log.is_file() and log.stat().st_mtime > started:
+                break
+            time.sleep(0.2)
+        dry = snakemake(work, "-n", "--cores", "2", configfiles=(FULL,))
+        assert dry.returncode == 0, dry.stderr[-3000:]
+        assert proc.poll() is None, "the run ended before the dry run: no overlap"
+        assert proc.wait(timeout=1800) == 0
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert _result_files(work) == _result_files(quick_run)
+    res = snakemake(work, "-n", "--cores", "2")
+    assert "Nothing to be done" in res.stdout + res.stderr

@@ -1,8 +1,12 @@
 """Configuration: load, validate against the JSON schema, dotted overrides, stable hash.
 
 The default configuration is ``config/config.yaml`` (shipped inside the package as
-``shcsnake/data/config.yaml``). The schema ``workflow/schemas/config.schema.yaml`` is the
-same file Snakemake validates with ``snakemake.utils.validate``.
+``shcsnake/data/config.yaml``). A config file given to :func:`load_config` is an
+*overlay*: it holds only the keys that differ from the default (``config/quick.yaml``),
+merged over it as Snakemake merges ``--configfile`` over the Snakefile's configfile
+(mappings key by key, any other value replaced). A complete config is an overlay too.
+The schema ``workflow/schemas/config.schema.yaml`` is the same file Snakemake validates
+with ``snakemake.utils.validate``.
 """
 
 from __future__ import annotations
@@ -18,15 +22,32 @@ import jsonschema
 import yaml
 
 __all__ = [
+    "SIMULATION_SECTIONS",
     "ConfigError",
     "apply_overrides",
     "config_hash",
     "default_config_path",
     "load_config",
     "load_schema",
+    "merge_config",
     "parse_override",
     "validate_config",
 ]
+
+
+#: The config sections that change a simulation: the model and its controllers. A run
+#: depends on these, the root ``seed`` and its experiment's section; nothing else.
+SIMULATION_SECTIONS = (
+    "robot",
+    "fluid",
+    "motor",
+    "sim",
+    "serpenoid",
+    "shc",
+    "contact",
+    "controllers",
+    "metrics",
+)
 
 
 class ConfigError(ValueError):
@@ -126,11 +147,24 @@ def apply_overrides(cfg: dict[str, Any], overrides: list[str]) -> dict[str, Any]
     return out
 
 
-def load_config(
-    path: str | Path | None = None, overrides: list[str] | None = None
-) -> dict[str, Any]:
-    """Load a YAML config (default: the packaged paper config), apply overrides, validate."""
-    p = Path(path) if path is not None else default_config_path()
+def merge_config(base: dict[str, Any], overlay: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``overlay`` merged over it: mappings key by key, other values replaced.
+
+    The semantics of Snakemake's ``--configfile`` over the Snakefile's ``configfile:``.
+
+    >>> merge_config({"a": {"x": 1, "y": 2}, "b": [1]}, {"a": {"y": 3}, "b": [4, 5]})
+    {'a': {'x': 1, 'y': 3}, 'b': [4, 5]}
+    """
+    out = copy.deepcopy(base)
+    for key, value in overlay.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_config(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _read_yaml(p: Path) -> dict[str, Any]:
     try:
         cfg = yaml.safe_load(p.read_text())
     except FileNotFoundError:
@@ -139,6 +173,16 @@ def load_config(
         raise ConfigError(f"config file {p} is not valid YAML: {exc}") from None
     if not isinstance(cfg, dict):
         raise ConfigError(f"config file {p} must hold a mapping")
+    return cfg
+
+
+def load_config(
+    path: str | Path | None = None, overrides: list[str] | None = None
+) -> dict[str, Any]:
+    """The packaged paper config with the overlay ``path`` and ``overrides``, validated."""
+    cfg = _read_yaml(default_config_path())
+    if path is not None:
+        cfg = merge_config(cfg, _read_yaml(Path(path)))
     cfg = apply_overrides(cfg, overrides or [])
     return validate_config(cfg)
 

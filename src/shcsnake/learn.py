@@ -14,8 +14,8 @@ Two layers:
 
 * :func:`descend` is the generic, simulator-free descent (tested on quadratics).
 * :func:`learn` wires it to :func:`shcsnake.sim.simulate`, a process pool, a progress
-  bar, ``iterations.parquet`` (written after every iteration, resumable) and
-  ``weights.json``.
+  bar, a checkpoint (written after every iteration, resumable), ``iterations.parquet``
+  and ``weights.json``.
 
 Weight analyses for Figures 6–7 (SPEC §5, Eqs. (24)–(27)) live here too:
 :func:`weight_amplitude`, :func:`weight_phase_deg`, :func:`weight_phase_offsets_deg`,
@@ -47,6 +47,7 @@ import pyarrow.parquet as pq
 from shcsnake.io import atomic_path
 
 __all__ = [
+    "CHECKPOINT",
     "COT_PENALTY",
     "LEARN_KEY",
     "IterationRecord",
@@ -84,6 +85,11 @@ _LAMBDA_SHAPE = (N_JOINTS, N_LAMBDA)
 
 # Parquet metadata key holding the provenance / resume information.
 _META_KEY = b"shcsnake.learning"
+
+#: The checkpoint in the output directory: the iterations so far, rewritten after every
+#: iteration. It is not an output (Snakemake deletes the outputs of a failed or killed
+#: job, never this file), so a rerun resumes from it.
+CHECKPOINT = "iterations.checkpoint.parquet"
 
 
 def lambda_columns(prefix: str = "lambda") -> list[str]:
@@ -488,23 +494,21 @@ def parallel_map(workers: int) -> Iterator[MapFn]:
         yield pool.map
 
 
-_HASH_EXCLUDED_SECTIONS = ("open_water", "straight", "uneven", "stats")
 _HASH_EXCLUDED_LEARNING = ("max_iterations", "tolerance", "weights_file")
 
 
 def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
     """12-hex hash of everything that determines the descent trajectory.
 
-    The config without the sections that only configure other experiments
-    (``open_water``, ``straight``, ``uneven``, ``stats``) and without
+    The config sections that change a simulation (``shcsnake.config.
+    SIMULATION_SECTIONS``), the ``seed`` and the ``learning`` section without
     ``learning.max_iterations``, ``learning.tolerance`` and ``learning.weights_file``
     (they decide where the trajectory stops, not its course), plus ``lam0``.
     """
-    from shcsnake.config import config_hash
+    from shcsnake.config import SIMULATION_SECTIONS, config_hash
 
-    c = {k: v for k, v in copy.deepcopy(dict(cfg)).items()}
-    for key in _HASH_EXCLUDED_SECTIONS:
-        c.pop(key, None)
+    keep = (*SIMULATION_SECTIONS, "seed", "learning")
+    c = copy.deepcopy({k: v for k, v in dict(cfg).items() if k in keep})
     for key in _HASH_EXCLUDED_LEARNING:
         c.get("learning", {}).pop(key, None)
     c["__lam0__"] = np.asarray(lam0, dtype=np.float64).tolist()
@@ -565,10 +569,10 @@ def learn(
         Processes evaluating the 41 runs of an iteration. The result does not depend
         on it (results are gathered in input order).
     out_dir : path
-        Receives ``iterations.parquet`` (rewritten atomically after every iteration)
-        and ``weights.json`` (at the end). An existing ``iterations.parquet`` written
-        with the same :func:`learning_hash` is resumed; otherwise (with a warning) the
-        descent starts over.
+        Receives ``iterations.parquet`` and ``weights.json`` (at the end) and the
+        checkpoint :data:`CHECKPOINT` (rewritten atomically after every iteration).
+        An existing checkpoint written with the same :func:`learning_hash` is
+        resumed; otherwise (with a warning) the descent starts over.
     progress : bool, optional(default=True)
         tqdm progress bar on stderr.
     lam0 : array_like (5, 4), optional
@@ -595,6 +599,7 @@ def learn(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     it_path, w_path = out / "iterations.parquet", out / "weights.json"
+    ckpt = out / CHECKPOINT
     meta = {
         "learning_hash": learning_hash(cfg, lam_start),
         "config_hash": config_hash(dict(cfg)),
@@ -604,21 +609,21 @@ def learn(
     }
 
     start: tuple[IterationRecord, ...] = ()
-    if it_path.exists():
+    if ckpt.exists():
         try:
-            df, old = read_iterations(it_path)
+            df, old = read_iterations(ckpt)
             if old.get("learning_hash") == meta["learning_hash"]:
                 start = frame_to_records(df)
             else:
                 warnings.warn(
-                    f"{it_path} was written with a different configuration "
+                    f"{ckpt} was written with a different configuration "
                     f"(hash {old.get('learning_hash')!r} != {meta['learning_hash']!r}); "
                     "starting the descent over",
                     stacklevel=2,
                 )
         except (OSError, ValueError, pa.ArrowException) as exc:
             warnings.warn(
-                f"cannot resume from {it_path} ({exc}); starting the descent over",
+                f"cannot resume from {ckpt} ({exc}); starting the descent over",
                 stacklevel=2,
             )
 
@@ -635,7 +640,7 @@ def learn(
     )
 
     def checkpoint(rec: IterationRecord, records: tuple[IterationRecord, ...]) -> None:
-        _write_iterations(it_path, records, meta)
+        _write_iterations(ckpt, records, meta)
         bar.update(1)
         bar.set_postfix(
             cost=f"{rec.cost:.1f}",

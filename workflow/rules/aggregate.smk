@@ -1,9 +1,9 @@
-# Stage 6: every run row of the study in one tidy table with provenance (SPEC §8).
+# Stage 6: every run row of the study in one tidy table with provenance (SPEC §8). The
+# table records the config hash of its rows, so it depends on no config value itself.
 
 
 rule aggregate_runs:
     input:
-        config=ancient(EFFECTIVE_CONFIG),
         runs=get_run_tables(),
     output:
         runs=RUNS,
@@ -16,8 +16,6 @@ rule aggregate_runs:
         runtime=10,
         mem_mb=4000,
     params:
-        config_hash=CONFIG_HASH,
         version=VERSION,
     shell:
-        "shcsnake aggregate {input.runs} --config {input.config}"
-        " --out {output.runs} > {log} 2>&1"
+        "shcsnake aggregate {input.runs} --out {output.runs} > {log} 2>&1"

@@ -2,8 +2,6 @@
 
 
 rule generate_channels:
-    input:
-        config=ancient(EFFECTIVE_CONFIG),
     output:
         channels=CHANNELS,
     log:
@@ -15,10 +13,11 @@ rule generate_channels:
         runtime=10,
         mem_mb=1000,
     params:
+        config=get_effective_config,
         n=lookup(dpath="uneven/n_channels", within=config),
         seed=lookup(dpath="seed", within=config),
         geometry=channel_geometry(),
         version=VERSION,
     shell:
         "shcsnake channels --n {params.n} --seed {params.seed}"
-        " --config {input.config} --out {output.channels} > {log} 2>&1"
+        " --config {params.config} --out {output.channels} > {log} 2>&1"

@@ -1,18 +1,33 @@
-# Shared logic of the workflow: wildcard constraints, the effective config, the values
-# that reach the rules through params:, the get_* input functions and the list of final
-# targets. Rule files contain rules only.
+# Shared logic of the workflow: wildcard constraints, the values that reach the rules
+# through params:, the get_* input functions and the list of final targets. Rule files
+# contain rules only.
+#
+# Parsing has no side effects: it writes nothing (the config the jobs read is written
+# when the jobs start, see config.smk), changes no environment variable and the DAG
+# depends on the config alone, not on the host. So a second snakemake, even a dry run
+# with another config, cannot change a run in progress.
 
 import json
 import os
-import shutil
+import shlex
 import sys
-from pathlib import Path
 
 import yaml
 from snakemake.exceptions import WorkflowError
 
 import shcsnake
-from shcsnake.config import ConfigError, config_hash, validate_config
+from shcsnake.animate import VIDEOS
+from shcsnake.channels import CHANNEL_PARAM_KEYS
+from shcsnake.cli.figures import figure_inputs
+from shcsnake.config import (
+    SIMULATION_SECTIONS,
+    ConfigError,
+    config_hash,
+    default_config_path,
+    merge_config,
+    validate_config,
+)
+from shcsnake.io import write_text_atomic
 
 # The schema was checked by validate() in the Snakefile; this adds the cross-field
 # checks of shcsnake.config (equal list lengths, v1 > v0, ...), still before any job.
@@ -22,53 +37,36 @@ except ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 
 
-# Rules call the shcsnake CLI through shell:. Put the interpreter's bin directory first
-# on PATH so `.venv/bin/snakemake ...` works without activating the environment.
-envvars:
-    "PATH",
-
-
-_PATH = os.environ["PATH"]
-os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), _PATH])
+# Rules call the shcsnake CLI through shell:. When it is not on PATH (snakemake started
+# as .venv/bin/snakemake without activating the environment) a job looks for it beside
+# the interpreter running Snakemake; a shcsnake on PATH (an activated environment, a
+# conda environment of --software-deployment-method conda) is used as it is.
+shell.prefix(
+    "set -euo pipefail; command -v shcsnake >/dev/null || "
+    f'PATH={shlex.quote(os.path.dirname(sys.executable))}:"$PATH"; '
+)
 
 
 ##### constants #####
 
 VERSION = shcsnake.__version__
 CONFIG_HASH = config_hash(config)
+RESULTS = "results"
 
-# Every rule that calls the shcsnake CLI gets this file as --config, so that a
-# --configfile or --config given to snakemake reaches the commands too.
-EFFECTIVE_CONFIG = "results/config.effective.yaml"
+# The config the shcsnake commands get as --config: config/config.yaml merged with any
+# --configfile or --config, in a file named by its hash (written at the start of a run,
+# config.smk). Each config has its own file, which never changes.
+EFFECTIVE_CONFIG = f"{RESULTS}/config/{CONFIG_HASH}.yaml"
 ENV = "../envs/shcsnake.yaml"
 
-RUNS = "results/runs.parquet"
-CHANNELS = "results/channels/uneven.parquet"
-ITERATIONS = "results/learning/iterations.parquet"
-WEIGHTS_FILE = config["learning"]["weights_file"]
+RUNS = f"{RESULTS}/runs.parquet"
+CHANNELS = f"{RESULTS}/channels/uneven.parquet"
+ITERATIONS = f"{RESULTS}/learning/iterations.parquet"
+WEIGHTS = f"{RESULTS}/learning/weights.json"  # what learn_weights writes
+WEIGHTS_FILE = config["learning"]["weights_file"]  # what the learned controllers read
 
-# Sections of the config that change any simulation (the model and its controllers).
-PHYSICS_SECTIONS = (
-    "robot",
-    "fluid",
-    "motor",
-    "sim",
-    "serpenoid",
-    "shc",
-    "contact",
-    "controllers",
-    "metrics",
-)
-PHYSICS_HASH = config_hash({name: config[name] for name in PHYSICS_SECTIONS})
-CHANNEL_KEYS = (
-    "lead_in_length",
-    "lead_in_width",
-    "dx",
-    "sigma",
-    "width_min",
-    "width_max",
-    "length",
-)
+# A hash of the config sections that change any simulation (shcsnake.config).
+PHYSICS_HASH = config_hash({name: config[name] for name in SIMULATION_SECTIONS})
 
 STATS_METRICS = ("v_avg", "cot")
 STATS_FILES = ("kruskal", "dunn", "bca")
@@ -81,10 +79,9 @@ STRAIGHT_CONTROLLERS = config["straight"]["controllers"]
 UNEVEN_CONTROLLERS = config["uneven"]["controllers"]
 UNEVEN_SHARDS = list(range(config["uneven"]["shards"]))
 
-
-# Supplementary videos: MP4 through ffmpeg when it is installed, GIF otherwise.
-VIDEOS = ("open_water", "channel", "uneven")
-VIDEO_EXT = "mp4" if shutil.which("ffmpeg") else "gif"
+# Supplementary videos: the format is a config choice (videos.format, default gif; mp4
+# needs ffmpeg), so the DAG does not depend on what the host has installed.
+VIDEO_FORMAT = lookup(dpath="videos/format", within=config, default="gif")
 
 
 wildcard_constraints:
@@ -97,32 +94,33 @@ wildcard_constraints:
 ##### the effective config #####
 
 
-def write_effective_config(path=EFFECTIVE_CONFIG):
-    """Write the merged, validated config to ``path``, unless it already holds it.
+def write_effective_config(path):
+    """Write the merged, validated config of this Snakemake process to ``path``.
 
-    Rewriting only on change keeps the file's timestamp stable; the rules take it as an
-    ancient() input, so what decides a rerun is the params: of each rule (the config
-    sections that rule depends on), not the file's mtime.
+    Keys in the order of config/config.yaml (Snakemake puts an overlay's keys first).
     """
-    plain = json.loads(json.dumps(config))
+    default = yaml.safe_load(default_config_path().read_text())
+    plain = merge_config(default, json.loads(json.dumps(config)))
     text = (
         "# Effective configuration of this run (config/config.yaml merged with any\n"
-        "# --configfile/--config), written by the Snakefile. Do not edit.\n"
+        "# --configfile/--config), written when a run starts. Do not edit.\n"
         + yaml.safe_dump(plain, sort_keys=False)
     )
-    target = Path(path)
-    if target.exists() and target.read_text() == text:
-        return
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, target)
-
-
-write_effective_config()
+    write_text_atomic(path, text)
 
 
 ##### values for params: #####
+
+
+def get_effective_config(wildcards, input):
+    """params: the effective config file, EFFECTIVE_CONFIG.
+
+    A function of the job's input, so Snakemake does not compare it between runs (it
+    takes such params as derived from the input): its name is the config's hash, and a
+    job reruns for a change of the config values it depends on (its other params), not
+    for a change elsewhere in the config.
+    """
+    return EFFECTIVE_CONFIG
 
 
 def section_json(name, drop=("controllers",)):
@@ -133,7 +131,28 @@ def section_json(name, drop=("controllers",)):
 
 def channel_geometry():
     """The uneven-channel generator's parameters as canonical JSON."""
-    return json.dumps({k: config["uneven"][k] for k in CHANNEL_KEYS}, sort_keys=True)
+    keys = CHANNEL_PARAM_KEYS
+    return json.dumps({k: config["uneven"][k] for k in keys}, sort_keys=True)
+
+
+def directory_of(name, kind="output", up=1):
+    """params: the directory ``up`` levels above the job's input or output ``name``.
+
+    For a list of files, the directory they share (e.g. results/stats above the
+    stats/{metric}/*.csv files with ``up=2``).
+    """
+
+    def get(wildcards, input, output):
+        files = (input if kind == "input" else output)[name]
+        dirs = set()
+        for path in [files] if isinstance(files, str) else files:
+            for _ in range(up):
+                path = os.path.dirname(path)
+            dirs.add(path)
+        (directory,) = dirs
+        return directory
+
+    return get
 
 
 ##### input functions #####
@@ -157,30 +176,8 @@ def get_weights_arg(wildcards, input):
 def get_uneven_shards(wildcards):
     """The shard tables of one controller in the uneven channels."""
     return expand(
-        "results/uneven/{controller}/shard{shard}.parquet",
+        f"{RESULTS}/uneven/{{controller}}/shard{{shard}}.parquet",
         controller=wildcards.controller,
-        shard=UNEVEN_SHARDS,
-    )
-
-
-def open_water_series():
-    return expand(
-        "results/open_water/{controller}_series.parquet",
-        controller=OPEN_WATER_CONTROLLERS,
-    )
-
-
-def straight_series():
-    return expand(
-        "results/straight/{controller}_series.parquet",
-        controller=STRAIGHT_CONTROLLERS,
-    )
-
-
-def uneven_series():
-    return expand(
-        "results/uneven/{controller}/shard{shard}_series.parquet",
-        controller=UNEVEN_CONTROLLERS,
         shard=UNEVEN_SHARDS,
     )
 
@@ -188,31 +185,50 @@ def uneven_series():
 def get_run_tables():
     """Every per-controller run table that goes into results/runs.parquet."""
     return (
-        expand("results/open_water/{c}.parquet", c=OPEN_WATER_CONTROLLERS)
-        + expand("results/straight/{c}.parquet", c=STRAIGHT_CONTROLLERS)
-        + expand("results/uneven/{c}.parquet", c=UNEVEN_CONTROLLERS)
+        expand(f"{RESULTS}/open_water/{{c}}.parquet", c=OPEN_WATER_CONTROLLERS)
+        + expand(f"{RESULTS}/straight/{{c}}.parquet", c=STRAIGHT_CONTROLLERS)
+        + expand(f"{RESULTS}/uneven/{{c}}.parquet", c=UNEVEN_CONTROLLERS)
     )
 
 
 def stats_files(metrics=STATS_METRICS, names=STATS_FILES):
-    return expand("results/stats/{metric}/{name}.csv", metric=metrics, name=names)
+    return expand(
+        f"{RESULTS}/stats/{{metric}}/{{name}}.csv", metric=metrics, name=names
+    )
+
+
+def get_video_experiment(wildcards):
+    """The config section (open_water, straight, uneven) a video simulates."""
+    return section_json(VIDEOS[wildcards.video].experiment)
 
 
 ##### figures #####
 
 
-def figure(subcategory, label, params=None, **input):
-    """One figure: its report grouping, extra params and its input files.
+def figure(subcategory, label, **params):
+    """One figure: its report grouping and the config values it reads (params).
 
-    Every figure also reads results/config.effective.yaml (shcsnake figures picks it
-    up from --results); the config values a figure depends on go into ``params``.
+    The files it reads come from shcsnake.cli.figures.FIGURE_INPUTS (figure_files).
     """
+    return {"subcategory": subcategory, "label": label, "params": params}
+
+
+def figure_files(fig):
+    """The input files of figure ``fig`` by role, the table shcsnake figures reads."""
     return {
-        "subcategory": subcategory,
-        "label": label,
-        "params": params or {},
-        "input": {"config": ancient(EFFECTIVE_CONFIG), **input},
+        role: [f"{RESULTS}/{p}" for p in paths]
+        for role, paths in figure_inputs(fig, config).items()
     }
+
+
+def figure_results(fig):
+    """params: the results directory of figure ``fig``, from its first input file."""
+    role, paths = next(iter(figure_inputs(fig, config).items()))
+
+    def get(wildcards, input):
+        return input[role][0][: -len(paths[0])].rstrip("/")
+
+    return get
 
 
 STATS_PARAMS = {
@@ -221,54 +237,24 @@ STATS_PARAMS = {
     "confidence": config["stats"]["confidence"],
 }
 
-# What each figure draws on (the inputs table of shcsnake.cli.figures).
+# The config values a figure reads beyond its files: the model (robot, weights, ...)
+# for the figures that draw it, the kept series' width, the bootstrap settings.
 FIGURES = {
-    "fig04": figure("Uneven channels", "Figure 4", channels=CHANNELS),
-    "fig05": figure("Open water", "Figure 5", series=open_water_series()),
-    "fig06": figure(
-        "Open water",
-        "Figure 6",
-        params={"shc": section_json("shc")},
-        runs=RUNS,
-        series=open_water_series(),
-        weights=WEIGHTS_FILE,
-    ),
-    "fig07": figure(
-        "Open water",
-        "Figure 7",
-        params={"shc": section_json("shc")},
-        weights=WEIGHTS_FILE,
-    ),
+    "fig04": figure("Uneven channels", "Figure 4"),
+    "fig05": figure("Open water", "Figure 5", physics=PHYSICS_HASH),
+    "fig06": figure("Open water", "Figure 6", physics=PHYSICS_HASH),
+    "fig07": figure("Open water", "Figure 7", physics=PHYSICS_HASH),
     "fig08": figure(
         "Straight channels",
         "Figure 8",
-        params={"width": config["straight"].get("series_width")},
-        series=straight_series(),
+        physics=PHYSICS_HASH,
+        width=config["straight"]["series_width"],
     ),
-    "fig09": figure("Straight channels", "Figure 9", runs=RUNS),
-    "fig10": figure(
-        "Uneven channels",
-        "Figure 10",
-        runs=RUNS,
-        channels=CHANNELS,
-        series=uneven_series(),
-        bca=stats_files(names=("bca",)),
-    ),
-    "figS1": figure("Supplementary", "Figure S1", iterations=ITERATIONS),
-    "figS2": figure(
-        "Supplementary",
-        "Figure S2",
-        params=STATS_PARAMS,
-        runs=RUNS,
-        bca=stats_files(metrics=("cot",), names=("bca",)),
-    ),
-    "figS3": figure(
-        "Supplementary",
-        "Figure S3",
-        params=STATS_PARAMS,
-        runs=RUNS,
-        bca=stats_files(metrics=("v_avg",), names=("bca",)),
-    ),
+    "fig09": figure("Straight channels", "Figure 9"),
+    "fig10": figure("Uneven channels", "Figure 10", physics=PHYSICS_HASH),
+    "figS1": figure("Supplementary", "Figure S1"),
+    "figS2": figure("Supplementary", "Figure S2", **STATS_PARAMS),
+    "figS3": figure("Supplementary", "Figure S3", **STATS_PARAMS),
 }
 
 
@@ -283,29 +269,29 @@ def get_final_output():
     intermediate alone while its dependants are up to date).
     """
     return (
-        [CHANNELS, ITERATIONS, "results/learning/weights.json"]
+        [CHANNELS, ITERATIONS, WEIGHTS]
         + expand(
-            "results/{stage}/{controller}{suffix}.parquet",
+            f"{RESULTS}/{{stage}}/{{controller}}{{suffix}}.parquet",
             stage="open_water",
             controller=OPEN_WATER_CONTROLLERS,
             suffix=("", "_series"),
         )
         + expand(
-            "results/{stage}/{controller}{suffix}.parquet",
+            f"{RESULTS}/{{stage}}/{{controller}}{{suffix}}.parquet",
             stage="straight",
             controller=STRAIGHT_CONTROLLERS,
             suffix=("", "_series"),
         )
         + expand(
-            "results/uneven/{controller}/shard{shard}{suffix}.parquet",
+            f"{RESULTS}/uneven/{{controller}}/shard{{shard}}{{suffix}}.parquet",
             controller=UNEVEN_CONTROLLERS,
             shard=UNEVEN_SHARDS,
             suffix=("", "_series"),
         )
-        + expand("results/uneven/{controller}.parquet", controller=UNEVEN_CONTROLLERS)
+        + expand(f"{RESULTS}/uneven/{{c}}.parquet", c=UNEVEN_CONTROLLERS)
         + [RUNS]
         + stats_files()
-        + expand("results/tables/{t}.{ext}", t=TABLES, ext=TABLE_FORMATS)
-        + expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=("png", "pdf"))
-        + ["results/fidelity.md", "results/fidelity.csv"]
+        + expand(f"{RESULTS}/tables/{{t}}.{{ext}}", t=TABLES, ext=TABLE_FORMATS)
+        + expand(f"{RESULTS}/figures/{{fig}}.{{ext}}", fig=FIGURES, ext=("png", "pdf"))
+        + [f"{RESULTS}/fidelity.md", f"{RESULTS}/fidelity.csv"]
     )

@@ -1,5 +1,7 @@
-# Stage 9: Figures 4-10 and S1-S3, one job per figure; what each reads is listed in
-# FIGURES (common.smk). shcsnake figures writes the PDF beside the PNG.
+# Stage 9: Figures 4-10 and S1-S3, one job per figure. The files each reads come from
+# shcsnake.cli.figures.FIGURE_INPUTS, the table the command itself reads them by; the
+# config values each depends on are its params in FIGURES (common.smk). shcsnake
+# figures writes the PDF beside the PNG.
 
 for fig, spec in FIGURES.items():
 
@@ -7,16 +9,16 @@ for fig, spec in FIGURES.items():
         name:
             f"plot_{fig}"
         input:
-            **spec["input"],
+            **figure_files(fig),
         output:
             png=report(
-                f"results/figures/{fig}.png",
+                f"{RESULTS}/figures/{fig}.png",
                 caption=f"../report/{fig}.rst",
                 category="Figures",
                 subcategory=spec["subcategory"],
                 labels={"figure": spec["label"]},
             ),
-            pdf=f"results/figures/{fig}.pdf",
+            pdf=f"{RESULTS}/figures/{fig}.pdf",
         log:
             f"logs/figures/{fig}.log",
         conda:
@@ -27,8 +29,10 @@ for fig, spec in FIGURES.items():
             mem_mb=4000,
         params:
             **spec["params"],
+            config=get_effective_config,
             figure=fig,
+            results=figure_results(fig),
             version=VERSION,
         shell:
-            "shcsnake figures {params.figure} --results results"
-            " --out {output.png} > {log} 2>&1"
+            "shcsnake figures {params.figure} --results {params.results}"
+            " --config {params.config} --out {output.png} > {log} 2>&1"

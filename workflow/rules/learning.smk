@@ -2,11 +2,9 @@
 
 
 rule learn_weights:
-    input:
-        config=ancient(EFFECTIVE_CONFIG),
     output:
         iterations=ITERATIONS,
-        weights="results/learning/weights.json",
+        weights=WEIGHTS,
     log:
         "logs/learning/learn.log",
     conda:
@@ -16,12 +14,13 @@ rule learn_weights:
         runtime=240,
         mem_mb=4000,
     params:
-        out=lambda wildcards, output: os.path.dirname(output.weights),
+        config=get_effective_config,
+        out=directory_of("weights"),
         iterations=lookup(dpath="learning/max_iterations", within=config),
         seed=lookup(dpath="seed", within=config),
         physics=PHYSICS_HASH,
         learning=section_json("learning", drop=("weights_file",)),
         version=VERSION,
     shell:
-        "shcsnake learn --config {input.config} --out {params.out}"
+        "shcsnake learn --config {params.config} --out {params.out}"
         " --iterations {params.iterations} --workers {threads} > {log} 2>&1"

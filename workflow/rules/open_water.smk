@@ -3,11 +3,10 @@
 
 rule simulate_open_water:
     input:
-        config=ancient(EFFECTIVE_CONFIG),
         weights=get_weights,
     output:
-        runs="results/open_water/{controller}.parquet",
-        series="results/open_water/{controller}_series.parquet",
+        runs=f"{RESULTS}/open_water/{{controller}}.parquet",
+        series=f"{RESULTS}/open_water/{{controller}}_series.parquet",
     log:
         "logs/open_water/{controller}.log",
     conda:
@@ -17,6 +16,7 @@ rule simulate_open_water:
         runtime=30,
         mem_mb=2000,
     params:
+        config=get_effective_config,
         weights=get_weights_arg,
         seed=lookup(dpath="seed", within=config),
         physics=PHYSICS_HASH,
@@ -24,5 +24,5 @@ rule simulate_open_water:
         version=VERSION,
     shell:
         "shcsnake experiment open_water --controller {wildcards.controller}"
-        " --config {input.config} {params.weights}"
+        " --config {params.config} {params.weights}"
         " --out {output.runs} --series {output.series} > {log} 2>&1"

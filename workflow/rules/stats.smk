@@ -4,12 +4,11 @@
 
 rule compute_stats:
     input:
-        config=ancient(EFFECTIVE_CONFIG),
         runs=RUNS,
     output:
-        kruskal="results/stats/{metric}/kruskal.csv",
-        dunn="results/stats/{metric}/dunn.csv",
-        bca="results/stats/{metric}/bca.csv",
+        kruskal=f"{RESULTS}/stats/{{metric}}/kruskal.csv",
+        dunn=f"{RESULTS}/stats/{{metric}}/dunn.csv",
+        bca=f"{RESULTS}/stats/{{metric}}/bca.csv",
     log:
         "logs/stats/{metric}.log",
     conda:
@@ -19,14 +18,15 @@ rule compute_stats:
         runtime=30,
         mem_mb=2000,
     params:
-        out=lambda wildcards, output: os.path.dirname(output.bca),
+        out=directory_of("bca"),
         query=STATS_QUERY,
         seed=lookup(dpath="seed", within=config),
         n_resamples=lookup(dpath="stats/n_resamples", within=config),
-        stats=section_json("stats"),
+        confidence=lookup(dpath="stats/confidence", within=config),
+        alpha=lookup(dpath="stats/alpha", within=config),
         version=VERSION,
     shell:
         "shcsnake stats {input.runs} --query {params.query:q}"
         " --value {wildcards.metric} --group controller --seed {params.seed}"
-        " --n-resamples {params.n_resamples} --config {input.config}"
-        " --out {params.out} > {log} 2>&1"
+        " --n-resamples {params.n_resamples} --confidence {params.confidence}"
+        " --alpha {params.alpha} --out {params.out} > {log} 2>&1"

@@ -3,11 +3,10 @@
 
 rule simulate_straight:
     input:
-        config=ancient(EFFECTIVE_CONFIG),
         weights=get_weights,
     output:
-        runs="results/straight/{controller}.parquet",
-        series="results/straight/{controller}_series.parquet",
+        runs=f"{RESULTS}/straight/{{controller}}.parquet",
+        series=f"{RESULTS}/straight/{{controller}}_series.parquet",
     log:
         "logs/straight/{controller}.log",
     conda:
@@ -17,6 +16,7 @@ rule simulate_straight:
         runtime=60,
         mem_mb=2000,
     params:
+        config=get_effective_config,
         weights=get_weights_arg,
         seed=lookup(dpath="seed", within=config),
         physics=PHYSICS_HASH,
@@ -24,5 +24,5 @@ rule simulate_straight:
         version=VERSION,
     shell:
         "shcsnake experiment straight --controller {wildcards.controller}"
-        " --config {input.config} {params.weights}"
+        " --config {params.config} {params.weights}"
         " --out {output.runs} --series {output.series} > {log} 2>&1"

@@ -4,26 +4,27 @@
 rule make_tables:
     input:
         runs=RUNS,
-        stats=stats_files(),
+        bca_v=stats_files(metrics=("v_avg",), names=("bca",)),
+        bca_cot=stats_files(metrics=("cot",), names=("bca",)),
     output:
         table4=report(
-            "results/tables/table4.csv",
+            f"{RESULTS}/tables/table4.csv",
             caption="../report/table4.rst",
             category="Tables",
             subcategory="Open water",
             labels={"table": "Table 4"},
         ),
-        table4_md="results/tables/table4.md",
-        table4_tex="results/tables/table4.tex",
+        table4_md=f"{RESULTS}/tables/table4.md",
+        table4_tex=f"{RESULTS}/tables/table4.tex",
         table5=report(
-            "results/tables/table5.csv",
+            f"{RESULTS}/tables/table5.csv",
             caption="../report/table5.rst",
             category="Tables",
             subcategory="Uneven channels",
             labels={"table": "Table 5"},
         ),
-        table5_md="results/tables/table5.md",
-        table5_tex="results/tables/table5.tex",
+        table5_md=f"{RESULTS}/tables/table5.md",
+        table5_tex=f"{RESULTS}/tables/table5.tex",
     log:
         "logs/tables/tables.log",
     conda:
@@ -33,10 +34,12 @@ rule make_tables:
         runtime=10,
         mem_mb=2000,
     params:
+        stats=directory_of("bca_v", kind="input", up=2),
+        out=directory_of("table4"),
         version=VERSION,
     shell:
-        "shcsnake tables --runs {input.runs} --stats results/stats"
-        " --out results/tables > {log} 2>&1"
+        "shcsnake tables --runs {input.runs} --stats {params.stats}"
+        " --out {params.out} > {log} 2>&1"
 
 
 rule make_scorecard:
@@ -45,15 +48,14 @@ rule make_scorecard:
         stats=stats_files(),
         weights=WEIGHTS_FILE,
         channels=CHANNELS,
-        config=ancient(EFFECTIVE_CONFIG),
     output:
         md=report(
-            "results/fidelity.md",
+            f"{RESULTS}/fidelity.md",
             caption="../report/fidelity.rst",
             category="Fidelity",
             labels={"table": "Scorecard"},
         ),
-        csv="results/fidelity.csv",
+        csv=f"{RESULTS}/fidelity.csv",
     log:
         "logs/tables/scorecard.log",
     conda:
@@ -63,8 +65,12 @@ rule make_scorecard:
         runtime=10,
         mem_mb=2000,
     params:
+        config=get_effective_config,
+        stats=directory_of("stats", kind="input", up=2),
+        physics=PHYSICS_HASH,
+        uneven=section_json("uneven"),
         version=VERSION,
-        config_hash=CONFIG_HASH,
     shell:
-        "shcsnake scorecard --results results --config {input.config}"
-        " --out {output.md} > {log} 2>&1"
+        "shcsnake scorecard --runs {input.runs} --stats {params.stats}"
+        " --weights {input.weights} --channels {input.channels}"
+        " --config {params.config} --out {output.md} > {log} 2>&1"

@@ -4,12 +4,11 @@
 
 rule simulate_uneven_shard:
     input:
-        config=ancient(EFFECTIVE_CONFIG),
         channels=rules.generate_channels.output.channels,
         weights=get_weights,
     output:
-        runs="results/uneven/{controller}/shard{shard}.parquet",
-        series="results/uneven/{controller}/shard{shard}_series.parquet",
+        runs=f"{RESULTS}/uneven/{{controller}}/shard{{shard}}.parquet",
+        series=f"{RESULTS}/uneven/{{controller}}/shard{{shard}}_series.parquet",
     log:
         "logs/uneven/{controller}/shard{shard}.log",
     conda:
@@ -19,6 +18,7 @@ rule simulate_uneven_shard:
         runtime=120,
         mem_mb=2000,
     params:
+        config=get_effective_config,
         weights=get_weights_arg,
         n_shards=lookup(dpath="uneven/shards", within=config),
         seed=lookup(dpath="seed", within=config),
@@ -27,17 +27,16 @@ rule simulate_uneven_shard:
         version=VERSION,
     shell:
         "shcsnake experiment uneven --controller {wildcards.controller}"
-        " --config {input.config} --channels {input.channels}"
+        " --config {params.config} --channels {input.channels}"
         " --shard {wildcards.shard} --n-shards {params.n_shards} {params.weights}"
         " --out {output.runs} --series {output.series} > {log} 2>&1"
 
 
 rule merge_uneven_shards:
     input:
-        config=ancient(EFFECTIVE_CONFIG),
         shards=get_uneven_shards,
     output:
-        runs="results/uneven/{controller}.parquet",
+        runs=f"{RESULTS}/uneven/{{controller}}.parquet",
     log:
         "logs/uneven/{controller}.log",
     conda:
@@ -47,8 +46,6 @@ rule merge_uneven_shards:
         runtime=10,
         mem_mb=2000,
     params:
-        config_hash=CONFIG_HASH,
         version=VERSION,
     shell:
-        "shcsnake aggregate {input.shards} --config {input.config}"
-        " --out {output.runs} > {log} 2>&1"
+        "shcsnake aggregate {input.shards} --out {output.runs} > {log} 2>&1"

@@ -1,13 +1,13 @@
 # Supplementary Videos S1-S3 (shcsnake animate). Slow (1-2 min each), so they are not
-# part of the default target: snakemake --cores 2 videos
+# part of the default target: snakemake --cores 2 videos. The format is the config's
+# videos.format (gif by default; mp4 needs ffmpeg).
 
 
 rule animate_video:
     input:
         channels=CHANNELS,
-        config=ancient(EFFECTIVE_CONFIG),
     output:
-        f"results/videos/{{video}}.{VIDEO_EXT}",
+        f"{RESULTS}/videos/{{video}}.{VIDEO_FORMAT}",
     log:
         "logs/videos/{video}.log",
     conda:
@@ -17,18 +17,21 @@ rule animate_video:
         runtime=30,
         mem_mb=4000,
     params:
+        config=get_effective_config,
         version=VERSION,
+        seed=lookup(dpath="seed", within=config),
         physics=PHYSICS_HASH,
+        experiment=get_video_experiment,
         channels=lambda wildcards, input: (
             f"--channels {input.channels} --channel 0"
             if wildcards.video == "uneven"
             else ""
         ),
     shell:
-        "shcsnake animate {wildcards.video} --config {input.config}"
+        "shcsnake animate {wildcards.video} --config {params.config}"
         " {params.channels} --out {output} --quiet > {log} 2>&1"
 
 
 rule videos:
     input:
-        expand("results/videos/{video}.{ext}", video=VIDEOS, ext=VIDEO_EXT),
+        expand(f"{RESULTS}/videos/{{video}}.{VIDEO_FORMAT}", video=VIDEOS),

@@ -4,36 +4,25 @@
 
     shcsnake figures FIG --results DIR --out PATH.png [--config FILE] [--set KEY=VALUE]
 
-FIG is one of ``fig04 … fig10, figS1, figS2, figS3``. The inputs are read from DIR with
-the layout of docs/interfaces.md; the PNG is written to PATH.png and the PDF beside it
-(same stem), both atomically and with deterministic metadata
-(:func:`shcsnake.figures._style.save_figure`). A missing input is a usage error (exit
-code 2) that names the file. One line of JSON (figure, png, pdf) goes to stdout.
+FIG is one of ``fig04 … fig10, figS1, figS2, figS3``. The files each figure reads are
+listed once, in :data:`FIGURE_INPUTS` (paths relative to DIR; the workflow's rules take
+their inputs from the same table, and ``shcsnake figures --help`` prints it). The PNG is
+written to PATH.png and the PDF beside it (same stem), both atomically and with
+deterministic metadata (:func:`shcsnake.figures._style.save_figure`). A missing input is
+a usage error (exit code 2) that names the file. One line of JSON (figure, png, pdf)
+goes to stdout.
 
-Without ``--config`` the effective configuration of the run that produced the results,
-``DIR/config.effective.yaml``, is used when it exists, else the packaged (paper) config.
-
-Inputs per figure (relative to DIR):
-
-======  ==================================================================================
-fig04   channels/uneven.parquet
-fig05   open_water/{c}_series.parquet for c in open_water.controllers
-fig06   open_water/{c}_series.parquet, runs.parquet, learning/weights.json (learned SHC)
-fig07   learning/weights.json
-fig08   straight/{c}_series.parquet for c in straight.controllers
-fig09   runs.parquet
-fig10   runs.parquet, channels/uneven.parquet, uneven/{c}/shard*_series.parquet
-        (or uneven/{c}_series.parquet), stats/v_avg/bca.csv, stats/cot/bca.csv
-figS1   learning/iterations.parquet
-figS2   runs.parquet (+ stats/cot/bca.csv, drawn when present)
-figS3   runs.parquet (+ stats/v_avg/bca.csv, drawn when present)
-======  ==================================================================================
+Without ``--config`` the packaged (paper) config is used; the workflow passes the
+config of its run, ``results/config/HASH.yaml``.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import itertools
+import string
+import textwrap
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -44,22 +33,65 @@ import pandas as pd
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import add_config_options, config_from_args, to_json
 
-__all__ = ["FIGURES", "register", "run"]
+__all__ = ["FIGURES", "FIGURE_INPUTS", "figure_inputs", "register", "run"]
 
-FIGURES = (
-    "fig04",
-    "fig05",
-    "fig06",
-    "fig07",
-    "fig08",
-    "fig09",
-    "fig10",
-    "figS1",
-    "figS2",
-    "figS3",
-)
 UNEVEN_QUERY = "experiment == 'uneven' and status == 'ok'"
-EFFECTIVE_CONFIG = "config.effective.yaml"
+
+_RUNS = ("runs.parquet",)
+_CHANNELS = ("channels/uneven.parquet",)
+_WEIGHTS = ("learning/weights.json",)
+_OPEN_WATER_SERIES = ("open_water/{open_water}_series.parquet",)
+
+#: The files each figure reads, by role, relative to the results directory. A field
+#: ``{open_water}``, ``{straight}`` or ``{uneven}`` stands for each controller of that
+#: experiment in the config, ``{shard}`` for each shard of the uneven channels
+#: (:func:`figure_inputs` expands them). figS2 and figS3 draw the reported BCa interval
+#: when their ``bca`` file exists.
+FIGURE_INPUTS: dict[str, dict[str, tuple[str, ...]]] = {
+    "fig04": {"channels": _CHANNELS},
+    "fig05": {"series": _OPEN_WATER_SERIES},
+    "fig06": {"series": _OPEN_WATER_SERIES, "runs": _RUNS, "weights": _WEIGHTS},
+    "fig07": {"weights": _WEIGHTS},
+    "fig08": {"series": ("straight/{straight}_series.parquet",)},
+    "fig09": {"runs": _RUNS},
+    "fig10": {
+        "runs": _RUNS,
+        "channels": _CHANNELS,
+        "series": ("uneven/{uneven}/shard{shard}_series.parquet",),
+        "bca_v": ("stats/v_avg/bca.csv",),
+        "bca_cot": ("stats/cot/bca.csv",),
+    },
+    "figS1": {"iterations": ("learning/iterations.parquet",)},
+    "figS2": {"runs": _RUNS, "bca": ("stats/cot/bca.csv",)},
+    "figS3": {"runs": _RUNS, "bca": ("stats/v_avg/bca.csv",)},
+}
+FIGURES = tuple(FIGURE_INPUTS)
+
+
+def figure_inputs(figure: str, cfg: dict[str, Any]) -> dict[str, list[str]]:
+    """The files ``figure`` reads under ``cfg``, by role, relative to the results dir."""
+    values = {e: cfg[e]["controllers"] for e in ("open_water", "straight", "uneven")}
+    values["shard"] = list(range(cfg["uneven"]["shards"]))
+    out = {}
+    for role, templates in FIGURE_INPUTS[figure].items():
+        out[role] = []
+        for t in templates:
+            fields = [f for _, f, _, _ in string.Formatter().parse(t) if f]
+            for combo in itertools.product(*(values[f] for f in fields)):
+                out[role].append(t.format(**dict(zip(fields, combo, strict=True))))
+    return out
+
+
+def _inputs_table() -> str:
+    lines = [
+        "inputs per figure (relative to --results; {open_water}, {straight}, "
+        "{uneven}: each controller of that experiment in the config; {shard}: "
+        "0 ... uneven.shards - 1):"
+    ]
+    for fig, roles in FIGURE_INPUTS.items():
+        paths = ", ".join(p for t in roles.values() for p in t)
+        lines.append(f"  {fig}  {paths}")
+    return "\n".join(lines)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -67,9 +99,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "figures",
         help="draw one of Figures 4-10, S1-S3 (PNG + PDF)",
-        description="Draw one figure of the paper from a results directory and write "
-        "it as PNG and, beside it with the same stem, PDF (deterministic metadata). "
-        "Without --config, DIR/config.effective.yaml is used when it exists.",
+        description=textwrap.fill(
+            "Draw one figure of the paper from a results directory and write it as "
+            "PNG and, beside it with the same stem, PDF (deterministic metadata), "
+            "under the config given by --config (default: the paper's)."
+        ),
+        epilog=_inputs_table(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument(
         "figure", metavar="FIG", choices=FIGURES, help=f"one of {', '.join(FIGURES)}"
@@ -86,6 +122,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 # --------------------------------------------------------------------------- inputs
+
+Files = dict[str, list[Path]]  # the inputs of a figure by role (FIGURE_INPUTS)
 
 
 def _need(path: Path) -> Path:
@@ -116,48 +154,26 @@ def _optional_csv(path: Path) -> pd.DataFrame | None:
     return _csv(path) if path.is_file() else None
 
 
-def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
-    frames = [f for f in frames if not f.empty]
+def _concat(paths: list[Path]) -> pd.DataFrame:
+    frames = [f for f in map(_parquet, paths) if not f.empty]
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 
-def _series(root: Path, stage: str, controllers: list[str]) -> pd.DataFrame:
-    return _concat(
-        [_parquet(root / stage / f"{c}_series.parquet") for c in controllers]
-    )
+def _one(files: Files, role: str) -> Path:
+    (path,) = files[role]
+    return path
 
 
-def _uneven_series(root: Path, controllers: list[str]) -> pd.DataFrame:
-    frames = []
-    for c in controllers:
-        shards = sorted((root / "uneven" / c).glob("shard*_series.parquet"))
-        if not shards:
-            merged = root / "uneven" / f"{c}_series.parquet"
-            if not merged.is_file():
-                raise UsageError(
-                    f"missing input: {root / 'uneven' / c / 'shard*_series.parquet'} "
-                    f"(no shard series for {c}, nor {merged})"
-                )
-            shards = [merged]
-        frames += [_parquet(p) for p in shards]
-    return _concat(frames)
-
-
-def _runs(root: Path) -> pd.DataFrame:
-    return _parquet(root / "runs.parquet")
-
-
-def _learned_lambda(root: Path) -> np.ndarray:
+def _learned_lambda(path: Path) -> np.ndarray:
     from shcsnake.learn import load_weights
 
-    path = _need(root / "learning" / "weights.json")
     try:
-        return load_weights(path)
+        return load_weights(_need(path))
     except ValueError as exc:
         raise UsageError(str(exc)) from None
 
 
-def _weights(cfg: dict[str, Any], root: Path, controllers: list[str]) -> dict:
+def _weights(cfg: dict[str, Any], weights: Path, controllers: list[str]) -> dict:
     """Weight matrices w (5 × 18) of the SHC controllers among ``controllers``."""
     from shcsnake.control.shc import weight_matrix
     from shcsnake.sim import controller_weights
@@ -170,7 +186,7 @@ def _weights(cfg: dict[str, Any], root: Path, controllers: list[str]) -> dict:
             continue
         lam = None
         if spec.get("weights") == "learned":
-            learned = _learned_lambda(root) if learned is None else learned
+            learned = _learned_lambda(weights) if learned is None else learned
             lam = learned
         out[c] = weight_matrix(controller_weights(cfg, c, lam))
     return out
@@ -179,7 +195,7 @@ def _weights(cfg: dict[str, Any], root: Path, controllers: list[str]) -> dict:
 # --------------------------------------------------------------------------- figures
 
 
-def _fig04(cfg, root):
+def _fig04(cfg, files):
     try:
         mod = importlib.import_module("shcsnake.figures.fig04")
     except ModuleNotFoundError as exc:
@@ -188,28 +204,27 @@ def _fig04(cfg, root):
         raise UsageError(
             "fig04 is not available: shcsnake.figures.fig04 is not installed"
         ) from None
-    return mod.plot_fig04(_parquet(root / "channels" / "uneven.parquet"))
+    return mod.plot_fig04(_parquet(_one(files, "channels")))
 
 
-def _fig05(cfg, root):
+def _fig05(cfg, files):
     from shcsnake.figures.fig05 import plot_fig05
     from shcsnake.robot import Robot
 
-    series = _series(root, "open_water", list(cfg["open_water"]["controllers"]))
     return plot_fig05(
-        series,
+        _concat(files["series"]),
         m_total=Robot.from_config(cfg).total_mass,
         gravity=cfg["sim"]["gravity"],
     )
 
 
-def _fig06(cfg, root):
+def _fig06(cfg, files):
     from shcsnake.figures.fig06 import plot_fig06
 
     controllers = list(cfg["open_water"]["controllers"])
-    series = _series(root, "open_water", controllers)
-    runs = _runs(root)
-    weights = _weights(cfg, root, controllers)
+    series = _concat(files["series"])
+    runs = _parquet(_one(files, "runs"))
+    weights = _weights(cfg, _one(files, "weights"), controllers)
     return plot_fig06(
         series,
         runs,
@@ -219,7 +234,7 @@ def _fig06(cfg, root):
     )
 
 
-def _fig07(cfg, root):
+def _fig07(cfg, files):
     from shcsnake.figures.fig07 import plot_fig07
 
     controllers = [
@@ -227,57 +242,56 @@ def _fig07(cfg, root):
         for c in ("shc_lu", "shc_anguilliform", "shc_learned")
         if c in cfg["controllers"]
     ]
-    return plot_fig07(_weights(cfg, root, controllers))
+    return plot_fig07(_weights(cfg, _one(files, "weights"), controllers))
 
 
-def _fig08(cfg, root):
+def _fig08(cfg, files):
     from shcsnake.figures.fig08 import plot_fig08
     from shcsnake.robot import Robot
 
-    controllers = list(cfg["straight"]["controllers"])
-    series = _series(root, "straight", controllers)
     width = float(cfg["straight"]["series_width"])
-    return plot_fig08(series, robot=Robot.from_config(cfg), width=width)
-
-
-def _fig09(cfg, root):
-    from shcsnake.figures.fig09 import plot_fig09
-
-    return plot_fig09(_runs(root))
-
-
-def _fig10(cfg, root):
-    from shcsnake.figures.fig10 import plot_fig10
-    from shcsnake.robot import Robot
-
-    runs = _runs(root)
-    channels = _parquet(root / "channels" / "uneven.parquet")
-    series = _uneven_series(root, list(cfg["uneven"]["controllers"]))
-    bca_v = _csv(root / "stats" / "v_avg" / "bca.csv")
-    bca_cot = _csv(root / "stats" / "cot" / "bca.csv")
-    return plot_fig10(
-        runs, channels, series, bca_v, bca_cot, robot=Robot.from_config(cfg)
+    return plot_fig08(
+        _concat(files["series"]), robot=Robot.from_config(cfg), width=width
     )
 
 
-def _figS1(cfg, root):
+def _fig09(cfg, files):
+    from shcsnake.figures.fig09 import plot_fig09
+
+    return plot_fig09(_parquet(_one(files, "runs")))
+
+
+def _fig10(cfg, files):
+    from shcsnake.figures.fig10 import plot_fig10
+    from shcsnake.robot import Robot
+
+    return plot_fig10(
+        _parquet(_one(files, "runs")),
+        _parquet(_one(files, "channels")),
+        _concat(files["series"]),
+        _csv(_one(files, "bca_v")),
+        _csv(_one(files, "bca_cot")),
+        robot=Robot.from_config(cfg),
+    )
+
+
+def _figS1(cfg, files):
     from shcsnake.figures.figS1 import plot_figS1
 
-    return plot_figS1(_parquet(root / "learning" / "iterations.parquet"))
+    return plot_figS1(_parquet(_one(files, "iterations")))
 
 
-def _convergence(cfg, root, value: str):
+def _convergence(cfg, files, value: str):
     from shcsnake.figures.figS2 import convergence_by_group
 
-    runs = _runs(root)
+    path = _one(files, "runs")
+    runs = _parquet(path)
     try:
         df = runs.query(UNEVEN_QUERY)
     except Exception as exc:
-        raise UsageError(
-            f"{root / 'runs.parquet'}: cannot select uneven runs ({exc})"
-        ) from None
+        raise UsageError(f"{path}: cannot select uneven runs ({exc})") from None
     if df.empty:
-        raise UsageError(f"{root / 'runs.parquet'} has no uneven runs with status ok")
+        raise UsageError(f"{path} has no uneven runs with status ok")
     st = cfg["stats"]
     conv = convergence_by_group(
         df,
@@ -286,22 +300,22 @@ def _convergence(cfg, root, value: str):
         n_resamples=int(st["n_resamples"]),
         confidence=float(st["confidence"]),
     )
-    return conv, _optional_csv(root / "stats" / value / "bca.csv")
+    return conv, _optional_csv(_one(files, "bca"))
 
 
-def _figS2(cfg, root):
+def _figS2(cfg, files):
     from shcsnake.figures.figS2 import plot_figS2
 
-    return plot_figS2(*_convergence(cfg, root, "cot"))
+    return plot_figS2(*_convergence(cfg, files, "cot"))
 
 
-def _figS3(cfg, root):
+def _figS3(cfg, files):
     from shcsnake.figures.figS3 import plot_figS3
 
-    return plot_figS3(*_convergence(cfg, root, "v_avg"))
+    return plot_figS3(*_convergence(cfg, files, "v_avg"))
 
 
-_DRAW: dict[str, Callable[[dict[str, Any], Path], Any]] = {
+_DRAW: dict[str, Callable[[dict[str, Any], Files], Any]] = {
     "fig04": _fig04,
     "fig05": _fig05,
     "fig06": _fig06,
@@ -325,10 +339,12 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".png":
         raise UsageError(f"--out must name a .png file, got {out}")
-    if args.config is None and (root / EFFECTIVE_CONFIG).is_file():
-        args.config = str(root / EFFECTIVE_CONFIG)
     cfg = config_from_args(args)
-    fig = _DRAW[args.figure](cfg, root)
+    files = {
+        role: [root / p for p in paths]
+        for role, paths in figure_inputs(args.figure, cfg).items()
+    }
+    fig = _DRAW[args.figure](cfg, files)
     try:
         png, pdf = save_figure(fig, out)
     except OSError as exc:

@@ -909,6 +909,19 @@ properties:
     - power_effect_size
     - power_target
     - power_alpha
+  videos:
+    type: object
+    description: Supplementary Videos S1-S3 (snakemake videos). Optional, and not part
+      of the model; absent, the videos are GIFs
+    additionalProperties: false
+    properties:
+      format:
+        type: string
+        enum:
+        - gif
+        - mp4
+        description: Video file format; mp4 needs ffmpeg on PATH
+        default: gif
 required:
 - seed
 - robot
