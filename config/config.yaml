@@ -70,6 +70,7 @@ contact:                    # §2.3.2, Eq. (23), Table 3
   v1: 0.002                 # m/s
   dx_segment: 0.01          # outline sampling (m)
   substeps: 1               # contact sub-steps per dt
+  force_factor: spacing     # reading: F_N factor = each point's spacing (SPEC) | a length (m)
 
 controllers:                # parameter sets, in the paper's order
   serpenoid:        {family: serpenoid, tactile: false}
@@ -83,6 +84,8 @@ controllers:                # parameter sets, in the paper's order
 metrics:
   cot_late_start: 1.0       # s; Table 4's "COT after t = 1 s"
   steady_fraction: 0.5      # amplitudes/phases from the last half of a run
+  v_avg_divisor: elapsed    # reading of Eq. (19): t_max - t_start (SPEC) | t_max (printed)
+  cot_distance: displacement  # reading of Eq. (20): since t_start (SPEC) | position (printed)
 
 open_water:                 # §2.3.1
   duration: 60.0
@@ -106,6 +109,7 @@ uneven:                     # §2.3.3
   sigma: 0.03
   width_min: 0.30
   width_max: 0.50
+  width_min_rule: euclidean # reading of §2.3.3: euclidean (SPEC) | vertical (as W_max)
   length: 14.0              # total channel length (m)
   stall_distance: 0.1       # progress categories (m)
   stall_time: 7.2           # s
@@ -121,6 +125,7 @@ learning:                   # §2.2.6
   max_iterations: 300
   cost_cot_weight: 5000.0
   cost_velocity_weight: 5000.0
+  cot_norm: scalar          # reading of ||COT|| in Eq. (21): scalar (SPEC) | joint_l2
   controller: shc_lu_T
   weights_file: results/learning/weights.json
 

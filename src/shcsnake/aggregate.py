@@ -262,8 +262,17 @@ def aggregate_files(
     out: str | Path,
     cfg: dict[str, Any] | None = None,
 ) -> pd.DataFrame:
-    """Read run tables, aggregate them and write ``out``; return the table."""
+    """Read run tables, aggregate them and write ``out``; return the table.
+
+    With ``cfg``, v_avg and the COTs are evaluated under its metric readings
+    (:func:`shcsnake.metrics.apply_readings`), so one set of simulations serves every
+    reading of Eqs. (19)–(20).
+    """
     frames = [pd.read_parquet(p) for p in inputs]
     df = aggregate_runs(frames)
+    if cfg is not None:
+        from shcsnake.metrics import apply_readings
+
+        df = apply_readings(df, cfg)
     write_runs(df, out, make_provenance(df, cfg))
     return df

@@ -18,12 +18,18 @@ After it, vertex i sits at ``x_i = x_{i-1} + dx`` and each wall takes an indepen
 step ``y_i = y_{i-1} + N(0, sigma)`` (upper drawn first). The pair is redrawn while
 
 * the walls are more than ``width_max`` apart at ``x_i``, or
-* either new point is closer than ``width_min`` to the opposite boundary. The boundary is
+* (``width_min_rule: euclidean``, SPEC's default) either new point is closer than
+  ``width_min`` to the opposite boundary. The boundary is
   the opposite polyline itself (its vertices *and* segments, including the segment to
   the new opposite point). We also check the opposite *old* vertices against the two new
   segments, so the Euclidean distance between the two polylines is at least
   ``width_min`` everywhere, not only at vertices. Only vertices within ``width_min`` in
   x (plus one) can be that close, so the check uses a short window.
+* (``width_min_rule: vertical``, a reading, SPEC §10) the walls are less than
+  ``width_min`` apart at ``x_i``: the paper checks W_max as "the distance between
+  y_upper,i and y_lower,i", and this reads its W_min sentence ("the distance between
+  y_upper,i or y_lower,i and any point on the opposite boundary") the same vertical
+  way. Bends can then be narrower than W_min measured across the channel.
 
 Fallback when stuck: after ``max_redraws`` rejected draws at one vertex, the last
 ``backtrack`` random vertices are dropped and regenerated, continuing the same random
@@ -75,7 +81,10 @@ CHANNEL_PARAM_KEYS = (
     "width_min",
     "width_max",
     "length",
+    "width_min_rule",
 )
+#: Values of ``width_min_rule`` (the first is the default when the key is absent).
+WIDTH_MIN_RULES = ("euclidean", "vertical")
 
 _META_PREFIX = "shcsnake."
 # loop guards of the generator (see the module docstring)
@@ -145,11 +154,19 @@ def straight_channel(width: float, x_start: float = -5.0, x_end: float = 60.0) -
     )
 
 
-def _validate_params(params: Mapping[str, Any]) -> dict[str, float]:
-    missing = [k for k in CHANNEL_PARAM_KEYS if k not in params]
+def _validate_params(params: Mapping[str, Any]) -> dict[str, Any]:
+    numeric = CHANNEL_PARAM_KEYS[:-1]
+    missing = [k for k in numeric if k not in params]
     if missing:
         raise ValueError(f"uneven-channel params lack {missing}")
-    p = {k: float(params[k]) for k in CHANNEL_PARAM_KEYS}
+    p: dict[str, Any] = {k: float(params[k]) for k in numeric}
+    rule = params.get("width_min_rule", WIDTH_MIN_RULES[0])
+    if rule not in WIDTH_MIN_RULES:
+        raise ValueError(
+            f"params['width_min_rule'] must be one of {WIDTH_MIN_RULES}, got {rule!r}"
+        )
+    if rule != WIDTH_MIN_RULES[0]:  # the default stays out of the channels' metadata
+        p["width_min_rule"] = rule
     for k in ("lead_in_length", "lead_in_width", "dx", "width_min", "width_max"):
         if not p[k] > 0:
             raise ValueError(f"params['{k}'] must be positive, got {p[k]}")
@@ -189,10 +206,12 @@ def _point_segment_d2(px, py, ax, ay, bx, by):
     return ex * ex + ey * ey
 
 
-def _pair_ok(x, yu, yl, i, lo, wmin2, wmax):
+def _pair_ok(x, yu, yl, i, lo, wmin2, wmax, vertical=False):
     """Whether vertex pair i (already stored at index i) obeys both width rules."""
     if yu[i] - yl[i] > wmax:
         return False
+    if vertical:
+        return bool(yu[i] - yl[i] >= math.sqrt(wmin2))
     xs = x[lo : i + 1]
     u = yu[lo : i + 1]
     d = yl[lo : i + 1]
@@ -235,6 +254,7 @@ def _uneven_channel(
     wmin2 = p["width_min"] ** 2
     wmax = p["width_max"]
     window = math.ceil(p["width_min"] / dx) + 1  # vertices that can be width_min close
+    vertical = p.get("width_min_rule") == "vertical"
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(channel,)))
 
     redraws = backtracks = flat_steps = 0
@@ -246,7 +266,7 @@ def _uneven_channel(
             du, dl = rng.normal(0.0, p["sigma"], size=2)
             yu[i] = yu[i - 1] + du
             yl[i] = yl[i - 1] + dl
-            if _pair_ok(x, yu, yl, i, lo, wmin2, wmax):
+            if _pair_ok(x, yu, yl, i, lo, wmin2, wmax, vertical):
                 break
             redraws += 1
         else:  # stuck at vertex i

@@ -17,7 +17,13 @@ from tqdm import tqdm
 
 from shcsnake import ALL_CONTROLLERS, __version__
 from shcsnake.config import config_hash
-from shcsnake.metrics import average_velocity, cost_of_transport
+from shcsnake.metrics import (
+    INTEGRAL_COLUMNS,
+    Readings,
+    integral_columns,
+    integrals,
+    performance,
+)
 from shcsnake.robot import Robot
 from shcsnake.sim import Run, simulate
 
@@ -185,9 +191,14 @@ def _uneven_summary(
     e = s["energy"].to_numpy()
     robot = Robot.from_config(cfg)
     out["t_start"] = t0
-    out["v_avg"] = average_velocity(t, x, t0)
-    out["cot"] = cost_of_transport(t, x, e, robot.total_mass, cfg["sim"]["gravity"], t0)
-    out["cot_after_1s"] = out["cot"]
+    # COT and "COT after 1 s" both from t_start (> 1 s: the robot starts in the lead-in)
+    first = integrals(t, x, e, t0)
+    late = integrals(t, x, e, max(t0, cfg["metrics"]["cot_late_start"]))
+    out.update(
+        performance(first, late, Readings.from_config(cfg), robot.total_mass,
+                    cfg["sim"]["gravity"])
+    )  # fmt: skip
+    out["integrals"] = integral_columns(first, late)
     out["progress"] = progress_category(
         t[i0:], x[i0:], stall_distance=u["stall_distance"], stall_time=u["stall_time"]
     )
@@ -256,6 +267,8 @@ def run_row(cfg: dict[str, Any], env: Environment, run: Run) -> dict[str, Any]:
         row[f"amp_{i + 1}"] = a
     for i, a in enumerate(s["joint_phase_offset_deg"]):
         row[f"phase_{i + 1}"] = a
+    for c in INTEGRAL_COLUMNS:
+        row[c] = s["integrals"][c]
     row["config_hash"] = config_hash(cfg)
     row["version"] = __version__
     return row

@@ -455,6 +455,29 @@ class SimulatorCost:
         self.duration = float(lc["duration"])
         self.cot_weight = float(lc["cost_cot_weight"])
         self.velocity_weight = float(lc["cost_velocity_weight"])
+        self.cot_norm = str(lc.get("cot_norm", "scalar"))
+
+    def cot_term(self, summary: Mapping[str, Any]) -> float:
+        """‖COT‖ of Eq. (21) under ``learning.cot_norm`` (SPEC §10).
+
+        ``scalar``: the run's COT (Eq. 20). ``joint_l2``: the Euclidean norm of the
+        per-joint COTs (:func:`shcsnake.metrics.joint_cot`).
+        """
+        cot = float(summary["cot"])
+        if self.cot_norm == "scalar" or not math.isfinite(cot):
+            return cot
+        from shcsnake.metrics import INTEGRAL_COLUMNS, Integrals, Readings, joint_cot
+        from shcsnake.robot import Robot
+
+        ig = Integrals(*(summary["integrals"][c] for c in INTEGRAL_COLUMNS[:7]))
+        per_joint = joint_cot(
+            ig,
+            summary["joint_energy"],
+            Robot.from_config(self.cfg).total_mass,
+            self.cfg["sim"]["gravity"],
+            Readings.from_config(self.cfg).cot_distance,
+        )
+        return float(np.linalg.norm(per_joint))
 
     def __call__(self, lam: np.ndarray) -> tuple[float, float, float]:
         from shcsnake.sim import simulate
@@ -469,11 +492,11 @@ class SimulatorCost:
         )
         s = run.summary
         if s.get("status", "ok") != "ok":
-            v, cot = math.nan, math.nan
+            v, cot, term = math.nan, math.nan, math.nan
         else:
-            v, cot = float(s["v_avg"]), float(s["cot"])
+            v, cot, term = float(s["v_avg"]), float(s["cot"]), self.cot_term(s)
         cost = eq21_cost(
-            v, cot, cot_weight=self.cot_weight, velocity_weight=self.velocity_weight
+            v, term, cot_weight=self.cot_weight, velocity_weight=self.velocity_weight
         )
         return cost, v, cot
 

@@ -7,6 +7,18 @@
 * phase offset: φ_{i+1} phase minus φ_i phase at the dominant frequency (positive: joint
   i+1 leads), wrapped to (−180°, 180°].
 
+Readings (SPEC §10; ``metrics.v_avg_divisor``, ``metrics.cot_distance``): Eq. (19) as
+printed, v_avg = (1/t_max) Σ_{t_start}^{t_max} Ẋ_CM dt, divides the displacement since
+t_start by t_max (``t_max``) instead of t_max − t_start (``elapsed``, SPEC). Eq. (20) as
+printed divides by G m_total X_CM(t_max), the position measured from the start of the run
+(``position``), instead of the displacement since t_start (``displacement``, SPEC). With
+t_start = 0 the readings agree.
+
+Both equations are evaluated from a run's :class:`Integrals` (X_CM and the cumulative
+energy at the first sample, at t_start and at t_end), which the run rows keep
+(:data:`INTEGRAL_COLUMNS`), so a metric reading can be applied to finished runs
+(:func:`apply_readings`) without simulating them again.
+
 All functions take the recorded series (``shcsnake.sim.series_columns``): ``energy`` is the
 cumulative actuator energy Σ P dt up to each sample, so the integrals do not depend on the
 decimation.
@@ -14,20 +26,83 @@ decimation.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
 __all__ = [
-    "cost_of_transport",
+    "COT_DISTANCES",
+    "INTEGRAL_COLUMNS",
+    "V_AVG_DIVISORS",
+    "Integrals",
+    "Readings",
+    "apply_readings",
     "average_velocity",
+    "cost_of_transport",
+    "eq19",
+    "eq20",
+    "integrals",
     "joint_amplitudes_deg",
+    "joint_cot",
     "joint_phase_offsets_deg",
     "summarise",
     "wrap_deg",
 ]
+
+#: Values of ``metrics.v_avg_divisor``: t_max − t_start (SPEC) or t_max (Eq. 19 printed).
+V_AVG_DIVISORS = ("elapsed", "t_max")
+#: Values of ``metrics.cot_distance``: X_CM(t_max) − X_CM(t_start) (SPEC) or
+#: X_CM(t_max) − X_CM(0) (Eq. 20 as printed).
+COT_DISTANCES = ("displacement", "position")
+
+
+class Readings(NamedTuple):
+    """Which reading of Eqs. (19) and (20) to evaluate (SPEC §10)."""
+
+    v_avg_divisor: str = "elapsed"
+    cot_distance: str = "displacement"
+
+    @classmethod
+    def from_config(cls, cfg: dict[str, Any]) -> Readings:
+        m = cfg["metrics"]
+        r = cls(
+            m.get("v_avg_divisor", "elapsed"), m.get("cot_distance", "displacement")
+        )
+        if r.v_avg_divisor not in V_AVG_DIVISORS or r.cot_distance not in COT_DISTANCES:
+            raise ValueError(f"unknown metric reading {r}")
+        return r
+
+
+#: SPEC's readings (the defaults).
+SPEC_READINGS = Readings()
+
+
+class Integrals(NamedTuple):
+    """X_CM (m), time (s) and cumulative energy (J) at the samples Eqs. (19)–(20) use.
+
+    ``first``: the first sample at or after t_start. NaN everywhere when the run has
+    fewer than two samples from t_start on (the metrics are then undefined).
+    """
+
+    t_first: float
+    t_end: float
+    x_origin: float  # X_CM at t = 0
+    x_first: float
+    x_end: float
+    e_first: float
+    e_end: float
+
+
+_NAN_INTEGRALS = Integrals(*([float("nan")] * 7))
+
+#: Run-row columns that keep the integrals: from t_start (Eq. 19, COT) and from the late
+#: start of "COT after 1 s" (``_late``).
+INTEGRAL_COLUMNS = (
+    "t_first", "t_end", "x_cm_origin", "x_cm_first", "x_cm_end", "energy_first",
+    "energy_end", "t_late", "x_cm_late", "energy_late",
+)  # fmt: skip
 
 
 def _index_at(t: NDArray[np.float64], t0: float) -> int:
@@ -35,15 +110,69 @@ def _index_at(t: NDArray[np.float64], t0: float) -> int:
     return int(np.searchsorted(t, t0 - 1e-9, side="left"))
 
 
-def average_velocity(
-    t: NDArray[np.float64], x_cm: NDArray[np.float64], t_start: float = 0.0
-) -> float:
-    """Eq. (19): mean forward speed of the CM from t_start to the last sample (m/s)."""
+def integrals(
+    t: NDArray[np.float64],
+    x_cm: NDArray[np.float64],
+    energy: NDArray[np.float64],
+    t_start: float = 0.0,
+) -> Integrals:
+    """The :class:`Integrals` of a recorded series from ``t_start``."""
     t = np.asarray(t, dtype=float)
     i0 = _index_at(t, t_start)
     if t.size == 0 or i0 >= t.size - 1:
+        return _NAN_INTEGRALS
+    return Integrals(
+        float(t[i0]), float(t[-1]), float(x_cm[0]), float(x_cm[i0]), float(x_cm[-1]),
+        float(energy[i0]), float(energy[-1]),
+    )  # fmt: skip
+
+
+def eq19(ig: Integrals, divisor: str = "elapsed") -> float:
+    """Eq. (19): mean forward speed of the CM from t_start (m/s), under ``divisor``."""
+    dx = ig.x_end - ig.x_first
+    if divisor == "t_max":
+        return float(dx / ig.t_end)
+    return float(dx / (ig.t_end - ig.t_first))
+
+
+def eq20(
+    ig: Integrals, m_total: float, gravity: float, distance: str = "displacement"
+) -> float:
+    """Eq. (20) from the cumulative energy; NaN (not an error) when progress ≤ 0."""
+    dx = ig.x_end - (ig.x_origin if distance == "position" else ig.x_first)
+    if not dx > 0:
         return float("nan")
-    return float((x_cm[-1] - x_cm[i0]) / (t[-1] - t[i0]))
+    return float((ig.e_end - ig.e_first) / (gravity * m_total * dx))
+
+
+def joint_cot(
+    ig: Integrals,
+    joint_energy: list[float],
+    m_total: float,
+    gravity: float,
+    distance: str = "displacement",
+) -> NDArray[np.float64]:
+    """Eq. (20) per joint: Σ_t |u_i φ̇_i| dt / (G m_total ΔX_CM) for each joint i.
+
+    ``joint_energy`` is each joint's actuator energy from t = 0 (``Run.summary``); the
+    per-joint COTs add up to the scalar COT of a run measured from t = 0. NaN when the
+    progress is ≤ 0.
+    """
+    dx = ig.x_end - (ig.x_origin if distance == "position" else ig.x_first)
+    e = np.asarray(joint_energy, dtype=float)
+    if not dx > 0:
+        return np.full(e.shape, np.nan)
+    return e / (gravity * m_total * dx)
+
+
+def average_velocity(
+    t: NDArray[np.float64],
+    x_cm: NDArray[np.float64],
+    t_start: float = 0.0,
+    divisor: str = "elapsed",
+) -> float:
+    """Eq. (19) of a series: mean forward speed of the CM from t_start (m/s)."""
+    return eq19(integrals(t, x_cm, np.zeros(np.size(t)), t_start), divisor)
 
 
 def cost_of_transport(
@@ -53,16 +182,66 @@ def cost_of_transport(
     m_total: float,
     gravity: float = 9.81,
     t_start: float = 0.0,
+    distance: str = "displacement",
 ) -> float:
-    """Eq. (20) from the cumulative energy; NaN (not an error) when progress ≤ 0."""
-    t = np.asarray(t, dtype=float)
-    i0 = _index_at(t, t_start)
-    if t.size == 0 or i0 >= t.size - 1:
-        return float("nan")
-    dx = x_cm[-1] - x_cm[i0]
-    if not dx > 0:
-        return float("nan")
-    return float((energy[-1] - energy[i0]) / (gravity * m_total * dx))
+    """Eq. (20) of a series; NaN (not an error) when progress ≤ 0."""
+    return eq20(integrals(t, x_cm, energy, t_start), m_total, gravity, distance)
+
+
+def performance(
+    first: Integrals,
+    late: Integrals,
+    readings: Readings,
+    m_total: float,
+    gravity: float,
+) -> dict[str, float]:
+    """v_avg, COT and COT after the late start under ``readings``."""
+    return {
+        "v_avg": eq19(first, readings.v_avg_divisor),
+        "cot": eq20(first, m_total, gravity, readings.cot_distance),
+        "cot_after_1s": eq20(late, m_total, gravity, readings.cot_distance),
+    }
+
+
+def integral_columns(first: Integrals, late: Integrals) -> dict[str, float]:
+    """The run-row columns (:data:`INTEGRAL_COLUMNS`) of two :class:`Integrals`."""
+    return dict(
+        zip(
+            INTEGRAL_COLUMNS,
+            (*first, late.t_first, late.x_first, late.e_first),
+            strict=True,
+        )
+    )
+
+
+def apply_readings(
+    runs: pd.DataFrame, cfg: dict[str, Any], m_total: float | None = None
+) -> pd.DataFrame:
+    """Recompute v_avg, cot and cot_after_1s of finished runs under ``cfg``'s readings.
+
+    Rows without the integral columns (tables written before they existed) and rows
+    that did not finish (``diverged``) are left as they are.
+    """
+    if not set(INTEGRAL_COLUMNS) <= set(runs.columns) or runs.empty:
+        return runs
+    from shcsnake.robot import Robot
+
+    readings = Readings.from_config(cfg)
+    m = Robot.from_config(cfg).total_mass if m_total is None else m_total
+    g = cfg["sim"]["gravity"]
+    out = runs.copy()
+    for i, row in runs.iterrows():
+        if row["status"] == "diverged":
+            continue
+        first = Integrals(*(float(row[c]) for c in INTEGRAL_COLUMNS[:7]))
+        late = first._replace(
+            t_first=float(row["t_late"]),
+            x_first=float(row["x_cm_late"]),
+            e_first=float(row["energy_late"]),
+        )
+        for key, value in performance(first, late, readings, m, g).items():
+            out.at[i, key] = value
+    return out
 
 
 def wrap_deg(a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -112,8 +291,10 @@ def summarise(
     steady_fraction: float,
     contact_fraction: float,
     t_start: float = 0.0,
+    readings: Readings = SPEC_READINGS,
 ) -> dict[str, Any]:
-    """SPEC §5 summary of one run (v_avg, COT, COT after ``cot_late_start``, amplitudes…)."""
+    """SPEC §5 summary of one run (v_avg, COT, COT after ``cot_late_start``, amplitudes…)
+    with the :data:`INTEGRAL_COLUMNS` they come from."""
     t = series["t"].to_numpy()
     x = series["x_cm"].to_numpy()
     e = series["energy"].to_numpy()
@@ -125,16 +306,12 @@ def summarise(
     phi = series[phi_cols].to_numpy()
     ok = status == "ok"
     nan = float("nan")
+    first = integrals(t, x, e, t_start) if ok else _NAN_INTEGRALS
+    late = integrals(t, x, e, max(t_start, cot_late_start)) if ok else _NAN_INTEGRALS
     return {
         "status": status,
         "reason": "",
-        "v_avg": average_velocity(t, x, t_start) if ok else nan,
-        "cot": cost_of_transport(t, x, e, m_total, gravity, t_start) if ok else nan,
-        "cot_after_1s": (
-            cost_of_transport(t, x, e, m_total, gravity, max(t_start, cot_late_start))
-            if ok
-            else nan
-        ),
+        **performance(first, late, readings, m_total, gravity),
         "joint_amplitude_deg": joint_amplitudes_deg(phi, steady_fraction)
         if ok
         else [nan] * 5,
@@ -142,4 +319,5 @@ def summarise(
             joint_phase_offsets_deg(phi, steady_fraction) if ok else [nan] * 4
         ),
         "contact_fraction": float(contact_fraction),
+        "integrals": integral_columns(first, late),
     }

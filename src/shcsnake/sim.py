@@ -47,7 +47,7 @@ from shcsnake.dynamics import (
     pack_body,
 )
 from shcsnake.fluid import drag_forces, drag_forces_numpy
-from shcsnake.metrics import summarise
+from shcsnake.metrics import Readings, summarise
 
 __all__ = [
     "Run",
@@ -402,6 +402,7 @@ def simulate(
         cot_late_start=cfg["metrics"]["cot_late_start"],
         steady_fraction=cfg["metrics"]["steady_fraction"],
         contact_fraction=contact_steps / max(last, 1),
+        readings=Readings.from_config(cfg),
     )
     summary["joint_energy"] = [float(e) for e in joint_energy]
     if status_s == "diverged":

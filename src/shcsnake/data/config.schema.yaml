@@ -422,6 +422,21 @@ properties:
         default: 1
         minimum: 1
         maximum: 100
+      force_factor:
+        description: >-
+          Reading (SPEC §10) of the factor in F_N. §2.3.2: "points spaced
+          dx_segment = 0.001 m apart" and "F_N = (k_wall d_N + c_wall v_N) dx_segment";
+          Table 3: "dx_segment 0.01 m". 'spacing' (SPEC): each point's share of the
+          outline, so the force per unit length does not depend on the spacing. A
+          length (m): that factor at every point whatever the spacing (0.01 with
+          dx_segment 0.001 reads the text and Table 3 literally: walls 10x stiffer per
+          length).
+        default: spacing
+        oneOf:
+        - const: spacing
+        - type: number
+          exclusiveMinimum: 0
+          maximum: 0.1
     required:
     - k_wall
     - c_wall
@@ -621,6 +636,27 @@ properties:
         default: 0.5
         maximum: 1
         exclusiveMinimum: 0
+      v_avg_divisor:
+        type: string
+        enum:
+        - elapsed
+        - t_max
+        description: >-
+          Reading (SPEC §10) of Eq. (19), "v_avg = (1/t_max) sum_{t=t_start}^{t_max}
+          (X_CM' dt)_t". 'elapsed' (SPEC): the displacement since t_start over
+          t_max - t_start. 't_max': as printed, over t_max. The same when t_start = 0.
+        default: elapsed
+      cot_distance:
+        type: string
+        enum:
+        - displacement
+        - position
+        description: >-
+          Reading (SPEC §10) of Eq. (20)'s denominator "G m_total X_CM(t_max)".
+          'displacement' (SPEC): X_CM(t_max) - X_CM(t_start). 'position': as printed,
+          the position at t_max measured from the start of the run,
+          X_CM(t_max) - X_CM(0). The same when t_start = 0.
+        default: displacement
     required:
     - cot_late_start
     - steady_fraction
@@ -750,6 +786,20 @@ properties:
         description: Maximum wall separation (m)
         default: 0.5
         exclusiveMinimum: 0
+      width_min_rule:
+        type: string
+        enum:
+        - euclidean
+        - vertical
+        description: >-
+          Reading (SPEC §10) of §2.3.3: "If the distance between y_upper,i or
+          y_lower,i and any point on the opposite boundary is less than the minimum
+          channel width W_min ... the i-th upper and lower points are replaced.
+          Similarly, the i-th points are regenerated if the distance between y_upper,i
+          and y_lower,i exceeds W_max". 'euclidean' (SPEC): the distance from each new
+          point to the opposite polyline. 'vertical': the W_min check made the same way
+          as the W_max one, between y_upper,i and y_lower,i at the same x.
+        default: euclidean
       length:
         type: number
         description: Total channel length (m)
@@ -844,6 +894,17 @@ properties:
         description: Weight of v_avg in Eq. (21)
         default: 5000.0
         minimum: 0
+      cot_norm:
+        type: string
+        enum:
+        - scalar
+        - joint_l2
+        description: >-
+          Reading (SPEC §10) of "cost = 5000 ||COT|| - 5000 v_avg" (Eq. 21).
+          'scalar' (SPEC): |COT| of Eq. (20). 'joint_l2': the Euclidean norm of the
+          per-joint COT vector, each joint's sum_t |u_i phi_i'| dt over G m_total X_CM
+          (their sum is the scalar COT).
+        default: scalar
       controller:
         type: string
         enum: *id001
