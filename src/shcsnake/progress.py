@@ -22,16 +22,35 @@ The category is ``"ceased"`` if some stall never resumes (equivalently, some suf
 the run that lasts ``>= stall_time`` has progress ``< stall_distance``), else
 ``"intermittent"`` if a stall occurs, else ``"continual"``. A run shorter than
 ``stall_time`` is ``"continual"``.
+
+The run table's side of it, used by Table 5, Figure 10, the statistics and the
+scorecard alike: :data:`VALID_UNEVEN_QUERY` / :func:`valid_uneven_runs` select the runs
+that count (uneven channels, not excluded; SPEC §5) and :func:`progress_percentages`
+gives each controller's share of each category among them.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["PROGRESS_CATEGORIES", "forward_progress", "progress_category"]
+__all__ = [
+    "PROGRESS_CATEGORIES",
+    "VALID_UNEVEN_QUERY",
+    "forward_progress",
+    "progress_category",
+    "progress_percentages",
+    "valid_uneven_runs",
+]
 
 PROGRESS_CATEGORIES = ("continual", "intermittent", "ceased")
+
+#: The runs that count in the uneven-channel results (Table 5, Figure 10, statistics):
+#: the robot entered the uneven section and did not leave it (SPEC §5), i.e. status ok.
+VALID_UNEVEN_QUERY = "experiment == 'uneven' and status == 'ok'"
 
 _TOL = 1e-9  # s and m: float round-off allowance at the boundaries
 
@@ -178,3 +197,74 @@ def progress_category(
     suffix_max = np.maximum.accumulate(x[::-1])[::-1]
     never_resumes = stalled & (suffix_max - x < d - _TOL)
     return "ceased" if np.any(never_resumes) else "intermittent"
+
+
+# ------------------------------------------------------------------ the run table
+
+
+def valid_uneven_runs(runs: pd.DataFrame) -> pd.DataFrame:
+    """The rows of :data:`VALID_UNEVEN_QUERY`: uneven-channel runs with status ``ok``.
+
+    A missing ``experiment`` or ``status`` column selects nothing by it (rows that are
+    all uneven runs, or that carry no exclusion, are kept as they are).
+
+    Examples
+    --------
+    >>> runs = pd.DataFrame({"experiment": ["uneven", "uneven", "straight"],
+    ...                      "status": ["ok", "excluded", "ok"]})
+    >>> valid_uneven_runs(runs).index.tolist()
+    [0]
+    """
+    keep = pd.Series(True, index=runs.index)
+    if "experiment" in runs.columns:
+        keep &= runs["experiment"].astype(str) == "uneven"
+    if "status" in runs.columns:
+        keep &= runs["status"].astype(str) == "ok"
+    return runs[keep]
+
+
+def progress_percentages(
+    runs: pd.DataFrame, controllers: Sequence[str] | None = None
+) -> pd.DataFrame:
+    """Share of each progress category among each controller's valid uneven runs (%).
+
+    Parameters
+    ----------
+    runs : DataFrame
+        Run rows with ``controller`` and ``progress`` (filtered by
+        :func:`valid_uneven_runs` here).
+    controllers : sequence of str, optional
+        Rows of the result, in this order (default: the controllers of the valid runs,
+        in order of appearance). A controller without valid runs has ``n = 0`` and NaN
+        percentages.
+
+    Returns
+    -------
+    DataFrame
+        Index ``controller``; columns :data:`PROGRESS_CATEGORIES` (percent of ``n``)
+        and ``n`` (valid runs).
+
+    Examples
+    --------
+    >>> runs = pd.DataFrame({"experiment": "uneven", "status": "ok",
+    ...                      "controller": ["a", "a", "a", "a", "b"],
+    ...                      "progress": ["continual", "ceased", "ceased", "ceased",
+    ...                                   "intermittent"]})
+    >>> progress_percentages(runs).to_dict("index")["a"]
+    {'continual': 25.0, 'intermittent': 0.0, 'ceased': 75.0, 'n': 4}
+    """
+    valid = valid_uneven_runs(runs)
+    ctrl = valid["controller"].astype(str)
+    progress = valid["progress"].astype(str)
+    if controllers is None:
+        controllers = [str(c) for c in pd.unique(ctrl)]
+    rows = {}
+    for c in controllers:
+        p = progress[ctrl == c]
+        n = int(p.size)
+        rows[c] = {k: 100.0 * float((p == k).mean()) if n else np.nan
+                   for k in PROGRESS_CATEGORIES} | {"n": n}  # fmt: skip
+    out = pd.DataFrame.from_dict(rows, orient="index")
+    out = out.reindex(index=list(controllers), columns=[*PROGRESS_CATEGORIES, "n"])
+    out.index.name = "controller"
+    return out

@@ -15,6 +15,7 @@ import pandas as pd
 
 from shcsnake import CONTROLLER_LABELS, STUDY_CONTROLLERS
 from shcsnake.io import write_text_atomic
+from shcsnake.progress import progress_percentages
 
 __all__ = [
     "PAPER_TABLE4",
@@ -36,6 +37,7 @@ PAPER_TABLE4 = {
     "shc_learned": (0.319, 0.102, 0.101),
 }
 TABLE4_ORDER = ("serpenoid", "shc_lu", "shc_anguilliform", "shc_learned")
+TABLE4_COLUMNS = ("v_avg", "cot", "cot_after_1s")
 
 # Table 5 of the paper: continual, intermittent, ceased (%), COT CI, velocity CI
 PAPER_TABLE5 = {
@@ -89,25 +91,20 @@ def table5(
 ) -> pd.DataFrame:
     """Table 5 from uneven-channel run rows and the BCa intervals of ``shcsnake stats``."""
     un = runs[runs["experiment"] == "uneven"]
+    pct = progress_percentages(runs, STUDY_CONTROLLERS)
     rows = []
     for c in STUDY_CONTROLLERS:
-        r = un[un["controller"].astype(str) == c]
-        valid = r[r["status"] == "ok"]
-        n = len(valid)
-        counts = valid["progress"].value_counts()
-        pct = {k: 100.0 * counts.get(k, 0) / n if n else np.nan for k in
-               ("continual", "intermittent", "ceased")}  # fmt: skip
         bc = bca_cot[bca_cot["group"].astype(str) == c]
         bv = bca_v[bca_v["group"].astype(str) == c]
         paper = dict(zip(TABLE5_COLUMNS, PAPER_TABLE5[c], strict=True))
         row = {
             "controller": c,
             "label": LABELS[c],
-            "n_channels": len(r),
-            "n_valid": n,
-            "continual_pct": pct["continual"],
-            "intermittent_pct": pct["intermittent"],
-            "ceased_pct": pct["ceased"],
+            "n_channels": int((un["controller"].astype(str) == c).sum()),
+            "n_valid": int(pct.loc[c, "n"]),
+            "continual_pct": pct.loc[c, "continual"],
+            "intermittent_pct": pct.loc[c, "intermittent"],
+            "ceased_pct": pct.loc[c, "ceased"],
             "cot_lower": bc["lower"].iloc[0] if len(bc) else np.nan,
             "cot_upper": bc["upper"].iloc[0] if len(bc) else np.nan,
             "v_lower": bv["lower"].iloc[0] if len(bv) else np.nan,

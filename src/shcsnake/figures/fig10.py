@@ -29,23 +29,18 @@ from shcsnake.figures._style import (
     require_columns,
     style_context,
 )
+from shcsnake.progress import progress_percentages, valid_uneven_runs
 
 __all__ = ["example_channel", "plot_fig10", "progress_table"]
 
 N_LINKS = 6
 
 
-def _uneven_ok(runs: pd.DataFrame) -> pd.DataFrame:
-    df = runs
-    if "experiment" in df.columns:
-        df = df[df["experiment"].astype(str) == "uneven"]
-    if "status" in df.columns:
-        df = df[df["status"].astype(str) == "ok"]
-    return df
-
-
 def progress_table(runs: pd.DataFrame) -> pd.DataFrame:
     """Percentage of included runs per progress category and controller (Table 5).
+
+    :func:`shcsnake.progress.progress_percentages` of the controllers present, in the
+    study's order.
 
     Parameters
     ----------
@@ -60,18 +55,8 @@ def progress_table(runs: pd.DataFrame) -> pd.DataFrame:
         (percent of that controller's runs) and ``n``.
     """
     require_columns(runs, ["controller", "progress"], "runs")
-    df = _uneven_ok(runs)
-    ctrl = df["controller"].astype(str)
-    rows = {}
-    for c in controllers_present(ctrl):
-        p = df.loc[ctrl == c, "progress"].astype(str)
-        n = int(p.size)
-        rows[c] = {
-            k: 100.0 * float((p == k).sum()) / n if n else np.nan
-            for k in PROGRESS_ORDER
-        } | {"n": n}
-    out = pd.DataFrame.from_dict(rows, orient="index")
-    return out.reindex(columns=[*PROGRESS_ORDER, "n"])
+    present = controllers_present(valid_uneven_runs(runs)["controller"].astype(str))
+    return progress_percentages(runs, present)
 
 
 def _series_channel(series: pd.DataFrame) -> pd.Series:
@@ -90,7 +75,7 @@ def example_channel(runs: pd.DataFrame, series: pd.DataFrame) -> int:
     common = set.intersection(*have.values()) if have else set()
     if not common:
         raise ValueError("no channel has a kept time series for every controller")
-    ok = _uneven_ok(runs)
+    ok = valid_uneven_runs(runs)
     if {"channel", "v_avg"} <= set(ok.columns) and not ok.empty:
         ok = ok[ok["channel"].isin(common)]
         counts = ok.groupby("channel")["controller"].nunique()
@@ -214,7 +199,7 @@ def plot_fig10(
         channel = example_channel(runs, series)
     s_ch = _series_channel(series)
     s_ctrl = series["controller"].astype(str)
-    ok = _uneven_ok(runs)
+    ok = valid_uneven_runs(runs)
     ok_ctrl = ok["controller"].astype(str)
     groups = controllers_present(list(ok_ctrl) + list(s_ctrl))
     example = [c for c in groups if ((s_ctrl == c) & (s_ch == channel)).any()]

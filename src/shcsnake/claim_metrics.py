@@ -1,0 +1,761 @@
+"""The named metrics of the fidelity scorecard: our value of each claim, from the results.
+
+A claim of ``data/claims.yaml`` names one metric of :data:`METRICS` and its arguments;
+the metric reads the pipeline's outputs through an :class:`Inputs` and returns our value
+(a number, or an :class:`Ours` with an extra condition ``ok`` and a note). A metric
+raises :class:`Missing` when an input it needs is absent (the claim reads ``n/a``).
+
+Arguments use the paper's vocabulary: ``controller`` (a controller id, SPEC §3),
+``column`` (a column of ``runs.parquet``: ``v_avg``, ``cot``, ``cot_after_1s``,
+``amp_5``, …), ``a``/``b`` (the two controllers compared, ``a`` relative to ``b``),
+``base`` (an unsensorised controller, compared with its tactile variant ``base_T``),
+``weights`` (``lu``, ``anguilliform`` or ``learned``: the SHC weight matrix w),
+``value`` (the metric of ``shcsnake stats``: ``v_avg`` or ``cot``).
+
+Inputs (all optional; a metric whose input is missing raises :class:`Missing`):
+
+* ``runs.parquet`` — the aggregated run rows (open water, straight, uneven);
+* ``stats/{v_avg,cot}/{kruskal,dunn,bca}.csv`` — ``shcsnake stats`` of the uneven runs;
+* ``learning/weights.json`` — the learned λ (weight phases and amplitudes);
+* ``channels/uneven.parquet`` — the uneven channels (width and wander of the Discussion);
+* a config (the packaged paper config by default) for the LU λ and the robot geometry.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from shcsnake import STUDY_CONTROLLERS
+from shcsnake.progress import PROGRESS_CATEGORIES, progress_percentages
+
+__all__ = ["ALPHA", "METRICS", "Inputs", "Missing", "Ours", "metric"]
+
+ALPHA = 0.05  # significance level of the p-value claims
+
+
+class Missing(Exception):
+    """An input a claim needs is absent: the claim reads ``n/a``."""
+
+
+@dataclass(frozen=True)
+class Ours:
+    """Our value of a claim, an optional extra condition ``ok`` and a note."""
+
+    value: Any
+    ok: bool | None = None
+    note: str = ""
+
+
+# ----------------------------------------------------------------------------- inputs
+
+
+@dataclass
+class Inputs:
+    """The pipeline outputs a scorecard reads, loaded lazily (missing → :class:`Missing`).
+
+    Parameters
+    ----------
+    results : directory holding ``runs.parquet``, ``stats/``, ``learning/`` and
+        ``channels/`` (the defaults of the other paths).
+    runs, stats, weights, channels : explicit paths overriding the defaults.
+    cfg : a validated config; default: the packaged paper config.
+    frames : in-memory stand-ins (keys ``runs``, ``channels``, ``stats/v_avg/dunn``, …)
+        used instead of files (tests).
+    """
+
+    results: str | Path = "results"
+    runs: str | Path | None = None
+    stats: str | Path | None = None
+    weights: str | Path | None = None
+    channels: str | Path | None = None
+    cfg: dict[str, Any] | None = None
+    frames: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        r = Path(self.results)
+        self.runs_path = Path(self.runs) if self.runs else r / "runs.parquet"
+        self.stats_dir = Path(self.stats) if self.stats else r / "stats"
+        self.weights_path = (
+            Path(self.weights) if self.weights else r / "learning" / "weights.json"
+        )
+        self.channels_path = (
+            Path(self.channels) if self.channels else r / "channels" / "uneven.parquet"
+        )
+        self._cache: dict[str, Any] = {}
+
+    def _load(self, key: str, path: Path, reader: Callable[[Path], Any]) -> Any:
+        if key in self.frames:
+            return self.frames[key]
+        if key not in self._cache:
+            if not path.is_file():
+                self._cache[key] = Missing(f"missing {path}")
+            else:
+                try:
+                    self._cache[key] = reader(path)
+                except Exception as exc:  # unreadable counts as missing
+                    self._cache[key] = Missing(f"unreadable {path}: {exc}")
+        value = self._cache[key]
+        if isinstance(value, Missing):
+            raise value
+        return value
+
+    def run_rows(self) -> pd.DataFrame:
+        """``runs.parquet``."""
+        return self._load("runs", self.runs_path, pd.read_parquet)
+
+    def stat(self, value: str, name: str) -> pd.DataFrame:
+        """``stats/{value}/{name}.csv`` (``name``: kruskal, dunn or bca)."""
+        path = self.stats_dir / value / f"{name}.csv"
+        return self._load(f"stats/{value}/{name}", path, pd.read_csv)
+
+    def learned_lambda(self) -> np.ndarray:
+        """The learned λ (5 × 4) of ``learning/weights.json``."""
+        from shcsnake.learn import load_weights
+
+        if "weights" in self.frames:
+            return np.asarray(self.frames["weights"], dtype=float)
+        return self._load("weights", self.weights_path, load_weights)
+
+    def channel_table(self) -> pd.DataFrame:
+        """``channels/uneven.parquet``: the wall vertices of the uneven channels."""
+        return self._load("channels", self.channels_path, pd.read_parquet)
+
+    @cached_property
+    def config(self) -> dict[str, Any]:
+        """The config given, else the packaged paper config."""
+        if self.cfg is not None:
+            return self.cfg
+        from shcsnake.config import load_config
+
+        return load_config()
+
+
+# --------------------------------------------------------------------------- registry
+
+#: name → metric function ``f(inputs, **args) -> float | Ours``.
+METRICS: dict[str, Callable[..., Any]] = {}
+
+
+def metric(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Register ``fn`` in :data:`METRICS` under its name."""
+    params = list(inspect.signature(fn).parameters)
+    if not params or params[0] != "inp":
+        raise TypeError(f"metric {fn.__name__} must take the Inputs first (inp)")
+    METRICS[fn.__name__] = fn
+    return fn
+
+
+# ------------------------------------------------------------------------ data access
+
+
+def _str(s: pd.Series) -> pd.Series:
+    return s.astype(str)
+
+
+def _experiment(inp: Inputs, name: str) -> pd.DataFrame:
+    runs = inp.run_rows()
+    for col in ("experiment", "controller"):
+        if col not in runs.columns:
+            raise Missing(f"runs.parquet has no '{col}' column")
+    sel = runs[_str(runs["experiment"]) == name]
+    if sel.empty:
+        raise Missing(f"no {name} runs in runs.parquet")
+    return sel
+
+
+def _col(df: pd.DataFrame, col: str) -> pd.Series:
+    if col not in df.columns:
+        raise Missing(f"runs.parquet has no '{col}' column")
+    return df[col]
+
+
+def _ow(inp: Inputs, c: str) -> pd.Series:
+    ow = _experiment(inp, "open_water")
+    r = ow[_str(ow["controller"]) == c]
+    if r.empty:
+        raise Missing(f"no open-water run of {c}")
+    return r.iloc[0]
+
+
+def _ow_val(inp: Inputs, c: str, col: str) -> float:
+    row = _ow(inp, c)
+    if col not in row.index:
+        raise Missing(f"runs.parquet has no '{col}' column")
+    return float(row[col])
+
+
+def _ow_vec(inp: Inputs, c: str, prefix: str, n: int) -> np.ndarray:
+    return np.array([_ow_val(inp, c, f"{prefix}_{i}") for i in range(1, n + 1)])
+
+
+def _pct(a: float, b: float) -> float:
+    """Relative difference of a over b in %."""
+    return 100.0 * (a / b - 1.0) if b != 0 else np.nan
+
+
+def _study_order(*groups: Sequence[str]) -> list[str]:
+    """The controllers of ``groups``, once each, in the study's order."""
+    wanted = {c for g in groups for c in g}
+    return [c for c in STUDY_CONTROLLERS if c in wanted]
+
+
+def _straight(inp: Inputs, col: str, controllers: Sequence[str]) -> pd.DataFrame:
+    """Width × controller table of ``col`` (status ok; NaN elsewhere)."""
+    st = _experiment(inp, "straight")
+    _col(st, "width"), _col(st, col)
+    ok = st if "status" not in st.columns else st[_str(st["status"]) == "ok"]
+    tab = (
+        ok.assign(controller=_str(ok["controller"]))
+        .pivot_table(index="width", columns="controller", values=col, aggfunc="mean")
+        .reindex(sorted(st["width"].astype(float).unique()))
+    )
+    absent = [c for c in controllers if c not in set(_str(st["controller"]))]
+    if absent:
+        raise Missing(f"no straight runs of {', '.join(absent)}")
+    return tab.reindex(columns=list(controllers))
+
+
+def _uneven(inp: Inputs, c: str) -> pd.DataFrame:
+    """The valid uneven-channel runs of ``c`` (Missing if ``c`` has no uneven run)."""
+    un = _experiment(inp, "uneven")
+    r = un[_str(un["controller"]) == c]
+    if r.empty:
+        raise Missing(f"no uneven runs of {c}")
+    _col(r, "status")
+    return r[_str(r["status"]) == "ok"]
+
+
+def _progress_pct(inp: Inputs, c: str, cat: str) -> float:
+    r = _uneven(inp, c)
+    if r.empty:
+        return np.nan
+    _col(r, "progress")
+    return float(progress_percentages(r, [c]).loc[c, cat])
+
+
+def _bca(inp: Inputs, value: str, c: str, col: str) -> float:
+    b = inp.stat(value, "bca")
+    r = b[_str(b["group"]) == c]
+    if r.empty:
+        raise Missing(f"stats/{value}/bca.csv has no group {c}")
+    return float(r[col].iloc[0])
+
+
+def _mean_v(inp: Inputs, c: str) -> float:
+    """Mean uneven-channel velocity: from bca.csv, else from the run rows."""
+    try:
+        return _bca(inp, "v_avg", c, "mean")
+    except Missing:
+        return float(_col(_uneven(inp, c), "v_avg").mean())
+
+
+def _dunn(inp: Inputs, value: str, a: str, b: str) -> tuple[float, float]:
+    """(Šidák-adjusted p, mean rank of a − mean rank of b)."""
+    d = inp.stat(value, "dunn")
+    ga, gb = _str(d["group_a"]), _str(d["group_b"])
+    fwd = d[(ga == a) & (gb == b)]
+    if len(fwd):
+        return float(fwd["p_adj"].iloc[0]), float(fwd["mean_rank_diff"].iloc[0])
+    rev = d[(ga == b) & (gb == a)]
+    if len(rev):
+        return float(rev["p_adj"].iloc[0]), -float(rev["mean_rank_diff"].iloc[0])
+    raise Missing(f"stats/{value}/dunn.csv has no pair {a}–{b}")
+
+
+def _weights(inp: Inputs, which: str) -> np.ndarray:
+    """The SHC weight matrix w of the LU, anguilliform or learned gait (Eqs. 13–17)."""
+    from shcsnake.control.shc import anguilliform_scale, lu_lambda, weight_matrix
+
+    if which == "lu":
+        return weight_matrix(lu_lambda(inp.config))
+    if which == "anguilliform":
+        n = len(inp.config["robot"]["half_length"])
+        return weight_matrix(lu_lambda(inp.config) * anguilliform_scale(n)[:, None])
+    if which == "learned":
+        return weight_matrix(inp.learned_lambda())
+    raise ValueError(f"unknown weights {which!r} (lu, anguilliform, learned)")
+
+
+def _robot_width(inp: Inputs) -> float:
+    return 2.0 * float(inp.config["robot"]["e1"])
+
+
+def _fmt_list(xs: Iterable[float], digits: int = 3) -> str:
+    return "[" + ", ".join(f"{x:.{digits}g}" for x in xs) + "]"
+
+
+# ------------------------------------------------------------------ open water (§3.1)
+
+
+@metric
+def open_water(inp: Inputs, controller: str, column: str) -> float:
+    """``column`` of the open-water run of ``controller`` (Table 4)."""
+    return _ow_val(inp, controller, column)
+
+
+@metric
+def percent_change(
+    inp: Inputs, a: str, b: str, column: str, column_b: str | None = None
+) -> float:
+    """Open water: 100 (a/b − 1) of ``column`` (of ``b``'s ``column_b`` if given)."""
+    return _pct(_ow_val(inp, a, column), _ow_val(inp, b, column_b or column))
+
+
+@metric
+def percent_reduction(inp: Inputs, a: str, b: str, column: str) -> float:
+    """Open water: how much lower ``a``'s ``column`` is than ``b``'s, in % of ``b``'s."""
+    return -_pct(_ow_val(inp, a, column), _ow_val(inp, b, column))
+
+
+@metric
+def percent_ratio(inp: Inputs, a: str, b: str, column: str) -> float:
+    """Open water: 100 a/b of ``column``."""
+    return 100.0 * _ow_val(inp, a, column) / _ow_val(inp, b, column)
+
+
+@metric
+def mean_amplitude(inp: Inputs, controller: str) -> float:
+    """Mean of the five joint amplitudes in open water (deg)."""
+    return float(np.mean(_ow_vec(inp, controller, "amp", 5)))
+
+
+@metric
+def mean_amplitude_change(inp: Inputs, a: str, b: str) -> float:
+    """100 (a/b − 1) of the mean joint amplitude in open water."""
+    return _pct(mean_amplitude(inp, a), mean_amplitude(inp, b))
+
+
+@metric
+def amplitudes_decrease(inp: Inputs, controller: str) -> Ours:
+    """Whether the joint amplitudes fall at every step from tail to head."""
+    amp = _ow_vec(inp, controller, "amp", 5)
+    steps = int(np.sum(np.diff(amp) < 0))
+    return Ours(f"{steps}/4 steps down", steps == 4, f"amplitudes {_fmt_list(amp)}°")
+
+
+@metric
+def amplitude_slope(inp: Inputs, controller: str) -> Ours:
+    """Least-squares slope of the joint amplitudes over joints 1…5 (deg per joint)."""
+    amp = _ow_vec(inp, controller, "amp", 5)
+    slope = float(np.polyfit(np.arange(1, 6), amp, 1)[0])
+    return Ours(slope, None, f"amplitudes {_fmt_list(amp)}° (deg per joint)")
+
+
+@metric
+def weight_amplitude_ratio(
+    inp: Inputs, weights: str, reference: str, joint: int
+) -> float:
+    """100 × weight amplitude of ``joint`` (max of its row of w) over the reference's."""
+    w, ref = _weights(inp, weights), _weights(inp, reference)
+    return 100.0 * float(w[joint - 1].max() / ref[joint - 1].max())
+
+
+@metric
+def weight_phase_offsets(
+    inp: Inputs, weights: str, target: float, tolerance: float
+) -> Ours:
+    """Mean weight phase offset Δδ^w (deg); ok when every offset is within tolerance."""
+    from shcsnake.learn import weight_phase_offsets_deg
+
+    offs = weight_phase_offsets_deg(_weights(inp, weights))
+    ok = bool(np.all(np.abs(offs - target) <= tolerance))
+    return Ours(float(np.mean(offs)), ok, f"offsets {_fmt_list(offs)}°")
+
+
+@metric
+def median_weight_phase_offset(inp: Inputs, weights: str) -> Ours:
+    """Median weight phase offset Δδ^w (deg)."""
+    from shcsnake.learn import weight_phase_offsets_deg
+
+    offs = weight_phase_offsets_deg(_weights(inp, weights))
+    return Ours(float(np.median(offs)), None, f"median of {_fmt_list(offs)}°")
+
+
+@metric
+def phase_prediction(inp: Inputs, controller: str, weights: str) -> Ours:
+    """Mean |joint phase offset − weight phase offset| in open water (deg)."""
+    from shcsnake.learn import _wrap_deg, weight_phase_offsets_deg
+
+    wo = weight_phase_offsets_deg(_weights(inp, weights))
+    jo = _ow_vec(inp, controller, "phase", 4)
+    dev = np.abs(_wrap_deg(jo - wo))
+    return Ours(
+        float(np.mean(dev)), None, f"joint {_fmt_list(jo)}° vs weights {_fmt_list(wo)}°"
+    )
+
+
+@metric
+def learned_weight_amplitudes(inp: Inputs) -> Ours:
+    """Learned minus LU weight amplitude at the posterior (1–2) and anterior (4–5) joints."""
+    from shcsnake.learn import weight_amplitude
+
+    wl = weight_amplitude(_weights(inp, "learned"))
+    wu = weight_amplitude(_weights(inp, "lu"))
+    post, ant = float(np.mean(wl[:2] - wu[:2])), float(np.mean(wl[3:] - wu[3:]))
+    return Ours(
+        f"posterior {post:+.3g}, anterior {ant:+.3g}",
+        post > 0 and ant < 0,
+        f"learned {_fmt_list(wl)} vs LU {_fmt_list(wu)}",
+    )
+
+
+@metric
+def anguilliform_proportional(inp: Inputs) -> Ours:
+    """Max |anguilliform/LU joint amplitude ratio − g(i, n)| (pp)."""
+    from shcsnake.control.shc import anguilliform_scale
+
+    n = len(inp.config["robot"]["half_length"])
+    g = anguilliform_scale(n)
+    ratio = _ow_vec(inp, "shc_anguilliform", "amp", 5) / _ow_vec(
+        inp, "shc_lu", "amp", 5
+    )
+    return Ours(
+        float(100.0 * np.max(np.abs(ratio - g))),
+        None,
+        f"ratios {_fmt_list(100 * ratio)} % vs g {_fmt_list(100 * g)} %",
+    )
+
+
+# ------------------------------------------------------------- straight channels (§3.2)
+
+
+@metric
+def narrowest_max_velocity(inp: Inputs) -> Ours:
+    """Highest velocity of any controller in the narrowest channel (m/s)."""
+    tab = _straight(inp, "v_avg", STUDY_CONTROLLERS)
+    w0 = tab.index.min()
+    v = tab.loc[w0]
+    return Ours(float(v.max()), None, f"W = {w0:.2f} m: {_fmt_list(v.to_numpy())} m/s")
+
+
+def _w_forward(v: pd.Series) -> float:
+    pos = v[v > 0]
+    return float(pos.index.min()) if len(pos) else np.inf
+
+
+@metric
+def first_forward_width(inp: Inputs, base: str) -> Ours:
+    """First width where ``base``'s tactile variant moves forward; ok if below base's."""
+    t = base + "_T"
+    tab = _straight(inp, "v_avg", (base, t))
+    wt, wb = _w_forward(tab[t]), _w_forward(tab[base])
+    return Ours(
+        wt if math.isfinite(wt) else "never",
+        wt < wb,
+        f"first forward width: {t} {wt:g} m, {base} {wb:g} m",
+    )
+
+
+@metric
+def straight_velocity_gap(inp: Inputs, a: str, b: str) -> Ours:
+    """Mean over widths of v(a) − v(b) (m/s)."""
+    tab = _straight(inp, "v_avg", (a, b)).dropna()
+    d = tab[a] - tab[b]
+    return Ours(
+        float(d.mean()), None, f"{a} faster at {int((d > 0).sum())}/{len(d)} widths"
+    )
+
+
+@metric
+def tactile_cot_lower_share(inp: Inputs, base: str) -> Ours:
+    """% of widths where COT(base_T) < COT(base); an undefined COT counts as worst."""
+    t = base + "_T"
+    tab = _straight(inp, "cot", (base, t))
+    tab = tab[tab.notna().any(axis=1)].fillna(np.inf)  # undefined COT = worst
+    if tab.empty:
+        return Ours(np.nan, None, "no width with a defined COT")
+    share = 100.0 * float((tab[t] < tab[base]).mean())
+    return Ours(share, None, f"{len(tab)} widths with a COT")
+
+
+@metric
+def fastest_share(inp: Inputs, controller: str) -> Ours:
+    """% of widths where ``controller`` is the fastest study controller."""
+    tab = _straight(inp, "v_avg", STUDY_CONTROLLERS).dropna()
+    best = tab.idxmax(axis=1)
+    return Ours(100.0 * float((best == controller).mean()), None, f"{len(tab)} widths")
+
+
+@metric
+def straight_cot_ratio(inp: Inputs, a: str, b: str, widths: str, split: float) -> Ours:
+    """Median over widths ``above``/``below`` ``split`` of COT(a)/COT(b) − 1 (%)."""
+    if widths not in ("above", "below"):
+        raise ValueError(f"widths must be 'above' or 'below', got {widths!r}")
+    tab = _straight(inp, "cot", (a, b))
+    sel = tab[tab.index > split] if widths == "above" else tab[tab.index < split]
+    r = (sel[a] / sel[b]).replace([np.inf, -np.inf], np.nan).dropna()
+    if r.empty:
+        return Ours(np.nan, None, "no width with both COTs defined")
+    return Ours(float(100.0 * (r.median() - 1.0)), None, f"median over {len(r)} widths")
+
+
+@metric
+def cot_lower_share(inp: Inputs, a: str, b: str) -> Ours:
+    """% of widths (both COTs defined) where COT(a) < COT(b)."""
+    tab = _straight(inp, "cot", (a, b)).dropna()
+    n = int((tab[a] < tab[b]).sum())
+    return Ours(
+        100.0 * n / len(tab) if len(tab) else np.nan, None, f"{n}/{len(tab)} widths"
+    )
+
+
+def _at_width(inp: Inputs, cs: Sequence[str], width: float) -> pd.Series:
+    tab = _straight(inp, "v_avg", cs)
+    hit = tab[np.isclose(tab.index.astype(float), width)]
+    if hit.empty:
+        raise Missing(f"no straight runs at W = {width:.2f} m")
+    return hit.iloc[0]
+
+
+@metric
+def velocity_at_width(
+    inp: Inputs, controllers: Sequence[str], width: float, how: str
+) -> Ours:
+    """``min`` or ``max`` of the controllers' velocities in the channel of ``width``."""
+    v = _at_width(inp, controllers, width)
+    val = float(v.min() if how == "min" else v.max())
+    return Ours(val, None, ", ".join(f"{c} {x:.3g}" for c, x in v.items()))
+
+
+@metric
+def margin_at_width(
+    inp: Inputs, top: Sequence[str], rest: Sequence[str], width: float
+) -> Ours:
+    """Slowest of ``top`` minus fastest of ``rest`` in the channel of ``width`` (m/s)."""
+    v = _at_width(inp, _study_order(top, rest), width)
+    margin = min(v[c] for c in top) - max(v[c] for c in rest)
+    return Ours(float(margin), None, ", ".join(f"{c} {x:.3g}" for c, x in v.items()))
+
+
+@metric
+def velocity_width_correlation(inp: Inputs) -> Ours:
+    """Smallest Spearman ρ(width, v) over the study controllers."""
+    tab = _straight(inp, "v_avg", STUDY_CONTROLLERS)
+    rho = {}
+    for c in tab.columns:
+        v = tab[c].dropna()
+        rho[c] = v.rank().corr(pd.Series(v.index, index=v.index).rank())  # Spearman
+    text = ", ".join(f"{c} {r:.2f}" for c, r in rho.items())
+    return Ours(float(min(rho.values())), None, f"Spearman ρ(width, v): {text}")
+
+
+# --------------------------------------------------------------- uneven channels (§3.3)
+
+
+@metric
+def n_channels(inp: Inputs) -> Ours:
+    """Most uneven channels run by any controller."""
+    un = _experiment(inp, "uneven")
+    key = "channel" if "channel" in un.columns else "environment"
+    n = un.groupby(_str(un["controller"]), observed=True)[key].nunique()
+    return Ours(int(n.max()), None, ", ".join(f"{c} {k}" for c, k in n.items()))
+
+
+@metric
+def n_valid(inp: Inputs, controller: str) -> float:
+    """Valid (not excluded) uneven runs of ``controller``."""
+    return float(len(_uneven(inp, controller)))
+
+
+@metric
+def progress_percentage(inp: Inputs, controller: str, category: str) -> float:
+    """% of ``controller``'s valid uneven runs in progress ``category`` (Table 5)."""
+    if category not in PROGRESS_CATEGORIES:
+        raise ValueError(f"unknown progress category {category!r}")
+    return _progress_pct(inp, controller, category)
+
+
+@metric
+def progress_gap(inp: Inputs, a: str, b: str, category: str) -> float:
+    """Percentage points of runs in ``category``: a − b."""
+    return progress_percentage(inp, a, category) - progress_percentage(inp, b, category)
+
+
+@metric
+def bca_bound(inp: Inputs, value: str, controller: str, bound: str) -> float:
+    """The ``lower`` or ``upper`` 95 % BCa bound of the mean ``value`` (Table 5)."""
+    return _bca(inp, value, controller, bound)
+
+
+def _distance(r: pd.DataFrame) -> pd.Series:
+    """Forward distance after entering the uneven section ≈ v_avg (duration − t_start)."""
+    d = _col(r, "v_avg") * (_col(r, "duration") - _col(r, "t_start"))
+    return pd.Series(d.to_numpy(), index=_col(r, "channel").to_numpy())
+
+
+@metric
+def paired_further(inp: Inputs, base: str) -> Ours:
+    """% of channels valid for both where base_T gets further than base."""
+    db, dt = _distance(_uneven(inp, base)), _distance(_uneven(inp, base + "_T"))
+    both = db.index.intersection(dt.index)
+    if not len(both):
+        return Ours(np.nan, None, "no channel valid for both")
+    n = int((dt[both] > db[both]).sum())
+    return Ours(100.0 * n / len(both), None, f"{n}/{len(both)} paired channels")
+
+
+@metric
+def most_continual(inp: Inputs, controller: str) -> Ours:
+    """``controller``'s continual %; ok when no study controller has more."""
+    pct = {c: _progress_pct(inp, c, "continual") for c in STUDY_CONTROLLERS}
+    best = max(pct, key=lambda c: -np.inf if np.isnan(pct[c]) else pct[c])
+    return Ours(
+        pct[controller],
+        best == controller,
+        ", ".join(f"{c} {v:.3g}" for c, v in pct.items()),
+    )
+
+
+def _untrapped_mean(inp: Inputs, c: str) -> float:
+    r = _uneven(inp, c)
+    return float(r.loc[_str(_col(r, "progress")) == "continual", "v_avg"].mean())
+
+
+@metric
+def untrapped_velocity_gap(inp: Inputs, a: str, b: str) -> Ours:
+    """Mean velocity of the continual runs: a − b (m/s)."""
+    va, vb = _untrapped_mean(inp, a), _untrapped_mean(inp, b)
+    return Ours(va - vb, None, f"continual runs: {a} {va:.3g}, {b} {vb:.3g} m/s")
+
+
+@metric
+def untrapped_best(inp: Inputs, controller: str) -> Ours:
+    """Mean velocity of ``controller``'s continual runs; ok when it is the highest."""
+    v = {c: _untrapped_mean(inp, c) for c in STUDY_CONTROLLERS}
+    finite = {c: x for c, x in v.items() if np.isfinite(x)}
+    best = max(finite, key=finite.get) if finite else None
+    return Ours(
+        v[controller],
+        best == controller,
+        ", ".join(f"{c} {x:.3g}" for c, x in v.items()),
+    )
+
+
+def _sd(inp: Inputs, c: str) -> float:
+    return float(_col(_uneven(inp, c), "v_avg").std(ddof=1))
+
+
+@metric
+def sd_ratio(inp: Inputs, controllers: Sequence[str], reference: str) -> Ours:
+    """Smallest SD of v among ``controllers`` over the reference's SD."""
+    s = {c: _sd(inp, c) for c in (*controllers, reference)}
+    return Ours(
+        min(s[c] for c in controllers) / s[reference],
+        None,
+        "SD of v: " + ", ".join(f"{c} {x:.3g}" for c, x in s.items()),
+    )
+
+
+@metric
+def max_velocity_ratio(inp: Inputs, controllers: Sequence[str], reference: str) -> Ours:
+    """Smallest maximal v among ``controllers`` over the reference's maximal v."""
+    m = {c: float(_col(_uneven(inp, c), "v_avg").max())
+         for c in (*controllers, reference)}  # fmt: skip
+    return Ours(
+        min(m[c] for c in controllers) / m[reference],
+        None,
+        "max v: " + ", ".join(f"{c} {x:.3g}" for c, x in m.items()),
+    )
+
+
+@metric
+def kruskal_p(inp: Inputs, value: str) -> Ours:
+    """p of the Kruskal–Wallis test of ``value``."""
+    k = inp.stat(value, "kruskal")
+    if k.empty:
+        raise Missing(f"stats/{value}/kruskal.csv is empty")
+    r = k.iloc[0]
+    return Ours(
+        float(r["p"]), None, f"H = {float(r['H']):.4g}, n = {float(r['n_total']):.0f}"
+    )
+
+
+@metric
+def dunn_p(inp: Inputs, value: str, a: str, b: str, direction: int | None) -> Ours:
+    """Šidák-adjusted Dunn p of a vs b; ``direction`` +1: a ranks higher, −1: lower.
+
+    With a direction, a significant result must point that way (``ok``).
+    """
+    p, d = _dunn(inp, value, a, b)
+    ok = None
+    if direction is not None and p < ALPHA:
+        ok = bool(np.sign(d) == direction)
+    return Ours(p, ok, f"mean-rank diff ({a} − {b}) {d:+.4g}")
+
+
+@metric
+def mean_velocity_change(
+    inp: Inputs, controllers: Sequence[str], reference: str
+) -> Ours:
+    """100 (v̄/v̄_ref − 1) of the mean uneven velocity (several controllers: pooled runs)."""
+    if len(controllers) == 1:
+        va = _mean_v(inp, controllers[0])
+    else:  # pooled runs of several controllers
+        va = float(
+            pd.concat([_col(_uneven(inp, c), "v_avg") for c in controllers]).mean()
+        )
+    vb = _mean_v(inp, reference)
+    return Ours(
+        _pct(va, vb),
+        None,
+        f"mean v {'+'.join(controllers)} {va:.4g}, {reference} {vb:.4g} m/s",
+    )
+
+
+@metric
+def uneven_extreme(inp: Inputs, controller: str, column: str, how: str) -> float:
+    """``min`` or ``max`` of ``column`` over ``controller``'s valid uneven runs."""
+    x = _col(_uneven(inp, controller), column).replace([np.inf, -np.inf], np.nan)
+    return float(x.min() if how == "min" else x.max())
+
+
+# --------------------------------------------------------------- the channels (§2.3.3)
+
+
+@metric
+def width_ratio(inp: Inputs, how: str) -> Ours:
+    """Narrowest clearance (``min``) or widest vertical gap (``max``) in robot widths."""
+    from shcsnake.channels import channel_width_profile, read_channel
+
+    ch = inp.channel_table()
+    lead = float(inp.config["uneven"]["lead_in_length"])
+    vals = []
+    for c in sorted(ch["channel"].unique()):
+        prof = channel_width_profile(read_channel(ch, int(c)))
+        prof = prof[prof["x"] > lead]
+        vals.append(prof["clearance"].min() if how == "min" else prof["width"].max())
+    w = float(min(vals) if how == "min" else max(vals))
+    what = "narrowest clearance" if how == "min" else "widest vertical gap"
+    return Ours(w / _robot_width(inp), None, f"{what} {w:.3g} m, {len(vals)} channels")
+
+
+@metric
+def lateral_wander(inp: Inputs) -> Ours:
+    """Largest centre-line shift over one robot length, in robot widths."""
+    from shcsnake.robot import Robot
+
+    ch = inp.channel_table()
+    sec = ch[ch["x"] > float(inp.config["uneven"]["lead_in_length"])]
+    length = Robot.from_config(inp.config).length
+    worst = []
+    for _, g in sec.groupby("channel"):
+        g = g.sort_values("x")
+        x, c = g["x"].to_numpy(), 0.5 * (g["y_upper"] + g["y_lower"]).to_numpy()
+        j = np.searchsorted(x, x + length, side="right")
+        shifts = [np.ptp(c[i:k]) for i, k in enumerate(j) if k - i > 1]
+        worst.append(max(shifts) if shifts else np.nan)
+    w = np.asarray(worst) / _robot_width(inp)
+    return Ours(
+        float(np.nanmax(w)),
+        None,
+        f"per-channel max {np.nanmin(w):.2f}–{np.nanmax(w):.2f} robot widths",
+    )
