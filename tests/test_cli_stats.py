@@ -228,3 +228,25 @@ class TestStatsUsageErrors:
         with pytest.raises(SystemExit) as exc:
             run_cli(runs_path, "--group", "controller", "--out", tmp_path)
         assert exc.value.code == 2
+
+
+def test_power_command_writes_csv_and_json(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(cli, "COMMANDS", ("stats",))
+    out = tmp_path / "power.csv"
+    code = cli.main(
+        ["power", "--out", str(out), "--set", "stats.power_effect_size=0.4"]
+    )
+    assert code == 0
+    printed = json.loads(capsys.readouterr().out)
+    df = pd.read_csv(out)
+    assert printed["effect_size"] == 0.4 == df.loc[0, "effect_size"]
+    assert printed["n_per_group"] == df.loc[0, "n_per_group"] == 25
+    assert printed["out"] == str(out)
+
+
+def test_power_command_bad_key_is_usage_error(tmp_path, capsys):
+    code = cli.main(
+        ["power", "--out", str(tmp_path / "p.csv"), "--set", "stats.nope=1"]
+    )
+    assert code == 2
+    assert "nope" in capsys.readouterr().err

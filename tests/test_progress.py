@@ -210,3 +210,48 @@ class TestValidation:
 
     def test_progress_category_single_sample(self):
         assert progress_category([0.0], [0.0]) == "continual"
+
+
+class TestRunTable:
+    """The shared 'valid uneven run' filter and the Table 5 percentages."""
+
+    @staticmethod
+    def runs():
+        import pandas as pd
+
+        rows = [("uneven", "a", "ok", "continual"), ("uneven", "a", "ok", "ceased"),
+                ("uneven", "a", "ok", "ceased"), ("uneven", "a", "excluded", "continual"),
+                ("uneven", "b", "ok", "intermittent"), ("straight", "b", "ok", "continual"),
+                ("uneven", "c", "excluded", "ceased")]  # fmt: skip
+        return pd.DataFrame(
+            rows, columns=["experiment", "controller", "status", "progress"]
+        )
+
+    def test_valid_uneven_runs_drops_excluded_and_other_experiments(self):
+        from shcsnake.progress import VALID_UNEVEN_QUERY, valid_uneven_runs
+
+        runs = self.runs()
+        valid = valid_uneven_runs(runs)
+        assert valid.index.tolist() == [0, 1, 2, 4]
+        assert valid.equals(runs.query(VALID_UNEVEN_QUERY))
+
+    def test_progress_percentages_counts(self):
+        from shcsnake.progress import progress_percentages
+
+        pct = progress_percentages(self.runs(), ["b", "a", "c"])
+        assert pct.index.tolist() == ["b", "a", "c"]
+        assert pct.loc["a", "n"] == 3 and pct.loc["b", "n"] == 1
+        assert pct.loc["a", "continual"] == pytest.approx(100 / 3)
+        assert pct.loc["a", "ceased"] == pytest.approx(200 / 3)
+        assert pct.loc["a", "intermittent"] == 0.0
+        assert pct.loc["b", "intermittent"] == 100.0
+        # a controller whose runs were all excluded: no percentages, not zeros
+        assert (
+            pct.loc["c", "n"] == 0
+            and pct.loc["c", list(PROGRESS_CATEGORIES)].isna().all()
+        )
+
+    def test_progress_percentages_default_rows_are_the_valid_controllers(self):
+        from shcsnake.progress import progress_percentages
+
+        assert progress_percentages(self.runs()).index.tolist() == ["a", "b"]

@@ -298,3 +298,106 @@ def test_cli_bad_out_is_usage_error(tmp_path):
     args = parser.parse_args(["scorecard", "--out", str(tmp_path / "x.txt")])
     with pytest.raises(UsageError, match="--out"):
         args.func(args)
+
+
+# ------------------------------------------------------------------ the claims as data
+
+
+def test_table_claims_take_the_papers_table_values():
+    from shcsnake.tables import TABLE4_COLUMNS, TABLE5_COLUMNS
+
+    by_id = {c.id: c for c in CLAIMS}
+    for c, values in PAPER_TABLE4.items():
+        for col, v in zip(TABLE4_COLUMNS, values, strict=True):
+            claim = by_id[f"t4.{col}.{c}"]
+            assert claim.paper == v and claim.args == {"controller": c, "column": col}
+    for c, values in PAPER_TABLE5.items():
+        for col, v in zip(TABLE5_COLUMNS, values, strict=True):
+            assert by_id[f"t5.{col}.{c}"].paper == v
+    # a difference of two Table 5 cells
+    assert by_id["un.ceased_gt_serp_T.shc_lu_T"].paper == 34 - 25
+
+
+def test_every_metric_is_used_and_documented():
+    from shcsnake.claim_metrics import METRICS
+
+    used = {c.metric for c in CLAIMS}
+    assert used == set(METRICS)
+    assert all(METRICS[m].__doc__ for m in METRICS)
+
+
+def _yaml(tmp_path, claim: str) -> str:
+    path = tmp_path / "claims.yaml"
+    path.write_text(
+        "sections:\n  - section: S\n    claims:\n"
+        + "\n".join("      " + line for line in claim.strip().splitlines())
+        + "\n"
+    )
+    return str(path)
+
+
+GOOD = """- id: x
+  statement: s
+  paper: {table4: [serpenoid, v_avg]}
+  metric: open_water
+  args: {controller: serpenoid, column: v_avg}
+  check: {rel: 0.1}"""
+
+
+def test_load_claims_reads_a_claim(tmp_path):
+    from shcsnake.scorecard import load_claims
+
+    sections, claims = load_claims(_yaml(tmp_path, GOOD))
+    assert sections == ("S",)
+    (c,) = claims
+    assert (c.id, c.section, c.paper, c.check.tolerance) == ("x", "S", 0.284, "±10 %")
+    runs = pd.DataFrame(_open_water_rows())
+    row = c.evaluate(Inputs(tmp_path, frames={"runs": runs}))
+    assert row["verdict"] == "holds" and row["ours"] == pytest.approx(0.284)
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (("metric: open_water", "metric: nonsense"), "unknown metric"),
+        (("column: v_avg}", "col: v_avg}"), "bad args"),
+        (("check: {rel: 0.1}", "check: {close: 0.1}"), "unknown check"),
+        (("[serpenoid, v_avg]}", "[serpenoid, speed]}"), "claim x"),
+        (("statement: s", "statement: s\n  colour: red"), "unknown keys"),
+    ],
+)
+def test_load_claims_rejects_malformed_entries(tmp_path, edit, message):
+    from shcsnake.scorecard import load_claims
+
+    with pytest.raises(ValueError, match=message):
+        load_claims(_yaml(tmp_path, GOOD.replace(*edit)))
+
+
+def test_load_claims_rejects_repeated_ids(tmp_path):
+    from shcsnake.scorecard import load_claims
+
+    with pytest.raises(ValueError, match="repeated"):
+        load_claims(_yaml(tmp_path, GOOD + "\n" + GOOD))
+
+
+@pytest.mark.parametrize(
+    "spec, text, ours, paper, holds",
+    [
+        ({"rel": 0.1}, "±10 %", 1.09, 1.0, True),
+        ({"rel": 0.1}, "±10 %", 1.11, 1.0, False),
+        ({"abs": 10, "unit": " pp"}, "±10 pp", 55.0, 45.0, True),
+        ("sign", "same sign", -0.1, -12.0, True),
+        ({"sign": 5}, "same sign, ±5 pp", 4.0, 12.3, False),
+        ({"above": 0, "unit": " m/s"}, "> 0 m/s", 0.0, "> 0", False),
+        ({"at_least": 90, "unit": " %"}, "≥ 90 %", 90.0, 100.0, True),
+        ({"within": 5, "unit": " %"}, "|ours| ≤ 5 %", -5.5, -1.0, False),
+        ("pval", "same conclusion at α = 0.05", 0.2, 0.31, True),
+        ("pval", "same conclusion at α = 0.05", 0.01, 0.31, False),
+    ],
+)
+def test_check_from_spec(spec, text, ours, paper, holds):
+    from shcsnake.scorecard import Check
+
+    check = Check.from_spec(spec)
+    assert check.tolerance == text
+    assert bool(check.test(ours, paper)) == holds

@@ -502,3 +502,36 @@ class TestRunStats:
         st._write_csv_atomic(pd.DataFrame({"a": [1]}), path)
         assert path.read_text() == "a\n1\n"
         assert os.listdir(tmp_path) == ["x.csv"]
+
+
+class TestPowerAnalysis:
+    def test_power_analysis_reads_the_config_keys(self, cfg):
+        r = st.power_analysis(cfg)
+        assert (r["effect_size"], r["alpha"], r["power"]) == (0.25, 0.05, 0.95)
+        assert r["k_groups"] == len(cfg["uneven"]["controllers"]) == 5
+        assert r["n_per_group"] == 61 and r["n_channels"] == 65
+        assert r["achieved_power"] >= 0.95
+        assert r["power_at_n_channels"] == pytest.approx(st.anova_power(5 * 65))
+
+    def test_power_analysis_follows_changed_keys(self, cfg):
+        import copy
+
+        c = copy.deepcopy(cfg)
+        c["stats"].update(power_effect_size=0.4, power_target=0.8, power_alpha=0.01)
+        c["uneven"]["controllers"] = c["uneven"]["controllers"][:3]
+        c["uneven"]["n_channels"] = 10
+        r = st.power_analysis(c)
+        ref = st.anova_sample_size(effect_size=0.4, alpha=0.01, power=0.8, k_groups=3)
+        assert r["k_groups"] == 3 and r["n_per_group"] == ref.n_per_group
+        assert r["n_per_group"] < 61
+        assert r["power_at_n_channels"] == pytest.approx(
+            st.anova_power(30, effect_size=0.4, alpha=0.01, k_groups=3)
+        )
+        assert r["power_at_n_channels"] < 0.8  # 10 channels are too few
+
+    def test_write_power_one_row(self, cfg, tmp_path):
+        path = st.write_power(st.power_analysis(cfg), tmp_path / "s" / "power.csv")
+        df = pd.read_csv(path)
+        assert list(df.columns) == list(st.POWER_COLUMNS) and len(df) == 1
+        assert df.loc[0, "n_per_group"] == 61
+        assert df.loc[0, "nobs_total"] == pytest.approx(301.93, abs=0.005)

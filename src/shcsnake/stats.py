@@ -10,7 +10,9 @@
   bootstrap distribution (Supplementary Figures S2--S3), using
   :func:`bca_from_distribution` and :func:`percentile_from_distribution`.
 * :func:`anova_sample_size`, :func:`anova_power` -- the G*Power one-way ANOVA
-  calculation of §2.3.3 (``statsmodels`` ``FTestAnovaPower``).
+  calculation of §2.3.3 (``statsmodels`` ``FTestAnovaPower``); :func:`power_analysis`
+  runs it on the config's ``stats.power_*`` keys and :func:`write_power` writes
+  ``power.csv``.
 * :func:`run_stats` -- all of the above for one metric, written to CSV files.
 
 Degenerate input (an empty group, a single value, constant data, NaN values such as an
@@ -56,7 +58,9 @@ __all__ = [
     "group_rng",
     "kruskal_wallis",
     "percentile_from_distribution",
+    "power_analysis",
     "run_stats",
+    "write_power",
 ]
 
 DUNN_COLUMNS = (
@@ -400,22 +404,7 @@ def dunn_sidak(
     present = [i for i, v in enumerate(gr.values) if v.size]
     m = len(present) * (len(present) - 1) // 2
     pooled = np.concatenate(gr.values) if gr.values else np.empty(0)
-    n_total = int(pooled.size)
-
-    # mean ranks and the tie correction, from the pooled ranking
-    ranks = stats.rankdata(pooled) if n_total else pooled
-    bounds = np.cumsum([0] + [v.size for v in gr.values])
-    mean_rank = [
-        float(ranks[a:b].mean()) if b > a else math.nan
-        for a, b in zip(bounds[:-1], bounds[1:], strict=True)
-    ]
-    _, t = np.unique(pooled, return_counts=True)
-    ties = (
-        float(np.sum(t.astype(float) ** 3 - t)) / (12.0 * (n_total - 1))
-        if n_total > 1
-        else 0.0
-    )
-    variance = n_total * (n_total + 1) / 12.0 - ties
+    mean_rank, ties, variance = _rank_summary(gr, pooled)
 
     reason = ""
     if len(present) < 2:
@@ -428,19 +417,64 @@ def dunn_sidak(
     if m and not reason:
         alpha_s = -math.expm1(math.log1p(-alpha) / m)
         z_crit = float(stats.norm.isf(alpha_s / 2.0))
-        long = pd.DataFrame(
-            {
-                "value": pooled,
-                "group": np.repeat(
-                    np.arange(len(gr.labels)), [v.size for v in gr.values]
-                ),
-            }
-        )
-        p_raw = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust=None)
-        p_adj = sp.posthoc_dunn(
-            long, val_col="value", group_col="group", p_adjust="sidak"
-        )
+        p_raw, p_adj = _posthoc_dunn(gr, pooled)
 
+    rows = _dunn_rows(gr, mean_rank, variance, z_crit, p_raw, p_adj, alpha, reason)
+    return DunnResult(
+        table=pd.DataFrame(rows, columns=list(DUNN_COLUMNS)),
+        alpha=float(alpha),
+        m=m,
+        z_crit=z_crit,
+        tie_correction=ties,
+        n_total=int(pooled.size),
+        reason=reason,
+    )
+
+
+def _rank_summary(gr: _Groups, pooled: np.ndarray) -> tuple[list[float], float, float]:
+    """Mean rank of each group in the pooled ranking, the tie correction
+    ``sum(t**3 - t) / (12 (N - 1))`` and the rank variance ``N (N + 1) / 12 - ties``."""
+    n_total = int(pooled.size)
+    ranks = stats.rankdata(pooled) if n_total else pooled
+    bounds = np.cumsum([0] + [v.size for v in gr.values])
+    mean_rank = [
+        float(ranks[a:b].mean()) if b > a else math.nan
+        for a, b in zip(bounds[:-1], bounds[1:], strict=True)
+    ]
+    _, t = np.unique(pooled, return_counts=True)
+    ties = (
+        float(np.sum(t.astype(float) ** 3 - t)) / (12.0 * (n_total - 1))
+        if n_total > 1
+        else 0.0
+    )
+    return mean_rank, ties, n_total * (n_total + 1) / 12.0 - ties
+
+
+def _posthoc_dunn(gr: _Groups, pooled: np.ndarray) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Unadjusted and Šidák-adjusted p of ``scikit_posthocs.posthoc_dunn``, indexed by
+    the group's position."""
+    long = pd.DataFrame(
+        {
+            "value": pooled,
+            "group": np.repeat(np.arange(len(gr.labels)), [v.size for v in gr.values]),
+        }
+    )
+    p_raw = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust=None)
+    p_adj = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust="sidak")
+    return p_raw, p_adj
+
+
+def _dunn_rows(
+    gr: _Groups,
+    mean_rank: list[float],
+    variance: float,
+    z_crit: float,
+    p_raw: pd.DataFrame | None,
+    p_adj: pd.DataFrame | None,
+    alpha: float,
+    reason: str,
+) -> list[dict]:
+    """One row of :data:`DUNN_COLUMNS` per pair ``i < j`` in group order."""
     rows = []
     n = [v.size for v in gr.values]
     for i in range(len(gr.labels)):
@@ -478,16 +512,7 @@ def dunn_sidak(
                 )
                 row["significant"] = bool(row["p_adj"] < alpha)
             rows.append(row)
-    table = pd.DataFrame(rows, columns=list(DUNN_COLUMNS))
-    return DunnResult(
-        table=table,
-        alpha=float(alpha),
-        m=m,
-        z_crit=z_crit,
-        tie_correction=ties,
-        n_total=n_total,
-        reason=reason,
-    )
+    return rows
 
 
 # --------------------------------------------------------------------------- bootstrap
@@ -864,6 +889,65 @@ def anova_sample_size(
         n_per_group=per_group,
         achieved_power=anova_power(per_group * k_groups, effect_size, alpha, k_groups),
     )
+
+
+#: Columns of ``power.csv`` (:func:`write_power`).
+POWER_COLUMNS = (
+    "effect_size",
+    "alpha",
+    "power",
+    "k_groups",
+    "nobs_total",
+    "n_per_group",
+    "achieved_power",
+    "n_channels",
+    "power_at_n_channels",
+)
+
+
+def power_analysis(cfg: dict) -> dict[str, float | int]:
+    """The a priori sample size of §2.3.3 from the config, beside the design's.
+
+    Cohen's ``f = stats.power_effect_size``, ``alpha = stats.power_alpha``, target
+    power ``stats.power_target``, one group per controller of ``uneven.controllers``
+    (:func:`anova_sample_size`); plus the power that ``uneven.n_channels`` channels
+    per group actually give (:func:`anova_power`).
+
+    Returns
+    -------
+    dict
+        The keys of :data:`POWER_COLUMNS`.
+
+    Examples
+    --------
+    >>> from shcsnake.config import load_config
+    >>> r = power_analysis(load_config())
+    >>> r["n_per_group"], round(r["achieved_power"], 3), r["n_channels"]
+    (61, 0.952, 65)
+    """
+    st = cfg["stats"]
+    k = len(cfg["uneven"]["controllers"])
+    res = anova_sample_size(
+        effect_size=st["power_effect_size"],
+        alpha=st["power_alpha"],
+        power=st["power_target"],
+        k_groups=k,
+    )
+    n_channels = int(cfg["uneven"]["n_channels"])
+    return asdict(res) | {
+        "n_channels": n_channels,
+        "power_at_n_channels": anova_power(
+            n_channels * k, res.effect_size, res.alpha, k
+        ),
+    }
+
+
+def write_power(result: dict[str, float | int], path: str | os.PathLike[str]) -> Path:
+    """Write :func:`power_analysis`'s result as a one-row CSV, atomically."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    _write_csv_atomic(pd.DataFrame([result], columns=list(POWER_COLUMNS)), path)
+    return path
 
 
 # --------------------------------------------------------------------------- files

@@ -305,6 +305,7 @@ def get_final_output():
         + expand("results/uneven/{controller}.parquet", controller=UNEVEN_CONTROLLERS)
         + [RUNS]
         + stats_files()
+        + ["results/stats/power.csv"]
         + expand("results/tables/{t}.{ext}", t=TABLES, ext=TABLE_FORMATS)
         + expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=("png", "pdf"))
         + ["results/fidelity.md", "results/fidelity.csv"]

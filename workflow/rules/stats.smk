@@ -30,3 +30,34 @@ rule compute_stats:
         " --value {wildcards.metric} --group controller --seed {params.seed}"
         " --n-resamples {params.n_resamples} --config {input.config}"
         " --out {params.out} > {log} 2>&1"
+
+
+# The a priori sample size of §2.3.3 (one-way ANOVA, G*Power's calculation) from the
+# config's stats.power_* keys, one group per uneven-channel controller.
+rule power_analysis:
+    input:
+        config=ancient(EFFECTIVE_CONFIG),
+    output:
+        report(
+            "results/stats/power.csv",
+            caption="../report/power.rst",
+            category="Statistics",
+            labels={"table": "Power analysis"},
+        ),
+    log:
+        "logs/stats/power.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        effect_size=lookup(dpath="stats/power_effect_size", within=config),
+        alpha=lookup(dpath="stats/power_alpha", within=config),
+        power=lookup(dpath="stats/power_target", within=config),
+        controllers=lookup(dpath="uneven/controllers", within=config),
+        n_channels=lookup(dpath="uneven/n_channels", within=config),
+        version=VERSION,
+    shell:
+        "shcsnake power --config {input.config} --out {output} > {log} 2>&1"

@@ -11,6 +11,11 @@ writes ``DIR/kruskal.csv``, ``DIR/dunn.csv`` and ``DIR/bca.csv`` (see
 result. The seed, resamples, confidence and alpha default to the config's ``seed`` and
 ``stats.n_resamples``, ``stats.confidence``, ``stats.alpha`` (packaged config unless
 ``--config``; ``--set`` overrides keys).
+
+``shcsnake power [--config FILE] [--set KEY=VALUE] --out results/stats/power.csv``
+writes the a priori sample size of §2.3.3 (:func:`shcsnake.stats.power_analysis`: the
+config's ``stats.power_effect_size``, ``stats.power_alpha``, ``stats.power_target``, one
+group per uneven-channel controller) and prints it as one line of JSON.
 """
 
 from __future__ import annotations
@@ -24,7 +29,7 @@ import pandas as pd
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import add_config_options, config_from_args, to_json
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "run_power"]
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -76,6 +81,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     add_config_options(p)  # --config, --set, --seed
     p.set_defaults(func=run)
+
+    q = subparsers.add_parser(
+        "power",
+        help="a priori sample size of the uneven-channel study (one-way ANOVA)",
+        description="G*Power's one-way ANOVA calculation of paper §2.3.3 from the "
+        "config's stats.power_effect_size, stats.power_alpha and stats.power_target, "
+        "one group per uneven-channel controller: total and per-group sample size, the "
+        "achieved power, and the power of the design's uneven.n_channels.",
+    )
+    q.add_argument(
+        "--out", required=True, metavar="FILE.csv", help="output CSV (one row)"
+    )
+    add_config_options(q)
+    q.set_defaults(func=run_power)
 
 
 def _read_runs(path: Path) -> pd.DataFrame:
@@ -162,6 +181,22 @@ def run(args: argparse.Namespace) -> int:
         "out": str(Path(args.out)),
     }
     print(to_json(summary))
+    return 0
+
+
+def run_power(args: argparse.Namespace) -> int:
+    """Run ``shcsnake power``; return the exit code."""
+    from shcsnake.stats import power_analysis, write_power
+
+    cfg = config_from_args(args)
+    result = power_analysis(cfg)
+    try:
+        path = write_power(result, args.out)
+    except OSError as exc:
+        raise UsageError(
+            f"--out {args.out}: cannot write ({exc.strerror or exc})"
+        ) from None
+    print(to_json(result | {"out": str(path)}))
     return 0
 
 
