@@ -41,7 +41,8 @@ rule power_analysis:
         report(
             "results/stats/power.csv",
             caption="../report/power.rst",
-            category="Statistics",
+            category="Tables",
+            subcategory="Uneven channels",
             labels={"table": "Power analysis"},
         ),
     log:
