@@ -417,13 +417,37 @@ class TestSupplementary:
         ok = runs.query("experiment == 'uneven' and status == 'ok'")
         conv = convergence_by_group(ok, value, seed=3, n_resamples=200, step=50)
         fig = plot(conv, _bca(runs, value))
-        visible = [ax for ax in fig.axes if ax.get_visible()]
+        visible = [ax for ax in fig.axes if ax.get_visible() and ax.axison]
         assert len(visible) == len(STUDY_CONTROLLERS)
         assert {ax.get_ylabel() for ax in visible} == {ylabel}
         assert {ax.get_xlabel() for ax in visible} == {"Bootstrap resamples B"}
         assert {ax.get_title(loc="left") for ax in visible} == {
             controller_label(c) for c in STUDY_CONTROLLERS
         }
+
+    def test_plot_convergence_marks_where_each_bound_stabilises(self, runs):
+        from shcsnake.stats import stable_from
+
+        ok = runs.query("experiment == 'uneven' and status == 'ok'")
+        conv = convergence_by_group(ok, "cot", seed=3, n_resamples=400, step=20)
+        last = conv[(conv["method"] == "BCa") & (conv["n_resamples"] == 400)]
+        bca = last[["group", "lower", "upper"]].assign(
+            lower_mcse=0.02 * last["lower"].abs(), upper_mcse=0.02 * last["upper"]
+        )
+        fig = plot_figS2(conv, bca)
+        expected = set()
+        for r in bca.itertuples():
+            d = conv[(conv["group"] == r.group) & (conv["method"] == "BCa")]
+            for bound, err in (("lower", r.lower_mcse), ("upper", r.upper_mcse)):
+                b = stable_from(d["n_resamples"], d[bound], getattr(r, bound), err)
+                assert b is not None and 20 <= b <= 400
+                expected.add(f"{b:,}")
+        labels = {t.get_text() for ax in fig.axes for t in ax.texts}
+        assert expected <= labels
+        # the legend explains the band and the ticks
+        legend = [t.get_text() for ax in fig.axes if ax.get_legend()
+                  for t in ax.get_legend().get_texts()]  # fmt: skip
+        assert "bound stable from this B on" in legend
 
 
 # --------------------------------------------------------------------------- CLI

@@ -401,3 +401,25 @@ def test_check_from_spec(spec, text, ours, paper, holds):
     check = Check.from_spec(spec)
     assert check.tolerance == text
     assert bool(check.test(ours, paper)) == holds
+
+
+def test_bca_bounds_are_reported_with_their_monte_carlo_error(results):
+    bca = pd.read_csv(results / "stats" / "v_avg" / "bca.csv")
+    bca["lower_mcse"], bca["upper_mcse"], bca["mc_replicates"] = 0.0001, 0.0001, 20
+    serp = bca["group"] == "serpenoid"
+    # paper 0.036 ± 20 % → holds above 0.0288; 0.02912 ± 2 × 0.0005 straddles that
+    bca.loc[serp, ["lower", "lower_mcse"]] = 0.0291234, 0.0005
+    bca.to_csv(results / "stats" / "v_avg" / "bca.csv", index=False)
+    card = scorecard(Inputs(results))
+    near = _row(card, "t5.v_lower.serpenoid")
+    assert near["ours"] == 0.0291  # rounded to the error's decimal
+    assert near["verdict"] == "holds"
+    assert "0.0291 ± 0.0005" in near["note"] and "20 bootstrap seeds" in near["note"]
+    assert "within 2 Monte-Carlo errors" in near["note"]
+    far = _row(card, "t5.v_upper.serpenoid")
+    assert far["verdict"] == "holds" and "Monte-Carlo errors" not in far["note"]
+    # a bca.csv without errors: the bound as it is, no note
+    card = scorecard(Inputs(results, frames={"stats/v_avg/bca": bca.drop(
+        columns=["lower_mcse", "upper_mcse", "mc_replicates"])}))  # fmt: skip
+    plain = _row(card, "t5.v_lower.serpenoid")
+    assert plain["ours"] == 0.0291234 and plain["note"] == ""

@@ -471,8 +471,13 @@ class TestRunStats:
             "mean",
             "lower",
             "upper",
+            "lower_mcse",
+            "upper_mcse",
+            "mc_replicates",
             "reason",
         ]
+        assert (bca.mc_replicates == st.MC_REPLICATES).all()
+        assert (bca.lower_mcse > 0).all() and (bca.upper_mcse > 0).all()
         assert kw.H[0] == pytest.approx(res.kruskal.H) and kw.n_total[0] == 45
         assert len(dunn) == 3 and list(bca.group) == ["g0", "g1", "g2"]
         assert not [p for p in os.listdir(tmp_path / "out") if p.endswith(".tmp")]
@@ -535,3 +540,85 @@ class TestPowerAnalysis:
         assert list(df.columns) == list(st.POWER_COLUMNS) and len(df) == 1
         assert df.loc[0, "n_per_group"] == 61
         assert df.loc[0, "nobs_total"] == pytest.approx(301.93, abs=0.005)
+
+
+class TestMonteCarloError:
+    def test_replicate_streams_are_independent_of_the_reported_one(self):
+        draws = {
+            key: st.group_rng(5, 2, *key).integers(0, 2**62, 4).tolist()
+            for key in ((), (1,), (2,))
+        }
+        assert len({tuple(v) for v in draws.values()}) == 3
+        ref = np.random.default_rng(np.random.SeedSequence(5, spawn_key=(6, 2, 1)))
+        assert draws[(1,)] == ref.integers(0, 2**62, 4).tolist()
+
+    def test_mc_error_does_not_change_the_reported_interval(self, rng):
+        df = frame({"a": rng.lognormal(0, 1, 30), "b": rng.normal(5, 1, 25)})
+        plain = st.bca_by_group(df, "v", "g", seed=3, n_resamples=500)
+        with_mc = st.bca_by_group(
+            df, "v", "g", seed=3, n_resamples=500, mc_replicates=6
+        )
+        for p, m in zip(plain, with_mc, strict=True):
+            assert (p.lower, p.upper, p.mean) == (m.lower, m.upper, m.mean)
+            assert np.isnan(p.lower_mcse) and p.mc_replicates == 0
+            assert m.lower_mcse > 0 and m.upper_mcse > 0 and m.mc_replicates == 6
+
+    def test_mc_error_is_the_spread_over_seeds_and_shrinks_with_b(self):
+        x = np.random.default_rng(11).lognormal(0.0, 1.2, 50)  # skewed, like COT
+        se_1k = st.bca_mc_error(x, seed=1, k=0, replicates=30, n_resamples=1000)
+        # by hand: the standard deviation of the bounds of 30 seeds
+        bounds = np.array(
+            [
+                (r.lower, r.upper)
+                for r in (
+                    st.bca_interval(x, rng=st.group_rng(1, 0, j), n_resamples=1000)
+                    for j in range(1, 31)
+                )
+            ]
+        )
+        np.testing.assert_allclose(se_1k, bounds.std(axis=0, ddof=1))
+        # Monte-Carlo error ~ 1/sqrt(B): 4x the resamples, about half the error
+        se_4k = st.bca_mc_error(x, seed=1, k=0, replicates=30, n_resamples=4000)
+        ratio = np.asarray(se_4k) / np.asarray(se_1k)
+        assert np.all((ratio > 0.3) & (ratio < 0.75)), ratio
+        # the skewed upper tail is the less precise bound
+        assert se_1k.upper > se_1k.lower
+
+    def test_mc_error_degenerate_is_nan(self):
+        assert np.isnan(st.bca_mc_error([2.0] * 5, seed=1, k=0, replicates=4)).all()
+        assert np.isnan(
+            st.bca_mc_error([1.0, 2.0, 4.0], seed=1, k=0, replicates=1)
+        ).all()
+
+    @pytest.mark.parametrize(
+        "value, error, text, rounded",
+        [
+            (0.0226581, 0.00011, "0.0227 ± 0.0001", 0.0227),
+            (2.01946, 0.027, "2.02 ± 0.03", 2.02),
+            (1.57803, 0.0096, "1.58 ± 0.01", 1.58),  # error rounds up a decade
+            (369.21, 23.0, "370 ± 20", 370.0),
+            (1234.5, 260.0, "1200 ± 300", 1200.0),
+            (0.41718, float("nan"), "0.4172", 0.41718),
+            (0.41718, 0.0, "0.4172", 0.41718),
+            (float("nan"), 0.1, "—", None),
+        ],
+    )
+    def test_digits_follow_the_error(self, value, error, text, rounded):
+        assert st.format_with_error(value, error) == text
+        if rounded is not None:
+            assert st.round_to_error(value, error) == rounded
+
+
+class TestStableFrom:
+    @pytest.mark.parametrize(
+        "bound, error, expected",
+        [
+            ([1.5, 1.2, 1.31, 1.29], 0.05, 300),  # enters the band at 300, stays
+            ([1.31, 1.2, 1.31, 1.29], 0.05, 300),  # inside early, leaves, re-enters
+            ([1.3, 1.3, 1.3, 1.3], 0.05, 100),  # stable from the start
+            ([1.3, 1.3, 1.3, 1.5], 0.05, None),  # the last prefix is outside
+            ([1.5, 1.2, 1.31, 1.29], float("nan"), None),  # no error known
+        ],
+    )
+    def test_stable_from(self, bound, error, expected):
+        assert st.stable_from([100, 200, 300, 400], bound, 1.3, error) == expected

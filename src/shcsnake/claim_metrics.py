@@ -48,11 +48,17 @@ class Missing(Exception):
 
 @dataclass(frozen=True)
 class Ours:
-    """Our value of a claim, an optional extra condition ``ok`` and a note."""
+    """Our value of a claim, an optional extra condition ``ok`` and a note.
+
+    ``error`` is the Monte-Carlo standard error of a value that comes from a random
+    method (a bootstrap bound); the scorecard then says when the verdict is within
+    two errors of flipping.
+    """
 
     value: Any
     ok: bool | None = None
     note: str = ""
+    error: float | None = None
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -581,9 +587,28 @@ def progress_gap(inp: Inputs, a: str, b: str, category: str) -> float:
 
 
 @metric
-def bca_bound(inp: Inputs, value: str, controller: str, bound: str) -> float:
-    """The ``lower`` or ``upper`` 95 % BCa bound of the mean ``value`` (Table 5)."""
-    return _bca(inp, value, controller, bound)
+def bca_bound(inp: Inputs, value: str, controller: str, bound: str) -> Ours | float:
+    """The ``lower`` or ``upper`` 95 % BCa bound of the mean ``value`` (Table 5).
+
+    With the bound's Monte-Carlo error in ``bca.csv`` (``<bound>_mcse``), the value is
+    rounded to the decimals that error supports and carries it.
+    """
+    from shcsnake.stats import format_with_error, round_to_error
+
+    b = _bca(inp, value, controller, bound)
+    try:
+        e = _bca(inp, value, controller, f"{bound}_mcse")
+    except KeyError:  # a bca.csv without Monte-Carlo errors
+        return b
+    if not math.isfinite(e):
+        return b
+    n = int(_bca(inp, value, controller, "mc_replicates"))
+    return Ours(
+        round_to_error(b, e),
+        None,
+        f"{format_with_error(b, e)} (Monte-Carlo error over {n} bootstrap seeds)",
+        error=e,
+    )
 
 
 def _distance(r: pd.DataFrame) -> pd.Series:

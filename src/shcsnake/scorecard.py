@@ -237,12 +237,25 @@ class Claim:
             row["note"] = "; ".join(x for x in (r.note, "ours undefined") if x)
         else:
             holds = bool(self.check.test(v, self.paper)) and r.ok is not False
+            if self._fragile(v, r.error, holds):
+                row["note"] = "; ".join(
+                    x for x in (r.note, "verdict within 2 Monte-Carlo errors") if x
+                )
         if _finite(v) and _finite(self.paper) and self.check.kind != "pval":
             p = float(self.paper)
             row["diff_abs"] = v - p
             row["diff_pct"] = 100.0 * (v - p) / abs(p) if p != 0 else np.nan
         row["verdict"] = "holds" if holds else "fails"
         return row
+
+    def _fragile(self, v: float, error: float | None, holds: bool) -> bool:
+        """Whether ours ± 2 Monte-Carlo errors would change the verdict."""
+        if error is None or not _finite(error) or self.check.kind != "value":
+            return False
+        return any(
+            bool(self.check.test(v + d, self.paper)) != holds
+            for d in (-2.0 * error, 2.0 * error)
+        )
 
 
 def _paper_cell(ref: Sequence[str], table: str) -> float:

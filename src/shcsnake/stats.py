@@ -13,6 +13,9 @@
   calculation of §2.3.3 (``statsmodels`` ``FTestAnovaPower``); :func:`power_analysis`
   runs it on the config's ``stats.power_*`` keys and :func:`write_power` writes
   ``power.csv``.
+* :func:`bca_mc_error` -- the Monte-Carlo error of each BCa bound over independent
+  bootstrap seeds; :func:`supported_decimals`, :func:`round_to_error` and
+  :func:`format_with_error` print a bound with no more digits than that error supports.
 * :func:`run_stats` -- all of the above for one metric, written to CSV files.
 
 Degenerate input (an empty group, a single value, constant data, NaN values such as an
@@ -23,6 +26,7 @@ A ``reason`` of ``""`` means the result is regular.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import warnings
@@ -53,15 +57,35 @@ __all__ = [
     "bca_from_distribution",
     "bca_interval",
     "bootstrap_convergence",
+    "bca_mc_error",
     "dunn_sidak",
+    "format_with_error",
     "group_order",
     "group_rng",
     "kruskal_wallis",
     "percentile_from_distribution",
     "power_analysis",
+    "round_to_error",
     "run_stats",
+    "stable_from",
+    "supported_decimals",
     "write_power",
 ]
+
+BCA_COLUMNS = (
+    "group",
+    "n",
+    "n_dropped",
+    "mean",
+    "lower",
+    "upper",
+    "lower_mcse",
+    "upper_mcse",
+    "mc_replicates",
+    "reason",
+)
+#: Bootstrap seeds of the Monte-Carlo error of the BCa bounds (``shcsnake stats``).
+MC_REPLICATES = 20
 
 DUNN_COLUMNS = (
     "group_a",
@@ -151,7 +175,12 @@ class DunnResult:
 
 @dataclass(frozen=True)
 class BCaResult:
-    """BCa bootstrap confidence interval of one group's mean (Figure 10C-D, Table 5)."""
+    """BCa bootstrap confidence interval of one group's mean (Figure 10C-D, Table 5).
+
+    ``lower_mcse`` and ``upper_mcse`` are the Monte-Carlo standard errors of the bounds
+    (:func:`bca_mc_error` over ``mc_replicates`` independent bootstrap seeds; NaN when
+    not computed).
+    """
 
     group: Hashable
     n: int
@@ -160,6 +189,9 @@ class BCaResult:
     lower: float
     upper: float
     reason: str = ""
+    lower_mcse: float = math.nan
+    upper_mcse: float = math.nan
+    mc_replicates: int = 0
 
 
 class Interval(NamedTuple):
@@ -244,16 +276,21 @@ def group_order(
 STATS_KEY = 6
 
 
-def group_rng(seed: int, k: int) -> np.random.Generator:
+def group_rng(seed: int, k: int, replicate: int | None = None) -> np.random.Generator:
     """Generator of group ``k``: ``default_rng(SeedSequence(seed, spawn_key=(6, k)))``.
 
     Each group's bootstrap stream depends only on the root ``seed`` and the group's
     index ``k`` in the group order, never on the other groups' data; the prefix keeps it
-    apart from the channel and run streams.
+    apart from the channel and run streams. ``replicate`` r = 1, 2, … gives the
+    independent streams ``spawn_key=(6, k, r)`` of the Monte-Carlo error
+    (:func:`bca_mc_error`); the reported interval always uses ``(6, k)``.
     """
-    return np.random.default_rng(
-        np.random.SeedSequence(seed, spawn_key=(STATS_KEY, int(k)))
+    key = (
+        (STATS_KEY, int(k))
+        if replicate is None
+        else (STATS_KEY, int(k), int(replicate))
     )
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
 
 
 def _require_column(df: pd.DataFrame, name: str, what: str) -> None:
@@ -628,6 +665,7 @@ def bca_by_group(
     n_resamples: int = 10_000,
     confidence: float = 0.95,
     order: Sequence[Hashable] | None = None,
+    mc_replicates: int = 0,
 ) -> tuple[BCaResult, ...]:
     """:func:`bca_interval` of every group, group ``k`` drawing from ``group_rng(seed, k)``.
 
@@ -639,6 +677,9 @@ def bca_by_group(
         Root seed.
     n_resamples, confidence
         As in :func:`bca_interval`.
+    mc_replicates : int, optional
+        Bootstrap seeds of the Monte-Carlo error of the bounds (:func:`bca_mc_error`);
+        0 or 1: not computed (NaN).
 
     Returns
     -------
@@ -650,25 +691,64 @@ def bca_by_group(
     for k, (label, x, dropped) in enumerate(
         zip(gr.labels, gr.values, gr.n_dropped, strict=True)
     ):
-        r = bca_interval(
-            x,
-            rng=group_rng(seed, k),
-            n_resamples=n_resamples,
-            confidence=confidence,
-            group=label,
-        )
+        kw = {"n_resamples": n_resamples, "confidence": confidence}
+        r = bca_interval(x, rng=group_rng(seed, k), group=label, **kw)
+        se = bca_mc_error(x, seed=seed, k=k, replicates=mc_replicates, **kw)
         out.append(
-            BCaResult(
-                group=r.group,
-                n=r.n,
+            dataclasses.replace(
+                r,
                 n_dropped=dropped,
-                mean=r.mean,
-                lower=r.lower,
-                upper=r.upper,
-                reason=r.reason,
+                lower_mcse=se.lower,
+                upper_mcse=se.upper,
+                mc_replicates=mc_replicates,
             )
         )
     return tuple(out)
+
+
+def bca_mc_error(
+    x: ArrayLike,
+    *,
+    seed: int,
+    k: int,
+    replicates: int,
+    n_resamples: int = 10_000,
+    confidence: float = 0.95,
+) -> Interval:
+    """Monte-Carlo standard error of each BCa bound of group ``k``'s mean.
+
+    The interval of ``x`` is recomputed with ``replicates`` independent bootstrap
+    streams, ``group_rng(seed, k, r)`` for r = 1 … R, each with ``n_resamples``
+    resamples; the standard deviation (ddof = 1) of the R lower and of the R upper
+    bounds is the Monte-Carlo error of one bound computed with that many resamples —
+    such as the reported one, from ``group_rng(seed, k)``.
+
+    Returns
+    -------
+    Interval
+        ``(lower, upper)`` standard errors; NaN for fewer than 2 replicates or a
+        degenerate sample.
+
+    Examples
+    --------
+    >>> x = np.random.default_rng(1).lognormal(0.0, 1.0, 40)
+    >>> se = bca_mc_error(x, seed=7, k=0, replicates=5, n_resamples=2000)
+    >>> bool(0 < se.lower < 0.1 and 0 < se.upper < 0.2)
+    True
+    """
+    if replicates < 2:
+        return Interval(math.nan, math.nan)
+    bounds = []
+    for r in range(1, replicates + 1):
+        rep = bca_interval(
+            x, rng=group_rng(seed, k, r), n_resamples=n_resamples, confidence=confidence
+        )
+        bounds.append((rep.lower, rep.upper))
+    bounds = np.array(bounds)
+    if not np.all(np.isfinite(bounds)):
+        return Interval(math.nan, math.nan)
+    lo, hi = bounds.std(axis=0, ddof=1)
+    return Interval(float(lo), float(hi))
 
 
 def percentile_from_distribution(
@@ -829,6 +909,89 @@ def bootstrap_convergence(
     )
 
 
+# --------------------------------------------------------------------------- precision
+def supported_decimals(error: float) -> int | None:
+    """Decimal places a Monte-Carlo error supports: those of its first significant digit.
+
+    The error is first rounded to one significant digit (0.0096 → 0.01); negative
+    results round to tens, hundreds, …. ``None`` when the error is unknown (NaN) or
+    zero.
+
+    Examples
+    --------
+    >>> supported_decimals(0.072), supported_decimals(0.0096), supported_decimals(23.0)
+    (2, 2, -1)
+    """
+    if not (math.isfinite(error) and error > 0):
+        return None
+    return -math.floor(math.log10(float(f"{error:.1g}")))
+
+
+def round_to_error(value: float, error: float) -> float:
+    """``value`` rounded to the decimals its error supports (unchanged if unknown).
+
+    Examples
+    --------
+    >>> round_to_error(369.21, 23.0), round_to_error(1.5780, 0.085)
+    (370.0, 1.58)
+    """
+    d = supported_decimals(error)
+    if d is None or not math.isfinite(value):
+        return value
+    return float(round(value, d))
+
+
+def format_with_error(value: float, error: float, fallback: str = ".4g") -> str:
+    """``"value ± error"`` with as many digits as the error supports.
+
+    Without a usable error, ``value`` in the ``fallback`` format; NaN reads ``—``.
+
+    Examples
+    --------
+    >>> format_with_error(15.3351, 0.072), format_with_error(369.21, 23.0)
+    ('15.34 ± 0.07', '370 ± 20')
+    >>> format_with_error(0.41718, float("nan"))
+    '0.4172'
+    """
+    if not math.isfinite(value):
+        return "—"
+    d = supported_decimals(error)
+    if d is None:
+        return f"{value:{fallback}}"
+    e = float(f"{error:.1g}")
+    if d <= 0:
+        return f"{round(value, d):.0f} ± {e:.0f}"
+    return f"{value:.{d}f} ± {e:.{d}f}"
+
+
+def stable_from(
+    n_resamples: ArrayLike, bound: ArrayLike, reported: float, error: float
+) -> int | None:
+    """Where a bound stabilises on the prefixes of its bootstrap distribution (S2–S3).
+
+    The smallest prefix length B from which on every prefix bound lies within the
+    reported bound's Monte-Carlo error, ``|bound(B') − reported| ≤ error`` for all
+    B' ≥ B: adding resamples beyond it moves the bound by less than the bound's own
+    seed-to-seed uncertainty. ``None`` when the error is unknown or no prefix
+    qualifies (not even the last).
+
+    Examples
+    --------
+    >>> stable_from([100, 200, 300, 400], [1.5, 1.2, 1.31, 1.29], 1.3, 0.05)
+    300
+    """
+    b = np.asarray(bound, dtype=float)
+    sizes = np.asarray(n_resamples)
+    if not (math.isfinite(error) and math.isfinite(reported)) or b.size == 0:
+        return None
+    inside = np.abs(b - reported) <= error
+    if not inside[-1]:
+        return None
+    outside = np.flatnonzero(~inside)
+    first = 0 if outside.size == 0 else int(outside[-1]) + 1
+    return int(sizes[first])
+
+
 # --------------------------------------------------------------------------- power
 def anova_power(
     nobs_total: float,
@@ -966,6 +1129,7 @@ def run_stats(
     confidence: float = 0.95,
     alpha: float = 0.05,
     order: Sequence[Hashable] | None = None,
+    mc_replicates: int = MC_REPLICATES,
 ) -> StatsResult:
     """Kruskal--Wallis, Dunn--Šidák and BCa intervals of one metric, written as CSV.
 
@@ -974,8 +1138,9 @@ def run_stats(
     * ``out_dir/kruskal.csv``: one row, ``H, p, df, n_total, n_groups, n_dropped,
       reason``;
     * ``out_dir/dunn.csv``: one row per pair, the columns of :class:`DunnResult`;
-    * ``out_dir/bca.csv``: one row per group, ``group, n, n_dropped, mean, lower,
-      upper, reason``.
+    * ``out_dir/bca.csv``: one row per group, :data:`BCA_COLUMNS` (``group, n,
+      n_dropped, mean, lower, upper``, the Monte-Carlo errors ``lower_mcse,
+      upper_mcse`` over ``mc_replicates`` bootstrap seeds, ``reason``).
 
     Parameters
     ----------
@@ -993,6 +1158,9 @@ def run_stats(
         Level of the BCa intervals.
     alpha : float, optional
         Family-wise level of the Dunn intervals.
+    mc_replicates : int, optional
+        Bootstrap seeds of the Monte-Carlo error of each BCa bound
+        (:func:`bca_mc_error`; default :data:`MC_REPLICATES`; 0: not computed, NaN).
 
     Returns
     -------
@@ -1009,6 +1177,7 @@ def run_stats(
         n_resamples=n_resamples,
         confidence=confidence,
         order=order,
+        mc_replicates=mc_replicates,
     )
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -1026,10 +1195,7 @@ def run_stats(
             }
         ]
     )
-    bca_frame = pd.DataFrame(
-        [asdict(r) for r in bca],
-        columns=["group", "n", "n_dropped", "mean", "lower", "upper", "reason"],
-    )
+    bca_frame = pd.DataFrame([asdict(r) for r in bca], columns=list(BCA_COLUMNS))
     _write_csv_atomic(kw_frame, paths["kruskal"])
     _write_csv_atomic(dunn.table, paths["dunn"])
     _write_csv_atomic(bca_frame, paths["bca"])

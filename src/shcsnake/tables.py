@@ -2,7 +2,8 @@
 
 Table 4: obstacle-free swimming (§3.1): average velocity, overall COT, COT after 1 s.
 Table 5: uneven channels (§3.3): progress categories (% of valid runs) and the 95 % BCa
-intervals of COT and velocity.
+intervals of COT and velocity, each bound with its Monte-Carlo error and no more digits
+than that error supports.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import pandas as pd
 from shcsnake import CONTROLLER_LABELS, STUDY_CONTROLLERS
 from shcsnake.io import write_text_atomic
 from shcsnake.progress import progress_percentages
+from shcsnake.stats import format_with_error, round_to_error
 
 __all__ = [
     "PAPER_TABLE4",
@@ -24,6 +26,7 @@ __all__ = [
     "format_markdown",
     "table4",
     "table5",
+    "table5_display",
     "write_table",
 ]
 
@@ -86,17 +89,38 @@ def table4(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+#: The BCa bounds of Table 5: column → (metric of ``shcsnake stats``, bound).
+TABLE5_BOUNDS = {
+    "cot_lower": ("cot", "lower"),
+    "cot_upper": ("cot", "upper"),
+    "v_lower": ("v_avg", "lower"),
+    "v_upper": ("v_avg", "upper"),
+}
+
+
+def _bound(bca: pd.DataFrame, c: str, bound: str) -> tuple[float, float]:
+    """(BCa bound, its Monte-Carlo error) of group ``c``; NaN where absent."""
+    r = bca[bca["group"].astype(str) == c]
+    if not len(r):
+        return np.nan, np.nan
+    err = f"{bound}_mcse"
+    return float(r[bound].iloc[0]), float(r[err].iloc[0]) if err in r else np.nan
+
+
 def table5(
     runs: pd.DataFrame, bca_cot: pd.DataFrame, bca_v: pd.DataFrame
 ) -> pd.DataFrame:
-    """Table 5 from uneven-channel run rows and the BCa intervals of ``shcsnake stats``."""
+    """Table 5 from uneven-channel run rows and the BCa intervals of ``shcsnake stats``.
+
+    Each BCa bound is rounded to the decimals its Monte-Carlo error supports
+    (:func:`shcsnake.stats.round_to_error`; unrounded when ``bca.csv`` has no error)
+    and its error, to two significant digits, is in the column ``<bound>_mcse``.
+    """
     un = runs[runs["experiment"] == "uneven"]
     pct = progress_percentages(runs, STUDY_CONTROLLERS)
+    bca = {"cot": bca_cot, "v_avg": bca_v}
     rows = []
     for c in STUDY_CONTROLLERS:
-        bc = bca_cot[bca_cot["group"].astype(str) == c]
-        bv = bca_v[bca_v["group"].astype(str) == c]
-        paper = dict(zip(TABLE5_COLUMNS, PAPER_TABLE5[c], strict=True))
         row = {
             "controller": c,
             "label": LABELS[c],
@@ -105,15 +129,28 @@ def table5(
             "continual_pct": pct.loc[c, "continual"],
             "intermittent_pct": pct.loc[c, "intermittent"],
             "ceased_pct": pct.loc[c, "ceased"],
-            "cot_lower": bc["lower"].iloc[0] if len(bc) else np.nan,
-            "cot_upper": bc["upper"].iloc[0] if len(bc) else np.nan,
-            "v_lower": bv["lower"].iloc[0] if len(bv) else np.nan,
-            "v_upper": bv["upper"].iloc[0] if len(bv) else np.nan,
         }
-        for k in TABLE5_COLUMNS:
-            row[f"{k}_paper"] = paper[k]
+        errors = {}
+        for col, (value, bound) in TABLE5_BOUNDS.items():
+            b, e = _bound(bca[value], c, bound)
+            row[col] = round_to_error(b, e)
+            errors[f"{col}_mcse"] = float(f"{e:.2g}") if np.isfinite(e) else np.nan
+        row |= errors
+        paper = dict(zip(TABLE5_COLUMNS, PAPER_TABLE5[c], strict=True))
+        row |= {f"{k}_paper": paper[k] for k in TABLE5_COLUMNS}
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def table5_display(df: pd.DataFrame) -> pd.DataFrame:
+    """Table 5 for reading (Markdown, LaTeX): each bound as ``value ± MC error``."""
+    out = df.copy()
+    for col in TABLE5_BOUNDS:
+        out[col] = [
+            format_with_error(v, e)
+            for v, e in zip(df[col], df[f"{col}_mcse"], strict=True)
+        ]
+    return out.drop(columns=[f"{col}_mcse" for col in TABLE5_BOUNDS])
 
 
 def _fmt(v: Any) -> str:
@@ -156,13 +193,22 @@ def format_latex(df: pd.DataFrame, caption: str = "") -> str:
 
 
 def write_table(
-    df: pd.DataFrame, out_dir: str | Path, name: str, title: str
+    df: pd.DataFrame,
+    out_dir: str | Path,
+    name: str,
+    title: str,
+    display: pd.DataFrame | None = None,
 ) -> list[Path]:
-    """Write ``name``.csv, .md and .tex atomically into ``out_dir``."""
+    """Write ``name``.csv, .md and .tex atomically into ``out_dir``.
+
+    The CSV holds ``df``; Markdown and LaTeX show ``display`` when given (e.g.
+    :func:`table5_display`), else ``df``.
+    """
     out = Path(out_dir)
     csv = df.to_csv(index=False, float_format="%.6g", lineterminator="\n")
+    shown = df if display is None else display
     return [
         write_text_atomic(out / f"{name}.csv", csv),
-        write_text_atomic(out / f"{name}.md", format_markdown(df, title)),
-        write_text_atomic(out / f"{name}.tex", format_latex(df, title)),
+        write_text_atomic(out / f"{name}.md", format_markdown(shown, title)),
+        write_text_atomic(out / f"{name}.tex", format_latex(shown, title)),
     ]

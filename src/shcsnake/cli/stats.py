@@ -3,7 +3,7 @@
 SPEC §9::
 
     shcsnake stats RUNS.parquet --value COLUMN --group COLUMN --out DIR
-        [--seed N] [--n-resamples B] [--confidence C] [--alpha A]
+        [--seed N] [--n-resamples B] [--confidence C] [--alpha A] [--mc-replicates R]
         [--query PANDAS_QUERY] [--order G1,G2,...] [--config FILE] [--set KEY=VALUE]
 
 writes ``DIR/kruskal.csv``, ``DIR/dunn.csv`` and ``DIR/bca.csv`` (see
@@ -67,6 +67,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="family-wise level of the Dunn intervals (default: config stats.alpha)",
     )
     p.add_argument(
+        "--mc-replicates",
+        type=int,
+        default=None,
+        metavar="R",
+        help="bootstrap seeds of the Monte-Carlo error of each BCa bound "
+        "(default: 20; 0 skips it)",
+    )
+    p.add_argument(
         "--query",
         default=None,
         metavar="PANDAS_QUERY",
@@ -121,7 +129,7 @@ def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``shcsnake stats``; return the exit code."""
-    from shcsnake.stats import run_stats
+    from shcsnake.stats import MC_REPLICATES, run_stats
 
     df = _read_runs(Path(args.runs))
     if args.query:
@@ -146,6 +154,9 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--confidence must be in (0, 1), got {confidence}")
     if not 0.0 < alpha < 1.0:
         raise UsageError(f"--alpha must be in (0, 1), got {alpha}")
+    mc_replicates = MC_REPLICATES if args.mc_replicates is None else args.mc_replicates
+    if mc_replicates < 0:
+        raise UsageError(f"--mc-replicates must be >= 0, got {mc_replicates}")
 
     order = None
     if args.order:
@@ -162,6 +173,7 @@ def run(args: argparse.Namespace) -> int:
             confidence=confidence,
             alpha=alpha,
             order=order,
+            mc_replicates=mc_replicates,
         )
     except OSError as exc:
         raise UsageError(
@@ -177,6 +189,7 @@ def run(args: argparse.Namespace) -> int:
         "n_total": kw.n_total,
         "seed": seed,
         "n_resamples": n_resamples,
+        "mc_replicates": mc_replicates,
         "reason": kw.reason,
         "out": str(Path(args.out)),
     }

@@ -52,7 +52,7 @@ def _read(path: str):
 
 
 def run_tables(args: argparse.Namespace) -> int:
-    from shcsnake.tables import table4, table5, write_table
+    from shcsnake.tables import table4, table5, table5_display, write_table
 
     runs = _read(args.runs)
     if args.only in (None, "4"):
@@ -64,9 +64,9 @@ def run_tables(args: argparse.Namespace) -> int:
             )
         bca_cot = _read(str(Path(args.stats) / "cot" / "bca.csv"))
         bca_v = _read(str(Path(args.stats) / "v_avg" / "bca.csv"))
-        write_table(
-            table5(runs, bca_cot, bca_v), args.out, "table5", "Table 5: uneven channels"
-        )
+        t5 = table5(runs, bca_cot, bca_v)
+        title = "Table 5: uneven channels (BCa bounds ± Monte-Carlo error)"
+        write_table(t5, args.out, "table5", title, display=table5_display(t5))
     return 0
 
 

@@ -3,7 +3,10 @@
 For each controller, the 95 % BCa (solid) and percentile (dashed) interval of the mean
 COT over the uneven channels, computed on the first B resamples of one bootstrap
 distribution (:func:`shcsnake.stats.bootstrap_convergence`), against B. The dotted
-lines mark the interval of ``results/stats/cot/bca.csv``.
+lines mark the interval of ``results/stats/cot/bca.csv``, the grey bands each bound's
+Monte-Carlo error (its spread over independent bootstrap seeds, ``<bound>_mcse``) and
+the ticks the B from which on the BCa bound stays inside that band
+(:func:`shcsnake.stats.stable_from`): where the bound has stabilised.
 
 :func:`plot_convergence` is shared with Figure S3 (velocity).
 """
@@ -143,9 +146,8 @@ def plot_convergence(
                 )
                 ax.plot(m["n_resamples"], m["lower"], color=col, ls=ls, lw=lw)
             if final is not None and c in final.index:
-                for y in (final.loc[c, "lower"], final.loc[c, "upper"]):
-                    if np.isfinite(float(y)):
-                        ax.axhline(float(y), color="k", ls=":", lw=0.7)
+                bca_series = d[d["method"] == "BCa"].sort_values("n_resamples")
+                _draw_reported(ax, final.loc[c], bca_series)
             ax.set_title(controller_label(c), loc="left")
             ax.set_xlabel("Bootstrap resamples B")
             ax.set_ylabel(ylabel)
@@ -157,16 +159,53 @@ def plot_convergence(
             handles, labels = axes[0].get_legend_handles_labels()
             if final is not None:
                 from matplotlib.lines import Line2D
+                from matplotlib.patches import Patch
 
                 handles.append(Line2D([], [], color="k", ls=":", lw=0.7))
                 labels.append("reported 95 % BCa interval")
-            axes[0].legend(handles, labels, loc="best", fontsize=6)
-        for ax, letter in zip(axes, "ABCDEFGHIJ", strict=False):
-            if ax.get_visible():
-                panel_label(ax, letter)
+                if {"lower_mcse", "upper_mcse"} <= set(final.columns):
+                    handles += [
+                        Patch(color="0.82"),
+                        Line2D([], [], color="k", marker="|", ls="none", ms=6),
+                    ]
+                    labels += [
+                        "± its Monte-Carlo error (bootstrap seeds)",
+                        "bound stable from this B on",
+                    ]
+            spare = axes[len(groups) :]
+            if len(spare):  # the legend goes into the first empty panel
+                spare[0].set_visible(True)
+                spare[0].axis("off")
+                spare[0].legend(handles, labels, loc="center", fontsize=6.5)
+            else:
+                axes[0].legend(handles, labels, loc="best", fontsize=6)
+        for ax, letter in zip(axes[: len(groups)], "ABCDEFGHIJ", strict=False):
+            panel_label(ax, letter)
         if title:
             fig.suptitle(title, fontsize=8.5)
     return fig
+
+
+def _draw_reported(ax, row: pd.Series, bca_series: pd.DataFrame) -> None:
+    """The reported bounds (dotted), their Monte-Carlo error band and, ticked and
+    labelled with its B, where each BCa prefix bound stabilises
+    (:func:`shcsnake.stats.stable_from`)."""
+    from shcsnake.stats import stable_from
+
+    for bound in ("lower", "upper"):
+        y = float(row[bound])
+        if not np.isfinite(y):
+            continue
+        ax.axhline(y, color="k", ls=":", lw=0.7)
+        err = float(row.get(f"{bound}_mcse", np.nan))
+        if not np.isfinite(err):
+            continue
+        ax.axhspan(y - err, y + err, color="0.82", lw=0, zorder=0)
+        b = stable_from(bca_series["n_resamples"], bca_series[bound], y, err)
+        if b is not None:
+            ax.plot([b], [y], marker="|", ms=8, mew=1.2, color="k", zorder=5)
+            ax.annotate(f"{b:,}", (b, y), xytext=(0, 5), textcoords="offset points",
+                        ha="center", va="bottom", fontsize=5.5)  # fmt: skip
 
 
 def plot_figS2(convergence: pd.DataFrame, bca: pd.DataFrame | None = None) -> Figure:

@@ -1,7 +1,8 @@
 """Supplementary Figure S3: convergence of the bootstrapped velocity intervals (§3.3).
 
 As Figure S2 (:func:`shcsnake.figures.figS2.plot_convergence`) for the mean velocity
-v_avg over the uneven channels; the dotted lines mark ``results/stats/v_avg/bca.csv``.
+v_avg over the uneven channels; the dotted lines mark ``results/stats/v_avg/bca.csv``,
+the grey bands their Monte-Carlo errors and the ticks where each bound stabilises.
 """
 
 from __future__ import annotations

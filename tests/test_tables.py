@@ -1,0 +1,67 @@
+"""Tables 4 and 5 (shcsnake.tables): ours beside the paper's, with supported digits."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from shcsnake import STUDY_CONTROLLERS
+from shcsnake.progress import progress_percentages
+from shcsnake.tables import PAPER_TABLE5, table5, table5_display, write_table
+
+
+def _runs() -> pd.DataFrame:
+    rows = []
+    for k, c in enumerate(STUDY_CONTROLLERS):
+        for ch in range(8):
+            prog = ("continual", "intermittent", "ceased")[(ch + k) % 3]
+            status = "excluded" if ch == k else "ok"
+            rows.append({"experiment": "uneven", "controller": c, "channel": ch,
+                         "status": status, "progress": prog})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def _bca(lower: float, upper: float, errors: bool) -> pd.DataFrame:
+    df = pd.DataFrame(
+        {"group": list(STUDY_CONTROLLERS), "mean": 1.0, "lower": lower, "upper": upper}
+    )
+    if errors:
+        df = df.assign(lower_mcse=0.072, upper_mcse=23.0, mc_replicates=20)
+    return df
+
+
+def test_table5_counts_and_percentages():
+    runs = _runs()
+    t5 = table5(runs, _bca(1.0, 2.0, False), _bca(0.1, 0.2, False)).set_index(
+        "controller"
+    )
+    pct = progress_percentages(runs, STUDY_CONTROLLERS)
+    assert (t5["n_channels"] == 8).all() and (t5["n_valid"] == 7).all()
+    for cat in ("continual", "intermittent", "ceased"):
+        np.testing.assert_allclose(t5[f"{cat}_pct"], pct[cat])
+    # serpenoid (k = 0) loses channel 0, a continual run: 2 of 7 left continual
+    assert t5.loc["serpenoid", "continual_pct"] == pytest.approx(200 / 7)
+    assert t5.loc["shc_lu", "ceased_pct_paper"] == PAPER_TABLE5["shc_lu"][2]
+
+
+def test_table5_bounds_carry_their_monte_carlo_error():
+    t5 = table5(_runs(), _bca(15.334940, 369.212, True), _bca(0.1, 0.2, False))
+    r = t5.iloc[0]
+    assert r["cot_lower"] == 15.33 and r["cot_upper"] == 370.0  # rounded to the error
+    assert r["cot_lower_mcse"] == 0.072 and r["cot_upper_mcse"] == 23.0
+    assert r["v_lower"] == 0.1 and np.isnan(r["v_lower_mcse"])  # no error: as is
+    shown = table5_display(t5).iloc[0]
+    assert shown["cot_lower"] == "15.33 ± 0.07" and shown["cot_upper"] == "370 ± 20"
+    assert shown["v_lower"] == "0.1"
+    assert not any(c.endswith("_mcse") for c in table5_display(t5).columns)
+
+
+def test_write_table_markdown_shows_the_display(tmp_path):
+    t5 = table5(_runs(), _bca(15.334940, 369.212, True), _bca(0.1, 0.2, False))
+    write_table(t5, tmp_path, "table5", "Table 5", display=table5_display(t5))
+    md = (tmp_path / "table5.md").read_text()
+    assert "| 15.33 ± 0.07 | 370 ± 20 |" in md and "_mcse" not in md
+    csv = pd.read_csv(tmp_path / "table5.csv")
+    assert csv.loc[0, "cot_upper"] == 370 and csv.loc[0, "cot_upper_mcse"] == 23
+    assert "370 ± 20" in (tmp_path / "table5.tex").read_text()
