@@ -1119,6 +1119,19 @@ def _write_csv_atomic(frame: pd.DataFrame, path: Path) -> None:
     write_text_atomic(path, frame.to_csv(index=False, lineterminator="\n"))
 
 
+def _kruskal_row(kw: KruskalResult) -> dict:
+    """The row of ``kruskal.csv``."""
+    return {
+        "H": kw.H,
+        "p": kw.p,
+        "df": kw.df,
+        "n_total": kw.n_total,
+        "n_groups": len(kw.groups),
+        "n_dropped": sum(kw.n_dropped),
+        "reason": kw.reason,
+    }
+
+
 def run_stats(
     df: pd.DataFrame,
     value: str,
@@ -1182,19 +1195,7 @@ def run_stats(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = {name: out / f"{name}.csv" for name in ("kruskal", "dunn", "bca")}
-    kw_frame = pd.DataFrame(
-        [
-            {
-                "H": kw.H,
-                "p": kw.p,
-                "df": kw.df,
-                "n_total": kw.n_total,
-                "n_groups": len(kw.groups),
-                "n_dropped": sum(kw.n_dropped),
-                "reason": kw.reason,
-            }
-        ]
-    )
+    kw_frame = pd.DataFrame([_kruskal_row(kw)])
     bca_frame = pd.DataFrame([asdict(r) for r in bca], columns=list(BCA_COLUMNS))
     _write_csv_atomic(kw_frame, paths["kruskal"])
     _write_csv_atomic(dunn.table, paths["dunn"])
