@@ -48,6 +48,7 @@ __all__ = [
     "Ours",
     "RULES",
     "SECTIONS",
+    "format_cell",
     "format_markdown",
     "load_claims",
     "scorecard",
@@ -352,7 +353,8 @@ def summary_counts(card: pd.DataFrame) -> dict[str, int]:
     return {k: int(v.get(k, 0)) for k in ("holds", "fails", "n/a")}
 
 
-def _cell(v: Any, kind: str = "") -> str:
+def format_cell(v: Any) -> str:
+    """A scorecard value as Markdown text (numbers to 4 significant digits)."""
     if v is None:
         return "—"
     if isinstance(v, bool | np.bool_):
@@ -411,14 +413,14 @@ def format_markdown(card: pd.DataFrame, title: str = "Fidelity scorecard") -> st
                 + " | ".join(
                     [
                         f"`{r.id}`",
-                        _cell(r.statement),
-                        _cell(r.paper),
-                        _cell(r.ours),
-                        _cell(r.diff_abs) if np.isfinite(r.diff_abs) else "",
-                        _cell(r.diff_pct) if np.isfinite(r.diff_pct) else "",
-                        _cell(r.tolerance),
+                        format_cell(r.statement),
+                        format_cell(r.paper),
+                        format_cell(r.ours),
+                        format_cell(r.diff_abs) if np.isfinite(r.diff_abs) else "",
+                        format_cell(r.diff_pct) if np.isfinite(r.diff_pct) else "",
+                        format_cell(r.tolerance),
                         verdict,
-                        _cell(r.note),
+                        format_cell(r.note),
                     ]
                 )
                 + " |"

@@ -25,6 +25,7 @@ COMMANDS = (
     "tables",
     "figures",
     "scorecard",
+    "sensitivity",
     "report_diff",
     "animate",
 )

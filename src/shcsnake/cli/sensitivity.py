@@ -1,0 +1,83 @@
+"""``shcsnake sensitivity --readings NAME=DIR ... --out results/sensitivity``.
+
+Turns the results trees of the paper's readings (SPEC §10; one tree per
+``config/readings/<name>.yaml``, laid out like ``results/``) into the sensitivity study
+(:mod:`shcsnake.sensitivity`): ``claims.csv`` (claim × reading: ours, verdict),
+``summary.csv`` (per reading: claims held, Table 4 errors, Table 5 category error, BCa
+interval overlaps with the paper's), ``summary.md`` and ``heatmap.png``/``.pdf``. Prints
+one line of JSON (readings, holds per reading, files). A reading without a
+``fidelity.csv`` is a usage error (exit code 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from shcsnake.cli import UsageError
+from shcsnake.cli._common import to_json
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``sensitivity`` parser to the ``shcsnake`` sub-commands."""
+    p = subparsers.add_parser(
+        "sensitivity",
+        help="which claims hold under which reading of the paper (claims matrix, "
+        "summary, heatmap)",
+        description="Collect the scorecards and tables of the results trees of the "
+        "paper's readings into the sensitivity study: claims.csv, summary.csv, "
+        "summary.md and heatmap.png/.pdf in --out.",
+    )
+    p.add_argument(
+        "--readings",
+        nargs="+",
+        required=True,
+        metavar="NAME=DIR",
+        help="each reading's name and results tree (with fidelity.csv, tables/); "
+        "the first is the reference unless --reference is given",
+    )
+    p.add_argument(
+        "--out",
+        default="results/sensitivity",
+        metavar="DIR",
+        help="output directory (default: results/sensitivity)",
+    )
+    p.add_argument(
+        "--reference", metavar="NAME", help="reading the others are compared with"
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``shcsnake sensitivity``; return the exit code."""
+    from shcsnake.sensitivity import (
+        SensitivityError,
+        claims_matrix,
+        parse_readings,
+        summary,
+        write_sensitivity,
+    )
+
+    try:
+        readings = parse_readings(args.readings)
+        if args.reference and args.reference not in {r.name for r in readings}:
+            raise SensitivityError(f"--reference {args.reference!r} is not a reading")
+        paths = write_sensitivity(readings, args.out, args.reference)
+    except SensitivityError as exc:
+        raise UsageError(str(exc)) from None
+    except OSError as exc:
+        raise UsageError(f"--out {args.out}: cannot write ({exc})") from None
+    summ = summary(readings, claims_matrix(readings), args.reference)
+    print(
+        to_json(
+            {
+                "readings": [r.name for r in readings],
+                "holds": dict(
+                    zip(summ["reading"], summ["holds"].tolist(), strict=True)
+                ),
+                "files": {k: str(v) for k, v in paths.items()},
+            }
+        )
+    )
+    return 0

@@ -1,0 +1,464 @@
+"""The sensitivity study: which of the paper's claims hold under which reading.
+
+Each *reading* of the paper's ambiguous words (``config/readings/<name>.yaml``, SPEC
+§10) is run through the whole pipeline into its own results tree,
+``results/readings/<name>/``, laid out like ``results/`` (``fidelity.csv``,
+``tables/table4.csv``, ``tables/table5.csv``, ``stats/``, …). This module turns those
+trees into
+
+* the claims matrix (:func:`claims_matrix`): one row per claim and reading, with our
+  value and the verdict of that reading's scorecard;
+* a summary per reading (:func:`summary`): claims held, Table 4 errors, the mean
+  absolute error of Table 5's progress categories against the paper's, and how many
+  of our 95 % BCa intervals overlap the paper's;
+* a Markdown report (:func:`format_markdown`) and a claims × readings heatmap
+  (:func:`shcsnake.figures.sensitivity.plot_sensitivity`).
+
+:func:`write_sensitivity` writes all four (``claims.csv``, ``summary.csv``,
+``summary.md``, ``heatmap.png`` and ``.pdf``); ``shcsnake sensitivity`` is its command
+line. The first reading given is the *reference* the others are compared with (flips,
+change in claims held) unless another is named.
+
+Nothing here recomputes a claim: each verdict is the one its own tree's scorecard gave,
+so each reading is judged by the same rules (``results/fidelity.md``'s header).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from shcsnake.io import write_text_atomic
+from shcsnake.tables import TABLE4_COLUMNS
+
+__all__ = [
+    "CLAIM_COLUMNS",
+    "SUMMARY_COLUMNS",
+    "Reading",
+    "SensitivityError",
+    "ci_overlaps",
+    "claims_matrix",
+    "format_markdown",
+    "parse_readings",
+    "summary",
+    "table4_errors",
+    "table5_category_mae",
+    "write_sensitivity",
+]
+
+CLAIM_COLUMNS = (
+    "id",
+    "section",
+    "statement",
+    "paper",
+    "tolerance",
+    "reading",
+    "ours",
+    "verdict",
+)
+SUMMARY_COLUMNS = (
+    "reading",
+    "results",
+    "claims",
+    "holds",
+    "fails",
+    "n_a",
+    "holds_vs_reference",
+    "flips_vs_reference",
+    "table4_mean_abs_error_pct",
+    "table4_max_abs_error_pct",
+    "table4_cells",
+    "table5_category_mae_pp",
+    "table5_category_cells",
+    "ci_overlaps",
+    "ci_compared",
+)
+VERDICTS = ("holds", "fails", "n/a")
+#: verdict of a claim that a reading's scorecard does not list
+ABSENT = "absent"
+CATEGORY_COLUMNS = ("continual_pct", "intermittent_pct", "ceased_pct")
+CI_COLUMNS = (("cot_lower", "cot_upper"), ("v_lower", "v_upper"))
+
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]*")
+
+
+class SensitivityError(ValueError):
+    """Unusable input: a bad reading name, a missing tree or scorecard."""
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One reading: its name and its results tree."""
+
+    name: str
+    root: Path
+
+    def path(self, *parts: str) -> Path:
+        return self.root.joinpath(*parts)
+
+
+def parse_readings(specs: Sequence[str]) -> list[Reading]:
+    """``NAME=DIR`` strings → readings (names unique, each DIR with a ``fidelity.csv``).
+
+    Raises
+    ------
+    SensitivityError
+        A malformed or repeated name, or a DIR without ``fidelity.csv``.
+    """
+    out: list[Reading] = []
+    for spec in specs:
+        name, sep, root = spec.partition("=")
+        if not sep or not root:
+            raise SensitivityError(f"expected NAME=DIR, got {spec!r}")
+        if not _NAME.fullmatch(name):
+            raise SensitivityError(
+                f"reading name {name!r}: letters, digits and _ . + - only"
+            )
+        if name in {r.name for r in out}:
+            raise SensitivityError(f"reading {name!r} given twice")
+        reading = Reading(name, Path(root))
+        if not reading.path("fidelity.csv").is_file():
+            raise SensitivityError(
+                f"reading {name!r}: no scorecard {reading.path('fidelity.csv')}"
+            )
+        out.append(reading)
+    if not out:
+        raise SensitivityError("no readings given")
+    return out
+
+
+def _scorecard(reading: Reading) -> pd.DataFrame:
+    """A tree's ``fidelity.csv``, every cell as its text (``ours`` exactly as written)."""
+    card = pd.read_csv(reading.path("fidelity.csv"), dtype=str, keep_default_na=False)
+    missing = {"id", "verdict", "ours"} - set(card.columns)
+    if missing:
+        raise SensitivityError(
+            f"{reading.path('fidelity.csv')}: no column(s) {sorted(missing)}"
+        )
+    return card
+
+
+def _optional_csv(path: Path) -> pd.DataFrame | None:
+    return pd.read_csv(path) if path.is_file() else None
+
+
+# ----------------------------------------------------------------------- the matrix
+
+
+def claims_matrix(readings: Sequence[Reading]) -> pd.DataFrame:
+    """One row per claim and reading (:data:`CLAIM_COLUMNS`), claims in scorecard order.
+
+    A claim that a reading's scorecard does not list (another version of the claims)
+    has verdict :data:`ABSENT` there; the claim's text comes from the first scorecard
+    that lists it.
+    """
+    cards = {r.name: _scorecard(r) for r in readings}
+    order: list[str] = []
+    info: dict[str, dict[str, str]] = {}
+    for card in cards.values():
+        for row in card.to_dict("records"):
+            if row["id"] not in info:
+                order.append(row["id"])
+                info[row["id"]] = row
+    rows = []
+    for cid in order:
+        first = info[cid]
+        for name, card in cards.items():
+            hit = card[card["id"] == cid]
+            ours = hit["ours"].iloc[0] if len(hit) else ""
+            verdict = hit["verdict"].iloc[0] if len(hit) else ABSENT
+            rows.append(
+                {
+                    k: first.get(k, "")
+                    for k in ("id", "section", "statement", "paper", "tolerance")
+                }  # fmt: skip
+                | {"reading": name, "ours": ours, "verdict": verdict}
+            )
+    return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
+
+
+def verdict_table(claims: pd.DataFrame) -> pd.DataFrame:
+    """Claims × readings table of verdicts (claim and reading order kept)."""
+    ids = list(dict.fromkeys(claims["id"]))
+    names = list(dict.fromkeys(claims["reading"]))
+    wide = claims.pivot(index="id", columns="reading", values="verdict")
+    return wide.reindex(index=ids, columns=names)
+
+
+# --------------------------------------------------------------------- the summary
+
+
+def table4_errors(table4: pd.DataFrame | None) -> tuple[float, float, int]:
+    """(mean, max) of |ours − paper| / |paper| in % over Table 4's numeric cells, and
+    how many cells that is (``pending`` or missing values are left out).
+
+    Examples
+    --------
+    >>> t4 = pd.DataFrame({"v_avg": [0.3, "pending"], "v_avg_paper": [0.25, 0.3],
+    ...                    "cot": [0.1, 0.1], "cot_paper": [0.1, 0.1],
+    ...                    "cot_after_1s": [0.1, 0.1], "cot_after_1s_paper": [0.1, 0.1]})
+    >>> table4_errors(t4)
+    (4.0, 20.0, 5)
+    """
+    if table4 is None:
+        return math.nan, math.nan, 0
+    errors = []
+    for col in TABLE4_COLUMNS:
+        ours = pd.to_numeric(table4[col], errors="coerce").to_numpy(float)
+        paper = table4[f"{col}_paper"].to_numpy(float)
+        ok = np.isfinite(ours) & np.isfinite(paper) & (paper != 0)
+        errors.append(100.0 * np.abs(ours[ok] - paper[ok]) / np.abs(paper[ok]))
+    e = np.concatenate(errors)
+    if not e.size:
+        return math.nan, math.nan, 0
+    return float(e.mean()), float(e.max()), int(e.size)
+
+
+def table5_category_mae(table5: pd.DataFrame | None) -> tuple[float, int]:
+    """Mean |ours − paper| of Table 5's progress categories (percentage points) over
+    the defined cells, and their number.
+
+    Examples
+    --------
+    >>> t5 = pd.DataFrame({"continual_pct": [50.0], "continual_pct_paper": [45],
+    ...                    "intermittent_pct": [20.0], "intermittent_pct_paper": [20],
+    ...                    "ceased_pct": [30.0], "ceased_pct_paper": [34]})
+    >>> table5_category_mae(t5)
+    (3.0, 3)
+    """
+    if table5 is None:
+        return math.nan, 0
+    ours = table5[list(CATEGORY_COLUMNS)].to_numpy(float)
+    paper = table5[[f"{c}_paper" for c in CATEGORY_COLUMNS]].to_numpy(float)
+    d = np.abs(ours - paper)[np.isfinite(ours) & np.isfinite(paper)]
+    return (float(d.mean()) if d.size else math.nan), int(d.size)
+
+
+def ci_overlaps(table5: pd.DataFrame | None) -> tuple[int, int]:
+    """How many of our 95 % BCa intervals (COT and velocity, per controller) overlap the
+    paper's, of how many with both intervals defined.
+
+    Examples
+    --------
+    >>> t5 = pd.DataFrame({"cot_lower": [1.0], "cot_upper": [2.0],
+    ...                    "cot_lower_paper": [1.9], "cot_upper_paper": [3.0],
+    ...                    "v_lower": [0.1], "v_upper": [0.2],
+    ...                    "v_lower_paper": [0.3], "v_upper_paper": [0.4]})
+    >>> ci_overlaps(t5)
+    (1, 2)
+    """
+    if table5 is None:
+        return 0, 0
+    hit = compared = 0
+    for lo, hi in CI_COLUMNS:
+        a, b = table5[lo].to_numpy(float), table5[hi].to_numpy(float)
+        pa = table5[f"{lo}_paper"].to_numpy(float)
+        pb = table5[f"{hi}_paper"].to_numpy(float)
+        ok = np.isfinite(a) & np.isfinite(b) & np.isfinite(pa) & np.isfinite(pb)
+        compared += int(ok.sum())
+        hit += int(np.sum((a <= pb) & (pa <= b) & ok))
+    return hit, compared
+
+
+def summary(
+    readings: Sequence[Reading],
+    claims: pd.DataFrame | None = None,
+    reference: str | None = None,
+) -> pd.DataFrame:
+    """One row per reading, :data:`SUMMARY_COLUMNS`.
+
+    ``holds_vs_reference`` and ``flips_vs_reference`` (claims whose verdict differs)
+    compare with the ``reference`` reading (default: the first).
+    """
+    if claims is None:
+        claims = claims_matrix(readings)
+    names = [r.name for r in readings]
+    reference = reference or names[0]
+    if reference not in names:
+        raise SensitivityError(f"reference {reference!r} is not a reading")
+    verdicts = verdict_table(claims)
+    counts = {n: verdicts[n].value_counts() for n in names}
+    rows = []
+    for r in readings:
+        t4 = _optional_csv(r.path("tables", "table4.csv"))
+        t5 = _optional_csv(r.path("tables", "table5.csv"))
+        mean4, max4, n4 = table4_errors(t4)
+        mae5, n5 = table5_category_mae(t5)
+        overlap, compared = ci_overlaps(t5)
+        c = counts[r.name]
+        rows.append(
+            {
+                "reading": r.name,
+                "results": str(r.root),
+                "claims": int((verdicts[r.name] != ABSENT).sum()),
+                "holds": int(c.get("holds", 0)),
+                "fails": int(c.get("fails", 0)),
+                "n_a": int(c.get("n/a", 0)),
+                "holds_vs_reference": int(c.get("holds", 0))
+                - int(counts[reference].get("holds", 0)),
+                "flips_vs_reference": int(
+                    (verdicts[r.name] != verdicts[reference]).sum()
+                ),
+                "table4_mean_abs_error_pct": mean4,
+                "table4_max_abs_error_pct": max4,
+                "table4_cells": n4,
+                "table5_category_mae_pp": mae5,
+                "table5_category_cells": n5,
+                "ci_overlaps": overlap,
+                "ci_compared": compared,
+            }
+        )
+    return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+
+
+# -------------------------------------------------------------------- the report
+
+
+def _num(v: float, fmt: str = ".3g") -> str:
+    return (
+        "—" if not (isinstance(v, int | float) and math.isfinite(v)) else f"{v:{fmt}}"
+    )
+
+
+def _md(text: str) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _cell(verdict: str, ours: str) -> str:
+    from shcsnake.scorecard import format_cell
+
+    mark = {"holds": "holds", "fails": "**fails**"}.get(verdict, verdict)
+    if not ours:
+        return mark
+    try:
+        text = format_cell(float(ours))
+    except ValueError:
+        text = format_cell(ours)
+    return f"{mark} ({text})"
+
+
+def format_markdown(
+    claims: pd.DataFrame, summ: pd.DataFrame, reference: str | None = None
+) -> str:
+    """The study as Markdown: the summary table, the claims whose verdict depends on the
+    reading (with ours under each), and the claims no reading reproduces."""
+    names = list(summ["reading"])
+    reference = reference or names[0]
+    verdicts = verdict_table(claims)
+    ours = claims.pivot(index="id", columns="reading", values="ours").reindex(
+        index=verdicts.index, columns=names
+    )
+    info = claims.drop_duplicates("id").set_index("id")
+    lines = [
+        "# Sensitivity of the paper's claims to its readings",
+        "",
+        f"{len(names)} readings, {len(verdicts)} claims; every verdict is that "
+        "reading's own scorecard (`fidelity.csv`), judged by the same rules. "
+        f"Reference for the changes: `{reference}`. Generated by `shcsnake "
+        "sensitivity`; do not edit by hand.",
+        "",
+        "## Summary",
+        "",
+        "| reading | holds | fails | n/a | Δ holds | flips | Table 4 mean (max) "
+        "abs. error, % | Table 5 category MAE, pp | BCa CIs overlapping the paper's |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for s in summ.itertuples(index=False):
+        lines.append(
+            f"| `{s.reading}` | {s.holds} | {s.fails} | {s.n_a} | "
+            f"{s.holds_vs_reference:+d} | {s.flips_vs_reference} | "
+            f"{_num(s.table4_mean_abs_error_pct)} ({_num(s.table4_max_abs_error_pct)}) "
+            f"| {_num(s.table5_category_mae_pp)} | {s.ci_overlaps} of {s.ci_compared} |"
+        )
+    lines += _flip_section(verdicts, ours, info, names)
+    lines += _never_section(verdicts, ours, info, names)
+    return "\n".join(lines) + "\n"
+
+
+def _paper(text: str) -> str:
+    from shcsnake.scorecard import format_cell
+
+    try:
+        return format_cell(float(text))
+    except ValueError:
+        return format_cell(text)
+
+
+def _claim_rows(ids, verdicts, ours, info, names) -> list[str]:
+    head = "| id | statement | paper | " + " | ".join(f"`{n}`" for n in names) + " |"
+    rows = [head, "|" + "---|" * (3 + len(names))]
+    for cid in ids:
+        cells = [_cell(verdicts.loc[cid, n], ours.loc[cid, n]) for n in names]
+        rows.append(
+            f"| `{cid}` | {_md(info.loc[cid, 'statement'])} | "
+            f"{_paper(info.loc[cid, 'paper'])} | " + " | ".join(cells) + " |"
+        )
+    return rows
+
+
+def _flip_section(verdicts, ours, info, names) -> list[str]:
+    flips = verdicts.index[verdicts.nunique(axis=1) > 1]
+    always = verdicts.index[(verdicts == "holds").all(axis=1)]
+    out = [
+        "",
+        f"## Claims whose verdict depends on the reading ({len(flips)})",
+        "",
+        f"{len(always)} claims hold under every reading. Each cell: the verdict and our "
+        "value under that reading.",
+        "",
+    ]
+    return out + (_claim_rows(flips, verdicts, ours, info, names) if len(flips) else
+                  ["None: every claim has the same verdict under every reading."])  # fmt: skip
+
+
+def _never_section(verdicts, ours, info, names) -> list[str]:
+    never = verdicts.index[(verdicts == "fails").all(axis=1)]
+    out = [
+        "",
+        f"## Claims no reading reproduces ({len(never)})",
+        "",
+        "They fail under every reading studied.",
+        "",
+    ]
+    return out + (_claim_rows(never, verdicts, ours, info, names) if len(never) else
+                  ["None."])  # fmt: skip
+
+
+# ----------------------------------------------------------------------- the files
+
+
+def write_sensitivity(
+    readings: Sequence[Reading] | Mapping[str, str | Path],
+    out_dir: str | Path,
+    reference: str | None = None,
+) -> dict[str, Path]:
+    """Write ``claims.csv``, ``summary.csv``, ``summary.md`` and ``heatmap.png``/``.pdf``
+    into ``out_dir``, each atomically; returns the paths by name."""
+    from shcsnake.figures._style import save_figure
+    from shcsnake.figures.sensitivity import plot_sensitivity
+
+    if isinstance(readings, Mapping):
+        readings = parse_readings([f"{k}={v}" for k, v in readings.items()])
+    claims = claims_matrix(readings)
+    summ = summary(readings, claims, reference)
+    out = Path(out_dir)
+    paths = {
+        "claims": write_text_atomic(
+            out / "claims.csv", claims.to_csv(index=False, lineterminator="\n")
+        ),
+        "summary": write_text_atomic(
+            out / "summary.csv",
+            summ.to_csv(index=False, float_format="%.6g", lineterminator="\n"),
+        ),
+        "markdown": write_text_atomic(
+            out / "summary.md", format_markdown(claims, summ, reference)
+        ),
+    }
+    png, pdf = save_figure(plot_sensitivity(claims, summ), out / "heatmap.png")
+    return paths | {"heatmap": png, "heatmap_pdf": pdf}
