@@ -203,8 +203,8 @@ def table4_errors(table4: pd.DataFrame | None) -> tuple[float, float, int]:
     >>> t4 = pd.DataFrame({"v_avg": [0.3, "pending"], "v_avg_paper": [0.25, 0.3],
     ...                    "cot": [0.1, 0.1], "cot_paper": [0.1, 0.1],
     ...                    "cot_after_1s": [0.1, 0.1], "cot_after_1s_paper": [0.1, 0.1]})
-    >>> table4_errors(t4)
-    (4.0, 20.0, 5)
+    >>> [round(x, 9) for x in table4_errors(t4)]
+    [4.0, 20.0, 5]
     """
     if table4 is None:
         return math.nan, math.nan, 0
