@@ -258,7 +258,7 @@ class TestLint:
 
     def test_every_report_item_has_a_caption(self):
         report = REPO / "workflow" / "report"
-        for name in ["workflow", "table4", "table5", *FIGURES]:
+        for name in ["workflow", "table4", "table5", "power", *FIGURES]:
             text = (report / f"{name}.rst").read_text().strip()
             assert text and "TODO" not in text, name
 
@@ -294,6 +294,8 @@ elif cmd == "learn":
 elif cmd == "stats":
     for name in ("kruskal", "dunn", "bca"):
         write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
+elif cmd == "power":
+    write(out, "a,b\\n1,2\\n")
 elif cmd == "tables":
     for name in ("table4", "table5"):
         for ext in ("csv", "md", "tex"):
