@@ -156,34 +156,39 @@ def plot_convergence(
         for ax in axes[len(groups) :]:
             ax.set_visible(False)
         if groups:
-            handles, labels = axes[0].get_legend_handles_labels()
-            if final is not None:
-                from matplotlib.lines import Line2D
-                from matplotlib.patches import Patch
-
-                handles.append(Line2D([], [], color="k", ls=":", lw=0.7))
-                labels.append("reported 95 % BCa interval")
-                if {"lower_mcse", "upper_mcse"} <= set(final.columns):
-                    handles += [
-                        Patch(color="0.82"),
-                        Line2D([], [], color="k", marker="|", ls="none", ms=6),
-                    ]
-                    labels += [
-                        "± its Monte-Carlo error (bootstrap seeds)",
-                        "bound stable from this B on",
-                    ]
-            spare = axes[len(groups) :]
-            if len(spare):  # the legend goes into the first empty panel
-                spare[0].set_visible(True)
-                spare[0].axis("off")
-                spare[0].legend(handles, labels, loc="center", fontsize=6.5)
-            else:
-                axes[0].legend(handles, labels, loc="best", fontsize=6)
+            _legend(axes, len(groups), final)
         for ax, letter in zip(axes[: len(groups)], "ABCDEFGHIJ", strict=False):
             panel_label(ax, letter)
         if title:
             fig.suptitle(title, fontsize=8.5)
     return fig
+
+
+def _legend(axes, n_groups: int, final: pd.DataFrame | None) -> None:
+    """The legend, in the first empty panel when there is one."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles, labels = axes[0].get_legend_handles_labels()
+    if final is not None:
+        handles.append(Line2D([], [], color="k", ls=":", lw=0.7))
+        labels.append("reported 95 % BCa interval")
+        if {"lower_mcse", "upper_mcse"} <= set(final.columns):
+            handles += [
+                Patch(color="0.82"),
+                Line2D([], [], color="k", marker="|", ls="none", ms=6),
+            ]
+            labels += [
+                "± its Monte-Carlo error (bootstrap seeds)",
+                "bound stable from this B on",
+            ]
+    spare = axes[n_groups:]
+    if len(spare):
+        spare[0].set_visible(True)
+        spare[0].axis("off")
+        spare[0].legend(handles, labels, loc="center", fontsize=6.5)
+    else:
+        axes[0].legend(handles, labels, loc="best", fontsize=6)
 
 
 def _draw_reported(ax, row: pd.Series, bca_series: pd.DataFrame) -> None:
