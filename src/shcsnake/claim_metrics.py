@@ -35,7 +35,11 @@ import numpy as np
 import pandas as pd
 
 from shcsnake import STUDY_CONTROLLERS
-from shcsnake.progress import PROGRESS_CATEGORIES, progress_percentages
+from shcsnake.progress import (
+    PROGRESS_CATEGORIES,
+    progress_percentages,
+    valid_uneven_runs,
+)
 
 __all__ = ["ALPHA", "METRICS", "Inputs", "Missing", "Ours", "metric"]
 
@@ -237,7 +241,7 @@ def _uneven(inp: Inputs, c: str) -> pd.DataFrame:
     if r.empty:
         raise Missing(f"no uneven runs of {c}")
     _col(r, "status")
-    return r[_str(r["status"]) == "ok"]
+    return valid_uneven_runs(r)
 
 
 def _progress_pct(inp: Inputs, c: str, cat: str) -> float:
