@@ -10,7 +10,12 @@
   bootstrap distribution (Supplementary Figures S2--S3), using
   :func:`bca_from_distribution` and :func:`percentile_from_distribution`.
 * :func:`anova_sample_size`, :func:`anova_power` -- the G*Power one-way ANOVA
-  calculation of §2.3.3 (``statsmodels`` ``FTestAnovaPower``).
+  calculation of §2.3.3 (``statsmodels`` ``FTestAnovaPower``); :func:`power_analysis`
+  runs it on the config's ``stats.power_*`` keys and :func:`write_power` writes
+  ``power.csv``.
+* :func:`bca_mc_error` -- the Monte-Carlo error of each BCa bound over independent
+  bootstrap seeds; :func:`supported_decimals`, :func:`round_to_error` and
+  :func:`format_with_error` print a bound with no more digits than that error supports.
 * :func:`run_stats` -- all of the above for one metric, written to CSV files.
 
 Degenerate input (an empty group, a single value, constant data, NaN values such as an
@@ -21,6 +26,7 @@ A ``reason`` of ``""`` means the result is regular.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import warnings
@@ -51,13 +57,35 @@ __all__ = [
     "bca_from_distribution",
     "bca_interval",
     "bootstrap_convergence",
+    "bca_mc_error",
     "dunn_sidak",
+    "format_with_error",
     "group_order",
     "group_rng",
     "kruskal_wallis",
     "percentile_from_distribution",
+    "power_analysis",
+    "round_to_error",
     "run_stats",
+    "stable_from",
+    "supported_decimals",
+    "write_power",
 ]
+
+BCA_COLUMNS = (
+    "group",
+    "n",
+    "n_dropped",
+    "mean",
+    "lower",
+    "upper",
+    "lower_mcse",
+    "upper_mcse",
+    "mc_replicates",
+    "reason",
+)
+#: Bootstrap seeds of the Monte-Carlo error of the BCa bounds (``shcsnake stats``).
+MC_REPLICATES = 20
 
 DUNN_COLUMNS = (
     "group_a",
@@ -147,7 +175,12 @@ class DunnResult:
 
 @dataclass(frozen=True)
 class BCaResult:
-    """BCa bootstrap confidence interval of one group's mean (Figure 10C-D, Table 5)."""
+    """BCa bootstrap confidence interval of one group's mean (Figure 10C-D, Table 5).
+
+    ``lower_mcse`` and ``upper_mcse`` are the Monte-Carlo standard errors of the bounds
+    (:func:`bca_mc_error` over ``mc_replicates`` independent bootstrap seeds; NaN when
+    not computed).
+    """
 
     group: Hashable
     n: int
@@ -156,6 +189,9 @@ class BCaResult:
     lower: float
     upper: float
     reason: str = ""
+    lower_mcse: float = math.nan
+    upper_mcse: float = math.nan
+    mc_replicates: int = 0
 
 
 class Interval(NamedTuple):
@@ -240,16 +276,21 @@ def group_order(
 STATS_KEY = 6
 
 
-def group_rng(seed: int, k: int) -> np.random.Generator:
+def group_rng(seed: int, k: int, replicate: int | None = None) -> np.random.Generator:
     """Generator of group ``k``: ``default_rng(SeedSequence(seed, spawn_key=(6, k)))``.
 
     Each group's bootstrap stream depends only on the root ``seed`` and the group's
     index ``k`` in the group order, never on the other groups' data; the prefix keeps it
-    apart from the channel and run streams.
+    apart from the channel and run streams. ``replicate`` r = 1, 2, … gives the
+    independent streams ``spawn_key=(6, k, r)`` of the Monte-Carlo error
+    (:func:`bca_mc_error`); the reported interval always uses ``(6, k)``.
     """
-    return np.random.default_rng(
-        np.random.SeedSequence(seed, spawn_key=(STATS_KEY, int(k)))
+    key = (
+        (STATS_KEY, int(k))
+        if replicate is None
+        else (STATS_KEY, int(k), int(replicate))
     )
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
 
 
 def _require_column(df: pd.DataFrame, name: str, what: str) -> None:
@@ -400,22 +441,7 @@ def dunn_sidak(
     present = [i for i, v in enumerate(gr.values) if v.size]
     m = len(present) * (len(present) - 1) // 2
     pooled = np.concatenate(gr.values) if gr.values else np.empty(0)
-    n_total = int(pooled.size)
-
-    # mean ranks and the tie correction, from the pooled ranking
-    ranks = stats.rankdata(pooled) if n_total else pooled
-    bounds = np.cumsum([0] + [v.size for v in gr.values])
-    mean_rank = [
-        float(ranks[a:b].mean()) if b > a else math.nan
-        for a, b in zip(bounds[:-1], bounds[1:], strict=True)
-    ]
-    _, t = np.unique(pooled, return_counts=True)
-    ties = (
-        float(np.sum(t.astype(float) ** 3 - t)) / (12.0 * (n_total - 1))
-        if n_total > 1
-        else 0.0
-    )
-    variance = n_total * (n_total + 1) / 12.0 - ties
+    mean_rank, ties, variance = _rank_summary(gr, pooled)
 
     reason = ""
     if len(present) < 2:
@@ -428,19 +454,64 @@ def dunn_sidak(
     if m and not reason:
         alpha_s = -math.expm1(math.log1p(-alpha) / m)
         z_crit = float(stats.norm.isf(alpha_s / 2.0))
-        long = pd.DataFrame(
-            {
-                "value": pooled,
-                "group": np.repeat(
-                    np.arange(len(gr.labels)), [v.size for v in gr.values]
-                ),
-            }
-        )
-        p_raw = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust=None)
-        p_adj = sp.posthoc_dunn(
-            long, val_col="value", group_col="group", p_adjust="sidak"
-        )
+        p_raw, p_adj = _posthoc_dunn(gr, pooled)
 
+    rows = _dunn_rows(gr, mean_rank, variance, z_crit, p_raw, p_adj, alpha, reason)
+    return DunnResult(
+        table=pd.DataFrame(rows, columns=list(DUNN_COLUMNS)),
+        alpha=float(alpha),
+        m=m,
+        z_crit=z_crit,
+        tie_correction=ties,
+        n_total=int(pooled.size),
+        reason=reason,
+    )
+
+
+def _rank_summary(gr: _Groups, pooled: np.ndarray) -> tuple[list[float], float, float]:
+    """Mean rank of each group in the pooled ranking, the tie correction
+    ``sum(t**3 - t) / (12 (N - 1))`` and the rank variance ``N (N + 1) / 12 - ties``."""
+    n_total = int(pooled.size)
+    ranks = stats.rankdata(pooled) if n_total else pooled
+    bounds = np.cumsum([0] + [v.size for v in gr.values])
+    mean_rank = [
+        float(ranks[a:b].mean()) if b > a else math.nan
+        for a, b in zip(bounds[:-1], bounds[1:], strict=True)
+    ]
+    _, t = np.unique(pooled, return_counts=True)
+    ties = (
+        float(np.sum(t.astype(float) ** 3 - t)) / (12.0 * (n_total - 1))
+        if n_total > 1
+        else 0.0
+    )
+    return mean_rank, ties, n_total * (n_total + 1) / 12.0 - ties
+
+
+def _posthoc_dunn(gr: _Groups, pooled: np.ndarray) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Unadjusted and Šidák-adjusted p of ``scikit_posthocs.posthoc_dunn``, indexed by
+    the group's position."""
+    long = pd.DataFrame(
+        {
+            "value": pooled,
+            "group": np.repeat(np.arange(len(gr.labels)), [v.size for v in gr.values]),
+        }
+    )
+    p_raw = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust=None)
+    p_adj = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust="sidak")
+    return p_raw, p_adj
+
+
+def _dunn_rows(
+    gr: _Groups,
+    mean_rank: list[float],
+    variance: float,
+    z_crit: float,
+    p_raw: pd.DataFrame | None,
+    p_adj: pd.DataFrame | None,
+    alpha: float,
+    reason: str,
+) -> list[dict]:
+    """One row of :data:`DUNN_COLUMNS` per pair ``i < j`` in group order."""
     rows = []
     n = [v.size for v in gr.values]
     for i in range(len(gr.labels)):
@@ -478,16 +549,7 @@ def dunn_sidak(
                 )
                 row["significant"] = bool(row["p_adj"] < alpha)
             rows.append(row)
-    table = pd.DataFrame(rows, columns=list(DUNN_COLUMNS))
-    return DunnResult(
-        table=table,
-        alpha=float(alpha),
-        m=m,
-        z_crit=z_crit,
-        tie_correction=ties,
-        n_total=n_total,
-        reason=reason,
-    )
+    return rows
 
 
 # --------------------------------------------------------------------------- bootstrap
@@ -603,6 +665,7 @@ def bca_by_group(
     n_resamples: int = 10_000,
     confidence: float = 0.95,
     order: Sequence[Hashable] | None = None,
+    mc_replicates: int = 0,
 ) -> tuple[BCaResult, ...]:
     """:func:`bca_interval` of every group, group ``k`` drawing from ``group_rng(seed, k)``.
 
@@ -614,6 +677,9 @@ def bca_by_group(
         Root seed.
     n_resamples, confidence
         As in :func:`bca_interval`.
+    mc_replicates : int, optional
+        Bootstrap seeds of the Monte-Carlo error of the bounds (:func:`bca_mc_error`);
+        0 or 1: not computed (NaN).
 
     Returns
     -------
@@ -625,25 +691,64 @@ def bca_by_group(
     for k, (label, x, dropped) in enumerate(
         zip(gr.labels, gr.values, gr.n_dropped, strict=True)
     ):
-        r = bca_interval(
-            x,
-            rng=group_rng(seed, k),
-            n_resamples=n_resamples,
-            confidence=confidence,
-            group=label,
-        )
+        kw = {"n_resamples": n_resamples, "confidence": confidence}
+        r = bca_interval(x, rng=group_rng(seed, k), group=label, **kw)
+        se = bca_mc_error(x, seed=seed, k=k, replicates=mc_replicates, **kw)
         out.append(
-            BCaResult(
-                group=r.group,
-                n=r.n,
+            dataclasses.replace(
+                r,
                 n_dropped=dropped,
-                mean=r.mean,
-                lower=r.lower,
-                upper=r.upper,
-                reason=r.reason,
+                lower_mcse=se.lower,
+                upper_mcse=se.upper,
+                mc_replicates=mc_replicates,
             )
         )
     return tuple(out)
+
+
+def bca_mc_error(
+    x: ArrayLike,
+    *,
+    seed: int,
+    k: int,
+    replicates: int,
+    n_resamples: int = 10_000,
+    confidence: float = 0.95,
+) -> Interval:
+    """Monte-Carlo standard error of each BCa bound of group ``k``'s mean.
+
+    The interval of ``x`` is recomputed with ``replicates`` independent bootstrap
+    streams, ``group_rng(seed, k, r)`` for r = 1 … R, each with ``n_resamples``
+    resamples; the standard deviation (ddof = 1) of the R lower and of the R upper
+    bounds is the Monte-Carlo error of one bound computed with that many resamples —
+    such as the reported one, from ``group_rng(seed, k)``.
+
+    Returns
+    -------
+    Interval
+        ``(lower, upper)`` standard errors; NaN for fewer than 2 replicates or a
+        degenerate sample.
+
+    Examples
+    --------
+    >>> x = np.random.default_rng(1).lognormal(0.0, 1.0, 40)
+    >>> se = bca_mc_error(x, seed=7, k=0, replicates=5, n_resamples=2000)
+    >>> bool(0 < se.lower < 0.1 and 0 < se.upper < 0.2)
+    True
+    """
+    if replicates < 2:
+        return Interval(math.nan, math.nan)
+    bounds = []
+    for r in range(1, replicates + 1):
+        rep = bca_interval(
+            x, rng=group_rng(seed, k, r), n_resamples=n_resamples, confidence=confidence
+        )
+        bounds.append((rep.lower, rep.upper))
+    bounds = np.array(bounds)
+    if not np.all(np.isfinite(bounds)):
+        return Interval(math.nan, math.nan)
+    lo, hi = bounds.std(axis=0, ddof=1)
+    return Interval(float(lo), float(hi))
 
 
 def percentile_from_distribution(
@@ -804,6 +909,89 @@ def bootstrap_convergence(
     )
 
 
+# --------------------------------------------------------------------------- precision
+def supported_decimals(error: float) -> int | None:
+    """Decimal places a Monte-Carlo error supports: those of its first significant digit.
+
+    The error is first rounded to one significant digit (0.0096 → 0.01); negative
+    results round to tens, hundreds, …. ``None`` when the error is unknown (NaN) or
+    zero.
+
+    Examples
+    --------
+    >>> supported_decimals(0.072), supported_decimals(0.0096), supported_decimals(23.0)
+    (2, 2, -1)
+    """
+    if not (math.isfinite(error) and error > 0):
+        return None
+    return -math.floor(math.log10(float(f"{error:.1g}")))
+
+
+def round_to_error(value: float, error: float) -> float:
+    """``value`` rounded to the decimals its error supports (unchanged if unknown).
+
+    Examples
+    --------
+    >>> round_to_error(369.21, 23.0), round_to_error(1.5780, 0.085)
+    (370.0, 1.58)
+    """
+    d = supported_decimals(error)
+    if d is None or not math.isfinite(value):
+        return value
+    return float(round(value, d))
+
+
+def format_with_error(value: float, error: float, fallback: str = ".4g") -> str:
+    """``"value ± error"`` with as many digits as the error supports.
+
+    Without a usable error, ``value`` in the ``fallback`` format; NaN reads ``—``.
+
+    Examples
+    --------
+    >>> format_with_error(15.3351, 0.072), format_with_error(369.21, 23.0)
+    ('15.34 ± 0.07', '370 ± 20')
+    >>> format_with_error(0.41718, float("nan"))
+    '0.4172'
+    """
+    if not math.isfinite(value):
+        return "—"
+    d = supported_decimals(error)
+    if d is None:
+        return f"{value:{fallback}}"
+    e = float(f"{error:.1g}")
+    if d <= 0:
+        return f"{round(value, d):.0f} ± {e:.0f}"
+    return f"{value:.{d}f} ± {e:.{d}f}"
+
+
+def stable_from(
+    n_resamples: ArrayLike, bound: ArrayLike, reported: float, error: float
+) -> int | None:
+    """Where a bound stabilises on the prefixes of its bootstrap distribution (S2–S3).
+
+    The smallest prefix length B from which on every prefix bound lies within the
+    reported bound's Monte-Carlo error, ``|bound(B') − reported| ≤ error`` for all
+    B' ≥ B: adding resamples beyond it moves the bound by less than the bound's own
+    seed-to-seed uncertainty. ``None`` when the error is unknown or no prefix
+    qualifies (not even the last).
+
+    Examples
+    --------
+    >>> stable_from([100, 200, 300, 400], [1.5, 1.2, 1.31, 1.29], 1.3, 0.05)
+    300
+    """
+    b = np.asarray(bound, dtype=float)
+    sizes = np.asarray(n_resamples)
+    if not (math.isfinite(error) and math.isfinite(reported)) or b.size == 0:
+        return None
+    inside = np.abs(b - reported) <= error
+    if not inside[-1]:
+        return None
+    outside = np.flatnonzero(~inside)
+    first = 0 if outside.size == 0 else int(outside[-1]) + 1
+    return int(sizes[first])
+
+
 # --------------------------------------------------------------------------- power
 def anova_power(
     nobs_total: float,
@@ -866,10 +1054,82 @@ def anova_sample_size(
     )
 
 
+#: Columns of ``power.csv`` (:func:`write_power`).
+POWER_COLUMNS = (
+    "effect_size",
+    "alpha",
+    "power",
+    "k_groups",
+    "nobs_total",
+    "n_per_group",
+    "achieved_power",
+    "n_channels",
+    "power_at_n_channels",
+)
+
+
+def power_analysis(cfg: dict) -> dict[str, float | int]:
+    """The a priori sample size of §2.3.3 from the config, beside the design's.
+
+    Cohen's ``f = stats.power_effect_size``, ``alpha = stats.power_alpha``, target
+    power ``stats.power_target``, one group per controller of ``uneven.controllers``
+    (:func:`anova_sample_size`); plus the power that ``uneven.n_channels`` channels
+    per group actually give (:func:`anova_power`).
+
+    Returns
+    -------
+    dict
+        The keys of :data:`POWER_COLUMNS`.
+
+    Examples
+    --------
+    >>> from shcsnake.config import load_config
+    >>> r = power_analysis(load_config())
+    >>> r["n_per_group"], round(r["achieved_power"], 3), r["n_channels"]
+    (61, 0.952, 65)
+    """
+    st = cfg["stats"]
+    k = len(cfg["uneven"]["controllers"])
+    res = anova_sample_size(
+        effect_size=st["power_effect_size"],
+        alpha=st["power_alpha"],
+        power=st["power_target"],
+        k_groups=k,
+    )
+    n_channels = int(cfg["uneven"]["n_channels"])
+    return asdict(res) | {
+        "n_channels": n_channels,
+        "power_at_n_channels": anova_power(
+            n_channels * k, res.effect_size, res.alpha, k
+        ),
+    }
+
+
+def write_power(result: dict[str, float | int], path: str | os.PathLike[str]) -> Path:
+    """Write :func:`power_analysis`'s result as a one-row CSV, atomically."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    _write_csv_atomic(pd.DataFrame([result], columns=list(POWER_COLUMNS)), path)
+    return path
+
+
 # --------------------------------------------------------------------------- files
 def _write_csv_atomic(frame: pd.DataFrame, path: Path) -> None:
     """Write ``frame`` to ``path`` via a temporary file in the same directory."""
     write_text_atomic(path, frame.to_csv(index=False, lineterminator="\n"))
+
+
+def _kruskal_row(kw: KruskalResult) -> dict:
+    """The row of ``kruskal.csv``."""
+    return {
+        "H": kw.H,
+        "p": kw.p,
+        "df": kw.df,
+        "n_total": kw.n_total,
+        "n_groups": len(kw.groups),
+        "n_dropped": sum(kw.n_dropped),
+        "reason": kw.reason,
+    }
 
 
 def run_stats(
@@ -882,6 +1142,7 @@ def run_stats(
     confidence: float = 0.95,
     alpha: float = 0.05,
     order: Sequence[Hashable] | None = None,
+    mc_replicates: int = MC_REPLICATES,
 ) -> StatsResult:
     """Kruskal--Wallis, Dunn--Šidák and BCa intervals of one metric, written as CSV.
 
@@ -890,8 +1151,9 @@ def run_stats(
     * ``out_dir/kruskal.csv``: one row, ``H, p, df, n_total, n_groups, n_dropped,
       reason``;
     * ``out_dir/dunn.csv``: one row per pair, the columns of :class:`DunnResult`;
-    * ``out_dir/bca.csv``: one row per group, ``group, n, n_dropped, mean, lower,
-      upper, reason``.
+    * ``out_dir/bca.csv``: one row per group, :data:`BCA_COLUMNS` (``group, n,
+      n_dropped, mean, lower, upper``, the Monte-Carlo errors ``lower_mcse,
+      upper_mcse`` over ``mc_replicates`` bootstrap seeds, ``reason``).
 
     Parameters
     ----------
@@ -909,6 +1171,9 @@ def run_stats(
         Level of the BCa intervals.
     alpha : float, optional
         Family-wise level of the Dunn intervals.
+    mc_replicates : int, optional
+        Bootstrap seeds of the Monte-Carlo error of each BCa bound
+        (:func:`bca_mc_error`; default :data:`MC_REPLICATES`; 0: not computed, NaN).
 
     Returns
     -------
@@ -925,27 +1190,13 @@ def run_stats(
         n_resamples=n_resamples,
         confidence=confidence,
         order=order,
+        mc_replicates=mc_replicates,
     )
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = {name: out / f"{name}.csv" for name in ("kruskal", "dunn", "bca")}
-    kw_frame = pd.DataFrame(
-        [
-            {
-                "H": kw.H,
-                "p": kw.p,
-                "df": kw.df,
-                "n_total": kw.n_total,
-                "n_groups": len(kw.groups),
-                "n_dropped": sum(kw.n_dropped),
-                "reason": kw.reason,
-            }
-        ]
-    )
-    bca_frame = pd.DataFrame(
-        [asdict(r) for r in bca],
-        columns=["group", "n", "n_dropped", "mean", "lower", "upper", "reason"],
-    )
+    kw_frame = pd.DataFrame([_kruskal_row(kw)])
+    bca_frame = pd.DataFrame([asdict(r) for r in bca], columns=list(BCA_COLUMNS))
     _write_csv_atomic(kw_frame, paths["kruskal"])
     _write_csv_atomic(dunn.table, paths["dunn"])
     _write_csv_atomic(bca_frame, paths["bca"])

@@ -291,6 +291,7 @@ def get_final_output():
         + expand(f"{RESULTS}/uneven/{{c}}.parquet", c=UNEVEN_CONTROLLERS)
         + [RUNS]
         + stats_files()
+        + [f"{RESULTS}/stats/power.csv"]
         + expand(f"{RESULTS}/tables/{{t}}.{{ext}}", t=TABLES, ext=TABLE_FORMATS)
         + expand(f"{RESULTS}/figures/{{fig}}.{{ext}}", fig=FIGURES, ext=("png", "pdf"))
         + [f"{RESULTS}/fidelity.md", f"{RESULTS}/fidelity.csv"]
