@@ -2,6 +2,7 @@
 #
 #   snakemake --cores 2                                  full reproduction
 #   snakemake --cores 2 --configfile config/quick.yaml   CI scale
+#   snakemake --cores 2 sensitivity                      every reading of the paper
 #   snakemake --report reports/report.html               HTML report
 #
 # The DAG, the outputs and the profiles are described in docs/workflow.md.
@@ -24,28 +25,12 @@ validate(config, "workflow/schemas/config.schema.yaml")
 report: "workflow/report/workflow.rst"
 
 
-include: "workflow/rules/common.smk"
-include: "workflow/rules/config.smk"
-include: "workflow/rules/channels.smk"
-include: "workflow/rules/open_water.smk"
-include: "workflow/rules/learning.smk"
-include: "workflow/rules/straight.smk"
-include: "workflow/rules/uneven.smk"
-include: "workflow/rules/aggregate.smk"
-include: "workflow/rules/stats.smk"
-include: "workflow/rules/tables.smk"
-include: "workflow/rules/figures.smk"
-include: "workflow/rules/videos.smk"
-
-
-localrules:
-    all,
-    videos,
-    merge_uneven_shards,
-    aggregate_runs,
+include: "workflow/pipeline.smk"
+include: "workflow/rules/sensitivity.smk"
 
 
 rule all:
     default_target: True
     input:
         get_final_output(),
+    localrule: True

@@ -122,7 +122,7 @@ learning:                   # §2.2.6
   learning_rate: 0.01
   fd_step: 0.01
   tolerance: 0.01
-  max_iterations: 300
+  max_iterations: 1000        # a cap only: the stop rule ends the descent (SPEC §6)
   cost_cot_weight: 5000.0
   cost_velocity_weight: 5000.0
   cot_norm: scalar          # reading of ||COT|| in Eq. (21): scalar (SPEC) | joint_l2

@@ -22,6 +22,7 @@ from shcsnake.metrics import (
     integrals,
     joint_cot,
 )
+from shcsnake.readings import SIMULATED
 from shcsnake.sim import simulate
 
 # X_CM = 0.6 at t = 0; from t_start = 2 s (x = 1.0) to t_max = 10 s (x = 2.6)
@@ -215,3 +216,61 @@ class TestReadingKeys:
         c[section][name] = value
         with pytest.raises(ConfigError):
             validate_config(c)
+
+
+class TestSharing:
+    """What each reading shares with the default tree (shcsnake.readings)."""
+
+    @staticmethod
+    def _tree(cfg, overlay):
+        from shcsnake.readings import tree_config
+
+        return tree_config(cfg, overlay, "results/readings/x")["tree"]["from"]
+
+    def test_metrics_reading_shares_every_simulation_and_the_learning(self, cfg):
+        shared = self._tree(cfg, {"metrics": {"v_avg_divisor": "t_max"}})
+        sims = [f"{s}/{c}" for s in SIMULATED for c in cfg[s]["controllers"]]
+        assert set(shared) == {"channels", "learning", *sims}
+
+    def test_contact_reading_keeps_channels_learning_and_open_water(self, cfg):
+        shared = self._tree(cfg, {"contact": {"force_factor": 0.01}})
+        assert "channels" in shared and "learning" in shared
+        assert all(
+            f"open_water/{c}" in shared for c in cfg["open_water"]["controllers"]
+        )
+        assert not any(k.startswith(("straight/", "uneven/")) for k in shared)
+
+    def test_channel_reading_reruns_only_the_uneven_channels(self, cfg):
+        shared = self._tree(cfg, {"uneven": {"width_min_rule": "vertical"}})
+        assert "channels" not in shared and "learning" in shared
+        assert not any(k.startswith("uneven/") for k in shared)
+        assert all(f"straight/{c}" in shared for c in cfg["straight"]["controllers"])
+
+    def test_learning_reading_reruns_only_the_learned_controllers(self, cfg):
+        shared = self._tree(cfg, {"learning": {"cot_norm": "joint_l2"}})
+        assert "learning" not in shared
+        for s in SIMULATED:
+            for c in cfg[s]["controllers"]:
+                assert (f"{s}/{c}" in shared) == ("learned" not in c), (s, c)
+
+    def test_learned_controllers_read_the_weights_of_their_learning_tree(self, cfg):
+        from shcsnake.readings import tree_config
+
+        a = tree_config(cfg, {"metrics": {"cot_distance": "position"}}, "r/x")
+        b = tree_config(cfg, {"learning": {"duration": 60.0}}, "r/y")
+        assert a["learning"]["weights_file"] == "results/learning/weights.json"
+        assert b["learning"]["weights_file"] == "r/y/learning/weights.json"
+
+    def test_every_overlay_in_config_readings_is_a_valid_reading(self, cfg):
+        from pathlib import Path
+
+        from shcsnake.readings import load_readings, tree_config
+
+        root = Path(__file__).resolve().parents[1] / "config" / "readings"
+        readings = load_readings(root)
+        assert len(readings) >= 10
+        for name, overlay in readings.items():
+            assert (root / f"{name}.yaml").read_text().startswith("#")  # the words
+            c = tree_config(cfg, overlay, f"results/readings/{name}")
+            validate_config(c)
+            assert c != cfg

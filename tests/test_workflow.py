@@ -199,8 +199,10 @@ class TestDag:
         assert res.returncode == 0, res.stderr
         quick = load_config(QUICK)
         written = configs()
-        assert list(written) == [f"{config_hash(quick)}.yaml"]
-        assert yaml.safe_load(next(iter(written.values()))) == quick
+        assert yaml.safe_load(written[f"{config_hash(quick)}.yaml"]) == quick
+        # the sensitivity study's readings have theirs too; each is named by its hash
+        for name, text in written.items():
+            assert name == f"{config_hash(yaml.safe_load(text))}.yaml"
         # a dry run with another config plans a rerun but writes nothing
         other = ("--config", "seed=11")
         res = snakemake(tmp_path, target, "-n", "--cores", "1", *other)
@@ -210,7 +212,7 @@ class TestDag:
         # a run with it writes its own file and leaves the first one alone
         res = snakemake(tmp_path, target, "--cores", "1", *other, bin_dir=stub_bin)
         assert res.returncode == 0, res.stderr
-        assert len(configs()) == 2
+        assert f"{config_hash(load_config(QUICK, ['seed=11']))}.yaml" in configs()
         assert {k: v for k, v in configs().items() if k in written} == written
 
     @pytest.mark.parametrize(

@@ -1,5 +1,6 @@
-# Stage 6: every run row of the study in one tidy table with provenance (SPEC §8). The
-# table records the config hash of its rows, so it depends on no config value itself.
+# Stage 6: every run row of the study in one tidy table with provenance (SPEC §8), with
+# v_avg and the COTs evaluated under the config's metric readings (Eqs. 19-20) from the
+# integrals the run rows keep: a metrics reading reruns no simulation.
 
 
 rule aggregate_runs:
@@ -8,7 +9,8 @@ rule aggregate_runs:
     output:
         runs=RUNS,
     log:
-        "logs/aggregate/runs.log",
+        f"{LOGS}/aggregate/runs.log",
+    localrule: True
     conda:
         ENV
     threads: 1
@@ -16,6 +18,9 @@ rule aggregate_runs:
         runtime=10,
         mem_mb=4000,
     params:
+        config=get_effective_config,
+        readings=metric_readings(),
         version=VERSION,
     shell:
-        "shcsnake aggregate {input.runs} --out {output.runs} > {log} 2>&1"
+        "shcsnake aggregate {input.runs} --config {params.config}"
+        " --out {output.runs} > {log} 2>&1"

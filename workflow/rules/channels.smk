@@ -5,7 +5,7 @@ rule generate_channels:
     output:
         channels=CHANNELS,
     log:
-        "logs/channels/uneven.log",
+        f"{LOGS}/channels/uneven.log",
     conda:
         ENV
     threads: 1

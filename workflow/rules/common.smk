@@ -28,6 +28,13 @@ from shcsnake.config import (
     validate_config,
 )
 from shcsnake.io import write_text_atomic
+from shcsnake.readings import (
+    METRIC_READING_KEYS,
+    load_readings,
+    tree_config,
+    tree_path,
+    tree_source,
+)
 
 # The schema was checked by validate() in the Snakefile; this adds the cross-field
 # checks of shcsnake.config (equal list lengths, v1 > v0, ...), still before any job.
@@ -50,23 +57,55 @@ shell.prefix(
 ##### constants #####
 
 VERSION = shcsnake.__version__
+
+# The results tree. The default tree is results/; each reading of the sensitivity study
+# (sensitivity.smk) runs these same rules as a module whose config's `tree` section
+# names its own tree and, stage by stage, the tree whose outputs it shares.
+TREE = config.get("tree") or {}
+RESULTS = TREE.get("results", "results")
+LOGS = os.path.normpath(os.path.join("logs", os.path.relpath(RESULTS, "results")))
+
+
+def source(stage, controller=None):
+    """The results tree that makes ``stage``'s outputs (of ``controller``) for this one."""
+    return tree_source(config, stage, controller)
+
+
+def result(rel):
+    """Path of the results file ``rel`` (relative to a tree) in the tree that makes it."""
+    return tree_path(config, rel)
+
+
+def effective_config_path(cfg):
+    """Where ``cfg``'s effective config is written: named by its hash, never changed."""
+    return f"results/config/{config_hash(cfg)}.yaml"
+
+
 CONFIG_HASH = config_hash(config)
-RESULTS = "results"
 
 # The config the shcsnake commands get as --config: config/config.yaml merged with any
 # --configfile or --config, in a file named by its hash (written at the start of a run,
-# config.smk). Each config has its own file, which never changes.
-EFFECTIVE_CONFIG = f"{RESULTS}/config/{CONFIG_HASH}.yaml"
+# config.smk). Each config has its own file, which never changes. The readings of the
+# sensitivity study add theirs to EFFECTIVE_CONFIGS.
+EFFECTIVE_CONFIG = effective_config_path(config)
+EFFECTIVE_CONFIGS = {EFFECTIVE_CONFIG: config}
 ENV = "../envs/shcsnake.yaml"
 
 RUNS = f"{RESULTS}/runs.parquet"
-CHANNELS = f"{RESULTS}/channels/uneven.parquet"
+CHANNELS = f"{RESULTS}/channels/uneven.parquet"  # what generate_channels writes
+CHANNELS_IN = result("channels/uneven.parquet")  # what the simulations read
 ITERATIONS = f"{RESULTS}/learning/iterations.parquet"
 WEIGHTS = f"{RESULTS}/learning/weights.json"  # what learn_weights writes
 WEIGHTS_FILE = config["learning"]["weights_file"]  # what the learned controllers read
 
-# A hash of the config sections that change any simulation (shcsnake.config).
-PHYSICS_HASH = config_hash({name: config[name] for name in SIMULATION_SECTIONS})
+# A hash of the config sections that change any simulation (shcsnake.config); the
+# metric readings are applied to finished runs (aggregate), so they are left out.
+PHYSICS_HASH = config_hash(
+    {
+        name: {k: v for k, v in config[name].items() if k not in METRIC_READING_KEYS}
+        for name in SIMULATION_SECTIONS
+    }
+)
 
 STATS_METRICS = ("v_avg", "cot")
 STATS_FILES = ("kruskal", "dunn", "bca")
@@ -94,13 +133,13 @@ wildcard_constraints:
 ##### the effective config #####
 
 
-def write_effective_config(path):
-    """Write the merged, validated config of this Snakemake process to ``path``.
+def write_effective_config(path, cfg):
+    """Write the merged, validated config ``cfg`` to ``path``.
 
     Keys in the order of config/config.yaml (Snakemake puts an overlay's keys first).
     """
     default = yaml.safe_load(default_config_path().read_text())
-    plain = merge_config(default, json.loads(json.dumps(config)))
+    plain = merge_config(default, json.loads(json.dumps(cfg)))
     text = (
         "# Effective configuration of this run (config/config.yaml merged with any\n"
         "# --configfile/--config), written when a run starts. Do not edit.\n"
@@ -121,6 +160,12 @@ def get_effective_config(wildcards, input):
     for a change elsewhere in the config.
     """
     return EFFECTIVE_CONFIG
+
+
+def metric_readings():
+    """params: the readings of Eqs. (19)-(20) (metrics.v_avg_divisor, cot_distance)."""
+    m = config["metrics"]
+    return json.dumps({k: m.get(k) for k in METRIC_READING_KEYS}, sort_keys=True)
 
 
 def section_json(name, drop=("controllers",)):
@@ -185,9 +230,9 @@ def get_uneven_shards(wildcards):
 def get_run_tables():
     """Every per-controller run table that goes into results/runs.parquet."""
     return (
-        expand(f"{RESULTS}/open_water/{{c}}.parquet", c=OPEN_WATER_CONTROLLERS)
-        + expand(f"{RESULTS}/straight/{{c}}.parquet", c=STRAIGHT_CONTROLLERS)
-        + expand(f"{RESULTS}/uneven/{{c}}.parquet", c=UNEVEN_CONTROLLERS)
+        [result(f"open_water/{c}.parquet") for c in OPEN_WATER_CONTROLLERS]
+        + [result(f"straight/{c}.parquet") for c in STRAIGHT_CONTROLLERS]
+        + [result(f"uneven/{c}.parquet") for c in UNEVEN_CONTROLLERS]
     )
 
 
@@ -216,7 +261,7 @@ def figure(subcategory, label, **params):
 def figure_files(fig):
     """The input files of figure ``fig`` by role, the table shcsnake figures reads."""
     return {
-        role: [f"{RESULTS}/{p}" for p in paths]
+        role: [result(p) for p in paths]
         for role, paths in figure_inputs(fig, config).items()
     }
 
@@ -256,6 +301,20 @@ FIGURES = {
     "figS2": figure("Supplementary", "Figure S2", **STATS_PARAMS),
     "figS3": figure("Supplementary", "Figure S3", **STATS_PARAMS),
 }
+
+
+##### the sensitivity study #####
+
+
+def reading_trees(readings):
+    """The results tree of the default config (``spec``) and of every reading."""
+    return {"spec": RESULTS, **{n: c["tree"]["results"] for n, c in readings.items()}}
+
+
+def reading_inputs(readings):
+    """What the claims matrix reads from each tree: the scorecard and Tables 4-5."""
+    files = ("fidelity.csv", "tables/table4.csv", "tables/table5.csv")
+    return [f"{t}/{f}" for t in reading_trees(readings).values() for f in files]
 
 
 ##### targets #####

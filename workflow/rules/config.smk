@@ -12,4 +12,5 @@
 
 
 onstart:
-    write_effective_config(EFFECTIVE_CONFIG)
+    for path, cfg in EFFECTIVE_CONFIGS.items():
+        write_effective_config(path, cfg)

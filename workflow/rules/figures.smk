@@ -20,7 +20,7 @@ for fig, spec in FIGURES.items():
             ),
             pdf=f"{RESULTS}/figures/{fig}.pdf",
         log:
-            f"logs/figures/{fig}.log",
+            f"{LOGS}/figures/{fig}.log",
         conda:
             ENV
         threads: 1

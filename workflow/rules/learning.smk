@@ -6,7 +6,7 @@ rule learn_weights:
         iterations=ITERATIONS,
         weights=WEIGHTS,
     log:
-        "logs/learning/learn.log",
+        f"{LOGS}/learning/learn.log",
     conda:
         ENV
     threads: 4

@@ -8,7 +8,7 @@ rule simulate_open_water:
         runs=f"{RESULTS}/open_water/{{controller}}.parquet",
         series=f"{RESULTS}/open_water/{{controller}}_series.parquet",
     log:
-        "logs/open_water/{controller}.log",
+        f"{LOGS}/open_water/{{controller}}.log",
     conda:
         ENV
     threads: 1

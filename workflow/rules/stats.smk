@@ -10,7 +10,7 @@ rule compute_stats:
         dunn=f"{RESULTS}/stats/{{metric}}/dunn.csv",
         bca=f"{RESULTS}/stats/{{metric}}/bca.csv",
     log:
-        "logs/stats/{metric}.log",
+        f"{LOGS}/stats/{{metric}}.log",
     conda:
         ENV
     threads: 1
@@ -44,7 +44,7 @@ rule power_analysis:
             labels={"table": "Power analysis"},
         ),
     log:
-        "logs/stats/power.log",
+        f"{LOGS}/stats/power.log",
     conda:
         ENV
     threads: 1

@@ -8,7 +8,7 @@ rule simulate_straight:
         runs=f"{RESULTS}/straight/{{controller}}.parquet",
         series=f"{RESULTS}/straight/{{controller}}_series.parquet",
     log:
-        "logs/straight/{controller}.log",
+        f"{LOGS}/straight/{{controller}}.log",
     conda:
         ENV
     threads: 1

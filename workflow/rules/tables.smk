@@ -26,7 +26,7 @@ rule make_tables:
         table5_md=f"{RESULTS}/tables/table5.md",
         table5_tex=f"{RESULTS}/tables/table5.tex",
     log:
-        "logs/tables/tables.log",
+        f"{LOGS}/tables/tables.log",
     conda:
         ENV
     threads: 1
@@ -47,7 +47,7 @@ rule make_scorecard:
         runs=RUNS,
         stats=stats_files(),
         weights=WEIGHTS_FILE,
-        channels=CHANNELS,
+        channels=CHANNELS_IN,
     output:
         md=report(
             f"{RESULTS}/fidelity.md",
@@ -57,7 +57,7 @@ rule make_scorecard:
         ),
         csv=f"{RESULTS}/fidelity.csv",
     log:
-        "logs/tables/scorecard.log",
+        f"{LOGS}/tables/scorecard.log",
     conda:
         ENV
     threads: 1

@@ -4,13 +4,13 @@
 
 rule simulate_uneven_shard:
     input:
-        channels=rules.generate_channels.output.channels,
+        channels=CHANNELS_IN,
         weights=get_weights,
     output:
         runs=f"{RESULTS}/uneven/{{controller}}/shard{{shard}}.parquet",
         series=f"{RESULTS}/uneven/{{controller}}/shard{{shard}}_series.parquet",
     log:
-        "logs/uneven/{controller}/shard{shard}.log",
+        f"{LOGS}/uneven/{{controller}}/shard{{shard}}.log",
     conda:
         ENV
     threads: 1
@@ -38,7 +38,8 @@ rule merge_uneven_shards:
     output:
         runs=f"{RESULTS}/uneven/{{controller}}.parquet",
     log:
-        "logs/uneven/{controller}.log",
+        f"{LOGS}/uneven/{{controller}}.log",
+    localrule: True
     conda:
         ENV
     threads: 1

@@ -5,11 +5,11 @@
 
 rule animate_video:
     input:
-        channels=CHANNELS,
+        channels=CHANNELS_IN,
     output:
         f"{RESULTS}/videos/{{video}}.{VIDEO_FORMAT}",
     log:
-        "logs/videos/{video}.log",
+        f"{LOGS}/videos/{{video}}.log",
     conda:
         ENV
     threads: 1
@@ -35,3 +35,4 @@ rule animate_video:
 rule videos:
     input:
         expand(f"{RESULTS}/videos/{{video}}.{VIDEO_FORMAT}", video=VIDEOS),
+    localrule: True

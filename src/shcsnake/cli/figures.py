@@ -339,8 +339,11 @@ def run(args: argparse.Namespace) -> int:
     if out.suffix.lower() != ".png":
         raise UsageError(f"--out must name a .png file, got {out}")
     cfg = config_from_args(args)
+    from shcsnake.readings import tree_path
+
+    # a reading's tree takes the stages it shares from the tree that made them
     files = {
-        role: [root / p for p in paths]
+        role: [Path(tree_path(cfg, p, str(root))) for p in paths]
         for role, paths in figure_inputs(args.figure, cfg).items()
     }
     fig = _DRAW[args.figure](cfg, files)

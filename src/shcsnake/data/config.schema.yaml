@@ -983,6 +983,21 @@ properties:
         - mp4
         description: Video file format; mp4 needs ffmpeg on PATH
         default: gif
+  tree:
+    type: object
+    description: >-
+      Set by the sensitivity study for each reading (do not set by hand): the reading's
+      results tree and, for each stage it cannot change, the tree its outputs come from.
+    additionalProperties: false
+    properties:
+      results:
+        type: string
+        description: This configuration's results tree
+      from:
+        type: object
+        description: Stage (or stage/controller) -> results tree that makes it
+        additionalProperties:
+          type: string
 required:
 - seed
 - robot

@@ -1,0 +1,69 @@
+"""`snakemake sensitivity`: every reading runs the same rules into its own tree and
+shares the work it cannot change (a dry run of the quick configuration)."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def jobs(tmp_path_factory) -> dict[str, int]:
+    work = tmp_path_factory.mktemp("sensitivity-dry")
+    res = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--forceall", "--cores", "2",
+         "-s", str(ROOT / "Snakefile"), "--directory", str(work),
+         "--configfile", str(ROOT / "config" / "quick.yaml"), "--", "sensitivity"],
+        capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr[-3000:]
+    counts = re.findall(r"^(\w+)\s+(\d+)$", res.stdout, flags=re.M)
+    return {name: int(n) for name, n in counts if name != "total"}
+
+
+def _rules(jobs, reading):
+    return {
+        r.split("__", 1)[1]: n for r, n in jobs.items() if r.startswith(reading + "__")
+    }
+
+
+def test_every_reading_gets_its_own_scorecard_and_tables(jobs):
+    readings = {r.split("__")[0] for r in jobs if "__" in r}
+    assert len(readings) >= 10
+    for reading in readings:
+        rules = _rules(jobs, reading)
+        assert rules["make_scorecard"] == 1 and rules["make_tables"] == 1
+        assert rules["aggregate_runs"] == 1
+    assert jobs["sensitivity"] == 1
+
+
+def test_metric_readings_rerun_no_simulation(jobs):
+    for reading in ("eq19_printed", "eq20_printed"):
+        rules = _rules(jobs, reading)
+        assert not any(r.startswith(("simulate", "learn", "generate")) for r in rules)
+
+
+def test_contact_reading_reuses_channels_learning_and_open_water(jobs):
+    rules = _rules(jobs, "contact_literal")
+    assert "generate_channels" not in rules and "learn_weights" not in rules
+    assert "simulate_open_water" not in rules
+    assert rules["simulate_straight"] == 5  # every controller touches walls
+
+
+def test_learning_reading_reruns_the_learned_controllers_only(jobs):
+    rules = _rules(jobs, "cot_joint_l2")
+    assert rules["learn_weights"] == 1
+    assert rules["simulate_straight"] == 1  # shc_learned_T
+    assert rules["simulate_open_water"] == 1  # shc_learned
+
+
+def test_channel_reading_regenerates_channels_and_reruns_uneven_only(jobs):
+    rules = _rules(jobs, "wmin_vertical")
+    assert rules["generate_channels"] == 1
+    assert "simulate_straight" not in rules and "learn_weights" not in rules

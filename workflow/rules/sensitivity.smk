@@ -1,0 +1,55 @@
+# The sensitivity study (SPEC §10): the pipeline under every reading of the paper's
+# ambiguous words, config/readings/<name>.yaml, each into results/readings/<name>/, and
+# the claims x readings matrix. `snakemake --cores 2 sensitivity`.
+#
+# Each reading is the same pipeline (../pipeline.smk) used as a module with the
+# reading's config. Its `tree` section (shcsnake.readings.tree_config) sends every stage
+# the reading cannot change to the default tree, so those jobs run once for all.
+
+READINGS_DIR = os.path.join(workflow.basedir, "config", "readings")
+READINGS = {
+    name: tree_config(config, overlay, f"{RESULTS}/readings/{name}", RESULTS)
+    for name, overlay in load_readings(READINGS_DIR).items()
+}
+
+for reading_name, reading_config in READINGS.items():
+    # the onstart of the default tree writes every reading's effective config too
+    EFFECTIVE_CONFIGS[effective_config_path(reading_config)] = reading_config
+    reading_prefix = f"{reading_name}__"
+
+    module:
+        name: reading_name
+        snakefile:
+            "../pipeline.smk"
+        config:
+            reading_config
+
+    use rule * from reading_name as reading_prefix*
+
+
+rule sensitivity:
+    input:
+        reading_inputs(READINGS),
+    output:
+        claims=f"{RESULTS}/sensitivity/claims.csv",
+        summary=f"{RESULTS}/sensitivity/summary.csv",
+        md=f"{RESULTS}/sensitivity/summary.md",
+        heatmap=report(
+            f"{RESULTS}/sensitivity/heatmap.png",
+            caption="../report/sensitivity.rst",
+            category="Sensitivity",
+            labels={"figure": "Claims x readings"},
+        ),
+        pdf=f"{RESULTS}/sensitivity/heatmap.pdf",
+    log:
+        f"{LOGS}/sensitivity.log",
+    localrule: True
+    conda:
+        ENV
+    params:
+        readings=" ".join(f"{n}={t}" for n, t in reading_trees(READINGS).items()),
+        out=directory_of("claims"),
+        version=VERSION,
+    shell:
+        "shcsnake sensitivity --readings {params.readings} --out {params.out}"
+        " > {log} 2>&1"
