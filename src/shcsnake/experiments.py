@@ -25,7 +25,7 @@ from shcsnake.metrics import (
     performance,
 )
 from shcsnake.robot import Robot
-from shcsnake.sim import Run, simulate
+from shcsnake.sim import Run, RunSpec, simulate_many
 
 __all__ = [
     "EXPERIMENT_IDS",
@@ -35,6 +35,7 @@ __all__ = [
     "open_environment",
     "parse_environment",
     "run_environment",
+    "run_environments",
     "run_experiment",
     "run_row",
     "straight_environment",
@@ -219,25 +220,43 @@ def run_environment(
     ``weights``: λ of an SHC controller (required for the learned ones, see
     :func:`learned_weights`).
     """
-    run = simulate(
-        cfg,
-        controller,
-        duration,
+    return run_environments(
+        cfg, controller, [env], duration, weights=weights, record=record
+    )[0]
+
+
+def _spec(env: Environment, controller: str, weights: np.ndarray | None) -> RunSpec:
+    return RunSpec(
         walls=env.walls,
         environment=env.label,
         start=env.start,
         steering=env.steering,
         seed_key=seed_key(env, controller),
         weights=weights,
-        record=True,
     )
-    if env.experiment == "uneven":
-        extra = _uneven_summary(cfg, run, float(env.walls.x[-1]))
-        run.summary.update(extra)
-        run.status = run.summary["status"]
-    if not record:
-        run.series = None
-    return run
+
+
+def run_environments(
+    cfg: dict[str, Any],
+    controller: str,
+    envs: list[Environment],
+    duration: float,
+    *,
+    weights: np.ndarray | None = None,
+    record: bool = True,
+    threads: int = 1,
+) -> list[Run]:
+    """:func:`run_environment` for each of ``envs``, ``threads`` runs at a time."""
+    specs = [_spec(env, controller, weights) for env in envs]
+    runs = simulate_many(cfg, controller, duration, specs, threads=threads)
+    for env, run in zip(envs, runs, strict=True):
+        if env.experiment == "uneven":
+            extra = _uneven_summary(cfg, run, float(env.walls.x[-1]))
+            run.summary.update(extra)
+            run.status = run.summary["status"]
+        if not record:
+            run.series = None
+    return runs
 
 
 def run_row(cfg: dict[str, Any], env: Environment, run: Run) -> dict[str, Any]:
@@ -333,21 +352,33 @@ def run_experiment(
     n_shards: int = 1,
     weights: np.ndarray | None = None,
     progress: bool = True,
+    threads: int = 1,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """All runs of one controller in one experiment (or shard): (run rows, kept series)."""
+    """All runs of one controller in one experiment (or shard): (run rows, kept series).
+
+    ``threads`` runs are simulated at a time (each exactly as alone).
+    """
     envs = environments(
         cfg, experiment, channels=channels, shard=shard, n_shards=n_shards
     )
     duration = cfg[experiment]["duration"]
     rows, series = [], []
-    for env in tqdm(
-        envs, desc=f"{experiment} {controller}", disable=not progress, leave=False
-    ):
-        run = run_environment(cfg, controller, env, duration, weights=weights)
-        rows.append(run_row(cfg, env, run))
-        kept = _keep_series(cfg, env, run)
-        if kept is not None:
-            series.append(kept)
+    bar = tqdm(
+        total=len(envs), desc=f"{experiment} {controller}", disable=not progress,
+        leave=False,
+    )  # fmt: skip
+    for i in range(0, len(envs), threads):
+        chunk = envs[i : i + threads]
+        runs = run_environments(
+            cfg, controller, chunk, duration, weights=weights, threads=threads
+        )
+        for env, run in zip(chunk, runs, strict=True):
+            rows.append(run_row(cfg, env, run))
+            kept = _keep_series(cfg, env, run)
+            if kept is not None:
+                series.append(kept)
+        bar.update(len(chunk))
+    bar.close()
     runs = pd.DataFrame(rows)
     ser = pd.concat(series, ignore_index=True) if series else pd.DataFrame()
     return runs, ser

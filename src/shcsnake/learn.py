@@ -480,17 +480,29 @@ class SimulatorCost:
         return float(np.linalg.norm(per_joint))
 
     def __call__(self, lam: np.ndarray) -> tuple[float, float, float]:
-        from shcsnake.sim import simulate
+        return self.many([lam])[0]
 
-        run = simulate(
-            self.cfg,
-            self.controller,
-            self.duration,
-            seed_key=(LEARN_KEY,),
-            weights=np.asarray(lam, dtype=np.float64),
+    def many(
+        self, lams: Sequence[np.ndarray], threads: int = 1
+    ) -> list[tuple[float, float, float]]:
+        """(cost, v_avg, cot) of each λ: one batch of runs, ``threads`` at a time.
+
+        Every run is exactly the run :meth:`__call__` makes (the same seed key, so
+        common random numbers across the stencil).
+        """
+        from shcsnake.sim import RunSpec, simulate_many
+
+        specs = [
+            RunSpec(seed_key=(LEARN_KEY,), weights=np.asarray(lam, dtype=np.float64))
+            for lam in lams
+        ]
+        runs = simulate_many(
+            self.cfg, self.controller, self.duration, specs, threads=threads,
             record=False,
-        )
-        s = run.summary
+        )  # fmt: skip
+        return [self._score(run.summary) for run in runs]
+
+    def _score(self, s: Mapping[str, Any]) -> tuple[float, float, float]:
         if s.get("status", "ok") != "ok":
             v, cot, term = math.nan, math.nan, math.nan
         else:
@@ -499,6 +511,12 @@ class SimulatorCost:
             v, term, cot_weight=self.cot_weight, velocity_weight=self.velocity_weight
         )
         return cost, v, cot
+
+
+@contextlib.contextmanager
+def batch_map(threads: int) -> Iterator[MapFn]:
+    """A map that evaluates a whole stencil as one batch of ``threads``-wide runs."""
+    yield lambda fn, points: fn.many(list(points), threads=threads)
 
 
 @contextlib.contextmanager
@@ -679,8 +697,13 @@ def learn(
                 stacklevel=2,
             )
 
+    # the simulator's cost runs its stencil as one batch in threads (the compiled loop
+    # releases the GIL); any other cost function goes through a process pool
+    mapper = (
+        batch_map(workers) if isinstance(fn, SimulatorCost) else parallel_map(workers)
+    )
     try:
-        with parallel_map(workers) as map_fn:
+        with mapper as map_fn:
             result = descend(
                 fn,
                 lam_start,

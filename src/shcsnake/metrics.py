@@ -282,7 +282,7 @@ def joint_phase_offsets_deg(
 
 
 def summarise(
-    series: pd.DataFrame,
+    series: pd.DataFrame | dict[str, NDArray[np.float64]],
     *,
     status: str,
     m_total: float,
@@ -294,16 +294,17 @@ def summarise(
     readings: Readings = SPEC_READINGS,
 ) -> dict[str, Any]:
     """SPEC §5 summary of one run (v_avg, COT, COT after ``cot_late_start``, amplitudes…)
-    with the :data:`INTEGRAL_COLUMNS` they come from."""
-    t = series["t"].to_numpy()
-    x = series["x_cm"].to_numpy()
-    e = series["energy"].to_numpy()
+    with the :data:`INTEGRAL_COLUMNS` they come from. ``series``: the recorded columns
+    (a DataFrame, or a mapping of column name to array)."""
+    t = np.asarray(series["t"])
+    x = np.asarray(series["x_cm"])
+    e = np.asarray(series["energy"])
     phi_cols = [
-        c
-        for c in series.columns
-        if c.startswith("phi_") and not c.startswith("phi_ref")
+        c for c in series if c.startswith("phi_") and not c.startswith("phi_ref")
     ]
-    phi = series[phi_cols].to_numpy()
+    # column-major like the DataFrame of the recorded block: the FFT of the phases
+    # (joint_phase_offsets_deg) is then the same to the last bit either way
+    phi = np.asfortranarray(np.column_stack([np.asarray(series[c]) for c in phi_cols]))
     ok = status == "ok"
     nan = float("nan")
     first = integrals(t, x, e, t_start) if ok else _NAN_INTEGRALS

@@ -52,11 +52,13 @@ from shcsnake.metrics import Readings, summarise
 __all__ = [
     "Run",
     "SimParams",
+    "RunSpec",
     "SimulationError",
     "pack_run",
     "run_numpy",
     "series_columns",
     "simulate",
+    "simulate_many",
 ]
 
 STATUS_OK = 0
@@ -171,7 +173,7 @@ def _record(rec, r, t, q, ref, ws, z_t, power, energy, half_length):
         ws.joint_energy_rec[i] = ws.joint_energy[i]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     """The time loop. Returns (status, last step, steps in contact, rows, joint energy).
 
@@ -285,18 +287,20 @@ class Packed(NamedTuple):
 _OPEN_WATER = Walls(np.zeros(0), np.zeros(0), np.zeros(0))
 
 
-def pack_run(
-    cfg: dict[str, Any],
-    controller: str,
-    duration: float,
-    *,
-    walls: Walls | None = None,
-    start: tuple[float, float] = (0.0, 0.0),
-    steering_on: bool = True,
-    weights: NDArray[np.float64] | None = None,
-    rho: NDArray[np.float64] | None = None,
-) -> Packed:
-    """Validate a run's inputs and pack them into the records of :func:`_run`."""
+@dataclass(frozen=True)
+class RunSpec:
+    """Where one run takes place and with what (the arguments of :func:`simulate`)."""
+
+    walls: Walls | None = None
+    environment: str = "open"
+    start: tuple[float, float] = (0.0, 0.0)
+    steering: bool = True
+    seed_key: tuple[int, ...] = ()
+    weights: NDArray[np.float64] | None = None
+    rho: NDArray[np.float64] | None = None
+
+
+def _check_run(cfg: dict[str, Any], controller: str, duration: float) -> SimParams:
     if controller not in cfg["controllers"]:
         raise SimulationError(
             f"unknown controller '{controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
@@ -305,8 +309,7 @@ def pack_run(
         raise SimulationError(
             f"duration must be a positive number of seconds, got {duration}"
         )
-    spec = cfg["controllers"][controller]
-    family = spec["family"]
+    family = cfg["controllers"][controller]["family"]
     if family not in control.FAMILIES:
         raise SimulationError(f"controller '{controller}': unknown family '{family}'")
     dt = cfg["sim"]["dt"]
@@ -316,8 +319,8 @@ def pack_run(
         substeps=int(cfg["contact"]["substeps"]),
         decimation=int(cfg["sim"]["decimation"]),
         max_speed=float(cfg["sim"]["max_speed"]),
-        x0=float(start[0]),
-        y0=float(start[1]),
+        x0=0.0,
+        y0=0.0,
     )
     rec_bytes = (sp.n_steps // sp.decimation + 1) * len(series_columns()) * 8
     if rec_bytes > MAX_RECORD_BYTES:
@@ -326,23 +329,61 @@ def pack_run(
             f"series (limit {MAX_RECORD_BYTES / 1024**3:.0f} GiB): shorten the run or "
             "raise sim.decimation"
         )
+    return sp
+
+
+def _pack_spec(
+    cfg: dict[str, Any], controller: str, base: Packed, spec: RunSpec
+) -> Packed:
+    """``base`` with the records that differ from run to run: start, controller
+    (its weights), steering and walls."""
+    cspec = cfg["controllers"][controller]
+    family = cspec["family"]
     try:
-        ctrl = control.FAMILIES[family].pack(cfg, spec, weights=weights, rho=rho)
+        ctrl = control.FAMILIES[family].pack(
+            cfg, cspec, weights=spec.weights, rho=spec.rho
+        )
     except ValueError as exc:
         raise SimulationError(f"controller '{controller}': {exc}") from None
+    walls = spec.walls
     if walls is None:
         walls = _OPEN_WATER
     else:
         walls = Walls(*(np.ascontiguousarray(a, dtype=float) for a in walls))
-    return Packed(
+    return base._replace(
+        sim=base.sim._replace(x0=float(spec.start[0]), y0=float(spec.start[1])),
+        controller=ctrl,
+        steering=steering.pack(cfg, family, spec.steering),
+        walls=walls,
+    )
+
+
+def pack_run(
+    cfg: dict[str, Any], controller: str, duration: float, **spec: Any
+) -> Packed:
+    """Validate a run's inputs and pack them into the records of :func:`_run`.
+
+    ``spec``: the fields of :class:`RunSpec` (``steering_on`` for ``steering``).
+    """
+    if "steering_on" in spec:
+        spec["steering"] = spec.pop("steering_on")
+    return _pack_many(cfg, controller, duration, [RunSpec(**spec)])[0]
+
+
+def _pack_many(
+    cfg: dict[str, Any], controller: str, duration: float, specs: list[RunSpec]
+) -> list[Packed]:
+    sp = _check_run(cfg, controller, duration)
+    base = Packed(
         sim=sp,
         body=pack_body(cfg),
         motor=motor.pack(cfg),
-        controller=ctrl,
-        steering=steering.pack(cfg, family, steering_on),
+        controller=None,
+        steering=None,
         contact=wall_contact.pack(cfg["contact"]),
-        walls=walls,
+        walls=_OPEN_WATER,
     )
+    return [_pack_spec(cfg, controller, base, s) for s in specs]
 
 
 def _rng(cfg: dict[str, Any], seed_key: tuple[int, ...]) -> np.random.Generator:
@@ -357,45 +398,77 @@ def simulate(
     controller: str,
     duration: float,
     *,
-    walls: Walls | None = None,
-    environment: str = "open",
-    start: tuple[float, float] = (0.0, 0.0),
-    steering: bool = True,
-    seed_key: tuple[int, ...] = (),
-    weights: NDArray[np.float64] | None = None,
-    rho: NDArray[np.float64] | None = None,
     record: bool = True,
+    **spec: Any,
 ) -> Run:
     """Simulate ``controller`` for ``duration`` seconds.
 
     Parameters
     ----------
     cfg : validated config (``shcsnake.config.load_config``).
-    controller : one of ``shcsnake.ALL_CONTROLLERS``.
+    controller : a key of ``cfg["controllers"]`` (``shcsnake.ALL_CONTROLLERS``).
     duration : simulated time (s), > 0.
-    walls : ``shcsnake.channels.Walls`` or None (open water).
-    environment : label stored with the run (``open``, ``straight:0.30``, ``uneven:17``).
-    start : initial CM (m); the robot starts straight along +x and at rest.
-    steering : heading control on (off in uneven channels, SPEC §3).
-    seed_key : spawn key of the run's ``SeedSequence(cfg["seed"], spawn_key=seed_key)``.
-    weights : λ (5 × 4) of an SHC controller; required for the learned controllers
-        (``shcsnake.learn.load_weights`` reads them), overrides the others' λ.
-    rho : (18 × 18) inhibition matrix overriding Eqs. (9)–(10) (for experiments on ρ).
     record : keep the time series (every ``sim.decimation`` steps).
+    **spec : the fields of :class:`RunSpec`:
+        walls (``shcsnake.channels.Walls`` or None: open water); environment (label
+        stored with the run: ``open``, ``straight:0.30``, ``uneven:17``); start (initial
+        CM, m; the robot starts straight along +x and at rest); steering (heading
+        control, off in uneven channels, SPEC §3); seed_key (spawn key of the run's
+        ``SeedSequence(cfg["seed"], spawn_key=seed_key)``); weights (λ 5 × 4 of an SHC
+        controller; required for the learned controllers, which
+        ``shcsnake.learn.load_weights`` reads; overrides the others' λ); rho (18 × 18
+        inhibition matrix overriding Eqs. 9–10).
     """
-    packed = pack_run(
-        cfg, controller, duration, walls=walls, start=start, steering_on=steering,
-        weights=weights, rho=rho,
-    )  # fmt: skip
-    cols = series_columns(packed.body.kl.shape[0])
-    rec = np.full((packed.sim.n_steps // packed.sim.decimation + 1, len(cols)), np.nan)
-    status, last, contact_steps, r, joint_energy = _run(
-        *packed, _rng(cfg, seed_key), rec
-    )
-    series = pd.DataFrame(rec[:r], columns=cols)
+    return simulate_many(cfg, controller, duration, [RunSpec(**spec)], record=record)[0]
+
+
+def simulate_many(
+    cfg: dict[str, Any],
+    controller: str,
+    duration: float,
+    specs: list[RunSpec],
+    *,
+    threads: int = 1,
+    record: bool = True,
+) -> list[Run]:
+    """Independent runs of one controller, each exactly as :func:`simulate` makes it.
+
+    The compiled loops release the GIL, so ``threads`` > 1 runs them concurrently in
+    one process (a thread pool over the runs: the same arithmetic per run, whatever
+    the thread count or the order the runs finish in). Results are in ``specs`` order.
+    """
+    if int(threads) != threads or threads < 1:
+        raise SimulationError(f"threads must be an integer >= 1, got {threads!r}")
+    packs = _pack_many(cfg, controller, duration, list(specs))
+    cols = series_columns(packs[0].body.kl.shape[0]) if packs else []
+    recs = [np.full((p.sim.n_steps // p.sim.decimation + 1, len(cols)), np.nan)
+            for p in packs]  # fmt: skip
+    rngs = [_rng(cfg, s.seed_key) for s in specs]
+
+    def one(i: int) -> tuple[Any, ...]:
+        return _run(*packs[i], rngs[i], recs[i])
+
+    if threads == 1 or len(packs) < 2:
+        outs = [one(i) for i in range(len(packs))]
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=int(threads)) as pool:
+            outs = list(pool.map(one, range(len(packs))))
+    return [
+        _finish(cfg, controller, duration, s, p, rec, out, cols, record)
+        for s, p, rec, out in zip(specs, packs, recs, outs, strict=True)
+    ]
+
+
+def _finish(cfg, controller, duration, spec, packed, rec, out, cols, record) -> Run:
+    """The :class:`Run` of one finished loop: status, SPEC §5 summary, series."""
+    status, last, contact_steps, r, joint_energy = out
+    rows = rec[:r]
+    series = pd.DataFrame(rows, columns=cols) if record else None
     status_s = "ok" if status == STATUS_OK else "diverged"
     summary = summarise(
-        series,
+        series if record else dict(zip(cols, rows.T, strict=True)),
         status=status_s,
         m_total=packed.body.total_mass,
         gravity=cfg["sim"]["gravity"],
@@ -408,20 +481,20 @@ def simulate(
     if status_s == "diverged":
         summary["reason"] = (
             f"diverged at t = {last * packed.sim.dt:.3f} s (controller {controller}, "
-            f"environment {environment}, seed_key {tuple(seed_key)})"
+            f"environment {spec.environment}, seed_key {tuple(spec.seed_key)})"
         )
     meta = {"config_hash": config_hash(cfg), "version": __version__}
-    if cfg["controllers"][controller]["family"] == "shc":
-        spec = cfg["controllers"][controller]
-        meta["lambda"] = controller_lambda(cfg, spec, weights).tolist()
+    cspec = cfg["controllers"][controller]
+    if cspec["family"] == "shc":
+        meta["lambda"] = controller_lambda(cfg, cspec, spec.weights).tolist()
     return Run(
         controller=controller,
-        environment=environment,
+        environment=spec.environment,
         duration=float(duration),
         status=status_s,
         summary=summary,
-        series=series if record else None,
-        seed_key=tuple(seed_key),
+        series=series,
+        seed_key=tuple(spec.seed_key),
         meta=meta,
     )
 

@@ -102,7 +102,7 @@ def _init_state(p, n_joints):
         return lambda p, n_joints: fn(p, n_joints)
 
 
-@overload(reference, jit_options={"cache": True})
+@overload(reference, jit_options={"cache": True, "_nrt": False})
 def _reference(p, s, steer, err, t, ref, ref_d):
     fn = _kernel(p, "reference")
     if fn is not None:
@@ -111,14 +111,14 @@ def _reference(p, s, steer, err, t, ref, ref_d):
         )
 
 
-@overload(advance, jit_options={"cache": True})
+@overload(advance, jit_options={"cache": True, "_nrt": False})
 def _advance(p, s, z_t, dt, ref, ref_d, rng):
     fn = _kernel(p, "advance")
     if fn is not None:
         return lambda p, s, z_t, dt, ref, ref_d, rng: fn(p, s, z_t, dt, ref, ref_d, rng)
 
 
-@overload(observe, jit_options={"cache": True})
+@overload(observe, jit_options={"cache": True, "_nrt": False})
 def _observe(p, s, x_out, f_out):
     fn = _kernel(p, "observe")
     if fn is not None:
