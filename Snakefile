@@ -10,6 +10,8 @@ import os
 
 from snakemake.utils import min_version, validate
 
+from shcsnake.config import coerce_exponent_floats
+
 min_version("9.0")
 
 
@@ -18,6 +20,8 @@ min_version("9.0")
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
+# Snakemake reads YAML 1.1, where 1e-9 (no dot) is a string; shcsnake reads a number.
+config.update(coerce_exponent_floats(config))
 validate(config, "workflow/schemas/config.schema.yaml")
 
 

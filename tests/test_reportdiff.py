@@ -13,7 +13,7 @@ from shcsnake.reportdiff import (
     compare_dirs,
     compare_tables,
     format_markdown,
-    is_bootstrap_column,
+    is_monte_carlo,
     update_reference,
 )
 
@@ -204,21 +204,49 @@ class TestFormat:
         assert format_markdown(compare_dirs(ref, ref)).startswith("No changes in 3")
 
     @pytest.mark.parametrize(
-        ("name", "expected"),
+        ("file", "column", "expected"),
         [
-            ("lower", True),
-            ("upper", True),
-            ("cot_ci_lower", True),
-            ("COT CI Upper", True),
-            ("velocityCI", True),
-            ("mean", False),
-            ("p_adj", False),
-            ("cot_after_1s", False),
-            ("circularity", False),
+            ("stats/v_avg/bca.csv", "lower", True),
+            ("stats/cot/bca.csv", "upper", True),
+            ("tables/table5.csv", "cot_lower", True),
+            ("tables/table5.csv", "v_upper", True),
+            ("stats/cot/bca.csv", "mean", False),
+            ("stats/cot/dunn.csv", "lower", False),
+            ("stats/cot/dunn.csv", "upper", False),
+            ("tables/table5.csv", "v_lower_paper", False),
+            ("tables/table4.csv", "cot_after_1s", False),
         ],
     )
-    def test_is_bootstrap_column(self, name, expected):
-        assert is_bootstrap_column(name) is expected
+    def test_is_monte_carlo_follows_what_the_column_is(self, file, column, expected):
+        assert is_monte_carlo(file, column) is expected
+
+    @pytest.mark.parametrize(
+        ("rel", "frame", "column", "factor"),
+        [
+            ("stats/cot/dunn.csv", "dunn", "upper", 1.045),
+            ("tables/table5.csv", "table5", "v_lower_paper", 1.03),
+        ],
+    )
+    def test_deterministic_bounds_get_the_exact_tolerance(
+        self, tmp_path, rel, frame, column, factor
+    ):
+        df = {
+            "dunn": pd.DataFrame(
+                {"group_a": ["a"], "group_b": ["b"], "lower": [1.0], "upper": [2.0]}
+            ),
+            "table5": pd.DataFrame(
+                {
+                    "controller": ["serpenoid"],
+                    "v_lower": [0.03],
+                    "v_lower_paper": [0.036],
+                }
+            ),
+        }[frame]
+        ref = _write(tmp_path / "ref", {rel: df})
+        df = df.copy()
+        df[column] *= factor
+        (c,) = compare_dirs(ref, _write(tmp_path / "new", {rel: df})).changes
+        assert c.column == column
 
 
 class TestUpdate:

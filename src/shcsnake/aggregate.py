@@ -32,10 +32,12 @@ from shcsnake.io import read_parquet_metadata, write_parquet_atomic
 
 __all__ = [
     "CATEGORIES",
+    "EXTRA_CATEGORIES",
     "PROVENANCE_KEY",
     "RUN_COLUMNS",
     "SORT_KEYS",
     "aggregate_files",
+    "aggregate_frames",
     "aggregate_runs",
     "git_commit",
     "make_provenance",
@@ -63,6 +65,9 @@ CATEGORIES: dict[str, tuple[str, ...]] = {
     "status": ("ok", "diverged", "excluded"),
     "progress": ("continual", "intermittent", "ceased"),
 }
+# Labels a column may also hold, appended to its categories only when present (so the
+# study's tables keep their categories): the rows of ``shcsnake simulate --out``.
+EXTRA_CATEGORIES: dict[str, tuple[str, ...]] = {"experiment": ("single",)}
 
 # Integer columns that may be missing in some experiments (kept as nullable Int64).
 _INT_COLUMNS = ("channel", "seed")
@@ -112,7 +117,9 @@ def aggregate_runs(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
         raise ValueError("run tables have no 'controller' column")
     for col, cats in CATEGORIES.items():
         if col in df.columns:
-            df[col] = _as_category(df[col], col, cats)
+            present = set(df[col].dropna().astype(str))
+            extra = [c for c in EXTRA_CATEGORIES.get(col, ()) if c in present]
+            df[col] = _as_category(df[col], col, cats + tuple(extra))
     for col in _INT_COLUMNS:
         if col in df.columns:
             df[col] = _as_integer(df[col])
@@ -263,7 +270,15 @@ def aggregate_files(
     cfg: dict[str, Any] | None = None,
 ) -> pd.DataFrame:
     """Read run tables, aggregate them and write ``out``; return the table."""
-    frames = [pd.read_parquet(p) for p in inputs]
+    return aggregate_frames([pd.read_parquet(p) for p in inputs], out, cfg)
+
+
+def aggregate_frames(
+    frames: Sequence[pd.DataFrame],
+    out: str | Path,
+    cfg: dict[str, Any] | None = None,
+) -> pd.DataFrame:
+    """Aggregate run tables and write ``out`` with its provenance; return the table."""
     df = aggregate_runs(frames)
     write_runs(df, out, make_provenance(df, cfg))
     return df

@@ -14,6 +14,8 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import math
+import re
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -25,6 +27,7 @@ __all__ = [
     "SIMULATION_SECTIONS",
     "ConfigError",
     "apply_overrides",
+    "coerce_exponent_floats",
     "config_hash",
     "default_config_path",
     "load_config",
@@ -54,6 +57,35 @@ class ConfigError(ValueError):
     """A configuration file, key or value is unusable; the message names it."""
 
 
+# YAML 1.1 (PyYAML, Snakemake) reads a float without a dot, ``1e-9``, as a string;
+# YAML 1.2 and JSON read it as a number, and so does shcsnake.
+_EXPONENT_FLOAT = re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$")
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader that also reads ``1e-9`` (no dot) as a float."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", _EXPONENT_FLOAT, list("-+0123456789")
+)
+
+
+def coerce_exponent_floats(node: Any) -> Any:
+    """``node`` with every string like ``1e-9`` made a float (for Snakemake's config)."""
+    if isinstance(node, dict):
+        return {k: coerce_exponent_floats(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [coerce_exponent_floats(v) for v in node]
+    if isinstance(node, str) and _EXPONENT_FLOAT.match(node):
+        return float(node.replace("_", ""))
+    return node
+
+
+def _yaml_load(text: str) -> Any:
+    return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
+
+
 def default_config_path() -> Path:
     """Path of the packaged default configuration (the paper's full scale)."""
     return Path(str(resources.files("shcsnake") / "data" / "config.yaml"))
@@ -65,8 +97,24 @@ def load_schema() -> dict[str, Any]:
     return yaml.safe_load(text)
 
 
+def _check_finite(node: Any, where: str = "") -> None:
+    """Reject NaN and infinity anywhere in ``node``, naming the key."""
+    if isinstance(node, float) and not math.isfinite(node):
+        raise ConfigError(f"invalid config at '{where}': {node} is not a finite number")
+    if isinstance(node, dict):
+        for key, value in node.items():
+            _check_finite(value, f"{where}.{key}" if where else str(key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            _check_finite(value, f"{where}[{i}]")
+
+
 def validate_config(cfg: dict[str, Any]) -> dict[str, Any]:
-    """Validate ``cfg`` against the schema; raise :class:`ConfigError` naming the key."""
+    """Validate ``cfg``: finite numbers, the schema, then the cross-field rules.
+
+    Raises :class:`ConfigError` naming the key and the problem.
+    """
+    _check_finite(cfg)
     validator = jsonschema.Draft202012Validator(load_schema())
     errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:
@@ -78,19 +126,61 @@ def validate_config(cfg: dict[str, Any]) -> dict[str, Any]:
 
 
 def _check_cross_fields(cfg: dict[str, Any]) -> None:
+    """The rules between keys, so that a config that validates also runs."""
     if len(cfg["robot"]["half_length"]) != len(cfg["robot"]["mass"]):
         raise ConfigError("robot.half_length and robot.mass must have the same length")
     c = cfg["contact"]
     if not c["v1"] > c["v0"]:
         raise ConfigError(f"contact.v1 ({c['v1']}) must exceed contact.v0 ({c['v0']})")
-    if not cfg["shc"]["x_min"] < cfg["shc"]["x_max"]:
-        raise ConfigError("shc.x_min must be below shc.x_max")
-    s = cfg["straight"]
+    h = cfg["shc"]
+    if not h["x_min"] < h["x_max"]:
+        raise ConfigError(
+            f"shc.x_min ({h['x_min']}) must be below shc.x_max ({h['x_max']})"
+        )
+    width = 2 * cfg["robot"]["e1"]
+    s, u = cfg["straight"], cfg["uneven"]
+    for key, value in (
+        ("straight.width_min", s["width_min"]),
+        ("uneven.width_min", u["width_min"]),
+        ("uneven.lead_in_width", u["lead_in_width"]),
+    ):
+        if not value > width:
+            raise ConfigError(
+                f"{key} ({value}) must exceed the robot width 2 robot.e1 ({width:g})"
+            )
     if s["width_max"] < s["width_min"]:
         raise ConfigError("straight.width_max must be >= straight.width_min")
-    u = cfg["uneven"]
+    _check_series_width(s)
     if u["width_max"] <= u["width_min"]:
         raise ConfigError("uneven.width_max must exceed uneven.width_min")
+    if not u["length"] > u["lead_in_length"]:
+        raise ConfigError(
+            f"uneven.length ({u['length']}) must exceed uneven.lead_in_length "
+            f"({u['lead_in_length']})"
+        )
+    if u["shards"] > u["n_channels"]:
+        raise ConfigError(
+            f"uneven.shards ({u['shards']}) must not exceed uneven.n_channels "
+            f"({u['n_channels']}): every shard needs a channel"
+        )
+    learned = cfg["learning"]["controller"]
+    if cfg["controllers"][learned]["family"] != "shc":
+        raise ConfigError(
+            f"learning.controller must be an SHC controller (its weights are learned), "
+            f"got '{learned}' of family {cfg['controllers'][learned]['family']}"
+        )
+
+
+def _check_series_width(s: dict[str, Any]) -> None:
+    """straight.series_width must be one of the widths of the sweep (Fig. 8 needs it)."""
+    k = (s["series_width"] - s["width_min"]) / s["width_step"]
+    n = math.floor((s["width_max"] - s["width_min"]) / s["width_step"] + 1e-9)
+    if not (-1e-6 < k < n + 1e-6 and abs(k - round(k)) < 1e-6):
+        raise ConfigError(
+            f"straight.series_width ({s['series_width']}) must be one of the widths "
+            f"straight.width_min + k straight.width_step up to straight.width_max "
+            f"({s['width_min']} ... {s['width_max']} in steps of {s['width_step']})"
+        )
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -102,9 +192,10 @@ def parse_override(text: str) -> tuple[str, Any]:
     if not key:
         raise ConfigError(f"malformed --set '{text}': empty key")
     try:
-        value = yaml.safe_load(raw)
+        value = _yaml_load(raw)
     except yaml.YAMLError as exc:
-        raise ConfigError(f"malformed value for '{key}': {raw!r} ({exc})") from None
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError(f"malformed value for '{key}': {raw!r} ({problem})") from None
     if isinstance(value, str):  # YAML 1.1 reads "1e-9" as a string
         try:
             value = float(value)
@@ -166,14 +257,32 @@ def merge_config(base: dict[str, Any], overlay: dict[str, Any]) -> dict[str, Any
 
 def _read_yaml(p: Path) -> dict[str, Any]:
     try:
-        cfg = yaml.safe_load(p.read_text())
+        text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"config file not found: {p}") from None
+    except IsADirectoryError:
+        raise ConfigError(f"config file {p} is a directory") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"config file {p} is not text (UTF-8)") from None
+    except OSError as exc:
+        raise ConfigError(f"cannot read config file {p}: {exc.strerror}") from None
+    try:
+        cfg = _yaml_load(text)
     except yaml.YAMLError as exc:
-        raise ConfigError(f"config file {p} is not valid YAML: {exc}") from None
+        problem = _yaml_problem(exc)
+        raise ConfigError(f"config file {p} is not valid YAML: {problem}") from None
     if not isinstance(cfg, dict):
         raise ConfigError(f"config file {p} must hold a mapping")
     return cfg
+
+
+def _yaml_problem(exc: yaml.YAMLError) -> str:
+    """One line: where in the file and what is wrong."""
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    if mark is None:
+        return problem
+    return f"line {mark.line + 1}, column {mark.column + 1}: {problem}"
 
 
 def load_config(

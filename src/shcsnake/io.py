@@ -1,15 +1,31 @@
-"""Atomic file output: write to a temporary file beside the target, then ``os.replace``.
+"""Output files: written to temporary names beside their targets, then moved into place.
 
-An interrupted job therefore never leaves a truncated output that Snakemake (or a user)
-could mistake for a finished one.
+An interrupted or failing command therefore never leaves a truncated output that
+Snakemake (or a user) could mistake for a finished one, and a command's outputs appear
+together or not at all:
+
+* :func:`check_output` refuses a target that exists and is not a regular file (a
+  directory, a device such as ``/dev/full``, a FIFO), before anything is computed;
+* :func:`output_set` hands out temporary paths for a set of targets and, when the
+  block succeeds, renames them all into place while holding a lock on their
+  directories, so two commands writing the same set cannot leave a mixed pair; when
+  the block fails, the temporaries are removed and no target is touched;
+* :func:`atomic_path` is the one-file case, and :func:`write_parquet_atomic` the one
+  parquet writer, with the JSON metadata under the key ``shcsnake``.
+
+Failures to write (a read-only directory, a full disk) raise :class:`OutputError`,
+whose one-line message names the target.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
-import tempfile
-from collections.abc import Callable
+import secrets
+import shutil
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -18,55 +34,146 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 __all__ = [
+    "METADATA_KEY",
+    "OutputError",
     "atomic_path",
+    "check_output",
+    "output_set",
     "read_parquet_metadata",
+    "write_parquet",
     "write_parquet_atomic",
     "write_text_atomic",
 ]
 
+#: The parquet schema-metadata key of :func:`write_parquet` (a JSON object).
+METADATA_KEY = b"shcsnake"
+
+
+class OutputError(Exception):
+    """An output cannot be written; the message names it and says why."""
+
+
+def check_output(path: str | Path) -> Path:
+    """``path``, unless it exists and is not a regular file, or a directory above it
+    is a file (then :class:`OutputError`)."""
+    p = Path(path)
+    if p.exists() and not p.is_file():
+        kind = "a directory" if p.is_dir() else "not a regular file"
+        raise OutputError(f"output {p} exists and is {kind}; refusing to replace it")
+    for d in p.parents:
+        if d.exists():
+            if not d.is_dir():
+                raise OutputError(f"cannot write {p}: {d} is not a directory")
+            break
+    return p
+
+
+def _reason(exc: BaseException) -> str:
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+@contextlib.contextmanager
+def _locked(directories: list[Path]) -> Iterator[None]:
+    """Exclusive locks on ``directories`` (in a fixed order, so no deadlock)."""
+    with contextlib.ExitStack() as stack:
+        for d in sorted(set(directories)):
+            fd = os.open(d, os.O_RDONLY)
+            stack.callback(os.close, fd)
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+
+
+@contextlib.contextmanager
+def output_set(*paths: str | Path) -> Iterator[list[Path]]:
+    """Temporary paths for ``paths``, renamed over them together if the block succeeds.
+
+    A temporary has its target's name, in a new hidden directory beside the target
+    (one per target directory), so writers that infer the format from the suffix, or
+    write several files of a set at once (``table4.csv``, ``.md``, ``.tex`` into one
+    directory), work unchanged. Parent directories are created. Raises
+    :class:`OutputError` for a target that is not a regular file or cannot be
+    written; the temporaries are removed in any case.
+    """
+    targets = [check_output(p) for p in paths]
+    if len(set(targets)) != len(targets):
+        raise OutputError(f"the same output is named twice: {', '.join(paths)}")
+    token = f"{os.getpid()}-{secrets.token_hex(4)}"
+    staging: dict[Path, Path] = {}  # target directory -> its temporary directory
+    try:
+        for t in targets:
+            if t.parent not in staging:
+                t.parent.mkdir(parents=True, exist_ok=True)
+                staging[t.parent] = t.parent / f".tmp-{token}"
+                staging[t.parent].mkdir()
+        temps = [staging[t.parent] / t.name for t in targets]
+        yield temps
+        missing = [
+            str(t) for tmp, t in zip(temps, targets, strict=True) if not tmp.exists()
+        ]
+        if missing:
+            raise OutputError(f"{', '.join(missing)} not written")
+        with _locked(list(staging)):
+            for tmp, target in zip(temps, targets, strict=True):
+                os.replace(tmp, target)
+    except OSError as exc:
+        names = ", ".join(map(str, targets))
+        raise OutputError(f"cannot write {names}: {_reason(exc)}") from None
+    finally:
+        for d in staging.values():
+            shutil.rmtree(d, ignore_errors=True)
+
 
 def atomic_path(
-    path: str | Path, writer: Callable[[Path], None], suffix: str = ".tmp"
+    path: str | Path, writer: Callable[[Path], None], suffix: str | None = None
 ) -> Path:
-    """Call ``writer(tmp)`` on a temporary path in the target's directory, then move it.
+    """Call ``writer(tmp)`` on a temporary path beside ``path``, then move it there.
 
-    ``suffix`` is the temporary file's extension, for writers that infer the format from
-    it (e.g. matplotlib's animation writers). The result gets the usual umask mode.
+    The temporary has the target's name (see :func:`output_set`), so writers that infer
+    the format from the suffix work; ``suffix`` is accepted for older callers.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
-    os.close(fd)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; outputs get the usual mode
-    try:
-        writer(Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    with output_set(path) as (tmp,):
+        writer(tmp)
+    return Path(path)
 
 
 def write_text_atomic(path: str | Path, text: str) -> Path:
     return atomic_path(path, lambda p: p.write_text(text))
 
 
+def write_parquet(
+    data: pd.DataFrame | pa.Table,
+    path: str | Path,
+    metadata: dict[str, Any] | None = None,
+    compression: str = "zstd",
+) -> None:
+    """Write ``data`` as parquet at ``path`` (not atomically: a temporary of a set).
+
+    ``metadata`` is stored as JSON under :data:`METADATA_KEY` (deterministic: sorted
+    keys, nothing time-dependent).
+    """
+    table = (
+        data
+        if isinstance(data, pa.Table)
+        else pa.Table.from_pandas(data, preserve_index=False)
+    )
+    meta = dict(table.schema.metadata or {})
+    if metadata:
+        meta[METADATA_KEY] = json.dumps(metadata, sort_keys=True, default=str).encode()
+    pq.write_table(table.replace_schema_metadata(meta), path, compression=compression)
+
+
 def write_parquet_atomic(
     df: pd.DataFrame, path: str | Path, metadata: dict[str, Any] | None = None
 ) -> Path:
-    """Write ``df`` as parquet with JSON ``metadata`` under the key ``shcsnake`` (deterministic)."""
-    table = pa.Table.from_pandas(df, preserve_index=False)
-    meta = dict(table.schema.metadata or {})
-    if metadata:
-        meta[b"shcsnake"] = json.dumps(metadata, sort_keys=True, default=str).encode()
-    table = table.replace_schema_metadata(meta)
-    return atomic_path(path, lambda p: pq.write_table(table, p, compression="zstd"))
+    """:func:`write_parquet` to ``path`` atomically."""
+    return atomic_path(path, lambda p: write_parquet(df, p, metadata))
 
 
 def read_parquet_metadata(path: str | Path) -> dict[str, Any]:
-    """The ``shcsnake`` metadata written by :func:`write_parquet_atomic` (or {})."""
+    """The ``shcsnake`` metadata written by :func:`write_parquet` (or {})."""
     meta = pq.read_schema(path).metadata or {}
-    raw = meta.get(b"shcsnake")
+    raw = meta.get(METADATA_KEY)
     return json.loads(raw) if raw else {}

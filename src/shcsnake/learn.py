@@ -44,7 +44,9 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from shcsnake.io import atomic_path
+from shcsnake.io import atomic_path, output_set
+from shcsnake.weights import json_float, write_weights
+from shcsnake.weights import read_weights as load_weights
 
 __all__ = [
     "CHECKPOINT",
@@ -537,10 +539,6 @@ def read_iterations(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     return table.to_pandas(), meta
 
 
-def _json_float(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
-
-
 def _lu_lambda(cfg: Mapping[str, Any]) -> np.ndarray:
     from shcsnake.control.shc import lu_lambda
 
@@ -673,64 +671,22 @@ def learn(
 
     # final rewrite: covers resumed records truncated by a smaller cap or a looser
     # tolerance, and a run without iterations (or a stale file of another config)
-    _write_iterations(it_path, result.records, meta)
-    weights = {
-        "lambda": result.lam.tolist(),
+    info = {
         "iterations": result.iterations,
         "converged": result.converged,
-        "cost": _json_float(result.cost),
-        "v_avg": _json_float(result.v_avg),
-        "cot": _json_float(result.cot),
+        "cost": json_float(result.cost),
+        "v_avg": json_float(result.v_avg),
+        "cot": json_float(result.cot),
         "config_hash": meta["config_hash"],
         "learning_hash": meta["learning_hash"],
         "controller": str(lc["controller"]),
         "seed_key": [LEARN_KEY],
         "version": __version__,
     }
-    text = json.dumps(weights, indent=2) + "\n"
-    _atomic_write_bytes(w_path, lambda tmp: Path(tmp).write_text(text))
+    with output_set(it_path, w_path) as (it_tmp, w_tmp):  # both or neither
+        _write_iterations(it_tmp, result.records, meta)
+        write_weights(w_tmp, result.lam, info)
     return result
-
-
-def load_weights(path: str | Path) -> np.ndarray:
-    """Read the learned λ (5, 4) from a ``weights.json`` written by :func:`learn`.
-
-    Raises
-    ------
-    FileNotFoundError
-        No such file (the message says how to create it).
-    ValueError
-        Not JSON, no ``lambda`` key, or not a finite 5-by-4 array.
-    """
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except FileNotFoundError:
-        raise FileNotFoundError(
-            f"learned weights not found: {p}; run `shcsnake learn --out {p.parent}` "
-            f"or `snakemake results/learning/weights.json` first"
-        ) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"learned weights file {p} is not valid JSON: {exc}") from None
-    if not isinstance(data, dict) or "lambda" not in data:
-        raise ValueError(f"learned weights file {p} has no 'lambda' key")
-    try:
-        lam = np.array(data["lambda"], dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"learned weights file {p}: 'lambda' must be a 5-by-4 array of numbers, "
-            f"got {data['lambda']!r}"
-        ) from None
-    if lam.shape != _LAMBDA_SHAPE:
-        raise ValueError(
-            f"learned weights file {p}: 'lambda' must have shape (5, 4) "
-            f"(joints x [lambda1..lambda4]), got {lam.shape}"
-        )
-    if not np.all(np.isfinite(lam)):
-        raise ValueError(f"learned weights file {p}: 'lambda' has non-finite values")
-    return lam
 
 
 # ----------------------------------------------------------------- weight analyses

@@ -10,12 +10,12 @@ Rules
   value is text (``controller``; ``group_a, group_b``); a table without such columns
   is matched by row number. A repeated key is numbered by its occurrence.
 * A cell is numeric when both sides parse as floats. Numbers are equal when
-  ``|a - b| <= rtol * max(|a|, |b|) + 1e-12`` (default ``rtol`` 1e-9). In columns that
-  hold interval bounds (a name with the word ``lower``, ``upper`` or ``ci`` in any
-  case, e.g. ``lower``, ``cot_ci_upper``, ``COT CI Lower``) ``bootstrap_rtol``
-  (default 0.05) is used instead: a Monte-Carlo tolerance for resampled intervals.
-  Dunn's deterministic ``lower``/``upper`` get it too; their ``mean_rank_diff`` is
-  still compared exactly. Two missing values (empty, NaN) are equal.
+  ``|a - b| <= rtol * max(|a|, |b|) + 1e-12`` (default ``rtol`` 1e-9). The columns
+  that hold Monte-Carlo estimates, the BCa bootstrap bounds, are listed once in
+  :data:`MONTE_CARLO_COLUMNS` (by file); they get ``bootstrap_rtol`` (default 0.05)
+  instead. Every other number is deterministic and gets ``rtol``, whatever its name:
+  Dunn's normal-theory ``lower``/``upper``, means, the paper's constants
+  (``v_lower_paper``). Two missing values (empty, NaN) are equal.
 * Any other cell is compared as text, exactly.
 * A column or row present on one side only, and a file whose columns differ, is a
   *change*, reported row by row. A missing directory, a CSV missing from the new
@@ -28,10 +28,10 @@ reference and removes reference CSVs that the results no longer have.
 from __future__ import annotations
 
 import math
-import re
 import shutil
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from fnmatch import fnmatch
 from pathlib import Path
 
 import pandas as pd
@@ -39,6 +39,7 @@ import pandas as pd
 __all__ = [
     "DEFAULT_BOOTSTRAP_RTOL",
     "DEFAULT_RTOL",
+    "MONTE_CARLO_COLUMNS",
     "REFERENCE_PATTERNS",
     "Change",
     "DiffResult",
@@ -46,7 +47,7 @@ __all__ = [
     "compare_dirs",
     "compare_tables",
     "format_markdown",
-    "is_bootstrap_column",
+    "is_monte_carlo",
     "update_reference",
 ]
 
@@ -56,6 +57,14 @@ _ATOL = 1e-12
 # CSVs that make up the reference (relative to the results directory).
 REFERENCE_PATTERNS = ("*.csv", "tables/*.csv", "stats/*/*.csv")
 _MISSING = "(missing)"
+
+#: The columns holding Monte-Carlo estimates (the BCa bootstrap bounds), by file (a
+#: pattern of the path relative to the results directory). What a column *is* decides
+#: its tolerance, not its name.
+MONTE_CARLO_COLUMNS: dict[str, tuple[str, ...]] = {
+    "stats/*/bca.csv": ("lower", "upper"),
+    "tables/table5.csv": ("cot_lower", "cot_upper", "v_lower", "v_upper"),
+}
 
 
 class ReportDiffError(ValueError):
@@ -86,10 +95,12 @@ class DiffResult:
         return bool(self.changes)
 
 
-def is_bootstrap_column(name: str) -> bool:
-    """True for columns holding bootstrap interval bounds."""
-    tokens = set(re.split(r"[^a-z0-9]+", name.lower()))
-    return bool(tokens & {"lower", "upper", "ci"}) or "CI" in name
+def is_monte_carlo(file: str, column: str) -> bool:
+    """True when ``column`` of ``file`` (relative path) holds Monte-Carlo estimates."""
+    return any(
+        fnmatch(file, pattern) and column in columns
+        for pattern, columns in MONTE_CARLO_COLUMNS.items()
+    )
 
 
 def _read_csv(path: Path) -> pd.DataFrame:
@@ -180,7 +191,7 @@ def compare_tables(
             changes.append(Change(name, key, "(row)", "row", _MISSING))
             continue
         for col in common:
-            tol = bootstrap_rtol if is_bootstrap_column(col) else rtol
+            tol = bootstrap_rtol if is_monte_carlo(name, col) else rtol
             changed, d = _cell_change(ref_row[col], new_row[col], tol)
             if changed:
                 changes.append(Change(name, key, col, ref_row[col], new_row[col], d))

@@ -2,8 +2,9 @@
 
 Each sub-command lives in its own module under ``shcsnake.cli`` and exposes
 ``register(subparsers)``, which adds its parser and sets ``func`` to a callable taking the
-parsed namespace and returning an exit code. Usage errors exit with code 2 and a one-line
-message naming the offending argument.
+parsed namespace and returning an exit code. Bad input (an option, a config key, an
+input file, an output that cannot be written) exits with code 2 and a one-line message
+naming it; docs/guarantees.md lists what each command promises.
 """
 
 from __future__ import annotations
@@ -57,6 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from shcsnake.config import ConfigError
+    from shcsnake.io import OutputError
 
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -65,9 +67,14 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except (UsageError, ConfigError) as exc:
-        print(f"shcsnake {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+    except (UsageError, ConfigError, OutputError) as exc:
+        message = str(exc)
+    except OSError as exc:  # an input or output the checks above did not name
+        where = f"{exc.filename}: " if exc.filename else ""
+        message = f"{where}{exc.strerror or exc}"
+    message = " ".join(message.split())  # one line
+    print(f"shcsnake {args.command}: error: {message}", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":  # pragma: no cover

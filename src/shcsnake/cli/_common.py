@@ -1,21 +1,50 @@
-"""Helpers shared by the sub-commands: config options, JSON output, check functions."""
+"""Helpers shared by the sub-commands: config options, checked inputs, JSON output.
+
+Every reader here turns an unusable input into a :class:`~shcsnake.cli.UsageError` whose
+one-line message names the option, the file and the problem (exit code 2).
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
+from collections.abc import Iterable
+from pathlib import Path
 from typing import Any
+
+import numpy as np
+import pandas as pd
 
 from shcsnake.cli import UsageError
 from shcsnake.config import load_config
 
-__all__ = ["add_config_options", "config_from_args", "positive_float", "to_json"]
+__all__ = [
+    "MAX_SEED",
+    "add_config_options",
+    "check_duration",
+    "check_seed",
+    "config_from_args",
+    "learned_weights",
+    "positive_float",
+    "read_channels_table",
+    "read_csv_table",
+    "read_parquet_table",
+    "run_memory_bytes",
+    "to_json",
+    "weights_for",
+]
+
+MAX_SEED = 2**63 - 1  # numpy seeds are arbitrary, but seeds are stored as int64
+CHANNEL_COLUMNS = ("channel", "x", "y_lower", "y_upper")
 
 
 def add_config_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--config", metavar="FILE", help="config YAML (default: the paper's)"
+        "--config",
+        metavar="FILE",
+        help="config YAML merged over the paper's (e.g. config/quick.yaml)",
     )
     p.add_argument(
         "--set",
@@ -27,12 +56,16 @@ def add_config_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, help="override the config's root seed")
 
 
+def check_seed(seed: int, option: str = "--seed") -> int:
+    if not 0 <= seed <= MAX_SEED:
+        raise UsageError(f"{option} must be an integer in [0, 2**63 - 1], got {seed}")
+    return seed
+
+
 def config_from_args(args: argparse.Namespace) -> dict[str, Any]:
     overrides = list(args.set)
     if getattr(args, "seed", None) is not None:
-        if args.seed < 0:
-            raise UsageError(f"--seed must be a non-negative integer, got {args.seed}")
-        overrides.append(f"seed={args.seed}")
+        overrides.append(f"seed={check_seed(args.seed)}")
     return load_config(args.config, overrides)
 
 
@@ -40,6 +73,157 @@ def positive_float(name: str, value: float) -> float:
     if not (math.isfinite(value) and value > 0):
         raise UsageError(f"{name} must be a positive number, got {value}")
     return value
+
+
+# ----------------------------------------------------------------- run size
+
+
+def run_memory_bytes(cfg: dict[str, Any], controller: str, duration: float) -> float:
+    """Memory (bytes) one simulation of ``duration`` s allocates, about (an upper bound).
+
+    The SHC noise (18 floats a step, drawn and then scaled: two copies) and the
+    recorded series (one row every ``sim.decimation`` steps, kept as an array and a
+    DataFrame, plus the metrics' working copies). ``tests/test_cli_errors.py`` checks
+    it against the peak a short run allocates.
+    """
+    from shcsnake.sim import series_columns
+
+    steps = duration / cfg["sim"]["dt"]
+    n_cols = len(series_columns(len(cfg["robot"]["half_length"])))
+    shc = cfg["controllers"][controller]["family"] == "shc"
+    noise = 2 * 18 * 8 * steps if shc else 0.0
+    series = 4 * 8 * n_cols * (steps / cfg["sim"]["decimation"] + 1)
+    return noise + series
+
+
+def _available_memory() -> float:
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+
+
+def check_duration(
+    option: str, duration: float, cfg: dict[str, Any], controllers: Iterable[str]
+) -> float:
+    """A simulated duration: positive, at least two recorded samples, fits in memory."""
+    if not (math.isfinite(duration) and duration > 0):
+        raise UsageError(
+            f"{option} must be a positive number of seconds, got {duration}"
+        )
+    shortest = 2 * cfg["sim"]["dt"] * cfg["sim"]["decimation"]
+    if duration < shortest:
+        raise UsageError(
+            f"{option} {duration:g} s is too short: a run needs at least {shortest:g} s "
+            "(two recorded samples, 2 sim.dt sim.decimation) for its metrics"
+        )
+    need = max(run_memory_bytes(cfg, c, duration) for c in controllers)
+    have = _available_memory()
+    if need > have:
+        raise UsageError(
+            f"{option} {duration:g} s would need about {need / 2**30:.3g} GiB of memory "
+            f"for one run; {have / 2**30:.3g} GiB are available"
+        )
+    return duration
+
+
+# ----------------------------------------------------------------- inputs
+
+
+def _first_line(exc: BaseException) -> str:
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def _existing(path: str | Path, option: str) -> Path:
+    p = Path(path)
+    if not p.exists():
+        raise UsageError(f"{option}: file not found: {p}")
+    if not p.is_file():
+        raise UsageError(f"{option}: {p} is not a file")
+    return p
+
+
+def _require(df: pd.DataFrame, columns: Iterable[str], what: str) -> pd.DataFrame:
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise UsageError(f"{what} has no column {', '.join(map(repr, missing))}")
+    return df
+
+
+def read_parquet_table(
+    path: str | Path, option: str, columns: Iterable[str] = ()
+) -> pd.DataFrame:
+    """A parquet table with at least ``columns``."""
+    p = _existing(path, option)
+    try:
+        df = pd.read_parquet(p)
+    except Exception as exc:  # pyarrow raises several types for a bad file
+        msg = f"{option}: cannot read {p} as parquet: {_first_line(exc)}"
+        raise UsageError(msg) from None
+    return _require(df, columns, f"{option} {p}")
+
+
+def read_csv_table(
+    path: str | Path, option: str, columns: Iterable[str] = ()
+) -> pd.DataFrame:
+    """A CSV table with at least ``columns``."""
+    p = _existing(path, option)
+    try:
+        df = pd.read_csv(p)
+    except Exception as exc:  # pandas raises several types for a bad file
+        msg = f"{option}: cannot read {p} as CSV: {_first_line(exc)}"
+        raise UsageError(msg) from None
+    return _require(df, columns, f"{option} {p}")
+
+
+def read_channels_table(path: str | Path, option: str) -> pd.DataFrame:
+    """A channels table (``shcsnake channels``): its columns, finite, walls apart."""
+    df = read_parquet_table(path, option, CHANNEL_COLUMNS)
+    what = f"{option} {path}"
+    if df.empty:
+        raise UsageError(f"{what} has no wall vertices")
+    values = df[list(CHANNEL_COLUMNS)].to_numpy(dtype=float, na_value=np.nan)
+    if not np.all(np.isfinite(values)):
+        raise UsageError(f"{what} has missing or non-finite values")
+    bad = df[df["y_upper"] <= df["y_lower"]]
+    if len(bad):
+        row = bad.iloc[0]
+        raise UsageError(
+            f"{what}: channel {int(row['channel'])} has y_upper <= y_lower at "
+            f"x = {row['x']:g} m (walls swapped?)"
+        )
+    return df
+
+
+def learned_weights(path: str | Path, option: str = "--weights") -> np.ndarray:
+    """The learned λ (5, 4) of a weights file (``shcsnake.weights``)."""
+    from shcsnake.weights import WeightsError, read_weights
+
+    try:
+        return read_weights(path)
+    except (FileNotFoundError, WeightsError) as exc:
+        raise UsageError(f"{option}: {exc}") from None
+
+
+def weights_for(
+    cfg: dict[str, Any], controller: str, path: str | None = None
+) -> np.ndarray | None:
+    """λ of a learned controller (``path``, default ``learning.weights_file``), else None."""
+    if cfg["controllers"][controller].get("weights") != "learned":
+        return None
+    if path:
+        return learned_weights(path)
+    return learned_weights(cfg["learning"]["weights_file"], "learning.weights_file")
+
+
+# ----------------------------------------------------------------- output
 
 
 def _clean(v: Any) -> Any:

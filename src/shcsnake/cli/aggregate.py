@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
-
-import pyarrow as pa
 
 from shcsnake.cli import UsageError
+from shcsnake.cli._common import read_parquet_table
 
 
 def register(subparsers) -> None:
@@ -30,18 +28,16 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.aggregate import aggregate_files
+    from shcsnake.aggregate import aggregate_frames
     from shcsnake.config import load_config
+    from shcsnake.io import check_output
 
-    missing = [p for p in args.inputs if not Path(p).is_file()]
-    if missing:
-        raise UsageError(f"input table not found: {', '.join(missing)}")
+    check_output(args.out)
     cfg = load_config(args.config) if args.config else None
+    frames = [read_parquet_table(p, "IN.parquet") for p in args.inputs]
     try:
-        df = aggregate_files(args.inputs, args.out, cfg)
-    except (OSError, pa.ArrowException) as exc:
-        raise UsageError(f"cannot read run tables: {exc}") from None
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
+        df = aggregate_frames(frames, args.out, cfg)
+    except ValueError as exc:  # a label outside its categories, no controller column
+        raise UsageError(f"run tables {', '.join(args.inputs)}: {exc}") from None
     print(f"wrote {len(df)} rows from {len(args.inputs)} tables to {args.out}")
     return 0

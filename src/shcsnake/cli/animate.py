@@ -8,11 +8,14 @@ beside the requested ``.mp4`` (with a warning on stderr).
 from __future__ import annotations
 
 import argparse
-import math
-from pathlib import Path
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import add_config_options, config_from_args
+from shcsnake.cli._common import (
+    add_config_options,
+    check_duration,
+    config_from_args,
+    read_channels_table,
+)
 
 __all__ = ["register", "run"]
 
@@ -65,14 +68,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from shcsnake import ALL_CONTROLLERS
-    from shcsnake.animate import animate, choose_output
+    from shcsnake.animate import VIDEOS, animate, choose_output
+    from shcsnake.io import check_output
 
-    if args.duration is not None and not (
-        math.isfinite(args.duration) and args.duration > 0
-    ):
-        raise UsageError(
-            f"--duration must be a positive number of seconds, got {args.duration}"
-        )
     if args.fps < 1:
         raise UsageError(f"--fps must be a positive integer, got {args.fps}")
     if args.channel < 0:
@@ -80,9 +78,10 @@ def run(args: argparse.Namespace) -> int:
             f"--channel must be a non-negative integer, got {args.channel}"
         )
     try:
-        choose_output(args.out)
+        written, _, _ = choose_output(args.out)
     except ValueError as exc:
         raise UsageError(f"--out: {exc}") from None
+    check_output(written)
     controllers = None
     if args.controllers:
         controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
@@ -96,10 +95,13 @@ def run(args: argparse.Namespace) -> int:
     if args.channels:
         if args.video != "uneven":
             raise UsageError("--channels only applies to the uneven video")
-        if not Path(args.channels).is_file():
-            raise UsageError(f"--channels file not found: {args.channels}")
-        channels = args.channels
+        channels = read_channels_table(args.channels, "--channels")
     cfg = config_from_args(args)
+    spec = VIDEOS[args.video]
+    duration = args.duration
+    if duration is None:
+        duration = cfg[spec.experiment]["duration"]
+    check_duration("--duration", duration, cfg, controllers or spec.controllers)
     try:
         path = animate(
             cfg,

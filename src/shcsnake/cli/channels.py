@@ -14,6 +14,10 @@ import json
 import sys
 
 from shcsnake.cli import UsageError
+from shcsnake.cli._common import check_seed
+
+# The schema's bound on uneven.n_channels: about 20 kB of vertices and 10 ms a channel.
+MAX_CHANNELS = 10_000
 
 
 def register(subparsers) -> None:
@@ -39,16 +43,16 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from shcsnake.channels import generate_uneven_channels, write_channels
     from shcsnake.config import load_config
+    from shcsnake.io import check_output
 
     cfg = load_config(args.config)
     n = cfg["uneven"]["n_channels"] if args.n is None else args.n
-    seed = cfg["seed"] if args.seed is None else args.seed
-    if n < 1:
-        raise UsageError(f"--n must be a positive integer, got {n}")
-    if seed < 0:
-        raise UsageError(f"--seed must be a non-negative integer, got {seed}")
+    seed = cfg["seed"] if args.seed is None else check_seed(args.seed)
+    if not 1 <= n <= MAX_CHANNELS:
+        raise UsageError(f"--n must be an integer in [1, {MAX_CHANNELS}], got {n}")
     if not args.out:
         raise UsageError("--out must name a file")
+    check_output(args.out)
     params = {k: cfg["uneven"][k] for k in cfg["uneven"]}
     try:
         df = generate_uneven_channels(n, seed, params, progress=n >= 10)

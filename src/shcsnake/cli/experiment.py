@@ -6,7 +6,13 @@ import argparse
 
 from shcsnake import ALL_CONTROLLERS
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import add_config_options, config_from_args
+from shcsnake.cli._common import (
+    add_config_options,
+    check_duration,
+    config_from_args,
+    read_channels_table,
+    weights_for,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -36,9 +42,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    import sys
+
     from shcsnake.config import config_hash
     from shcsnake.experiments import run_experiment
-    from shcsnake.io import write_parquet_atomic
+    from shcsnake.io import check_output, output_set, write_parquet
 
     cfg = config_from_args(args)
     if args.controller not in ALL_CONTROLLERS:
@@ -51,27 +59,37 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.experiment == "uneven" and not args.channels:
         raise UsageError("the uneven experiment needs --channels FILE")
-    if args.weights:
-        cfg["learning"]["weights_file"] = args.weights
-    try:
-        runs, series = run_experiment(
-            cfg,
-            args.experiment,
-            args.controller,
-            channels=args.channels,
-            shard=args.shard,
-            n_shards=args.n_shards,
-            progress=not args.quiet,
+    duration = cfg[args.experiment]["duration"]
+    check_duration(f"{args.experiment}.duration", duration, cfg, [args.controller])
+    outputs = [p for p in (args.out, args.series) if p]
+    if args.out == args.series:
+        raise UsageError("--out and --series must name different files")
+    for path in outputs:
+        check_output(path)
+    weights = weights_for(cfg, args.controller, args.weights)
+    channels = None
+    if args.experiment == "uneven":
+        channels = read_channels_table(args.channels, "--channels")
+    runs, series = run_experiment(
+        cfg,
+        args.experiment,
+        args.controller,
+        channels=channels,
+        shard=args.shard,
+        n_shards=args.n_shards,
+        weights=weights,
+        progress=not args.quiet,
+    )
+    if runs.empty:
+        raise UsageError(
+            f"shard {args.shard} of {args.n_shards} has no channels: {args.channels} "
+            f"has {channels['channel'].nunique()} below uneven.n_channels "
+            f"({cfg['uneven']['n_channels']})"
         )
-    except FileNotFoundError as exc:
-        raise UsageError(str(exc)) from None
     meta = {"config_hash": config_hash(cfg), "experiment": args.experiment}
-    write_parquet_atomic(runs, args.out, meta)
-    if args.series:
-        write_parquet_atomic(series, args.series, meta)
-    bad = runs[runs["status"] == "diverged"]
-    for _, r in bad.iterrows():
-        import sys
-
+    with output_set(*outputs) as temps:
+        for frame, tmp in zip((runs, series), temps, strict=False):
+            write_parquet(frame, tmp, meta)
+    for _, r in runs[runs["status"] == "diverged"].iterrows():
         print(f"warning: {r['reason']}", file=sys.stderr)
     return 0

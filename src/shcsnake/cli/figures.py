@@ -332,6 +332,7 @@ _DRAW: dict[str, Callable[[dict[str, Any], Files], Any]] = {
 def run(args: argparse.Namespace) -> int:
     """Run ``shcsnake figures``; return the exit code."""
     from shcsnake.figures._style import save_figure
+    from shcsnake.io import check_output, output_set
 
     root = Path(args.results)
     if not root.is_dir():
@@ -339,15 +340,14 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".png":
         raise UsageError(f"--out must name a .png file, got {out}")
+    png, pdf = check_output(out), check_output(out.with_suffix(".pdf"))
     cfg = config_from_args(args)
     files = {
         role: [root / p for p in paths]
         for role, paths in figure_inputs(args.figure, cfg).items()
     }
     fig = _DRAW[args.figure](cfg, files)
-    try:
-        png, pdf = save_figure(fig, out)
-    except OSError as exc:
-        raise UsageError(f"--out {out}: cannot write ({exc.strerror or exc})") from None
+    with output_set(png, pdf) as temps:
+        save_figure(fig, temps[0])
     print(to_json({"figure": args.figure, "png": str(png), "pdf": str(pdf)}))
     return 0

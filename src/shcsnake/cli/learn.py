@@ -12,7 +12,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
+
+import numpy as np
+
+from shcsnake.cli import UsageError
+from shcsnake.cli._common import check_duration
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -65,9 +71,29 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _check_start(cfg: dict) -> None:
+    """Refuse a config under which learning's starting point does not swim.
+
+    Every evaluation is then scored with the same penalty, the gradient is zero, and
+    the descent would report convergence at once (cost 5000 x COT_PENALTY).
+    """
+    from shcsnake.control.shc import lu_lambda
+    from shcsnake.learn import SimulatorCost
+
+    cost, v_avg, cot = SimulatorCost(cfg)(np.asarray(lu_lambda(cfg), dtype=float))
+    if not (math.isfinite(v_avg) and math.isfinite(cot)):
+        lc = cfg["learning"]
+        what = "diverges" if math.isnan(v_avg) else "makes no forward progress"
+        raise UsageError(
+            f"learning cannot start: {lc['controller']} with its starting weights "
+            f"{what} in the {lc['duration']:g} s learning run under this config, so "
+            "every evaluation would score the same penalty"
+        )
+
+
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.cli import UsageError
     from shcsnake.config import load_config
+    from shcsnake.io import check_output
     from shcsnake.learn import learn
 
     if args.iterations is not None and args.iterations < 0:
@@ -78,13 +104,26 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out} exists and is not a directory")
-    learn(
+    for name in ("iterations.parquet", "weights.json"):
+        check_output(out / name)
+    lc = cfg["learning"]
+    check_duration("learning.duration", lc["duration"], cfg, [lc["controller"]])
+    _check_start(cfg)
+    result = learn(
         cfg,
         iterations=args.iterations,
         workers=args.workers,
         out_dir=out,
         progress=args.progress,
     )
+    if not math.isfinite(result.v_avg):
+        for name in ("iterations.parquet", "weights.json"):
+            (out / name).unlink(missing_ok=True)
+        raise UsageError(
+            f"learning ended (iteration {result.iterations}) at weights whose run "
+            "diverges or makes no progress, where every evaluation scores the same "
+            "penalty; no weights written"
+        )
     weights = json.loads((out / "weights.json").read_text())
     print(json.dumps(weights, separators=(", ", ": ")))
     return 0

@@ -30,8 +30,9 @@ def register(subparsers) -> None:
         help="compare result CSVs with a reference",
         description="Compare every CSV under REFERENCE_DIR with the CSV at the same "
         "relative path under NEW_DIR (e.g. reports/reference and results). "
-        "Deterministic numbers must agree within --rtol, bootstrap interval bounds "
-        "(columns named lower/upper/ci) within --bootstrap-rtol, text exactly. "
+        "Deterministic numbers must agree within --rtol, the Monte-Carlo ones (the "
+        "BCa bootstrap bounds of stats/*/bca.csv and tables/table5.csv) within "
+        "--bootstrap-rtol, text exactly. "
         "Prints a Markdown table of the changes. Exit 0: no change, 1: changes, "
         "2: unusable input (missing directory or file, unreadable CSV).",
     )
@@ -47,7 +48,7 @@ def register(subparsers) -> None:
         "--bootstrap-rtol",
         type=_tolerance,
         default=DEFAULT_BOOTSTRAP_RTOL,
-        help="relative tolerance of bootstrap bounds "
+        help="relative tolerance of the BCa bootstrap bounds "
         f"(default {DEFAULT_BOOTSTRAP_RTOL})",
     )
     p.add_argument(

@@ -2,7 +2,9 @@
 
 Checks every number and claim of the paper's §3.1–3.3, Discussion and Tables 4–5
 against the pipeline's results (see :mod:`shcsnake.scorecard`) and writes a Markdown
-scorecard plus ``fidelity.csv`` beside it. Missing inputs make claims ``n/a``.
+scorecard plus ``fidelity.csv`` beside it. Inputs missing from the results directory
+make their claims ``n/a`` (with a warning); unreadable inputs, and inputs named on the
+command line that do not exist, are errors (exit code 2).
 """
 
 from __future__ import annotations
@@ -12,6 +14,12 @@ import sys
 from pathlib import Path
 
 from shcsnake.cli import UsageError
+from shcsnake.cli._common import (
+    learned_weights,
+    read_channels_table,
+    read_csv_table,
+    read_parquet_table,
+)
 
 __all__ = ["register", "run"]
 
@@ -57,36 +65,69 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _check_inputs(args: argparse.Namespace, inp) -> None:
+    """Refuse unreadable inputs, and named ones that are missing (exit code 2).
+
+    An input that is simply absent from the results directory makes its claims n/a
+    (with a warning); one that exists but cannot be read, or one named on the command
+    line that does not exist, is an error rather than a scorecard of n/a's.
+    """
+    named = {
+        "--runs": (args.runs, inp.runs_path, read_parquet_table),
+        "--channels": (args.channels, inp.channels_path, read_channels_table),
+        "--weights": (args.weights, inp.weights_path, learned_weights),
+    }
+    stats = [
+        inp.stats_dir / m / f"{n}.csv"
+        for m in ("v_avg", "cot")
+        for n in ("kruskal", "dunn", "bca")
+    ]
+    missing = []
+    for option, (given, path, read) in named.items():
+        if path.exists() or given:
+            read(path, option)
+        else:
+            missing.append(str(path))
+    for path in stats:
+        if path.exists():
+            read_csv_table(path, "--stats")
+        else:
+            missing.append(str(path))
+    if args.stats and not inp.stats_dir.is_dir():
+        raise UsageError(f"--stats: no such directory: {inp.stats_dir}")
+    if missing:
+        print(
+            f"shcsnake scorecard: warning: not found: {', '.join(missing)}; "
+            "the claims that need them read n/a",
+            file=sys.stderr,
+        )
+
+
 def run(args: argparse.Namespace) -> int:
     from shcsnake.config import load_config
+    from shcsnake.io import check_output, output_set
     from shcsnake.scorecard import Inputs, scorecard, summary_counts, write_scorecard
 
     out = Path(args.out)
     if out.suffix.lower() != ".md":
         raise UsageError(f"--out must name a .md file, got {out}")
-    if out.exists() and out.is_dir():
-        raise UsageError(f"--out is a directory: {out}")
-    results = Path(args.results)
-    if not results.is_dir():
-        print(
-            f"shcsnake scorecard: warning: results directory {results} not found; "
-            "claims read n/a",
-            file=sys.stderr,
-        )
+    outputs = [check_output(out), check_output(out.with_suffix(".csv"))]
     cfg = load_config(args.config)
     inp = Inputs(
-        results=results,
+        results=Path(args.results),
         runs=args.runs,
         stats=args.stats,
         weights=args.weights,
         channels=args.channels,
         cfg=cfg,
     )
+    _check_inputs(args, inp)
     card = scorecard(inp)
-    md, csv = write_scorecard(card, out)
+    with output_set(*outputs) as temps:
+        write_scorecard(card, temps[0])
     n = summary_counts(card)
     print(
         f"{n['holds']} holds, {n['fails']} fails, {n['n/a']} n/a "
-        f"(of {len(card)} claims): wrote {md} and {csv}"
+        f"(of {len(card)} claims): wrote {outputs[0]} and {outputs[1]}"
     )
     return 1 if args.strict and n["fails"] else 0

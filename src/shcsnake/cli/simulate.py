@@ -9,9 +9,11 @@ from shcsnake import ALL_CONTROLLERS
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
+    check_duration,
     config_from_args,
-    positive_float,
+    read_channels_table,
     to_json,
+    weights_for,
 )
 
 
@@ -43,13 +45,28 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _environment(cfg: dict, text: str):
+    """The parsed ``--environment``; an uneven channels file is checked first."""
+    from shcsnake.experiments import parse_environment
+
+    kind, _, arg = text.partition(":")
+    if kind == "uneven" and "#" in arg:
+        path, _, channel = arg.rpartition("#")
+        table = read_channels_table(path, f"--environment {text}")
+        if channel.isdigit() and int(channel) not in set(table["channel"]):
+            raise UsageError(
+                f"--environment {text}: {path} has no channel {channel} "
+                f"(channels {table['channel'].min()}..{table['channel'].max()})"
+            )
+    try:
+        return parse_environment(cfg, text)
+    except (ValueError, KeyError) as exc:
+        raise UsageError(f"--environment {text}: {exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.experiments import (
-        parse_environment,
-        run_environment,
-        run_row,
-    )
-    from shcsnake.io import write_parquet_atomic
+    from shcsnake.experiments import run_environment, run_row
+    from shcsnake.io import check_output, output_set, write_parquet
     from shcsnake.sim import SimulationError
 
     cfg = config_from_args(args)
@@ -57,18 +74,21 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(
             f"unknown controller '{args.controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
         )
-    positive_float("--duration", args.duration)
-    if args.weights:
-        cfg["learning"]["weights_file"] = args.weights
-    try:
-        env = parse_environment(cfg, args.environment)
-    except (ValueError, KeyError, FileNotFoundError) as exc:
-        raise UsageError(str(exc)) from None
+    check_duration("--duration", args.duration, cfg, [args.controller])
+    outputs = [p for p in (args.out, args.series) if p]
+    if args.out and args.series and args.out == args.series:
+        raise UsageError("--out and --series must name different files")
+    for path in outputs:
+        check_output(path)
+    weights = weights_for(cfg, args.controller, args.weights)
+    env = _environment(cfg, args.environment)
     if env.experiment == "open_water":  # a single run gets its own seed identity
         env = dataclasses.replace(env, experiment="single")
     try:
-        result = run_environment(cfg, args.controller, env, args.duration)
-    except (SimulationError, FileNotFoundError) as exc:
+        result = run_environment(
+            cfg, args.controller, env, args.duration, weights=weights
+        )
+    except SimulationError as exc:
         raise UsageError(str(exc)) from None
     s = result.summary
     out = {
@@ -88,13 +108,15 @@ def run(args: argparse.Namespace) -> int:
         out["t_start"] = s.get("t_start")
     if s.get("reason"):
         out["reason"] = s["reason"]
-    if args.out:
+    if outputs:
         import pandas as pd
 
-        write_parquet_atomic(
-            pd.DataFrame([run_row(cfg, env, result)]), args.out, result.meta
-        )
-    if args.series:
-        write_parquet_atomic(result.series, args.series, result.meta)
+        row = pd.DataFrame([run_row(cfg, env, result)])
+        with output_set(*outputs) as temps:
+            files = dict(zip(outputs, temps, strict=True))
+            if args.out:
+                write_parquet(row, files[args.out], result.meta)
+            if args.series:
+                write_parquet(result.series, files[args.series], result.meta)
     print(to_json(out))
     return 0

@@ -26,6 +26,8 @@ from shcsnake.cli._common import add_config_options, config_from_args, to_json
 
 __all__ = ["register", "run"]
 
+STATS_FILES = ("kruskal", "dunn", "bca")
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``stats`` parser to the ``shcsnake`` sub-commands."""
@@ -102,6 +104,7 @@ def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``shcsnake stats``; return the exit code."""
+    from shcsnake.io import output_set
     from shcsnake.stats import run_stats
 
     df = _read_runs(Path(args.runs))
@@ -132,22 +135,22 @@ def run(args: argparse.Namespace) -> int:
     if args.order:
         order = _parse_order(args.order, df[args.group])
 
-    try:
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
+    files = [out / f"{name}.csv" for name in STATS_FILES]
+    with output_set(*files) as temps:  # all three or none
         res = run_stats(
             df,
             args.value,
             args.group,
-            args.out,
+            temps[0].parent,
             seed=seed,
             n_resamples=n_resamples,
             confidence=confidence,
             alpha=alpha,
             order=order,
         )
-    except OSError as exc:
-        raise UsageError(
-            f"--out {args.out}: cannot write ({exc.strerror or exc})"
-        ) from None
     kw = res.kruskal
     summary = {
         "value": args.value,

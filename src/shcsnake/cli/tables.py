@@ -6,7 +6,14 @@ import argparse
 from pathlib import Path
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import add_config_options, config_from_args
+from shcsnake.cli._common import (
+    add_config_options,
+    check_duration,
+    config_from_args,
+    read_csv_table,
+    read_parquet_table,
+    weights_for,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -42,31 +49,62 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.set_defaults(func=run_table4)
 
 
-def _read(path: str):
-    import pandas as pd
+# The columns each table reads from the run rows, and from the BCa intervals.
+READS = {
+    "table4": ("experiment", "controller", "status", "v_avg", "cot", "cot_after_1s"),
+    "table5": ("experiment", "controller", "status", "progress"),
+}
+BCA_COLUMNS = ("group", "lower", "upper")
+TABLE_FORMATS = ("csv", "md", "tex")
+TITLES = {
+    "table4": "Table 4: obstacle-free swimming",
+    "table5": "Table 5: uneven channels",
+}
 
-    p = Path(path)
-    if not p.exists():
-        raise UsageError(f"file not found: {p}")
-    return pd.read_parquet(p) if p.suffix == ".parquet" else pd.read_csv(p)
+
+def _files(names: list[str], out_dir: str) -> list[Path]:
+    """The files of tables ``names`` in ``out_dir``, checked writable (io.check_output)."""
+    from shcsnake.io import check_output
+
+    out = Path(out_dir)
+    return [check_output(out / f"{n}.{ext}") for n in names for ext in TABLE_FORMATS]
+
+
+def _write_tables(tables: dict[str, object], out_dir: str) -> None:
+    """Write every table of ``tables`` (name -> frame) as one set of files."""
+    from shcsnake.io import output_set
+    from shcsnake.tables import write_table
+
+    with output_set(*_files(list(tables), out_dir)) as temps:
+        for name, df in tables.items():
+            write_table(df, temps[0].parent, name, TITLES[name])
+
+
+def _runs(path: str, names: list[str]):
+    return read_parquet_table(path, "--runs", [c for n in names for c in READS[n]])
 
 
 def run_tables(args: argparse.Namespace) -> int:
-    from shcsnake.tables import table4, table5, write_table
+    from shcsnake.tables import table4, table5
 
-    runs = _read(args.runs)
-    if args.only in (None, "4"):
-        write_table(table4(runs), args.out, "table4", "Table 4: obstacle-free swimming")
-    if args.only in (None, "5"):
-        if not args.stats:
-            raise UsageError(
-                "Table 5 needs --stats DIR (with v_avg/bca.csv and cot/bca.csv)"
-            )
-        bca_cot = _read(str(Path(args.stats) / "cot" / "bca.csv"))
-        bca_v = _read(str(Path(args.stats) / "v_avg" / "bca.csv"))
-        write_table(
-            table5(runs, bca_cot, bca_v), args.out, "table5", "Table 5: uneven channels"
+    names = {"4": ["table4"], "5": ["table5"], None: ["table4", "table5"]}[args.only]
+    if "table5" in names and not args.stats:
+        raise UsageError(
+            "Table 5 needs --stats DIR (with v_avg/bca.csv and cot/bca.csv)"
         )
+    _files(names, args.out)
+    runs = _runs(args.runs, names)
+    tables = {}
+    if "table4" in names:
+        tables["table4"] = table4(runs)
+    if "table5" in names:
+        stats = Path(args.stats)
+        bca = {
+            m: read_csv_table(stats / m / "bca.csv", "--stats", BCA_COLUMNS)
+            for m in ("cot", "v_avg")
+        }
+        tables["table5"] = table5(runs, bca["cot"], bca["v_avg"])
+    _write_tables(tables, args.out)
     return 0
 
 
@@ -74,24 +112,28 @@ def run_table4(args: argparse.Namespace) -> int:
     import pandas as pd
 
     from shcsnake.experiments import run_experiment
-    from shcsnake.tables import TABLE4_ORDER, table4, write_table
+    from shcsnake.tables import TABLE4_ORDER, table4
 
+    _files(["table4"], args.out)
     if args.runs:
-        runs = _read(args.runs)
+        runs = _runs(args.runs, ["table4"])
     else:
         cfg = config_from_args(args)
-        if args.weights:
-            cfg["learning"]["weights_file"] = args.weights
+        duration = cfg["open_water"]["duration"]
+        check_duration("open_water.duration", duration, cfg, TABLE4_ORDER)
         frames = []
         for c in TABLE4_ORDER:
-            if (
-                cfg["controllers"][c].get("weights") == "learned"
-                and not Path(cfg["learning"]["weights_file"]).exists()
-            ):
-                continue  # stays 'pending'
-            frames.append(run_experiment(cfg, "open_water", c, progress=False)[0])
+            weights = None
+            if cfg["controllers"][c].get("weights") == "learned":
+                path = args.weights or cfg["learning"]["weights_file"]
+                if not Path(path).exists():
+                    continue  # stays 'pending'
+                weights = weights_for(cfg, c, args.weights)
+            frames.append(
+                run_experiment(cfg, "open_water", c, weights=weights, progress=False)[0]
+            )
         runs = pd.concat(frames, ignore_index=True)
     df = table4(runs)
-    write_table(df, args.out, "table4", "Table 4: obstacle-free swimming")
+    _write_tables({"table4": df}, args.out)
     print(df.to_string(index=False))
     return 0

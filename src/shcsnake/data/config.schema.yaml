@@ -11,6 +11,7 @@ properties:
     description: Root seed of every numpy SeedSequence
     default: 1507644
     minimum: 0
+    maximum: 9223372036854775807
   robot:
     type: object
     description: Link geometry, tail (1) to head (6) (Table 3)

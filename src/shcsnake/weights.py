@@ -1,0 +1,124 @@
+"""The learned-weights file, ``weights.json``: its format, reading and writing.
+
+``shcsnake learn`` writes it; the learned controllers (``shc_learned``,
+``shc_learned_T``), Figures 6–7 and the scorecard read it. It is one JSON object::
+
+    {
+      "lambda": [[λ1, λ2, λ3, λ4], ...],   # 5 joints (tail first) x 4, finite numbers
+      "iterations": 155, "converged": true, "cost": -1000.0, "v_avg": 0.3, "cot": 0.1,
+      "config_hash": "...", "learning_hash": "...", "controller": "shc_lu_T",
+      "seed_key": [4], "version": "0.1.0"
+    }
+
+Only ``lambda`` is read back; the other keys record how it was learned (``cost``,
+``v_avg`` and ``cot`` are ``null`` when undefined). :func:`read_weights` rejects a
+missing, empty, truncated or non-JSON file, a missing ``lambda``, a wrong shape and
+non-finite values, each with a one-line message naming the file.
+
+>>> import tempfile, pathlib
+>>> p = pathlib.Path(tempfile.mkdtemp()) / "weights.json"
+>>> _ = write_weights(p, [[3.0, 3.0, 7.0, 7.0]] * 5, {"iterations": 0})
+>>> read_weights(p).shape
+(5, 4)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shcsnake.io import write_text_atomic
+
+__all__ = [
+    "LAMBDA_SHAPE",
+    "WeightsError",
+    "format_weights",
+    "json_float",
+    "read_weights",
+    "write_weights",
+]
+
+#: λ of Eq. (13): joints 1 (tail) … 5 by [λ1, λ2, λ3, λ4].
+LAMBDA_SHAPE = (5, 4)
+
+
+class WeightsError(ValueError):
+    """A weights file is unusable; the message names the file and the problem."""
+
+
+def json_float(x: float) -> float | None:
+    """``x`` for JSON: ``None`` when it is not finite (JSON has no NaN)."""
+    return float(x) if math.isfinite(x) else None
+
+
+def _read_text(p: Path) -> str:
+    try:
+        return p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FileNotFoundError(
+            f"learned weights not found: {p}; run `shcsnake learn --out {p.parent}` "
+            f"or `snakemake results/learning/weights.json` first"
+        ) from None
+    except IsADirectoryError:
+        raise WeightsError(f"learned weights file {p} is a directory") from None
+    except UnicodeDecodeError:
+        raise WeightsError(f"learned weights file {p} is not text (UTF-8)") from None
+    except OSError as exc:
+        raise WeightsError(f"cannot read learned weights {p}: {exc.strerror}") from None
+
+
+def read_weights(path: str | Path) -> np.ndarray:
+    """The learned λ (5, 4) of a ``weights.json``.
+
+    Raises
+    ------
+    FileNotFoundError
+        No such file (the message says how to make it).
+    WeightsError
+        Anything else that makes the file unusable (the message says what).
+    """
+    p = Path(path)
+    text = _read_text(p)
+    if not text.strip():
+        raise WeightsError(f"learned weights file {p} is empty")
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise WeightsError(
+            f"learned weights file {p} is not valid JSON (truncated?): {exc}"
+        ) from None
+    if not isinstance(data, dict) or "lambda" not in data:
+        raise WeightsError(f"learned weights file {p} has no 'lambda' key")
+    try:
+        lam = np.array(data["lambda"], dtype=np.float64)
+    except (TypeError, ValueError):
+        raise WeightsError(
+            f"learned weights file {p}: 'lambda' must be a 5-by-4 array of numbers, "
+            f"got {data['lambda']!r}"
+        ) from None
+    if lam.shape != LAMBDA_SHAPE:
+        raise WeightsError(
+            f"learned weights file {p}: 'lambda' must have shape (5, 4) "
+            f"(joints x [lambda1..lambda4]), got {lam.shape}"
+        )
+    if not np.all(np.isfinite(lam)):
+        raise WeightsError(f"learned weights file {p}: 'lambda' has non-finite values")
+    return lam
+
+
+def format_weights(lam: Any, info: Mapping[str, Any]) -> str:
+    """The text of a ``weights.json``: ``lambda`` first, then ``info`` in its order."""
+    arr = np.asarray(lam, dtype=np.float64)
+    if arr.shape != LAMBDA_SHAPE or not np.all(np.isfinite(arr)):
+        raise WeightsError(f"lambda must be a finite (5, 4) array, got {arr.shape}")
+    return json.dumps({"lambda": arr.tolist(), **info}, indent=2) + "\n"
+
+
+def write_weights(path: str | Path, lam: Any, info: Mapping[str, Any]) -> Path:
+    """Write a ``weights.json`` atomically (see :func:`format_weights`)."""
+    return write_text_atomic(path, format_weights(lam, info))

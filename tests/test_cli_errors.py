@@ -1,0 +1,432 @@
+"""Bad input to any command: exit code 2, one line naming the problem, no output left.
+
+The cases of issue 12 §2-§6, command by command. Most are refused before anything is
+computed, so they run in milliseconds; the few that need a simulation are short.
+"""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from shcsnake.cli import main
+from shcsnake.weights import read_weights, write_weights
+
+LU = [[3.0, 3.0, 7.0, 7.0]] * 5
+
+
+def fails(capsys, argv: list[str], needle: str, *absent: Path) -> str:
+    """Run ``shcsnake argv``: exit 2, one stderr line containing ``needle``, and none
+    of the ``absent`` files exists afterwards (nor a temporary beside them)."""
+    rc = main(argv)
+    err = capsys.readouterr().err.strip()
+    assert rc == 2, err
+    assert len(err.splitlines()) == 1, err
+    assert needle in err, err
+    for path in absent:
+        assert not path.exists(), f"{path} was left behind"
+        leftovers = list(path.parent.glob(".tmp-*")) if path.parent.exists() else []
+        assert not leftovers, leftovers
+    return err
+
+
+@pytest.fixture(scope="module")
+def runs_file(tmp_path_factory) -> Path:
+    """A small aggregated run table (two open-water runs, fake values)."""
+    path = tmp_path_factory.mktemp("runs") / "runs.parquet"
+    pd.DataFrame(
+        {
+            "experiment": ["open_water", "open_water"],
+            "controller": ["serpenoid", "shc_lu"],
+            "status": ["ok", "ok"],
+            "v_avg": [0.3, 0.25],
+            "cot": [0.3, 0.12],
+            "cot_after_1s": [0.13, 0.11],
+            "progress": [None, None],
+        }
+    ).to_parquet(path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def channels_file(tmp_path_factory) -> Path:
+    from shcsnake.cli import main as cli
+
+    path = tmp_path_factory.mktemp("channels") / "uneven.parquet"
+    assert cli(["channels", "--n", "2", "--seed", "3", "--out", str(path)]) == 0
+    return path
+
+
+def _bad_parquet(tmp_path: Path, kind: str, source: Path | None = None) -> Path:
+    path = tmp_path / f"{kind}.parquet"
+    if kind == "truncated":
+        path.write_bytes(source.read_bytes()[:100])
+    elif kind == "empty":
+        path.write_bytes(b"")
+    elif kind == "wrong_columns":
+        pd.DataFrame({"a": [1.0]}).to_parquet(path)
+    return path
+
+
+# ------------------------------------------------------------ outputs (§2, §4)
+
+SIMULATE = ["simulate", "--controller", "shc_lu", "--duration", "1"]
+
+
+class TestOutputs:
+    def test_simulate_out_is_a_directory(self, capsys, tmp_path):
+        fails(capsys, [*SIMULATE, "--out", str(tmp_path)], "is a directory")
+
+    def test_experiment_out_is_a_directory(self, capsys, tmp_path):
+        argv = ["experiment", "open_water", "--controller", "serpenoid", "--out"]
+        fails(capsys, [*argv, str(tmp_path)], "is a directory")
+
+    def test_channels_out_is_a_directory(self, capsys, tmp_path):
+        argv = ["channels", "--n", "1", "--out", str(tmp_path)]
+        fails(capsys, argv, "is a directory")
+
+    def test_tables_out_is_a_file(self, capsys, tmp_path, runs_file):
+        out = tmp_path / "tables"
+        out.write_text("x")
+        argv = ["tables", "--runs", str(runs_file), "--only", "4", "--out", str(out)]
+        fails(capsys, argv, "is not a directory")
+
+    def test_table4_out_holds_a_directory_named_like_a_table(
+        self, capsys, tmp_path, runs_file
+    ):
+        (tmp_path / "table4.csv").mkdir()
+        argv = ["table4", "--runs", str(runs_file), "--out", str(tmp_path)]
+        fails(capsys, argv, "table4.csv exists and is a directory")
+        assert not (tmp_path / "table4.md").exists()
+
+    def test_learn_out_is_a_file(self, capsys, tmp_path):
+        (tmp_path / "f").write_text("x")
+        argv = ["learn", "--iterations", "0", "--out", str(tmp_path / "f")]
+        fails(capsys, argv, "not a directory")
+
+    def test_scorecard_out_is_a_directory(self, capsys, tmp_path):
+        (tmp_path / "card.md").mkdir()
+        argv = ["scorecard", "--results", str(tmp_path), "--out"]
+        fails(capsys, [*argv, str(tmp_path / "card.md")], "is a directory")
+
+    def test_animate_out_is_a_directory(self, capsys, tmp_path):
+        (tmp_path / "v.gif").mkdir()
+        argv = ["animate", "open_water", "--out", str(tmp_path / "v.gif")]
+        fails(capsys, argv, "is a directory")
+
+    def test_special_file_is_refused_and_left_alone(self, capsys, tmp_path):
+        fifo = tmp_path / "fifo"
+        os.mkfifo(fifo)
+        fails(capsys, [*SIMULATE, "--out", str(fifo)], "not a regular file")
+        assert fifo.is_fifo()
+
+    def test_read_only_directory(self, capsys, tmp_path):
+        locked = tmp_path / "ro"
+        locked.mkdir()
+        if shutil.which("chattr") is None:
+            pytest.skip("chattr not available")
+        res = subprocess.run(["chattr", "+i", str(locked)], capture_output=True)
+        if res.returncode:
+            pytest.skip(f"chattr +i not permitted: {res.stderr.decode().strip()}")
+        try:
+            out = locked / "run.parquet"
+            fails(capsys, [*SIMULATE, "--out", str(out)], "cannot write", out)
+        finally:
+            subprocess.run(["chattr", "-i", str(locked)], check=True)
+
+    def test_full_disk_leaves_neither_row_nor_series(
+        self, capsys, tmp_path, monkeypatch
+    ):
+        import shcsnake.io as io
+
+        real = io.pq.write_table
+
+        def full_on_series(table, where, **kw):
+            if "series" in str(where):
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            return real(table, where, **kw)
+
+        monkeypatch.setattr(io.pq, "write_table", full_on_series)
+        run, series = tmp_path / "run.parquet", tmp_path / "series.parquet"
+        argv = [*SIMULATE, "--out", str(run), "--series", str(series)]
+        fails(capsys, argv, "No space left on device", run, series)
+
+    def test_full_disk_leaves_no_stats_file(
+        self, capsys, tmp_path, monkeypatch, runs_file
+    ):
+        import shcsnake.io as io
+
+        real = Path.write_text
+
+        def full_on_dunn(self, text, *a, **kw):
+            if self.name == "dunn.csv":
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            return real(self, text, *a, **kw)
+
+        monkeypatch.setattr(io.Path, "write_text", full_on_dunn)
+        out = tmp_path / "stats"
+        argv = ["stats", str(runs_file), "--value", "v_avg", "--group", "controller"]
+        fails(capsys, [*argv, "--out", str(out)], "No space", out / "kruskal.csv")
+
+    def test_tables_without_stats_writes_no_table(self, capsys, tmp_path, runs_file):
+        argv = ["tables", "--runs", str(runs_file), "--out", str(tmp_path)]
+        fails(capsys, argv, "--stats", tmp_path / "table4.csv")
+
+    def test_out_and_series_must_differ(self, capsys, tmp_path):
+        same = str(tmp_path / "x.parquet")
+        fails(capsys, [*SIMULATE, "--out", same, "--series", same], "differ")
+
+
+class TestOutputSet:
+    def test_renames_hold_a_lock_on_the_directory(self, tmp_path, monkeypatch):
+        import fcntl
+
+        import shcsnake.io as io
+
+        seen = []
+        real = os.replace
+
+        def replace(src, dst):
+            fd = os.open(tmp_path, os.O_RDONLY)  # a second open file description
+            try:
+                with pytest.raises(BlockingIOError):
+                    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            finally:
+                os.close(fd)
+            seen.append(Path(dst).name)
+            real(src, dst)
+
+        monkeypatch.setattr(io.os, "replace", replace)
+        with io.output_set(tmp_path / "a", tmp_path / "b") as (a, b):
+            a.write_text("a")
+            b.write_text("b")
+        assert seen == ["a", "b"]
+        assert (tmp_path / "a").read_text() == "a"
+
+    def test_a_failing_block_touches_no_target(self, tmp_path):
+        from shcsnake.io import output_set
+
+        (tmp_path / "a").write_text("old")
+        with (
+            pytest.raises(RuntimeError),
+            output_set(tmp_path / "a", tmp_path / "b") as (
+                a,
+                _,
+            ),
+        ):
+            a.write_text("new")
+            raise RuntimeError("boom")
+        assert (tmp_path / "a").read_text() == "old"
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["a"]
+
+
+@pytest.mark.slow
+def test_concurrent_simulates_never_leave_a_mismatched_pair(tmp_path):
+    """Issue 12 §4: two simulate writing the same --out/--series, ten times."""
+    run, series = tmp_path / "run.parquet", tmp_path / "series.parquet"
+    exe = [sys.executable, "-m", "shcsnake", *SIMULATE[:-1], "2"]
+    for _ in range(10):
+        procs = [
+            subprocess.Popen(
+                [*exe, "--seed", str(seed), "--out", str(run), "--series", str(series)],
+                stdout=subprocess.DEVNULL,
+            )
+            for seed in (1, 2)
+        ]
+        assert [p.wait() for p in procs] == [0, 0]
+        from shcsnake.io import read_parquet_metadata
+
+        row = pd.read_parquet(run)
+        assert read_parquet_metadata(series)["config_hash"] == row["config_hash"][0]
+
+
+# ------------------------------------------------------------ inputs (§2, §5)
+
+
+@pytest.fixture
+def bad_weights(tmp_path):
+    def make(kind: str) -> Path:
+        path = tmp_path / f"{kind}.json"
+        good = json.dumps({"lambda": LU, "iterations": 1}, indent=2)
+        text = {
+            "truncated": good[: len(good) // 2],
+            "empty": "",
+            "wrong_shape": json.dumps({"lambda": [[1.0, 2.0]]}),
+            "nan": json.dumps({"lambda": [[float("nan")] * 4] * 5}),
+            "no_lambda": json.dumps({"iterations": 3}),
+        }[kind]
+        path.write_text(text)
+        return path
+
+    return make
+
+
+class TestInputs:
+    @pytest.mark.parametrize(
+        ("kind", "needle"),
+        [
+            ("truncated", "not valid JSON"),
+            ("empty", "is empty"),
+            ("wrong_shape", "shape (5, 4)"),
+            ("nan", "non-finite"),
+            ("no_lambda", "no 'lambda'"),
+        ],
+    )
+    def test_bad_weights_file(self, capsys, tmp_path, bad_weights, kind, needle):
+        out = tmp_path / "run.parquet"
+        argv = ["simulate", "--controller", "shc_learned", "--duration", "1"]
+        argv += ["--weights", str(bad_weights(kind)), "--out", str(out)]
+        err = fails(capsys, argv, needle, out)
+        assert f"{kind}.json" in err
+
+    @pytest.mark.parametrize("kind", ["truncated", "empty", "wrong_columns"])
+    def test_bad_channels_file(self, capsys, tmp_path, channels_file, kind):
+        bad = _bad_parquet(tmp_path, kind, channels_file)
+        out = tmp_path / "runs.parquet"
+        argv = ["experiment", "uneven", "--controller", "shc_lu", "--channels"]
+        argv += [str(bad), "--out", str(out)]
+        fails(capsys, argv, str(bad), out)
+
+    def test_swapped_walls_are_bad_input(self, capsys, tmp_path, channels_file):
+        df = pd.read_parquet(channels_file)
+        df["y_lower"], df["y_upper"] = df["y_upper"].copy(), df["y_lower"].copy()
+        swapped = tmp_path / "swapped.parquet"
+        df.to_parquet(swapped)
+        argv = ["simulate", "--controller", "shc_lu", "--duration", "1"]
+        fails(capsys, [*argv, "--environment", f"uneven:{swapped}#0"], "swapped")
+
+    def test_missing_channels_file_names_the_option(self, capsys):
+        argv = [*SIMULATE, "--environment", "uneven:nope.parquet#0"]
+        err = fails(capsys, argv, "nope.parquet")
+        assert "--environment" in err and "not found" in err
+
+    @pytest.mark.parametrize("kind", ["truncated", "no_v_avg"])
+    @pytest.mark.parametrize("command", ["tables", "table4"])
+    def test_bad_runs_file(self, capsys, tmp_path, runs_file, kind, command):
+        if kind == "no_v_avg":
+            bad = tmp_path / "no_v.parquet"
+            pd.read_parquet(runs_file).drop(columns="v_avg").to_parquet(bad)
+            needle = "'v_avg'"
+        else:
+            bad, needle = _bad_parquet(tmp_path, kind, runs_file), "cannot read"
+        argv = [command, "--runs", str(bad), "--out", str(tmp_path / "t")]
+        if command == "tables":
+            argv += ["--only", "4"]
+        fails(capsys, argv, needle, tmp_path / "t" / "table4.csv")
+
+    def test_scorecard_with_unreadable_runs(self, capsys, tmp_path, runs_file):
+        bad = _bad_parquet(tmp_path, "truncated", runs_file)
+        out = tmp_path / "card.md"
+        argv = ["scorecard", "--results", str(tmp_path), "--runs", str(bad)]
+        fails(capsys, [*argv, "--out", str(out)], "cannot read", out)
+
+    def test_aggregate_reports_a_write_error_as_one(self, capsys, tmp_path, runs_file):
+        err = fails(
+            capsys,
+            ["aggregate", str(runs_file), "--out", str(tmp_path)],
+            "is a directory",
+        )
+        assert "cannot read" not in err
+
+
+class TestAggregate:
+    def test_accepts_rows_of_simulate_out(self, capsys, tmp_path):
+        one = tmp_path / "one.parquet"
+        assert main([*SIMULATE, "--out", str(one)]) == 0
+        out = tmp_path / "all.parquet"
+        assert main(["aggregate", str(one), "--out", str(out)]) == 0
+        df = pd.read_parquet(out)
+        assert list(df["experiment"].astype(str)) == ["single"]
+        assert "single" in df["experiment"].cat.categories
+
+
+# ------------------------------------------------------------ values (§2, §5)
+
+
+class TestValues:
+    @pytest.mark.parametrize(
+        ("duration", "needle"),
+        [
+            ("1e300", "memory"),
+            ("1e6", "GiB"),
+            ("1e-9", "too short"),
+            ("nan", "positive"),
+        ],
+    )
+    def test_duration(self, capsys, tmp_path, duration, needle):
+        out = tmp_path / "run.parquet"
+        argv = ["simulate", "--controller", "serpenoid", "--duration", duration]
+        fails(capsys, [*argv, "--out", str(out)], needle, out)
+
+    @pytest.mark.parametrize(
+        ("setting", "needle"),
+        [
+            ("sim.dt=nan", "'sim.dt'"),
+            ("motor.k_p=nan", "'motor.k_p'"),
+            ("fluid.density=.nan", "'fluid.density'"),
+            ("shc.x_min=nan", "'shc.x_min'"),
+        ],
+    )
+    def test_non_finite_setting_is_named(self, capsys, setting, needle):
+        err = fails(capsys, [*SIMULATE, "--set", setting], needle)
+        assert "finite" in err and "below" not in err
+
+    def test_seed_beyond_int64(self, capsys):
+        fails(capsys, [*SIMULATE, "--seed", str(2**63)], "--seed")
+
+    def test_config_is_a_directory(self, capsys, tmp_path):
+        fails(capsys, [*SIMULATE, "--config", str(tmp_path)], "is a directory")
+
+    def test_channels_count_is_bounded(self, capsys, tmp_path):
+        argv = ["channels", "--n", "100000000000", "--out", str(tmp_path / "c.pq")]
+        fails(capsys, argv, "--n", tmp_path / "c.pq")
+
+    def test_learning_a_serpenoid_is_refused(self, capsys, tmp_path):
+        argv = ["learn", "--iterations", "1", "--out", str(tmp_path)]
+        argv += ["--set", "learning.controller=serpenoid"]
+        fails(capsys, argv, "learning.controller", tmp_path / "weights.json")
+
+    def test_learning_that_cannot_start_is_refused(self, capsys, tmp_path):
+        argv = ["learn", "--iterations", "1", "--out", str(tmp_path)]
+        argv += ["--set", "sim.max_speed=0.001"]  # every run diverges at once
+        fails(capsys, argv, "diverges", tmp_path / "weights.json")
+
+
+# ------------------------------------------------------------ helpers
+
+
+class TestWeightsFile:
+    def test_roundtrip_and_format(self, tmp_path):
+        path = write_weights(tmp_path / "w.json", LU, {"iterations": 2})
+        np.testing.assert_array_equal(read_weights(path), LU)
+        assert json.loads(path.read_text()) == {"lambda": LU, "iterations": 2}
+
+    def test_a_directory_is_not_a_weights_file(self, tmp_path):
+        from shcsnake.weights import WeightsError
+
+        with pytest.raises(WeightsError, match="is a directory"):
+            read_weights(tmp_path)
+
+
+def test_memory_estimate_bounds_what_a_run_allocates(cfg):
+    """check_duration's estimate covers the peak of a real run, within a factor 4."""
+    from shcsnake.cli._common import run_memory_bytes
+    from shcsnake.sim import simulate
+
+    simulate(cfg, "shc_lu", 0.5)  # compile first: the JIT allocates too
+    tracemalloc.start()
+    simulate(cfg, "shc_lu", 20.0)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    estimate = run_memory_bytes(cfg, "shc_lu", 20.0)
+    assert peak <= estimate <= 4 * peak
