@@ -144,9 +144,9 @@ def learned_weights(
     """
     if cfg["controllers"][controller].get("weights") != "learned":
         return None
-    from shcsnake.learn import load_weights
+    from shcsnake.weights import read_weights
 
-    return load_weights(path or cfg["learning"]["weights_file"])
+    return read_weights(path or cfg["learning"]["weights_file"])
 
 
 def seed_key(env: Environment, controller: str) -> tuple[int, int, int]:
