@@ -37,7 +37,6 @@ redraws, backtracks and flat steps is kept in ``DataFrame.attrs["generator_stats
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Mapping
@@ -46,10 +45,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
-import pyarrow as pa
-import pyarrow.parquet as pq
 
-from shcsnake.io import atomic_path
+from shcsnake.io import atomic_path, read_parquet_metadata, write_parquet
 
 __all__ = [
     "CHANNEL_PARAM_KEYS",
@@ -77,7 +74,6 @@ CHANNEL_PARAM_KEYS = (
     "length",
 )
 
-_META_PREFIX = "shcsnake."
 # loop guards of the generator (see the module docstring)
 MAX_REDRAWS = 1000
 BACKTRACK = 8
@@ -357,8 +353,8 @@ def write_channels(
 ) -> Path:
     """Write channels atomically to parquet (temp file in the same directory + replace).
 
-    The seed and generator parameters (default: ``df.attrs``) go into the schema
-    metadata under ``shcsnake.seed`` and ``shcsnake.params`` (JSON).
+    The seed, the generator parameters (default: ``df.attrs``) and the generator's
+    statistics go into the schema metadata (``shcsnake.io.write_parquet``).
     """
     required = ["channel", "x", "y_lower", "y_upper"]
     missing = [c for c in required if c not in df.columns]
@@ -366,42 +362,25 @@ def write_channels(
         raise ValueError(f"channels frame lacks columns {missing}")
     seed = df.attrs.get("seed") if seed is None else seed
     params = df.attrs.get("params") if params is None else params
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     from shcsnake import __version__
 
-    table = pa.Table.from_pandas(df.reset_index(drop=True), preserve_index=False)
-    meta = dict(table.schema.metadata or {})
-    meta.update(
-        {
-            f"{_META_PREFIX}seed": json.dumps(seed),
-            f"{_META_PREFIX}params": json.dumps(dict(params) if params else None),
-            f"{_META_PREFIX}generator_stats": json.dumps(
-                {str(k): v for k, v in df.attrs.get("generator_stats", {}).items()}
-            ),
-            f"{_META_PREFIX}version": __version__,
-            f"{_META_PREFIX}generator": "numpy default_rng(SeedSequence(seed, "
-            "spawn_key=(channel,)))",
-        }
-    )
-    table = table.replace_schema_metadata(meta)
-    atomic_path(path, lambda tmp: pq.write_table(table, tmp))
-    return path
+    meta = {
+        "seed": seed,
+        "params": dict(params) if params else None,
+        "generator_stats": {
+            str(k): v for k, v in df.attrs.get("generator_stats", {}).items()
+        },
+        "version": __version__,
+        "generator": "numpy default_rng(SeedSequence(seed, spawn_key=(channel,)))",
+    }
+    frame = df.reset_index(drop=True)
+    atomic_path(path, lambda tmp: write_parquet(frame, tmp, meta, "snappy"))
+    return Path(path)
 
 
 def read_channels_metadata(path: str | os.PathLike) -> dict[str, Any]:
-    """The ``shcsnake.*`` schema metadata of a channels parquet (JSON-decoded)."""
-    meta = pq.read_schema(path).metadata or {}
-    out: dict[str, Any] = {}
-    for k, v in meta.items():
-        key = k.decode()
-        if key.startswith(_META_PREFIX):
-            name = key[len(_META_PREFIX) :]
-            try:
-                out[name] = json.loads(v)
-            except json.JSONDecodeError:
-                out[name] = v.decode()
-    return out
+    """The metadata :func:`write_channels` stores (seed, params, generator_stats, ...)."""
+    return read_parquet_metadata(path)
 
 
 def read_channels(path: str | os.PathLike) -> pd.DataFrame:

@@ -10,8 +10,10 @@ together or not at all:
   block succeeds, renames them all into place while holding a lock on their
   directories, so two commands writing the same set cannot leave a mixed pair; when
   the block fails, the temporaries are removed and no target is touched;
-* :func:`atomic_path` is the one-file case, and :func:`write_parquet_atomic` the one
-  parquet writer, with the JSON metadata under the key ``shcsnake``.
+* :func:`atomic_path` is the one-file case;
+* :func:`write_parquet` is the one parquet writer of the package (run tables, series,
+  channels, learning iterations): its metadata is one JSON object under the key
+  ``shcsnake``, read back by :func:`read_parquet_metadata`.
 
 Failures to write (a read-only directory, a full disk) raise :class:`OutputError`,
 whose one-line message names the target.

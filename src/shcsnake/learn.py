@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import contextlib
 import copy
-import json
 import math
 import multiprocessing
 import sys
@@ -42,9 +41,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import pyarrow as pa
-import pyarrow.parquet as pq
 
-from shcsnake.io import atomic_path, output_set
+from shcsnake.io import atomic_path, output_set, read_parquet_metadata, write_parquet
 from shcsnake.metrics import wrap_deg
 from shcsnake.weights import json_float, write_weights
 from shcsnake.weights import read_weights as load_weights
@@ -85,9 +83,6 @@ COT_PENALTY = 10.0
 N_JOINTS = 5
 N_LAMBDA = 4
 _LAMBDA_SHAPE = (N_JOINTS, N_LAMBDA)
-
-# Parquet metadata key holding the provenance / resume information.
-_META_KEY = b"shcsnake.learning"
 
 #: The checkpoint in the output directory: the iterations so far, rewritten after every
 #: iteration. It is not an output (Snakemake deletes the outputs of a failed or killed
@@ -518,26 +513,16 @@ def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
     return config_hash(c)
 
 
-def _atomic_write_bytes(path: Path, write: Callable[[str], None]) -> None:
-    atomic_path(path, lambda tmp: write(str(tmp)))
-
-
 def _write_iterations(
     path: Path, records: Sequence[IterationRecord], meta: Mapping[str, Any]
 ) -> None:
-    table = pa.Table.from_pandas(records_to_frame(records), preserve_index=False)
-    md = dict(table.schema.metadata or {})
-    md[_META_KEY] = json.dumps(dict(meta), sort_keys=True).encode()
-    table = table.replace_schema_metadata(md)
-    _atomic_write_bytes(path, lambda tmp: pq.write_table(table, tmp))
+    frame = records_to_frame(records)
+    atomic_path(path, lambda tmp: write_parquet(frame, tmp, dict(meta), "snappy"))
 
 
 def read_iterations(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Read ``iterations.parquet``: (table, learning metadata dict)."""
-    table = pq.read_table(path)
-    raw = (table.schema.metadata or {}).get(_META_KEY)
-    meta = json.loads(raw) if raw else {}
-    return table.to_pandas(), meta
+    return pd.read_parquet(path), read_parquet_metadata(path)
 
 
 def _lu_lambda(cfg: Mapping[str, Any]) -> np.ndarray:
