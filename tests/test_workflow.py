@@ -235,6 +235,10 @@ class TestConfig:
         [
             ({"uneven": {"n_chanels": 3}}, "n_chanels"),
             ({"stats": {"n_resamples": "many"}}, "n_resamples"),
+            # issue 12 §3: these validated, then failed inside a job
+            ({"uneven": {"n_channels": 6, "shards": 10}}, "uneven.shards"),
+            ({"open_water": {"duration": float("nan")}}, "open_water.duration"),
+            ({"straight": {"series_width": 0.305}}, "straight.series_width"),
         ],
     )
     def test_bad_config_stops_before_any_job(self, tmp_path, overlay, name):
@@ -248,6 +252,14 @@ class TestConfig:
         assert name in out
         assert "rule " not in out and "Job stats" not in out
         assert not (work / "results").exists()
+
+    def test_yaml_11_exponent_floats_are_numbers(self, tmp_path):
+        overlay = tmp_path / "eta.yaml"
+        overlay.write_text("shc:\n  eta: 1e-9\n")
+        work = tmp_path / "w"
+        work.mkdir()
+        res = snakemake(work, "-n", "--cores", "1", configfiles=(QUICK, overlay))
+        assert res.returncode == 0, res.stdout + res.stderr
 
     def test_cross_field_check_stops_before_any_job(self, tmp_path):
         bad = tmp_path / "bad.yaml"
