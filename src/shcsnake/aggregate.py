@@ -278,7 +278,16 @@ def aggregate_frames(
     out: str | Path,
     cfg: dict[str, Any] | None = None,
 ) -> pd.DataFrame:
-    """Aggregate run tables and write ``out`` with its provenance; return the table."""
+    """Aggregate run tables and write ``out`` with its provenance; return the table.
+
+    With ``cfg``, v_avg and the COTs are evaluated under its metric readings
+    (:func:`shcsnake.metrics.apply_readings`), so one set of simulations serves every
+    reading of Eqs. (19)–(20).
+    """
     df = aggregate_runs(frames)
+    if cfg is not None:
+        from shcsnake.metrics import apply_readings
+
+        df = apply_readings(df, cfg)
     write_runs(df, out, make_provenance(df, cfg))
     return df
