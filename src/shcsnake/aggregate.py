@@ -220,18 +220,21 @@ def make_provenance(
 ) -> dict[str, Any]:
     """Provenance of an aggregated table.
 
-    ``config_hash`` is :func:`shcsnake.config.config_hash` of ``cfg``; without a
-    config, the single value of the rows' ``config_hash`` column, else ``"unknown"``.
+    ``config_hash`` is the config the rows were simulated under: the single value of
+    their ``config_hash`` column; when they have none or several, the hash of ``cfg``
+    (:func:`shcsnake.config.config_hash`) if given, else ``"unknown"``. So the table
+    does not depend on config keys that change no row (a rerun of the aggregation after
+    ``stats.n_resamples`` changed would record the same hash).
     """
     from shcsnake.config import config_hash
 
     row_hashes: list[str] = []
     if "config_hash" in df.columns:
         row_hashes = sorted({str(v) for v in df["config_hash"].dropna().unique()})
-    if cfg is not None:
-        chash = config_hash(cfg)
-    elif len(row_hashes) == 1:
+    if len(row_hashes) == 1:
         chash = row_hashes[0]
+    elif cfg is not None:
+        chash = config_hash(cfg)
     else:
         chash = "unknown"
     return {

@@ -22,7 +22,9 @@ def register(subparsers) -> None:
     p.add_argument(
         "--config",
         metavar="CFG",
-        help="config whose hash is recorded (default: the rows' config_hash)",
+        help="config whose metric readings (Eqs. 19-20) v_avg and the COTs are "
+        "evaluated under (default: as simulated); its hash is recorded when the rows "
+        "do not share one",
     )
     p.set_defaults(func=run)
 
