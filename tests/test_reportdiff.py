@@ -210,6 +210,8 @@ class TestFormat:
             ("stats/cot/bca.csv", "upper", True),
             ("tables/table5.csv", "cot_lower", True),
             ("tables/table5.csv", "v_upper", True),
+            ("tables/table5.csv", "v_upper_mcse", True),
+            ("stats/v_avg/bca.csv", "lower_mcse", True),
             ("stats/cot/bca.csv", "mean", False),
             ("stats/cot/dunn.csv", "lower", False),
             ("stats/cot/dunn.csv", "upper", False),

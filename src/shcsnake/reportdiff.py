@@ -11,9 +11,10 @@ Rules
   is matched by row number. A repeated key is numbered by its occurrence.
 * A cell is numeric when both sides parse as floats. Numbers are equal when
   ``|a - b| <= rtol * max(|a|, |b|) + 1e-12`` (default ``rtol`` 1e-9). The columns
-  that hold Monte-Carlo estimates, the BCa bootstrap bounds, are listed once in
-  :data:`MONTE_CARLO_COLUMNS` (by file); they get ``bootstrap_rtol`` (default 0.05)
-  instead. Every other number is deterministic and gets ``rtol``, whatever its name:
+  that hold Monte-Carlo estimates, the BCa bootstrap bounds and their Monte-Carlo
+  errors, are listed once in :data:`MONTE_CARLO_COLUMNS` (by file); they get
+  ``bootstrap_rtol`` (default 0.05) instead. Every other number is deterministic and
+  gets ``rtol``, whatever its name:
   Dunn's normal-theory ``lower``/``upper``, means, the paper's constants
   (``v_lower_paper``). Two missing values (empty, NaN) are equal.
 * Any other cell is compared as text, exactly.
@@ -58,12 +59,16 @@ _ATOL = 1e-12
 REFERENCE_PATTERNS = ("*.csv", "tables/*.csv", "stats/*/*.csv")
 _MISSING = "(missing)"
 
-#: The columns holding Monte-Carlo estimates (the BCa bootstrap bounds), by file (a
-#: pattern of the path relative to the results directory). What a column *is* decides
-#: its tolerance, not its name.
+#: The columns holding Monte-Carlo estimates, by file (a pattern of the path relative
+#: to the results directory): the BCa bootstrap bounds and their Monte-Carlo errors
+#: (``*_mcse``). What a column *is* decides its tolerance, not its name.
 MONTE_CARLO_COLUMNS: dict[str, tuple[str, ...]] = {
-    "stats/*/bca.csv": ("lower", "upper"),
-    "tables/table5.csv": ("cot_lower", "cot_upper", "v_lower", "v_upper"),
+    "stats/*/bca.csv": ("lower", "upper", "lower_mcse", "upper_mcse"),
+    "tables/table5.csv": tuple(
+        f"{bound}{suffix}"
+        for bound in ("cot_lower", "cot_upper", "v_lower", "v_upper")
+        for suffix in ("", "_mcse")
+    ),
 }
 
 

@@ -26,6 +26,7 @@ COMMANDS = (
     "tables",
     "figures",
     "scorecard",
+    "sensitivity",
     "report_diff",
     "animate",
 )

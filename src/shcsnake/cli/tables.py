@@ -57,7 +57,7 @@ BCA_COLUMNS = ("group", "lower", "upper")
 TABLE_FORMATS = ("csv", "md", "tex")
 TITLES = {
     "table4": "Table 4: obstacle-free swimming",
-    "table5": "Table 5: uneven channels",
+    "table5": "Table 5: uneven channels (BCa bounds ± Monte-Carlo error)",
 }
 
 
@@ -72,11 +72,13 @@ def _files(names: list[str], out_dir: str) -> list[Path]:
 def _write_tables(tables: dict[str, object], out_dir: str) -> None:
     """Write every table of ``tables`` (name -> frame) as one set of files."""
     from shcsnake.io import output_set
-    from shcsnake.tables import write_table
+    from shcsnake.tables import table5_display, write_table
 
+    display = {"table5": table5_display}
     with output_set(*_files(list(tables), out_dir)) as temps:
         for name, df in tables.items():
-            write_table(df, temps[0].parent, name, TITLES[name])
+            shown = display[name](df) if name in display else None
+            write_table(df, temps[0].parent, name, TITLES[name], display=shown)
 
 
 def _runs(path: str, names: list[str]):
