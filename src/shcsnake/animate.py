@@ -297,7 +297,7 @@ def render(
                 draw(f)
                 w.grab_frame()
 
-    atomic_path(out, render_to, suffix=out.suffix)
+    atomic_path(out, render_to)
     return out
 
 

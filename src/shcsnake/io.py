@@ -128,13 +128,11 @@ def output_set(*paths: str | Path) -> Iterator[list[Path]]:
             shutil.rmtree(d, ignore_errors=True)
 
 
-def atomic_path(
-    path: str | Path, writer: Callable[[Path], None], suffix: str | None = None
-) -> Path:
+def atomic_path(path: str | Path, writer: Callable[[Path], None]) -> Path:
     """Call ``writer(tmp)`` on a temporary path beside ``path``, then move it there.
 
     The temporary has the target's name (see :func:`output_set`), so writers that infer
-    the format from the suffix work; ``suffix`` is accepted for older callers.
+    the format from the suffix work.
     """
     with output_set(path) as (tmp,):
         writer(tmp)
