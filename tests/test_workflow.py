@@ -669,7 +669,9 @@ def test_second_snakemake_does_not_change_a_run_in_progress(quick_run, tmp_path)
                 break
             time.sleep(0.2)
         dry = snakemake(work, "-n", "--cores", "2", configfiles=(FULL,))
-        assert dry.returncode == 0, dry.stderr[-3000:]
+        # it parses the Snakefile; it may then stop at the running jobs' markers
+        out = dry.stdout + dry.stderr
+        assert dry.returncode == 0 or "Incomplete files" in out, out[-3000:]
         assert proc.poll() is None, "the run ended before the dry run: no overlap"
         assert proc.wait(timeout=1800) == 0
     finally:

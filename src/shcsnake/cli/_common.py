@@ -27,7 +27,6 @@ __all__ = [
     "check_seed",
     "config_from_args",
     "read_weights_file",
-    "positive_float",
     "read_channels_table",
     "read_csv_table",
     "read_parquet_table",
@@ -67,12 +66,6 @@ def config_from_args(args: argparse.Namespace) -> dict[str, Any]:
     if getattr(args, "seed", None) is not None:
         overrides.append(f"seed={check_seed(args.seed)}")
     return load_config(args.config, overrides)
-
-
-def positive_float(name: str, value: float) -> float:
-    if not (math.isfinite(value) and value > 0):
-        raise UsageError(f"{name} must be a positive number, got {value}")
-    return value
 
 
 # ----------------------------------------------------------------- run size

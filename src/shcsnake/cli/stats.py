@@ -27,7 +27,12 @@ from typing import Any
 import pandas as pd
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import add_config_options, config_from_args, to_json
+from shcsnake.cli._common import (
+    add_config_options,
+    config_from_args,
+    read_parquet_table,
+    to_json,
+)
 
 __all__ = ["register", "run", "run_power"]
 
@@ -107,16 +112,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     q.set_defaults(func=run_power)
 
 
-def _read_runs(path: Path) -> pd.DataFrame:
-    if not path.is_file():
-        raise UsageError(f"RUNS.parquet not found: {path}")
-    try:
-        return pd.read_parquet(path)
-    except Exception as exc:  # pyarrow raises several types for a bad file
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise UsageError(f"cannot read {path} as parquet: {msg}") from None
-
-
 def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
     for option, name in (("--value", value), ("--group", group)):
         if name not in df.columns:
@@ -134,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
     from shcsnake.io import output_set
     from shcsnake.stats import MC_REPLICATES, run_stats
 
-    df = _read_runs(Path(args.runs))
+    df = read_parquet_table(args.runs, "RUNS.parquet")
     if args.query:
         try:
             df = df.query(args.query)
