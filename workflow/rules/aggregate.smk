@@ -1,6 +1,6 @@
-# Stage 6: every run row of the study in one tidy table with provenance (SPEC §8): v_avg
-# and the COTs evaluated under the config's metric readings (Eqs. 19-20), the config
-# hash of the rows recorded. So it depends on the metrics section alone.
+# Stage 6: every run row of the study in one tidy table with provenance (SPEC §8), with
+# v_avg and the COTs evaluated under the config's metric readings (Eqs. 19-20) from the
+# integrals the run rows keep: a metrics reading reruns no simulation.
 
 
 rule aggregate_runs:
@@ -9,7 +9,8 @@ rule aggregate_runs:
     output:
         runs=RUNS,
     log:
-        "logs/aggregate/runs.log",
+        f"{LOGS}/aggregate/runs.log",
+    localrule: True
     conda:
         ENV
     threads: 1
@@ -18,7 +19,7 @@ rule aggregate_runs:
         mem_mb=4000,
     params:
         config=get_effective_config,
-        metrics=section_json("metrics"),
+        readings=metric_readings(),
         version=VERSION,
     shell:
         "shcsnake aggregate {input.runs} --config {params.config}"
