@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import contextlib
 import copy
-import json
 import math
 import multiprocessing
 import sys
@@ -42,10 +41,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import pyarrow as pa
-import pyarrow.parquet as pq
 
-from shcsnake.io import atomic_path
+from shcsnake.io import atomic_path, output_set, read_parquet_metadata, write_parquet
 from shcsnake.metrics import wrap_deg
+from shcsnake.weights import json_float, write_weights
+from shcsnake.weights import read_weights as load_weights
 
 __all__ = [
     "CHECKPOINT",
@@ -83,9 +83,6 @@ COT_PENALTY = 10.0
 N_JOINTS = 5
 N_LAMBDA = 4
 _LAMBDA_SHAPE = (N_JOINTS, N_LAMBDA)
-
-# Parquet metadata key holding the provenance / resume information.
-_META_KEY = b"shcsnake.learning"
 
 #: The checkpoint in the output directory: the iterations so far, rewritten after every
 #: iteration. It is not an output (Snakemake deletes the outputs of a failed or killed
@@ -557,30 +554,16 @@ def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
     return config_hash(c)
 
 
-def _atomic_write_bytes(path: Path, write: Callable[[str], None]) -> None:
-    atomic_path(path, lambda tmp: write(str(tmp)))
-
-
 def _write_iterations(
     path: Path, records: Sequence[IterationRecord], meta: Mapping[str, Any]
 ) -> None:
-    table = pa.Table.from_pandas(records_to_frame(records), preserve_index=False)
-    md = dict(table.schema.metadata or {})
-    md[_META_KEY] = json.dumps(dict(meta), sort_keys=True).encode()
-    table = table.replace_schema_metadata(md)
-    _atomic_write_bytes(path, lambda tmp: pq.write_table(table, tmp))
+    frame = records_to_frame(records)
+    atomic_path(path, lambda tmp: write_parquet(frame, tmp, dict(meta), "snappy"))
 
 
 def read_iterations(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Read ``iterations.parquet``: (table, learning metadata dict)."""
-    table = pq.read_table(path)
-    raw = (table.schema.metadata or {}).get(_META_KEY)
-    meta = json.loads(raw) if raw else {}
-    return table.to_pandas(), meta
-
-
-def _json_float(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
+    return pd.read_parquet(path), read_parquet_metadata(path)
 
 
 def _lu_lambda(cfg: Mapping[str, Any]) -> np.ndarray:
@@ -720,64 +703,22 @@ def learn(
 
     # final rewrite: covers resumed records truncated by a smaller cap or a looser
     # tolerance, and a run without iterations (or a stale file of another config)
-    _write_iterations(it_path, result.records, meta)
-    weights = {
-        "lambda": result.lam.tolist(),
+    info = {
         "iterations": result.iterations,
         "converged": result.converged,
-        "cost": _json_float(result.cost),
-        "v_avg": _json_float(result.v_avg),
-        "cot": _json_float(result.cot),
+        "cost": json_float(result.cost),
+        "v_avg": json_float(result.v_avg),
+        "cot": json_float(result.cot),
         "config_hash": meta["config_hash"],
         "learning_hash": meta["learning_hash"],
         "controller": str(lc["controller"]),
         "seed_key": [LEARN_KEY],
         "version": __version__,
     }
-    text = json.dumps(weights, indent=2) + "\n"
-    _atomic_write_bytes(w_path, lambda tmp: Path(tmp).write_text(text))
+    with output_set(it_path, w_path) as (it_tmp, w_tmp):  # both or neither
+        _write_iterations(it_tmp, result.records, meta)
+        write_weights(w_tmp, result.lam, info)
     return result
-
-
-def load_weights(path: str | Path) -> np.ndarray:
-    """Read the learned λ (5, 4) from a ``weights.json`` written by :func:`learn`.
-
-    Raises
-    ------
-    FileNotFoundError
-        No such file (the message says how to create it).
-    ValueError
-        Not JSON, no ``lambda`` key, or not a finite 5-by-4 array.
-    """
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except FileNotFoundError:
-        raise FileNotFoundError(
-            f"learned weights not found: {p}; run `shcsnake learn --out {p.parent}` "
-            f"or `snakemake results/learning/weights.json` first"
-        ) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"learned weights file {p} is not valid JSON: {exc}") from None
-    if not isinstance(data, dict) or "lambda" not in data:
-        raise ValueError(f"learned weights file {p} has no 'lambda' key")
-    try:
-        lam = np.array(data["lambda"], dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"learned weights file {p}: 'lambda' must be a 5-by-4 array of numbers, "
-            f"got {data['lambda']!r}"
-        ) from None
-    if lam.shape != _LAMBDA_SHAPE:
-        raise ValueError(
-            f"learned weights file {p}: 'lambda' must have shape (5, 4) "
-            f"(joints x [lambda1..lambda4]), got {lam.shape}"
-        )
-    if not np.all(np.isfinite(lam)):
-        raise ValueError(f"learned weights file {p}: 'lambda' has non-finite values")
-    return lam
 
 
 # ----------------------------------------------------------------- weight analyses

@@ -12,11 +12,14 @@ one line of JSON (readings, holds per reading, files). A reading without a
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import to_json
 
 __all__ = ["register", "run"]
+
+OUTPUTS = ("claims.csv", "summary.csv", "summary.md", "heatmap.png", "heatmap.pdf")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -51,6 +54,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``shcsnake sensitivity``; return the exit code."""
+    from shcsnake.io import output_set
     from shcsnake.sensitivity import (
         SensitivityError,
         claims_matrix,
@@ -59,15 +63,19 @@ def run(args: argparse.Namespace) -> int:
         write_sensitivity,
     )
 
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
+    files = [out / name for name in OUTPUTS]
     try:
         readings = parse_readings(args.readings)
         if args.reference and args.reference not in {r.name for r in readings}:
             raise SensitivityError(f"--reference {args.reference!r} is not a reading")
-        paths = write_sensitivity(readings, args.out, args.reference)
+        with output_set(*files) as temps:  # all of them or none
+            written = write_sensitivity(readings, temps[0].parent, args.reference)
     except SensitivityError as exc:
         raise UsageError(str(exc)) from None
-    except OSError as exc:
-        raise UsageError(f"--out {args.out}: cannot write ({exc})") from None
+    paths = {key: out / path.name for key, path in written.items()}
     summ = summary(readings, claims_matrix(readings), args.reference)
     print(
         to_json(

@@ -27,9 +27,16 @@ from typing import Any
 import pandas as pd
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import add_config_options, config_from_args, to_json
+from shcsnake.cli._common import (
+    add_config_options,
+    config_from_args,
+    read_parquet_table,
+    to_json,
+)
 
 __all__ = ["register", "run", "run_power"]
+
+STATS_FILES = ("kruskal", "dunn", "bca")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -105,16 +112,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     q.set_defaults(func=run_power)
 
 
-def _read_runs(path: Path) -> pd.DataFrame:
-    if not path.is_file():
-        raise UsageError(f"RUNS.parquet not found: {path}")
-    try:
-        return pd.read_parquet(path)
-    except Exception as exc:  # pyarrow raises several types for a bad file
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise UsageError(f"cannot read {path} as parquet: {msg}") from None
-
-
 def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
     for option, name in (("--value", value), ("--group", group)):
         if name not in df.columns:
@@ -129,9 +126,10 @@ def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``shcsnake stats``; return the exit code."""
+    from shcsnake.io import output_set
     from shcsnake.stats import MC_REPLICATES, run_stats
 
-    df = _read_runs(Path(args.runs))
+    df = read_parquet_table(args.runs, "RUNS.parquet")
     if args.query:
         try:
             df = df.query(args.query)
@@ -162,12 +160,16 @@ def run(args: argparse.Namespace) -> int:
     if args.order:
         order = _parse_order(args.order, df[args.group])
 
-    try:
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
+    files = [out / f"{name}.csv" for name in STATS_FILES]
+    with output_set(*files) as temps:  # all three or none
         res = run_stats(
             df,
             args.value,
             args.group,
-            args.out,
+            temps[0].parent,
             seed=seed,
             n_resamples=n_resamples,
             confidence=confidence,
@@ -175,10 +177,6 @@ def run(args: argparse.Namespace) -> int:
             order=order,
             mc_replicates=mc_replicates,
         )
-    except OSError as exc:
-        raise UsageError(
-            f"--out {args.out}: cannot write ({exc.strerror or exc})"
-        ) from None
     kw = res.kruskal
     summary = {
         "value": args.value,
@@ -199,16 +197,13 @@ def run(args: argparse.Namespace) -> int:
 
 def run_power(args: argparse.Namespace) -> int:
     """Run ``shcsnake power``; return the exit code."""
+    from shcsnake.io import check_output
     from shcsnake.stats import power_analysis, write_power
 
     cfg = config_from_args(args)
+    check_output(args.out)
     result = power_analysis(cfg)
-    try:
-        path = write_power(result, args.out)
-    except OSError as exc:
-        raise UsageError(
-            f"--out {args.out}: cannot write ({exc.strerror or exc})"
-        ) from None
+    path = write_power(result, args.out)
     print(to_json(result | {"out": str(path)}))
     return 0
 
