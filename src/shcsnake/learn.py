@@ -680,11 +680,9 @@ def learn(
                 stacklevel=2,
             )
 
-    # the simulator's cost runs its stencil as one batch in threads (the compiled loop
-    # releases the GIL); any other cost function goes through a process pool
-    mapper = (
-        batch_map(workers) if isinstance(fn, SimulatorCost) else parallel_map(workers)
-    )
+    # a cost with a many() method (SimulatorCost) runs its stencil as one batch in
+    # threads (the compiled loop releases the GIL); any other goes through processes
+    mapper = batch_map(workers) if hasattr(fn, "many") else parallel_map(workers)
     try:
         with mapper as map_fn:
             result = descend(
