@@ -180,31 +180,10 @@ def _outline(xs: np.ndarray, ys: np.ndarray, half_width: float) -> np.ndarray:
     return np.stack([p0 + off, p1 + off, p1 - off, p0 - off], axis=1)
 
 
-def render(
-    panels: Sequence[Panel],
-    out: str | Path,
-    robot: Any,
-    *,
-    fps: int = DEFAULT_FPS,
-    duration: float | None = None,
-    title: str = "",
-    writer: str = "pillow",
-    progress: bool = True,
-    dpi: int = 80,
-) -> Path:
-    """Draw ``panels`` frame by frame and write ``out`` atomically with ``writer``."""
-    from matplotlib.animation import FFMpegWriter, PillowWriter
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.collections import PolyCollection
-    from matplotlib.figure import Figure
-    from tqdm import tqdm
-
+def _frames(panels, robot, fps, duration):
+    """Frame times and, per panel, the body polyline, CM and contact at each frame."""
     from shcsnake.robot import link_endpoints
 
-    if not (isinstance(fps, int | np.integer) and fps > 0):
-        raise ValueError(f"fps must be a positive integer, got {fps!r}")
-    if not panels:
-        raise ValueError("nothing to animate")
     t_end = max(float(p.series["t"].iloc[-1]) for p in panels)
     if duration is not None:
         t_end = min(t_end, float(duration))
@@ -222,9 +201,17 @@ def render(
         z = s["z_T"].to_numpy()[idx] if "z_T" in s.columns else np.zeros(n_frames)
         data.append((xs, ys, xc, yc, z))
 
+    return frame_t, data
+
+
+def _layout(panels, title, dpi):
+    """The figure, one equal-aspect axes per panel and each panel's artists."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import PolyCollection
+    from matplotlib.figure import Figure
+
     k = len(panels)
-    span_back, span_fwd = 1.2, 1.8  # view window around the CM (m)
-    y_half = 0.45  # half height of the view (m)
+    span_back, span_fwd, y_half = _VIEW
     # lay the axes out in inches so that the equal-aspect view fills them exactly
     width, left, right, top, bottom, gap = 8.0, 0.75, 0.15, 0.6, 0.5, 0.5
     ax_w = width - left - right
@@ -268,6 +255,38 @@ def render(
                        fontsize=8)  # fmt: skip
         artists.append((trail, body, head, text))
     axes[-1].set_xlabel("x (m)", fontsize=8)
+    return fig, axes, artists
+
+
+#: The view around the CM (m): behind, ahead, half height.
+_VIEW = (1.2, 1.8, 0.45)
+
+
+def render(
+    panels: Sequence[Panel],
+    out: str | Path,
+    robot: Any,
+    *,
+    fps: int = DEFAULT_FPS,
+    duration: float | None = None,
+    title: str = "",
+    writer: str = "pillow",
+    progress: bool = True,
+    dpi: int = 80,
+) -> Path:
+    """Draw ``panels`` frame by frame and write ``out`` atomically with ``writer``."""
+    from matplotlib.animation import FFMpegWriter, PillowWriter
+    from tqdm import tqdm
+
+    if not (isinstance(fps, int | np.integer) and fps > 0):
+        raise ValueError(f"fps must be a positive integer, got {fps!r}")
+    if not panels:
+        raise ValueError("nothing to animate")
+    frame_t, data = _frames(panels, robot, fps, duration)
+
+    fig, axes, artists = _layout(panels, title, dpi)
+    n_frames = frame_t.size
+    span_back, span_fwd, y_half = _VIEW
     half_width = float(robot.e1)
 
     def draw(f: int) -> None:

@@ -364,123 +364,147 @@ def contact_forces(
         fx[i] = 0.0
         fy[i] = 0.0
         tau[i] = 0.0
-    m = wall_x.size
-    if m == 0:
+    if wall_x.size == 0:
         return 0
-    dxs = params.dx_segment
-    factor = params.force_factor
     inv_v0 = 1.0 / params.v0
     inv_dv = 1.0 / (params.v1 - params.v0)
-    e1 = half_width
     count = 0
     for i in range(n):
         l = half_length[i]
         c = math.cos(theta[i])
         s = math.sin(theta[i])
-        ex = l * abs(c) + e1 * abs(s) + _PAD
-        ey = l * abs(s) + e1 * abs(c) + _PAD
-        x0 = xc[i] - ex
-        x1 = xc[i] + ex
-        # fast bound: the link's bounding box against the walls' extremes over it
-        k0 = _bisect(wall_x, x0, -1, m)
-        k1 = _bisect(wall_x, x1, k0, m)
-        lo_max = max(_wall_at(k0, m, x0, wall_x, wall_lo),
-                     _wall_at(k1, m, x1, wall_x, wall_lo))  # fmt: skip
-        hi_min = min(_wall_at(k0, m, x0, wall_x, wall_hi),
-                     _wall_at(k1, m, x1, wall_x, wall_hi))  # fmt: skip
-        for j in range(k0 + 1, k1 + 1):
-            lo_max = max(lo_max, wall_lo[j])
-            hi_min = min(hi_min, wall_hi[j])
-        touch_lo = yc[i] - ey < lo_max
-        touch_hi = yc[i] + ey > hi_min
-        if not (touch_lo or touch_hi):
-            continue
-        n_l = _n_intervals(2.0 * l, dxs)
-        n_s = _n_intervals(2.0 * e1, dxs)
-        h_l = 2.0 * l / n_l
-        h_s = 2.0 * e1 / n_s
-        h_c = 0.5 * (h_l + h_s)
+        k0, k1, lo_max, hi_min = _reach(
+            xc[i], l, half_width, c, s, wall_x, wall_lo, wall_hi
+        )
+        ey = l * abs(s) + half_width * abs(c) + _PAD
         f_x = 0.0
         f_y = 0.0
         t_z = 0.0
-        for wall in range(2):
-            if wall == 0:
-                if not touch_lo:
-                    continue
-                wy = wall_lo
-                sgn = 1.0
-                bound = lo_max
-            else:
-                if not touch_hi:
-                    continue
-                wy = wall_hi
-                sgn = -1.0
-                bound = hi_min
-            # segment under the previous point, reused while the points stay on it
-            kc = -2
-            x_lo = x_hi = xa = ya = xb = yb = tx = ty = s0 = s1 = slope = 0.0
-            geom = False
-            for side in range(4):
-                a1, b1, sa, sb, ns, h = _side(side, l, e1, n_l, n_s, h_l, h_s)
-                for j in range(ns):
-                    a = a1 + j * sa
-                    b = b1 + j * sb
-                    rx = a * c - b * s
-                    ry = a * s + b * c
-                    py = yc[i] + ry
-                    if sgn * (bound - py) <= 0.0:  # beyond the wall's extreme
-                        continue
-                    px = xc[i] + rx
-                    if kc == -2 or not (x_lo <= px < x_hi):
-                        kc = _locate(wall_x, px, kc, k0, k1)
-                        ia, ib = _vertex_pair(kc, m)
-                        xa, ya, xb, yb = wall_x[ia], wy[ia], wall_x[ib], wy[ib]
-                        inner = 0 <= kc < m - 1
-                        slope = (yb - ya) / (xb - xa) if inner else 0.0
-                        x_lo = xa if kc >= 0 else -np.inf
-                        x_hi = xb if kc < m - 1 else np.inf
-                        geom = False  # tangent computed on the first contact only
-                    if sgn * (slope * (px - xa) + ya - py) <= 0.0:  # not inside
-                        continue
-                    if not geom:
-                        tx, ty, s0, s1, _ = _seg_geom(kc, m, xa, ya, xb, yb)
-                        geom = True
-                    # nearest of segments kc, kc - 1, kc + 1 (ties: larger d_N); a
-                    # neighbour lies beyond a vertex, so its x-gap bounds its distance
-                    best, d_n = _seg_d2_dn(px, py, xa, ya, xb, yb, tx, ty, s0, s1, sgn)
-                    ntx = tx
-                    nty = ty
-                    if kc >= 0 and (px - xa) * (px - xa) <= best:
-                        ja, jb = _vertex_pair(kc - 1, m)
-                        best, d_n, ntx, nty = _nearer(
-                            kc - 1, m, wall_x[ja], wy[ja], wall_x[jb], wy[jb],
-                            px, py, sgn, best, d_n, ntx, nty,
-                        )  # fmt: skip
-                    if kc + 1 <= m - 1 and (xb - px) * (xb - px) <= best:
-                        ja, jb = _vertex_pair(kc + 1, m)
-                        best, d_n, ntx, nty = _nearer(
-                            kc + 1, m, wall_x[ja], wy[ja], wall_x[jb], wy[jb],
-                            px, py, sgn, best, d_n, ntx, nty,
-                        )  # fmt: skip
-                    if not d_n > 0.0:
-                        continue
-                    vx = vxc[i] - thetad[i] * ry
-                    vy = vyc[i] + thetad[i] * rx
-                    if factor > 0.0:
-                        ds = factor
-                    else:
-                        ds = h_c if j == 0 else h
-                    fpx, fpy = _point_force(
-                        d_n, ntx, nty, vx, vy, ds, sgn, params, inv_v0, inv_dv
-                    )
-                    count += 1
-                    f_x += fpx
-                    f_y += fpy
-                    t_z += rx * fpy - ry * fpx
+        if yc[i] - ey < lo_max:  # the lower wall is within reach
+            f_x, f_y, t_z, cnt = _wall_contact(
+                xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
+                wall_x, wall_lo, 1.0, lo_max, k0, k1, params, inv_v0, inv_dv,
+                f_x, f_y, t_z,
+            )  # fmt: skip
+            count += cnt
+        if yc[i] + ey > hi_min:  # the upper wall
+            f_x, f_y, t_z, cnt = _wall_contact(
+                xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
+                wall_x, wall_hi, -1.0, hi_min, k0, k1, params, inv_v0, inv_dv,
+                f_x, f_y, t_z,
+            )  # fmt: skip
+            count += cnt
         fx[i] = f_x
         fy[i] = f_y
         tau[i] = t_z
     return count
+
+
+@kernel
+def _reach(x, l, e1, c, s, wall_x, wall_lo, wall_hi):
+    """The fast bound of one link: its bounding box's span of wall segments [k0, k1]
+    and the highest lower-wall and lowest upper-wall point over it."""
+    m = wall_x.size
+    ex = l * abs(c) + e1 * abs(s) + _PAD
+    x0 = x - ex
+    x1 = x + ex
+    k0 = _bisect(wall_x, x0, -1, m)
+    k1 = _bisect(wall_x, x1, k0, m)
+    lo_max = max(_wall_at(k0, m, x0, wall_x, wall_lo),
+                 _wall_at(k1, m, x1, wall_x, wall_lo))  # fmt: skip
+    hi_min = min(_wall_at(k0, m, x0, wall_x, wall_hi),
+                 _wall_at(k1, m, x1, wall_x, wall_hi))  # fmt: skip
+    for j in range(k0 + 1, k1 + 1):
+        lo_max = max(lo_max, wall_lo[j])
+        hi_min = min(hi_min, wall_hi[j])
+    return k0, k1, lo_max, hi_min
+
+
+@kernel
+def _nearest(px, py, kc, m, xa, ya, xb, yb, tx, ty, s0, s1, sgn, wall_x, wy):
+    """d_N and tangent of the nearest of segments kc, kc − 1, kc + 1 (ties: larger
+    d_N). A neighbour lies beyond a vertex, so its x-gap bounds its distance."""
+    best, d_n = _seg_d2_dn(px, py, xa, ya, xb, yb, tx, ty, s0, s1, sgn)
+    ntx = tx
+    nty = ty
+    if kc >= 0 and (px - xa) * (px - xa) <= best:
+        ja, jb = _vertex_pair(kc - 1, m)
+        best, d_n, ntx, nty = _nearer(
+            kc - 1, m, wall_x[ja], wy[ja], wall_x[jb], wy[jb],
+            px, py, sgn, best, d_n, ntx, nty,
+        )  # fmt: skip
+    if kc + 1 <= m - 1 and (xb - px) * (xb - px) <= best:
+        ja, jb = _vertex_pair(kc + 1, m)
+        best, d_n, ntx, nty = _nearer(
+            kc + 1, m, wall_x[ja], wy[ja], wall_x[jb], wy[jb],
+            px, py, sgn, best, d_n, ntx, nty,
+        )  # fmt: skip
+    return d_n, ntx, nty
+
+
+@kernel
+def _wall_contact(  # noqa: PLR0913
+    xc, yc, vxc, vyc, om, l, e1, c, s, wall_x, wy, sgn, bound, k0, k1, p,
+    inv_v0, inv_dv, f_x, f_y, t_z,
+):  # fmt: skip
+    """One link's outline points against one wall (sgn +1 lower, −1 upper).
+
+    Adds each touching point's force and moment to (f_x, f_y, t_z) in outline order;
+    returns them and the number of points touching.
+    """
+    m = wall_x.size
+    n_l = _n_intervals(2.0 * l, p.dx_segment)
+    n_s = _n_intervals(2.0 * e1, p.dx_segment)
+    h_l = 2.0 * l / n_l
+    h_s = 2.0 * e1 / n_s
+    h_c = 0.5 * (h_l + h_s)
+    count = 0
+    # segment under the previous point, reused while the points stay on it
+    kc = -2
+    x_lo = x_hi = xa = ya = xb = yb = tx = ty = s0 = s1 = slope = 0.0
+    geom = False
+    for side in range(4):
+        a1, b1, sa, sb, ns, h = _side(side, l, e1, n_l, n_s, h_l, h_s)
+        for j in range(ns):
+            a = a1 + j * sa
+            b = b1 + j * sb
+            rx = a * c - b * s
+            ry = a * s + b * c
+            py = yc + ry
+            if sgn * (bound - py) <= 0.0:  # beyond the wall's extreme
+                continue
+            px = xc + rx
+            if kc == -2 or not (x_lo <= px < x_hi):
+                kc = _locate(wall_x, px, kc, k0, k1)
+                ia, ib = _vertex_pair(kc, m)
+                xa, ya, xb, yb = wall_x[ia], wy[ia], wall_x[ib], wy[ib]
+                inner = 0 <= kc < m - 1
+                slope = (yb - ya) / (xb - xa) if inner else 0.0
+                x_lo = xa if kc >= 0 else -np.inf
+                x_hi = xb if kc < m - 1 else np.inf
+                geom = False  # tangent computed on the first contact only
+            if sgn * (slope * (px - xa) + ya - py) <= 0.0:  # not inside
+                continue
+            if not geom:
+                tx, ty, s0, s1, _ = _seg_geom(kc, m, xa, ya, xb, yb)
+                geom = True
+            d_n, ntx, nty = _nearest(
+                px, py, kc, m, xa, ya, xb, yb, tx, ty, s0, s1, sgn, wall_x, wy
+            )
+            if not d_n > 0.0:
+                continue
+            vx = vxc - om * ry
+            vy = vyc + om * rx
+            if p.force_factor > 0.0:
+                ds = p.force_factor
+            else:
+                ds = h_c if j == 0 else h
+            fpx, fpy = _point_force(d_n, ntx, nty, vx, vy, ds, sgn, p, inv_v0, inv_dv)
+            count += 1
+            f_x += fpx
+            f_y += fpy
+            t_z += rx * fpy - ry * fpx
+    return f_x, f_y, t_z, count
 
 
 # --------------------------------------------------------------------------- wrapper

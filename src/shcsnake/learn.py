@@ -261,14 +261,37 @@ def descend(
             f"max_iterations must be an integer >= 0, got {max_iterations!r}"
         )
     max_iterations = int(max_iterations)
+    records = _resumed(start, lam.shape, max_iterations, tolerance)
+    converged = bool(records) and records[-1].max_step <= tolerance
+    if records and not converged:
+        last = records[-1]
+        lam = last.lam - learning_rate * last.grad
+    while not converged and len(records) < max_iterations:
+        rec = _iteration(cost_fn, map_fn, lam, fd_step, learning_rate, len(records))
+        records.append(rec)
+        if on_iteration is not None:
+            on_iteration(rec, tuple(records))
+        if rec.max_step <= tolerance:
+            converged = True
+        else:
+            lam = lam - learning_rate * rec.grad
+    return _result(records, lam, converged)
 
+
+def _resumed(
+    start: LearnResult | Sequence[IterationRecord] | None,
+    shape: tuple[int, ...],
+    max_iterations: int,
+    tolerance: float,
+) -> list[IterationRecord]:
+    """The records a descent resumes from: up to the first converged one and the cap."""
     prior = start.records if isinstance(start, LearnResult) else tuple(start or ())
     records: list[IterationRecord] = []
     for rec in prior[:max_iterations]:
-        if rec.lam.shape != lam.shape:
+        if rec.lam.shape != shape:
             raise ValueError(
                 f"start record {rec.iteration} has lam of shape {rec.lam.shape}, "
-                f"expected {lam.shape}"
+                f"expected {shape}"
             )
         records.append(rec)
         if rec.max_step <= tolerance:
@@ -279,48 +302,48 @@ def descend(
                 f"start records must be iterations 0, 1, 2, …; record {k} is "
                 f"iteration {rec.iteration}"
             )
+    return records
 
-    converged = bool(records) and records[-1].max_step <= tolerance
-    if records and not converged:
-        last = records[-1]
-        lam = last.lam - learning_rate * last.grad
 
-    while not converged and len(records) < max_iterations:
-        points = _stencil(lam, fd_step)
-        results = list(map_fn(cost_fn, points))
-        if len(results) != len(points):
-            raise RuntimeError(
-                f"map_fn returned {len(results)} results for {len(points)} points"
-            )
-        costs = np.array([float(r[0]) for r in results])
-        if not np.all(np.isfinite(costs)):
-            bad = int(np.flatnonzero(~np.isfinite(costs))[0])
-            raise RuntimeError(
-                f"cost_fn returned a non-finite cost {costs[bad]} at {points[bad]!r}"
-            )
-        n_pen = sum(1 for r in results if not (_finite(r[1]) and _finite(r[2])))
-        grad = ((costs[1::2] - costs[2::2]) / (2.0 * fd_step)).reshape(lam.shape)
-        step = learning_rate * grad
-        max_step = float(np.max(np.abs(step)))
-        rec = IterationRecord(
-            iteration=len(records),
-            lam=lam.copy(),
-            cost=float(costs[0]),
-            v_avg=float(results[0][1]),
-            cot=float(results[0][2]),
-            grad=grad,
-            grad_norm=float(np.linalg.norm(grad)),
-            max_step=max_step,
-            n_penalized=int(n_pen),
+def _iteration(
+    cost_fn: CostFn,
+    map_fn: MapFn,
+    lam: np.ndarray,
+    fd_step: float,
+    learning_rate: float,
+    k: int,
+) -> IterationRecord:
+    """Iteration k: the cost at the stencil, the central differences and Eq. (22)'s step."""
+    points = _stencil(lam, fd_step)
+    results = list(map_fn(cost_fn, points))
+    if len(results) != len(points):
+        raise RuntimeError(
+            f"map_fn returned {len(results)} results for {len(points)} points"
         )
-        records.append(rec)
-        if on_iteration is not None:
-            on_iteration(rec, tuple(records))
-        if max_step <= tolerance:
-            converged = True
-        else:
-            lam = lam - step
+    costs = np.array([float(r[0]) for r in results])
+    if not np.all(np.isfinite(costs)):
+        bad = int(np.flatnonzero(~np.isfinite(costs))[0])
+        raise RuntimeError(
+            f"cost_fn returned a non-finite cost {costs[bad]} at {points[bad]!r}"
+        )
+    n_pen = sum(1 for r in results if not (_finite(r[1]) and _finite(r[2])))
+    grad = ((costs[1::2] - costs[2::2]) / (2.0 * fd_step)).reshape(lam.shape)
+    return IterationRecord(
+        iteration=k,
+        lam=lam.copy(),
+        cost=float(costs[0]),
+        v_avg=float(results[0][1]),
+        cot=float(results[0][2]),
+        grad=grad,
+        grad_norm=float(np.linalg.norm(grad)),
+        max_step=float(np.max(np.abs(learning_rate * grad))),
+        n_penalized=int(n_pen),
+    )
 
+
+def _result(
+    records: list[IterationRecord], lam: np.ndarray, converged: bool
+) -> LearnResult:
     if records:
         last = records[-1]
         return LearnResult(
@@ -572,6 +595,92 @@ def _lu_lambda(cfg: Mapping[str, Any]) -> np.ndarray:
     return np.asarray(lu_lambda(cfg), dtype=np.float64)
 
 
+def _checkpointed(ckpt: Path, meta: Mapping[str, Any]) -> tuple[IterationRecord, ...]:
+    """The iterations of a checkpoint written with the same learning hash, else none."""
+    if not ckpt.exists():
+        return ()
+    try:
+        df, old = read_iterations(ckpt)
+    except (OSError, ValueError, pa.ArrowException) as exc:
+        warnings.warn(
+            f"cannot resume from {ckpt} ({exc}); starting the descent over",
+            stacklevel=3,
+        )
+        return ()
+    if old.get("learning_hash") == meta["learning_hash"]:
+        return frame_to_records(df)
+    warnings.warn(
+        f"{ckpt} was written with a different configuration "
+        f"(hash {old.get('learning_hash')!r} != {meta['learning_hash']!r}); "
+        "starting the descent over",
+        stacklevel=3,
+    )
+    return ()
+
+
+def _progress(
+    n_max: int, n_done: int, progress: bool, ckpt: Path, meta: Mapping[str, Any]
+) -> tuple[Any, Callable[[IterationRecord, tuple[IterationRecord, ...]], None]]:
+    """The progress bar and the per-iteration callback (checkpoint, bar, warnings)."""
+    from tqdm import tqdm
+
+    bar = tqdm(
+        total=n_max,
+        initial=min(n_done, n_max),
+        desc="learn",
+        unit="it",
+        file=sys.stderr,
+        disable=not progress,
+        dynamic_ncols=True,
+    )
+
+    def checkpoint(rec: IterationRecord, records: tuple[IterationRecord, ...]) -> None:
+        _write_iterations(ckpt, records, meta)
+        bar.update(1)
+        bar.set_postfix(
+            cost=f"{rec.cost:.1f}",
+            v=f"{rec.v_avg:.3f}",
+            cot=f"{rec.cot:.3f}",
+            step=f"{rec.max_step:.3g}",
+        )
+        if rec.n_penalized:
+            warnings.warn(
+                f"iteration {rec.iteration}: {rec.n_penalized} evaluations had an "
+                f"undefined COT or diverged and were scored with COT = {COT_PENALTY}",
+                stacklevel=2,
+            )
+
+    return bar, checkpoint
+
+
+def _write_outputs(
+    out: Path, result: LearnResult, meta: Mapping[str, Any], controller: str
+) -> None:
+    """iterations.parquet and weights.json, both or neither.
+
+    A final rewrite: it covers resumed records truncated by a smaller cap or a looser
+    tolerance, and a run without iterations (or a stale file of another config).
+    """
+    from shcsnake import __version__
+
+    info = {
+        "iterations": result.iterations,
+        "converged": result.converged,
+        "cost": json_float(result.cost),
+        "v_avg": json_float(result.v_avg),
+        "cot": json_float(result.cot),
+        "config_hash": meta["config_hash"],
+        "learning_hash": meta["learning_hash"],
+        "controller": controller,
+        "seed_key": [LEARN_KEY],
+        "version": __version__,
+    }
+    it_path, w_path = out / "iterations.parquet", out / "weights.json"
+    with output_set(it_path, w_path) as (it_tmp, w_tmp):
+        _write_iterations(it_tmp, result.records, meta)
+        write_weights(w_tmp, result.lam, info)
+
+
 def learn(
     cfg: Mapping[str, Any],
     *,
@@ -591,7 +700,8 @@ def learn(
     iterations : int, optional
         Total iteration cap (default ``learning.max_iterations``).
     workers : int, optional(default=1)
-        Processes evaluating the 41 runs of an iteration. The result does not depend
+        Threads evaluating the 41 runs of an iteration (a process pool for a cost
+        without ``many``). The result does not depend
         on it (results are gathered in input order).
     out_dir : path
         Receives ``iterations.parquet`` and ``weights.json`` (at the end) and the
@@ -623,7 +733,6 @@ def learn(
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    it_path, w_path = out / "iterations.parquet", out / "weights.json"
     ckpt = out / CHECKPOINT
     meta = {
         "learning_hash": learning_hash(cfg, lam_start),
@@ -633,52 +742,8 @@ def learn(
         "lam0": lam_start.tolist(),
     }
 
-    start: tuple[IterationRecord, ...] = ()
-    if ckpt.exists():
-        try:
-            df, old = read_iterations(ckpt)
-            if old.get("learning_hash") == meta["learning_hash"]:
-                start = frame_to_records(df)
-            else:
-                warnings.warn(
-                    f"{ckpt} was written with a different configuration "
-                    f"(hash {old.get('learning_hash')!r} != {meta['learning_hash']!r}); "
-                    "starting the descent over",
-                    stacklevel=2,
-                )
-        except (OSError, ValueError, pa.ArrowException) as exc:
-            warnings.warn(
-                f"cannot resume from {ckpt} ({exc}); starting the descent over",
-                stacklevel=2,
-            )
-
-    from tqdm import tqdm
-
-    bar = tqdm(
-        total=n_max,
-        initial=min(len(start), n_max),
-        desc="learn",
-        unit="it",
-        file=sys.stderr,
-        disable=not progress,
-        dynamic_ncols=True,
-    )
-
-    def checkpoint(rec: IterationRecord, records: tuple[IterationRecord, ...]) -> None:
-        _write_iterations(ckpt, records, meta)
-        bar.update(1)
-        bar.set_postfix(
-            cost=f"{rec.cost:.1f}",
-            v=f"{rec.v_avg:.3f}",
-            cot=f"{rec.cot:.3f}",
-            step=f"{rec.max_step:.3g}",
-        )
-        if rec.n_penalized:
-            warnings.warn(
-                f"iteration {rec.iteration}: {rec.n_penalized} evaluations had an "
-                f"undefined COT or diverged and were scored with COT = {COT_PENALTY}",
-                stacklevel=2,
-            )
+    start = _checkpointed(ckpt, meta)
+    bar, checkpoint = _progress(n_max, len(start), progress, ckpt, meta)
 
     # a cost with a many() method (SimulatorCost) runs its stencil as one batch in
     # threads (the compiled loop releases the GIL); any other goes through processes
@@ -699,23 +764,7 @@ def learn(
     finally:
         bar.close()
 
-    # final rewrite: covers resumed records truncated by a smaller cap or a looser
-    # tolerance, and a run without iterations (or a stale file of another config)
-    info = {
-        "iterations": result.iterations,
-        "converged": result.converged,
-        "cost": json_float(result.cost),
-        "v_avg": json_float(result.v_avg),
-        "cot": json_float(result.cot),
-        "config_hash": meta["config_hash"],
-        "learning_hash": meta["learning_hash"],
-        "controller": str(lc["controller"]),
-        "seed_key": [LEARN_KEY],
-        "version": __version__,
-    }
-    with output_set(it_path, w_path) as (it_tmp, w_tmp):  # both or neither
-        _write_iterations(it_tmp, result.records, meta)
-        write_weights(w_tmp, result.lam, info)
+    _write_outputs(out, result, meta, str(lc["controller"]))
     return result
 
 

@@ -10,6 +10,8 @@ rule learn_weights:
     conda:
         ENV
     threads: 4
+    # the longest job, and the learned controllers wait for it: start it first
+    priority: 10
     resources:
         runtime=240,
         mem_mb=4000,
