@@ -147,16 +147,16 @@ class TestOutputs:
     def test_full_disk_leaves_neither_row_nor_series(
         self, capsys, tmp_path, monkeypatch
     ):
-        import shcsnake.io as io
+        import pyarrow.parquet as pq
 
-        real = io.pq.write_table
+        real = pq.write_table
 
         def full_on_series(table, where, **kw):
             if "series" in str(where):
                 raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
             return real(table, where, **kw)
 
-        monkeypatch.setattr(io.pq, "write_table", full_on_series)
+        monkeypatch.setattr(pq, "write_table", full_on_series)
         run, series = tmp_path / "run.parquet", tmp_path / "series.parquet"
         argv = [*SIMULATE, "--out", str(run), "--series", str(series)]
         fails(capsys, argv, "No space left on device", run, series)

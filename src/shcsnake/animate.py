@@ -23,13 +23,14 @@ import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
-
-import numpy as np
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from shcsnake import CONTROLLER_LABELS
 from shcsnake.io import atomic_path
+
+if TYPE_CHECKING:  # loaded where used: start-up
+    import numpy as np
+    import pandas as pd
 
 __all__ = [
     "DEFAULT_FPS",
@@ -104,6 +105,7 @@ def simulate_panels(
     channel; without a table, channels 0…``channel`` are generated from ``cfg["seed"]``
     and ``cfg["uneven"]`` (so channel N is the pipeline's channel N).
     """
+    import numpy as np
     from tqdm import tqdm
 
     from shcsnake.experiments import (
@@ -171,6 +173,8 @@ def choose_output(out: str | Path) -> tuple[Path, str, str | None]:
 
 def _outline(xs: np.ndarray, ys: np.ndarray, half_width: float) -> np.ndarray:
     """Link rectangles (n, 4, 2) from the body polyline (n+1,) and the half width e1."""
+    import numpy as np
+
     p0 = np.stack([xs[:-1], ys[:-1]], axis=-1)
     p1 = np.stack([xs[1:], ys[1:]], axis=-1)
     d = p1 - p0
@@ -182,6 +186,8 @@ def _outline(xs: np.ndarray, ys: np.ndarray, half_width: float) -> np.ndarray:
 
 def _frames(panels, robot, fps, duration):
     """Frame times and, per panel, the body polyline, CM and contact at each frame."""
+    import numpy as np
+
     from shcsnake.robot import link_endpoints
 
     t_end = max(float(p.series["t"].iloc[-1]) for p in panels)
@@ -206,6 +212,7 @@ def _frames(panels, robot, fps, duration):
 
 def _layout(panels, title, dpi):
     """The figure, one equal-aspect axes per panel and each panel's artists."""
+    import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.collections import PolyCollection
     from matplotlib.figure import Figure
@@ -275,6 +282,7 @@ def render(
     dpi: int = 80,
 ) -> Path:
     """Draw ``panels`` frame by frame and write ``out`` atomically with ``writer``."""
+    import numpy as np
     from matplotlib.animation import FFMpegWriter, PillowWriter
     from tqdm import tqdm
 

@@ -20,7 +20,6 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import jsonschema
 import yaml
 
 __all__ = [
@@ -115,6 +114,8 @@ def validate_config(cfg: dict[str, Any]) -> dict[str, Any]:
     Raises :class:`ConfigError` naming the key and the problem.
     """
     _check_finite(cfg)
+    import jsonschema  # here, not at import: it costs ~0.1 s of every start-up
+
     validator = jsonschema.Draft202012Validator(load_schema())
     errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:

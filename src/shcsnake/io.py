@@ -29,11 +29,11 @@ import secrets
 import shutil
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import pandas as pd
-import pyarrow as pa
-import pyarrow.parquet as pq
+if TYPE_CHECKING:  # pandas and pyarrow are imported where they are used (start-up)
+    import pandas as pd
+    import pyarrow as pa
 
 __all__ = [
     "METADATA_KEY",
@@ -154,6 +154,9 @@ def write_parquet(
     ``metadata`` is stored as JSON under :data:`METADATA_KEY` (deterministic: sorted
     keys, nothing time-dependent).
     """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
     table = (
         data
         if isinstance(data, pa.Table)
@@ -174,6 +177,8 @@ def write_parquet_atomic(
 
 def read_parquet_metadata(path: str | Path) -> dict[str, Any]:
     """The ``shcsnake`` metadata written by :func:`write_parquet` (or {})."""
+    import pyarrow.parquet as pq
+
     meta = pq.read_schema(path).metadata or {}
     raw = meta.get(METADATA_KEY)
     return json.loads(raw) if raw else {}

@@ -34,8 +34,11 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from fnmatch import fnmatch
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import pandas as pd
+if TYPE_CHECKING:  # loaded where used: start-up
+    import pandas as pd
+
 
 __all__ = [
     "DEFAULT_BOOTSTRAP_RTOL",
@@ -109,6 +112,8 @@ def is_monte_carlo(file: str, column: str) -> bool:
 
 
 def _read_csv(path: Path) -> pd.DataFrame:
+    import pandas as pd
+
     try:
         return pd.read_csv(path, dtype=str, keep_default_na=False)
     except (OSError, UnicodeDecodeError, pd.errors.ParserError) as exc:

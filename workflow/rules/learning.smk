@@ -7,11 +7,11 @@ rule learn_weights:
         weights=WEIGHTS,
     log:
         f"{LOGS}/learning/learn.log",
+    # the longest job, and the learned controllers wait for it: start it first
+    priority: 10
     conda:
         ENV
     threads: 4
-    # the longest job, and the learned controllers wait for it: start it first
-    priority: 10
     resources:
         runtime=240,
         mem_mb=4000,

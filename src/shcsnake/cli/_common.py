@@ -12,13 +12,14 @@ import math
 import os
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
-
-import numpy as np
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from shcsnake.cli import UsageError
 from shcsnake.config import load_config
+
+if TYPE_CHECKING:  # numpy and pandas load where they are used (start-up)
+    import numpy as np
+    import pandas as pd
 
 __all__ = [
     "MAX_SEED",
@@ -148,6 +149,8 @@ def read_parquet_table(
     path: str | Path, option: str, columns: Iterable[str] = ()
 ) -> pd.DataFrame:
     """A parquet table with at least ``columns``."""
+    import pandas as pd
+
     p = _existing(path, option)
     try:
         df = pd.read_parquet(p)
@@ -161,6 +164,8 @@ def read_csv_table(
     path: str | Path, option: str, columns: Iterable[str] = ()
 ) -> pd.DataFrame:
     """A CSV table with at least ``columns``."""
+    import pandas as pd
+
     p = _existing(path, option)
     try:
         df = pd.read_csv(p)
@@ -172,6 +177,8 @@ def read_csv_table(
 
 def read_channels_table(path: str | Path, option: str) -> pd.DataFrame:
     """A channels table (``shcsnake channels``): its columns, finite, walls apart."""
+    import numpy as np
+
     df = read_parquet_table(path, option, CHANNEL_COLUMNS)
     what = f"{option} {path}"
     if df.empty:

@@ -25,10 +25,7 @@ import string
 import textwrap
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
-
-import numpy as np
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
@@ -37,6 +34,10 @@ from shcsnake.cli._common import (
     read_weights_file,
     to_json,
 )
+
+if TYPE_CHECKING:  # loaded where used: start-up
+    import numpy as np
+    import pandas as pd
 
 __all__ = ["FIGURES", "FIGURE_INPUTS", "figure_inputs", "register", "run"]
 
@@ -138,6 +139,8 @@ def _need(path: Path) -> Path:
 
 
 def _parquet(path: Path) -> pd.DataFrame:
+    import pandas as pd
+
     _need(path)
     try:
         return pd.read_parquet(path)
@@ -147,6 +150,8 @@ def _parquet(path: Path) -> pd.DataFrame:
 
 
 def _csv(path: Path) -> pd.DataFrame:
+    import pandas as pd
+
     _need(path)
     try:
         return pd.read_csv(path)
@@ -160,6 +165,8 @@ def _optional_csv(path: Path) -> pd.DataFrame | None:
 
 
 def _concat(paths: list[Path]) -> pd.DataFrame:
+    import pandas as pd
+
     frames = [f for f in map(_parquet, paths) if not f.empty]
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
@@ -218,6 +225,8 @@ def _fig05(cfg, files):
 
 
 def _fig06(cfg, files):
+    import numpy as np
+
     from shcsnake.figures.fig06 import plot_fig06
 
     controllers = list(cfg["open_water"]["controllers"])

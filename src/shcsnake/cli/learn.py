@@ -14,11 +14,13 @@ import argparse
 import json
 import math
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import check_duration
+
+if TYPE_CHECKING:  # loaded where used: start-up
+    pass
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -77,6 +79,8 @@ def _check_start(cfg: dict) -> None:
     Every evaluation is then scored with the same penalty, the gradient is zero, and
     the descent would report convergence at once (cost 5000 x COT_PENALTY).
     """
+    import numpy as np
+
     from shcsnake.control.shc import lu_lambda
     from shcsnake.learn import SimulatorCost
 

@@ -22,9 +22,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
@@ -33,6 +31,9 @@ from shcsnake.cli._common import (
     read_parquet_table,
     to_json,
 )
+
+if TYPE_CHECKING:  # loaded where used: start-up
+    import pandas as pd
 
 __all__ = ["register", "run", "run_power"]
 
@@ -113,6 +114,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
+    import pandas as pd
+
     for option, name in (("--value", value), ("--group", group)):
         if name not in df.columns:
             cols = ", ".join(map(str, df.columns))
@@ -210,6 +213,8 @@ def run_power(args: argparse.Namespace) -> int:
 
 def _parse_order(text: str, col: pd.Series) -> list[Any]:
     """Split ``--order`` and map each name onto the column's labels (by their text)."""
+    import pandas as pd
+
     names = [s.strip() for s in text.split(",") if s.strip()]
     if len(set(names)) != len(names):
         raise UsageError(f"--order repeats a group: {text!r}")
