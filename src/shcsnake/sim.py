@@ -416,7 +416,7 @@ def simulate(
         control, off in uneven channels, SPEC §3); seed_key (spawn key of the run's
         ``SeedSequence(cfg["seed"], spawn_key=seed_key)``); weights (λ 5 × 4 of an SHC
         controller; required for the learned controllers, which
-        ``shcsnake.learn.load_weights`` reads; overrides the others' λ); rho (18 × 18
+        ``shcsnake.weights.load_weights`` reads; overrides the others' λ); rho (18 × 18
         inhibition matrix overriding Eqs. 9–10).
     """
     return simulate_many(cfg, controller, duration, [RunSpec(**spec)], record=record)[0]
