@@ -26,6 +26,7 @@ import sys
 import time
 
 import numpy as np
+from _timing import best_of
 
 from shcsnake.channels import straight_channel
 from shcsnake.config import load_config
@@ -35,20 +36,11 @@ from shcsnake.sim import RunSpec, simulate_many
 SHCSNAKE = os.path.join(os.path.dirname(sys.executable), "shcsnake")
 
 
-def _best(fn, repeats: int) -> float:
-    best = np.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
 def _per_step(cfg, controller, walls, n_runs, threads, duration, repeats) -> float:
     """µs per step per run of ``n_runs`` runs, ``threads`` at a time."""
     specs = [RunSpec(walls=walls, seed_key=(9, k)) for k in range(n_runs)]
     simulate_many(cfg, controller, 0.05, specs[:1], record=False)  # JIT warm-up
-    secs = _best(
+    secs = best_of(
         lambda: simulate_many(
             cfg, controller, duration, specs, threads=threads, record=False
         ),
@@ -92,8 +84,8 @@ def main() -> None:
     lam = np.tile(np.asarray(cfg["shc"]["lambda"], dtype=float), (5, 1))
     points = _stencil(lam, float(cfg["learning"]["fd_step"]))
     cost.many(points[:1])
-    batched = _best(lambda: cost.many(points, threads=t), repeats)
-    serial = _best(lambda: cost.many(points, threads=1), 1)
+    batched = best_of(lambda: cost.many(points, threads=t), repeats)
+    serial = best_of(lambda: cost.many(points, threads=1), 1)
     print(
         f"\nlearning iteration ({len(points)} runs of {cost.duration:g} s): "
         f"{batched:.3f} s batched in {t} threads, {serial:.3f} s one by one"

@@ -15,9 +15,8 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
 
-import numpy as np
+from _timing import best_of
 
 from shcsnake import ALL_CONTROLLERS
 from shcsnake.config import load_config
@@ -39,15 +38,6 @@ def _fresh_process_seconds(cache_dir: str) -> float:
         check=True,
     )
     return float(out.stdout.strip().splitlines()[-1])
-
-
-def _time(fn, repeats: int) -> float:
-    best = np.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def main() -> None:
@@ -98,7 +88,7 @@ def main() -> None:
                     cfg, c, env, duration, weights=w, record=False
                 )
 
-            secs = _time(once, repeats)
+            secs = best_of(once, repeats)
             frac = result["run"].summary["contact_fraction"]
             print(
                 f"{name:<16} {c:<17} {1e6 * secs / n_steps:8.2f} {secs:11.3f} {frac:7.0%}"

@@ -145,34 +145,31 @@ def _require(df: pd.DataFrame, columns: Iterable[str], what: str) -> pd.DataFram
     return df
 
 
+def _read_table(path, option, columns, kind: str) -> pd.DataFrame:
+    import pandas as pd
+
+    p = _existing(path, option)
+    reader = pd.read_parquet if kind == "parquet" else pd.read_csv
+    try:
+        df = reader(p)
+    except Exception as exc:  # pyarrow and pandas raise several types for a bad file
+        msg = f"{option}: cannot read {p} as {kind}: {_first_line(exc)}"
+        raise UsageError(msg) from None
+    return _require(df, columns, f"{option} {p}")
+
+
 def read_parquet_table(
     path: str | Path, option: str, columns: Iterable[str] = ()
 ) -> pd.DataFrame:
     """A parquet table with at least ``columns``."""
-    import pandas as pd
-
-    p = _existing(path, option)
-    try:
-        df = pd.read_parquet(p)
-    except Exception as exc:  # pyarrow raises several types for a bad file
-        msg = f"{option}: cannot read {p} as parquet: {_first_line(exc)}"
-        raise UsageError(msg) from None
-    return _require(df, columns, f"{option} {p}")
+    return _read_table(path, option, columns, "parquet")
 
 
 def read_csv_table(
     path: str | Path, option: str, columns: Iterable[str] = ()
 ) -> pd.DataFrame:
     """A CSV table with at least ``columns``."""
-    import pandas as pd
-
-    p = _existing(path, option)
-    try:
-        df = pd.read_csv(p)
-    except Exception as exc:  # pandas raises several types for a bad file
-        msg = f"{option}: cannot read {p} as CSV: {_first_line(exc)}"
-        raise UsageError(msg) from None
-    return _require(df, columns, f"{option} {p}")
+    return _read_table(path, option, columns, "CSV")
 
 
 def read_channels_table(path: str | Path, option: str) -> pd.DataFrame:
