@@ -3,6 +3,7 @@
     python benchmarks/bench_pipeline.py            # quick config (CI scale)
     python benchmarks/bench_pipeline.py --full     # the paper's scale (~3 min on 2 cores)
     python benchmarks/bench_pipeline.py --cores 1
+    python benchmarks/bench_pipeline.py --sensitivity [--full]   # every reading too
 
 The run happens in a temporary working directory (snakemake --directory), so the
 repository's results/ is left alone.
@@ -26,6 +27,11 @@ def main() -> None:
         "--full", action="store_true", help="paper scale instead of quick"
     )
     parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument(
+        "--sensitivity",
+        action="store_true",
+        help="the sensitivity study (every reading of config/readings) with the paper",
+    )
     args = parser.parse_args()
     config = REPO / "config" / ("config.yaml" if args.full else "quick.yaml")
     with tempfile.TemporaryDirectory() as work:
@@ -34,6 +40,8 @@ def main() -> None:
             "--directory", work, "--configfile", str(config), "--cores", str(args.cores),
             "--quiet", "rules",
         ]  # fmt: skip
+        if args.sensitivity:
+            cmd += ["--", "all", "sensitivity"]
         # the rules read the schema and captions relative to the Snakefile; the effective
         # config and every result go to the temporary directory
         t0 = time.perf_counter()
@@ -44,8 +52,10 @@ def main() -> None:
             raise SystemExit(res.returncode)
         n_jobs = sum(1 for _ in Path(work, "logs").rglob("*.log"))
     scale = "full (config.yaml)" if args.full else "quick (quick.yaml)"
+    what = "pipeline + sensitivity study" if args.sensitivity else "pipeline"
     print(
-        f"pipeline {scale}, --cores {args.cores}: {seconds:.1f} s ({n_jobs} job logs)"
+        f"{what} {scale}, --cores {args.cores}: {seconds:.1f} s "
+        f"= {seconds / 60:.1f} min ({n_jobs} job logs)"
     )
 
 
