@@ -225,7 +225,7 @@ class TestSharing:
     def _tree(cfg, overlay):
         from shcsnake.readings import tree_config
 
-        return tree_config(cfg, overlay, "results/readings/x")["tree"]["from"]
+        return tree_config(cfg, overlay, "x")["tree"]["from"]
 
     def test_metrics_reading_shares_every_simulation_and_the_learning(self, cfg):
         shared = self._tree(cfg, {"metrics": {"v_avg_divisor": "t_max"}})
@@ -256,10 +256,28 @@ class TestSharing:
     def test_learned_controllers_read_the_weights_of_their_learning_tree(self, cfg):
         from shcsnake.readings import tree_config
 
-        a = tree_config(cfg, {"metrics": {"cot_distance": "position"}}, "r/x")
-        b = tree_config(cfg, {"learning": {"duration": 60.0}}, "r/y")
+        a = tree_config(cfg, {"metrics": {"cot_distance": "position"}}, "x")
+        b = tree_config(cfg, {"learning": {"duration": 60.0}}, "y")
         assert a["learning"]["weights_file"] == "results/learning/weights.json"
-        assert b["learning"]["weights_file"] == "r/y/learning/weights.json"
+        assert (
+            b["learning"]["weights_file"] == "results/readings/y/learning/weights.json"
+        )
+
+    def test_a_reading_shares_with_an_earlier_reading_too(self, cfg):
+        from shcsnake.readings import tree_configs
+
+        trees = tree_configs(cfg, {
+            "a_l2": {"learning": {"cot_norm": "joint_l2"}},
+            "b_vertical": {"uneven": {"width_min_rule": "vertical"}},
+            "c_both": {"learning": {"cot_norm": "joint_l2"},
+                       "uneven": {"width_min_rule": "vertical"}},
+        })  # fmt: skip
+        both = trees["c_both"]["tree"]["from"]
+        assert both["learning"] == "results/readings/a_l2"
+        assert both["channels"] == "results/readings/b_vertical"
+        assert both["uneven/shc_lu"] == "results/readings/b_vertical"
+        assert both["open_water/shc_learned"] == "results/readings/a_l2"
+        assert "uneven/shc_learned_T" not in both  # new learning, new channels
 
     def test_every_overlay_in_config_readings_is_a_valid_reading(self, cfg):
         from pathlib import Path
@@ -271,6 +289,6 @@ class TestSharing:
         assert len(readings) >= 10
         for name, overlay in readings.items():
             assert (root / f"{name}.yaml").read_text().startswith("#")  # the words
-            c = tree_config(cfg, overlay, f"results/readings/{name}")
+            c = tree_config(cfg, overlay, name)
             validate_config(c)
             assert c != cfg

@@ -53,14 +53,20 @@ def test_contact_reading_reuses_channels_learning_and_open_water(jobs):
     rules = _rules(jobs, "contact_literal")
     assert "generate_channels" not in rules and "learn_weights" not in rules
     assert "simulate_open_water" not in rules
-    assert rules["simulate_straight"] == 5  # every controller touches walls
+    # as_printed (earlier by name) made the other controllers' literal-contact runs
+    assert rules["simulate_straight"] == 1  # shc_learned_T: the default learning
+    assert _rules(jobs, "as_printed")["simulate_straight"] == 5
 
 
-def test_learning_reading_reruns_the_learned_controllers_only(jobs):
+def test_learning_runs_once_per_distinct_learning(jobs):
+    learns = {r: n for r, n in jobs.items() if r.endswith("learn_weights")}
+    # the default, the ||COT|| norm (as_printed, shared by cot_joint_l2), Table 2's
+    # lambda, the 60 s window, no added mass and the text's x_min
+    assert sum(learns.values()) == 6
+    assert "cot_joint_l2__learn_weights" not in learns
     rules = _rules(jobs, "cot_joint_l2")
-    assert rules["learn_weights"] == 1
-    assert rules["simulate_straight"] == 1  # shc_learned_T
-    assert rules["simulate_open_water"] == 1  # shc_learned
+    assert rules["simulate_straight"] == 1  # shc_learned_T, default contact
+    assert "simulate_open_water" not in rules  # as_printed's (no walls in open water)
 
 
 def test_channel_reading_regenerates_channels_and_reruns_uneven_only(jobs):

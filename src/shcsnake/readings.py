@@ -6,10 +6,10 @@ default config, opening with the quoted words as comments); ``snakemake sensitiv
 runs the pipeline under each into ``results/readings/<name>/``.
 
 A reading shares every result it cannot change: :func:`stage_key` condenses what a
-stage's outputs depend on, and :func:`tree_config` gives the reading's config a
+stage's outputs depend on, and :func:`tree_configs` gives each reading's config a
 ``tree`` section that names, for each stage (and, for the simulations, each
-controller), the results tree its outputs come from: the default tree when the keys
-agree, the reading's own tree otherwise. So a metrics reading reruns no simulation
+controller), the results tree its outputs come from: the first tree with the same key
+(the default tree, then the readings in name order), the reading's own tree otherwise. So a metrics reading reruns no simulation
 (the run rows keep the integrals Eqs. 19-20 are evaluated from), a contact reading
 regenerates no channel, and learning reruns only for readings that change open-water
 physics or the learning itself.
@@ -33,6 +33,7 @@ __all__ = [
     "load_readings",
     "stage_key",
     "tree_config",
+    "tree_configs",
     "tree_path",
     "tree_source",
 ]
@@ -104,35 +105,50 @@ def stage_key(cfg: dict[str, Any], stage: str, controller: str | None = None) ->
     return config_hash(deps)
 
 
-def tree_config(
-    base: dict[str, Any],
-    overlay: dict[str, Any],
-    results: str,
-    base_results: str = "results",
-) -> dict[str, Any]:
-    """The config of a reading: ``overlay`` over ``base``, with its ``tree`` section.
+def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
+    """The shareable units of a config: the channels, the learning and every
+    (simulated stage, controller)."""
+    units: list[tuple[str, str | None]] = [("channels", None), ("learning", None)]
+    return units + [(s, c) for s in SIMULATED for c in cfg[s]["controllers"]]
 
-    ``tree.results`` is the reading's results tree; ``tree.from`` maps each shared stage
-    (``channels``, ``learning``) and simulated ``stage/controller`` to ``base_results``
-    when the reading cannot change it. The learned controllers read the weights of the
-    tree their learning comes from (``learning.weights_file``).
+
+def tree_configs(
+    base: dict[str, Any],
+    overlays: dict[str, dict[str, Any]],
+    root: str = "results",
+) -> dict[str, dict[str, Any]]:
+    """The config of every reading: its overlay over ``base``, with a ``tree`` section.
+
+    ``tree.results`` is ``<root>/readings/<name>``; ``tree.from`` sends each unit (the
+    channels, the learning, each simulated ``stage/controller``) whose :func:`stage_key`
+    an earlier tree already has to the tree that makes it: the default tree ``root``
+    first, then the readings in the order given. The learned controllers read the
+    weights of the tree their learning comes from (``learning.weights_file``).
     """
-    cfg = merge_config(copy.deepcopy(base), overlay)
-    cfg.pop("tree", None)
-    shared: dict[str, str] = {}
-    for stage in ("channels", "learning"):
-        if stage_key(cfg, stage) == stage_key(base, stage):
-            shared[stage] = base_results
-    for stage in SIMULATED:
-        for c in cfg[stage]["controllers"]:
-            if c in base["controllers"] and stage_key(cfg, stage, c) == stage_key(
-                base, stage, c
-            ):
-                shared[f"{stage}/{c}"] = base_results
-    learning_tree = shared.get("learning", results)
-    cfg["learning"]["weights_file"] = f"{learning_tree}/learning/weights.json"
-    cfg["tree"] = {"results": results, "from": shared}
-    return cfg
+    makers = {(s, c, stage_key(base, s, c)): root for s, c in _units(base)}
+    out = {}
+    for name, overlay in overlays.items():
+        results = f"{root}/readings/{name}"
+        cfg = merge_config(copy.deepcopy(base), overlay)
+        cfg.pop("tree", None)
+        shared: dict[str, str] = {}
+        for stage, c in _units(cfg):
+            key = (stage, c, stage_key(cfg, stage, c))
+            tree = makers.setdefault(key, results)
+            if tree != results:
+                shared[f"{stage}/{c}" if c else stage] = tree
+        learning_tree = shared.get("learning", results)
+        cfg["learning"]["weights_file"] = f"{learning_tree}/learning/weights.json"
+        cfg["tree"] = {"results": results, "from": shared}
+        out[name] = cfg
+    return out
+
+
+def tree_config(
+    base: dict[str, Any], overlay: dict[str, Any], name: str, root: str = "results"
+) -> dict[str, Any]:
+    """:func:`tree_configs` of one reading ``name`` (sharing with the default only)."""
+    return tree_configs(base, {name: overlay}, root)[name]
 
 
 def tree_source(cfg: dict[str, Any], stage: str, controller: str | None = None) -> str:

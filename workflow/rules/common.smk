@@ -31,7 +31,7 @@ from shcsnake.io import write_text_atomic
 from shcsnake.readings import (
     METRIC_READING_KEYS,
     load_readings,
-    tree_config,
+    tree_configs,
     tree_path,
     tree_source,
 )

@@ -3,14 +3,12 @@
 # the claims x readings matrix. `snakemake --cores 2 sensitivity`.
 #
 # Each reading is the same pipeline (../pipeline.smk) used as a module with the
-# reading's config. Its `tree` section (shcsnake.readings.tree_config) sends every stage
-# the reading cannot change to the default tree, so those jobs run once for all.
+# reading's config. Its `tree` section (shcsnake.readings.tree_configs) sends every stage
+# the reading cannot change to the first tree that makes it (the default tree, then the
+# readings in name order), so those jobs run once for all.
 
 READINGS_DIR = os.path.join(workflow.basedir, "config", "readings")
-READINGS = {
-    name: tree_config(config, overlay, f"{RESULTS}/readings/{name}", RESULTS)
-    for name, overlay in load_readings(READINGS_DIR).items()
-}
+READINGS = tree_configs(config, load_readings(READINGS_DIR), RESULTS)
 
 for reading_name, reading_config in READINGS.items():
     # the onstart of the default tree writes every reading's effective config too
