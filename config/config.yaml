@@ -85,7 +85,7 @@ metrics:
   cot_late_start: 1.0       # s; Table 4's "COT after t = 1 s"
   steady_fraction: 0.5      # amplitudes/phases from the last half of a run
   v_avg_divisor: elapsed    # reading of Eq. (19): t_max - t_start (SPEC) | t_max (printed)
-  cot_distance: displacement  # reading of Eq. (20): since t_start (SPEC) | position (printed)
+  cot_distance: position    # reading of Eq. (20): position (printed; chosen) | displacement (SPEC)
 
 open_water:                 # §2.3.1
   duration: 60.0
@@ -109,7 +109,7 @@ uneven:                     # §2.3.3
   sigma: 0.03
   width_min: 0.30
   width_max: 0.50
-  width_min_rule: euclidean # reading of §2.3.3: euclidean (SPEC) | vertical (as W_max)
+  width_min_rule: vertical  # reading of §2.3.3: vertical (as W_max; chosen) | euclidean (SPEC)
   length: 14.0              # total channel length (m)
   stall_distance: 0.1       # progress categories (m)
   stall_time: 7.2           # s
@@ -125,7 +125,7 @@ learning:                   # §2.2.6
   max_iterations: 1000        # a cap only: the stop rule ends the descent (SPEC §6)
   cost_cot_weight: 5000.0
   cost_velocity_weight: 5000.0
-  cot_norm: scalar          # reading of ||COT|| in Eq. (21): scalar (SPEC) | joint_l2
+  cot_norm: joint_l2        # reading of ||COT|| in Eq. (21): joint_l2 (chosen) | scalar (SPEC)
   controller: shc_lu_T
   weights_file: results/learning/weights.json
 

@@ -62,9 +62,20 @@ class TestStraightChannel:
 class TestUnevenChannel:
     def test_uneven_channel_width_rules_hold_at_every_vertex(self, channels_df, params):
         w_min, w_max = params["width_min"], params["width_max"]
+        assert params["width_min_rule"] == "vertical"  # the default reading
         for c in range(N_CHANNELS):
             prof = channel_width_profile(_walls(channels_df, c))
             assert (prof["width"] <= w_max + 1e-12).all(), c
+            assert (prof["width"] >= w_min - 1e-12).all(), c
+
+    def test_euclidean_rule_bounds_the_clearance_at_every_vertex(self, params):
+        w_min = params["width_min"]
+        df = generate_uneven_channels(
+            N_CHANNELS, SEED, {**params, "width_min_rule": "euclidean"}
+        )
+        for c in range(N_CHANNELS):
+            prof = channel_width_profile(_walls(df, c))
+            assert (prof["width"] <= params["width_max"] + 1e-12).all(), c
             # Euclidean distance of every vertex to the whole opposite polyline;
             # the polylines' mutual distance is attained at such a vertex
             assert (prof["clearance"] >= w_min - 1e-12).all(), c
@@ -124,7 +135,8 @@ class TestUnevenChannel:
             "seed",
         ]
 
-    def test_uneven_channel_stuck_falls_back_and_keeps_rules(self):
+    @pytest.mark.parametrize("rule", ["vertical", "euclidean"])
+    def test_uneven_channel_stuck_falls_back_and_keeps_rules(self, rule):
         # a nearly impossible band: widths within 2 mm, big steps
         p = _validate_params(
             dict(
@@ -135,13 +147,16 @@ class TestUnevenChannel:
                 width_min=0.3,
                 width_max=0.302,
                 length=2.0,
+                width_min_rule=rule,
             )  # fmt: skip
         )
         w, stats = _uneven_channel(0, 1, p, 50, 8, 20)
         assert stats.backtracks == 20 and stats.flat_steps > 0
         prof = channel_width_profile(w)
         assert (prof["width"] <= 0.302 + 1e-12).all()
-        assert (prof["clearance"] >= 0.3 - 1e-12).all()
+        assert (
+            prof["width" if rule == "vertical" else "clearance"] >= 0.3 - 1e-12
+        ).all()
         w2, stats2 = _uneven_channel(0, 1, p, 50, 8, 20)  # deterministic
         np.testing.assert_array_equal(w.y_upper, w2.y_upper)
         assert stats == stats2

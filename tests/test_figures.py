@@ -267,12 +267,20 @@ class TestStyle:
 
 class TestFig05:
     def test_cot_vs_t_start_constant_power_and_speed(self, open_series):
-        # energy = P t and X = v t give COT = P / (G m v) for every t_start
-        cot = cot_vs_t_start(open_series, [0.0, 1.0, 5.0], m_total=M_TOTAL, gravity=G)
-        for k, c in enumerate(OPEN_WATER):
-            expect = 2.0 / (G * M_TOTAL * (0.2 + 0.02 * k))
-            got = cot.loc[cot["controller"] == c, "cot"].to_numpy()
-            np.testing.assert_allclose(got, expect, rtol=1e-9)
+        # energy = P t and X = v t give COT = P / (G m v) for every t_start over the
+        # displacement since t_start, and P (T - t0) / (G m v T) over X_CM(T) (printed)
+        t0 = np.array([0.0, 1.0, 5.0])
+        t_end = open_series["t"].max()
+        for distance in ("displacement", "position"):
+            cot = cot_vs_t_start(
+                open_series, t0, m_total=M_TOTAL, gravity=G, distance=distance
+            )
+            for k, c in enumerate(OPEN_WATER):
+                expect = 2.0 / (G * M_TOTAL * (0.2 + 0.02 * k))
+                if distance == "position":
+                    expect = expect * (t_end - t0) / t_end
+                got = cot.loc[cot["controller"] == c, "cot"].to_numpy()
+                np.testing.assert_allclose(got, expect, rtol=1e-9)
 
     def test_plot_fig05_axes_and_labels(self, open_series):
         fig = plot_fig05(open_series, m_total=M_TOTAL)

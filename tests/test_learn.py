@@ -513,7 +513,8 @@ class TestCli:
 # ≈ 4 s with a warm numba cache, ≈ 8 s cold: kept in the fast suite
 @pytest.mark.skipif(not HAVE_SIM, reason="shcsnake.sim not available yet")
 def test_learn_one_real_iteration(tmp_path):
-    cfg = load_config(None, ["learning.duration=1.0"])
+    # the scalar ||COT|| reading, so the recorded cost is checked by hand below
+    cfg = load_config(None, ["learning.duration=1.0", "learning.cot_norm=scalar"])
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no penalised (non-swimming) evaluation
         res = L.learn(cfg, iterations=1, workers=2, out_dir=tmp_path, progress=False)

@@ -29,8 +29,11 @@ def test_cost_of_transport_hand_made():
     assert cost_of_transport(t, x, energy, 3.44, 9.81) == pytest.approx(
         8 / (9.81 * 3.44 * 0.9)
     )
+    assert cost_of_transport(
+        t, x, energy, 3.44, 9.81, 1.0, "displacement"
+    ) == pytest.approx(6 / (9.81 * 3.44 * 0.8))
     assert cost_of_transport(t, x, energy, 3.44, 9.81, 1.0) == pytest.approx(
-        6 / (9.81 * 3.44 * 0.8)
+        6 / (9.81 * 3.44 * 0.9)  # the default: Eq. (20) as printed, X_CM(t_max)
     )
 
 

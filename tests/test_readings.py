@@ -82,10 +82,11 @@ class TestApplyReadings:
         for c in ("v_avg", "cot", "cot_after_1s"):
             assert out[c].iloc[0] == df[c].iloc[0]
 
-    def test_printed_readings_from_the_rows_equal_a_fresh_simulation(self, cfg, rows):
+    def test_other_readings_from_the_rows_equal_a_fresh_simulation(self, cfg, rows):
         df, run = rows
         c = copy.deepcopy(cfg)
-        c["metrics"].update(v_avg_divisor="t_max", cot_distance="position")
+        assert cfg["metrics"]["cot_distance"] == "position"  # the default
+        c["metrics"].update(v_avg_divisor="t_max", cot_distance="displacement")
         out = apply_readings(df, c)
         row = df.iloc[0]
         t_max, t0 = row["t_end"], row["t_start"]
@@ -145,13 +146,15 @@ class TestWidthMinRule:
         for c in range(2):
             assert self._min_euclidean(read_channel(df, c)) >= wmin - 1e-9
 
-    def test_default_rule_keeps_the_channels_and_their_metadata(self, cfg):
+    def test_absent_rule_is_the_default_and_the_metadata_names_it(self, cfg):
         p = {k: v for k, v in cfg["uneven"].items() if k != "width_min_rule"}
         a = generate_uneven_channels(2, cfg["seed"], p)
-        b = self._channels(cfg, "euclidean", n=2)
+        b = self._channels(cfg, "vertical", n=2)
         assert a.equals(b) and a.attrs["params"] == b.attrs["params"]
-        assert "width_min_rule" not in b.attrs["params"]
-        assert self._channels(cfg, "vertical", 1).attrs["params"]["width_min_rule"]
+        assert b.attrs["params"]["width_min_rule"] == "vertical"
+        e = self._channels(cfg, "euclidean", n=2)
+        assert e.attrs["params"]["width_min_rule"] == "euclidean"
+        assert not e.equals(b)
 
     def test_unknown_rule_rejected(self, cfg):
         with pytest.raises(ValueError, match="width_min_rule"):
@@ -170,6 +173,7 @@ class TestCotNorm:
         lam = np.tile([3.0, 3.0, 7.0, 7.0], (5, 1))
         c = copy.deepcopy(cfg)
         c["learning"]["duration"] = 3.0
+        c["learning"]["cot_norm"] = "scalar"
         scalar_cost, v, cot = SimulatorCost(c)(lam)
         c["learning"]["cot_norm"] = "joint_l2"
         l2 = SimulatorCost(c)
@@ -190,9 +194,12 @@ class TestReadingKeys:
             ("contact.force_factor", "spacing"),
             ("contact.force_factor", 0.01),
             ("uneven.width_min_rule", "vertical"),
+            ("uneven.width_min_rule", "euclidean"),
             ("metrics.v_avg_divisor", "t_max"),
             ("metrics.cot_distance", "position"),
+            ("metrics.cot_distance", "displacement"),
             ("learning.cot_norm", "joint_l2"),
+            ("learning.cot_norm", "scalar"),
         ],
     )
     def test_every_reading_value_validates(self, key, value):
@@ -241,13 +248,13 @@ class TestSharing:
         assert not any(k.startswith(("straight/", "uneven/")) for k in shared)
 
     def test_channel_reading_reruns_only_the_uneven_channels(self, cfg):
-        shared = self._tree(cfg, {"uneven": {"width_min_rule": "vertical"}})
+        shared = self._tree(cfg, {"uneven": {"width_min_rule": "euclidean"}})
         assert "channels" not in shared and "learning" in shared
         assert not any(k.startswith("uneven/") for k in shared)
         assert all(f"straight/{c}" in shared for c in cfg["straight"]["controllers"])
 
     def test_learning_reading_reruns_only_the_learned_controllers(self, cfg):
-        shared = self._tree(cfg, {"learning": {"cot_norm": "joint_l2"}})
+        shared = self._tree(cfg, {"learning": {"cot_norm": "scalar"}})
         assert "learning" not in shared
         for s in SIMULATED:
             for c in cfg[s]["controllers"]:
@@ -256,7 +263,7 @@ class TestSharing:
     def test_learned_controllers_read_the_weights_of_their_learning_tree(self, cfg):
         from shcsnake.readings import tree_config
 
-        a = tree_config(cfg, {"metrics": {"cot_distance": "position"}}, "x")
+        a = tree_config(cfg, {"metrics": {"cot_distance": "displacement"}}, "x")
         b = tree_config(cfg, {"learning": {"duration": 60.0}}, "y")
         assert a["learning"]["weights_file"] == "results/learning/weights.json"
         assert (
@@ -267,16 +274,16 @@ class TestSharing:
         from shcsnake.readings import tree_configs
 
         trees = tree_configs(cfg, {
-            "a_l2": {"learning": {"cot_norm": "joint_l2"}},
-            "b_vertical": {"uneven": {"width_min_rule": "vertical"}},
-            "c_both": {"learning": {"cot_norm": "joint_l2"},
-                       "uneven": {"width_min_rule": "vertical"}},
+            "a_scalar": {"learning": {"cot_norm": "scalar"}},
+            "b_euclid": {"uneven": {"width_min_rule": "euclidean"}},
+            "c_both": {"learning": {"cot_norm": "scalar"},
+                       "uneven": {"width_min_rule": "euclidean"}},
         })  # fmt: skip
         both = trees["c_both"]["tree"]["from"]
-        assert both["learning"] == "results/readings/a_l2"
-        assert both["channels"] == "results/readings/b_vertical"
-        assert both["uneven/shc_lu"] == "results/readings/b_vertical"
-        assert both["open_water/shc_learned"] == "results/readings/a_l2"
+        assert both["learning"] == "results/readings/a_scalar"
+        assert both["channels"] == "results/readings/b_euclid"
+        assert both["uneven/shc_lu"] == "results/readings/b_euclid"
+        assert both["open_water/shc_learned"] == "results/readings/a_scalar"
         assert "uneven/shc_learned_T" not in both  # new learning, new channels
 
     def test_every_overlay_in_config_readings_is_a_valid_reading(self, cfg):

@@ -44,7 +44,7 @@ def test_every_reading_gets_its_own_scorecard_and_tables(jobs):
 
 
 def test_metric_readings_rerun_no_simulation(jobs):
-    for reading in ("eq19_printed", "eq20_printed"):
+    for reading in ("eq19_printed", "eq20_displacement"):
         rules = _rules(jobs, reading)
         assert not any(r.startswith(("simulate", "learn", "generate")) for r in rules)
 
@@ -53,23 +53,32 @@ def test_contact_reading_reuses_channels_learning_and_open_water(jobs):
     rules = _rules(jobs, "contact_literal")
     assert "generate_channels" not in rules and "learn_weights" not in rules
     assert "simulate_open_water" not in rules
-    # as_printed (earlier by name) made the other controllers' literal-contact runs
-    assert rules["simulate_straight"] == 1  # shc_learned_T: the default learning
+    # as_printed (earlier by name: literal contact, the default learning) made the
+    # straight runs; its Euclidean channels differ, so the uneven runs are new
+    assert "simulate_straight" not in rules
     assert _rules(jobs, "as_printed")["simulate_straight"] == 5
+    assert rules["simulate_uneven_shard"] == 10
 
 
 def test_learning_runs_once_per_distinct_learning(jobs):
     learns = {r: n for r, n in jobs.items() if r.endswith("learn_weights")}
-    # the default, the ||COT|| norm (as_printed, shared by cot_joint_l2), Table 2's
-    # lambda, the 60 s window, no added mass and the text's x_min
+    # the default, the scalar ||COT|| (cot_scalar, shared by spec), Table 2's lambda,
+    # the 60 s window, no added mass and the text's x_min
     assert sum(learns.values()) == 6
-    assert "cot_joint_l2__learn_weights" not in learns
-    rules = _rules(jobs, "cot_joint_l2")
+    assert "spec__learn_weights" not in learns
+    assert "as_printed__learn_weights" not in learns  # the default's
+    rules = _rules(jobs, "cot_scalar")
     assert rules["simulate_straight"] == 1  # shc_learned_T, default contact
-    assert "simulate_open_water" not in rules  # as_printed's (no walls in open water)
+    assert rules["simulate_open_water"] == 1  # shc_learned
 
 
 def test_channel_reading_regenerates_channels_and_reruns_uneven_only(jobs):
-    rules = _rules(jobs, "wmin_vertical")
-    assert rules["generate_channels"] == 1
+    # as_printed (earlier by name) generated the Euclidean channels
+    assert _rules(jobs, "as_printed")["generate_channels"] == 1
+    rules = _rules(jobs, "wmin_euclidean")
+    assert "generate_channels" not in rules
     assert "simulate_straight" not in rules and "learn_weights" not in rules
+    # spec's scalar learning differs, so only the learned gait's shards are new here
+    # and spec's other uneven runs (Euclidean channels, default contact) are shared
+    assert rules["simulate_uneven_shard"] == 2
+    assert _rules(jobs, "spec")["simulate_uneven_shard"] == 10

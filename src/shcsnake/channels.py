@@ -18,14 +18,15 @@ After it, vertex i sits at ``x_i = x_{i-1} + dx`` and each wall takes an indepen
 step ``y_i = y_{i-1} + N(0, sigma)`` (upper drawn first). The pair is redrawn while
 
 * the walls are more than ``width_max`` apart at ``x_i``, or
-* (``width_min_rule: euclidean``, SPEC's default) either new point is closer than
+* (``width_min_rule: euclidean``, SPEC's first choice) either new point is closer than
   ``width_min`` to the opposite boundary. The boundary is
   the opposite polyline itself (its vertices *and* segments, including the segment to
   the new opposite point). We also check the opposite *old* vertices against the two new
   segments, so the Euclidean distance between the two polylines is at least
   ``width_min`` everywhere, not only at vertices. Only vertices within ``width_min`` in
   x (plus one) can be that close, so the check uses a short window.
-* (``width_min_rule: vertical``, a reading, SPEC §10) the walls are less than
+* (``width_min_rule: vertical``, the default: the reading the sensitivity study chose,
+  SPEC §10, docs/fidelity.md) the walls are less than
   ``width_min`` apart at ``x_i``: the paper checks W_max as "the distance between
   y_upper,i and y_lower,i", and this reads its W_min sentence ("the distance between
   y_upper,i or y_lower,i and any point on the opposite boundary") the same vertical
@@ -81,7 +82,7 @@ CHANNEL_PARAM_KEYS = (
     "width_min_rule",
 )
 #: Values of ``width_min_rule`` (the first is the default when the key is absent).
-WIDTH_MIN_RULES = ("euclidean", "vertical")
+WIDTH_MIN_RULES = ("vertical", "euclidean")
 
 # loop guards of the generator (see the module docstring)
 MAX_REDRAWS = 1000
@@ -161,8 +162,7 @@ def _validate_params(params: Mapping[str, Any]) -> dict[str, Any]:
         raise ValueError(
             f"params['width_min_rule'] must be one of {WIDTH_MIN_RULES}, got {rule!r}"
         )
-    if rule != WIDTH_MIN_RULES[0]:  # the default stays out of the channels' metadata
-        p["width_min_rule"] = rule
+    p["width_min_rule"] = rule
     for k in ("lead_in_length", "lead_in_width", "dx", "width_min", "width_max"):
         if not p[k] > 0:
             raise ValueError(f"params['{k}'] must be positive, got {p[k]}")

@@ -475,7 +475,7 @@ class SimulatorCost:
         self.duration = float(lc["duration"])
         self.cot_weight = float(lc["cost_cot_weight"])
         self.velocity_weight = float(lc["cost_velocity_weight"])
-        self.cot_norm = str(lc.get("cot_norm", "scalar"))
+        self.cot_norm = str(lc.get("cot_norm", "joint_l2"))
 
     def cot_term(self, summary: Mapping[str, Any]) -> float:
         """‖COT‖ of Eq. (21) under ``learning.cot_norm`` (SPEC §10).

@@ -11,8 +11,9 @@ Readings (SPEC §10; ``metrics.v_avg_divisor``, ``metrics.cot_distance``): Eq. (
 printed, v_avg = (1/t_max) Σ_{t_start}^{t_max} Ẋ_CM dt, divides the displacement since
 t_start by t_max (``t_max``) instead of t_max − t_start (``elapsed``, SPEC). Eq. (20) as
 printed divides by G m_total X_CM(t_max), the position measured from the start of the run
-(``position``), instead of the displacement since t_start (``displacement``, SPEC). With
-t_start = 0 the readings agree.
+(``position``, the default the sensitivity study chose, docs/fidelity.md), instead of the
+displacement since t_start (``displacement``, SPEC's first choice). With t_start = 0 the
+readings agree.
 
 Both equations are evaluated from a run's :class:`Integrals` (X_CM and the cumulative
 energy at the first sample, at t_start and at t_end), which the run rows keep
@@ -53,30 +54,28 @@ __all__ = [
 
 #: Values of ``metrics.v_avg_divisor``: t_max − t_start (SPEC) or t_max (Eq. 19 printed).
 V_AVG_DIVISORS = ("elapsed", "t_max")
-#: Values of ``metrics.cot_distance``: X_CM(t_max) − X_CM(t_start) (SPEC) or
-#: X_CM(t_max) − X_CM(0) (Eq. 20 as printed).
-COT_DISTANCES = ("displacement", "position")
+#: Values of ``metrics.cot_distance``: X_CM(t_max) − X_CM(0) (Eq. 20 as printed, the
+#: default) or X_CM(t_max) − X_CM(t_start) (SPEC's first choice).
+COT_DISTANCES = ("position", "displacement")
 
 
 class Readings(NamedTuple):
     """Which reading of Eqs. (19) and (20) to evaluate (SPEC §10)."""
 
     v_avg_divisor: str = "elapsed"
-    cot_distance: str = "displacement"
+    cot_distance: str = "position"
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> Readings:
         m = cfg["metrics"]
-        r = cls(
-            m.get("v_avg_divisor", "elapsed"), m.get("cot_distance", "displacement")
-        )
+        r = cls(m.get("v_avg_divisor", "elapsed"), m.get("cot_distance", "position"))
         if r.v_avg_divisor not in V_AVG_DIVISORS or r.cot_distance not in COT_DISTANCES:
             raise ValueError(f"unknown metric reading {r}")
         return r
 
 
 #: SPEC's readings (the defaults).
-SPEC_READINGS = Readings()
+DEFAULT_READINGS = Readings()
 
 
 class Integrals(NamedTuple):
@@ -136,7 +135,7 @@ def eq19(ig: Integrals, divisor: str = "elapsed") -> float:
 
 
 def eq20(
-    ig: Integrals, m_total: float, gravity: float, distance: str = "displacement"
+    ig: Integrals, m_total: float, gravity: float, distance: str = COT_DISTANCES[0]
 ) -> float:
     """Eq. (20) from the cumulative energy; NaN (not an error) when progress ≤ 0."""
     dx = ig.x_end - (ig.x_origin if distance == "position" else ig.x_first)
@@ -150,7 +149,7 @@ def joint_cot(
     joint_energy: list[float],
     m_total: float,
     gravity: float,
-    distance: str = "displacement",
+    distance: str = COT_DISTANCES[0],
 ) -> NDArray[np.float64]:
     """Eq. (20) per joint: Σ_t |u_i φ̇_i| dt / (G m_total ΔX_CM) for each joint i.
 
@@ -182,7 +181,7 @@ def cost_of_transport(
     m_total: float,
     gravity: float = 9.81,
     t_start: float = 0.0,
-    distance: str = "displacement",
+    distance: str = COT_DISTANCES[0],
 ) -> float:
     """Eq. (20) of a series; NaN (not an error) when progress ≤ 0."""
     return eq20(integrals(t, x_cm, energy, t_start), m_total, gravity, distance)
@@ -291,7 +290,7 @@ def summarise(
     steady_fraction: float,
     contact_fraction: float,
     t_start: float = 0.0,
-    readings: Readings = SPEC_READINGS,
+    readings: Readings = DEFAULT_READINGS,
 ) -> dict[str, Any]:
     """SPEC §5 summary of one run (v_avg, COT, COT after ``cot_late_start``, amplitudes…)
     with the :data:`INTEGRAL_COLUMNS` they come from. ``series``: the recorded columns

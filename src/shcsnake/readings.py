@@ -48,6 +48,10 @@ METRIC_READING_KEYS = ("v_avg_divisor", "cot_distance")
 _LEARNING_OUTPUT_KEYS = ("weights_file",)
 
 
+#: The name of the default config's tree in the sensitivity study.
+DEFAULT_TREE = "default"
+
+
 def load_readings(directory: str | Path) -> dict[str, dict[str, Any]]:
     """The overlays ``<directory>/*.yaml`` by name (the file stem), sorted by name."""
     out: dict[str, dict[str, Any]] = {}
@@ -57,6 +61,8 @@ def load_readings(directory: str | Path) -> dict[str, dict[str, Any]]:
             raise ValueError(f"reading {path} must hold a mapping of config keys")
         if not path.stem.isidentifier():
             raise ValueError(f"reading name {path.stem!r} must be a Python identifier")
+        if path.stem == DEFAULT_TREE:
+            raise ValueError(f"reading name {DEFAULT_TREE!r} is the default config's")
         out[path.stem] = overlay
     return out
 

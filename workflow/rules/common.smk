@@ -29,6 +29,7 @@ from shcsnake.config import (
 )
 from shcsnake.io import write_text_atomic
 from shcsnake.readings import (
+    DEFAULT_TREE,
     METRIC_READING_KEYS,
     load_readings,
     tree_configs,
@@ -286,7 +287,9 @@ STATS_PARAMS = {
 # for the figures that draw it, the kept series' width, the bootstrap settings.
 FIGURES = {
     "fig04": figure("Uneven channels", "Figure 4"),
-    "fig05": figure("Open water", "Figure 5", physics=PHYSICS_HASH),
+    "fig05": figure(
+        "Open water", "Figure 5", physics=PHYSICS_HASH, readings=metric_readings()
+    ),
     "fig06": figure("Open water", "Figure 6", physics=PHYSICS_HASH),
     "fig07": figure("Open water", "Figure 7", physics=PHYSICS_HASH),
     "fig08": figure(
@@ -307,8 +310,11 @@ FIGURES = {
 
 
 def reading_trees(readings):
-    """The results tree of the default config (``spec``) and of every reading."""
-    return {"spec": RESULTS, **{n: c["tree"]["results"] for n, c in readings.items()}}
+    """The results tree of the default config (``default``) and of every reading."""
+    return {
+        DEFAULT_TREE: RESULTS,
+        **{n: c["tree"]["results"] for n, c in readings.items()},
+    }
 
 
 def reading_inputs(readings):

@@ -215,12 +215,14 @@ def _fig04(cfg, files):
 
 def _fig05(cfg, files):
     from shcsnake.figures.fig05 import plot_fig05
+    from shcsnake.metrics import Readings
     from shcsnake.robot import Robot
 
     return plot_fig05(
         _concat(files["series"]),
         m_total=Robot.from_config(cfg).total_mass,
         gravity=cfg["sim"]["gravity"],
+        distance=Readings.from_config(cfg).cot_distance,
     )
 
 

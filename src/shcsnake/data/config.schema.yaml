@@ -654,10 +654,11 @@ properties:
         - position
         description: >-
           Reading (SPEC §10) of Eq. (20)'s denominator "G m_total X_CM(t_max)".
-          'displacement' (SPEC): X_CM(t_max) - X_CM(t_start). 'position': as printed,
-          the position at t_max measured from the start of the run,
+          'displacement' (SPEC's first choice): X_CM(t_max) - X_CM(t_start).
+          'position' (the default, chosen by the sensitivity study, docs/fidelity.md):
+          as printed, the position at t_max measured from the start of the run,
           X_CM(t_max) - X_CM(0). The same when t_start = 0.
-        default: displacement
+        default: position
     required:
     - cot_late_start
     - steady_fraction
@@ -797,10 +798,11 @@ properties:
           y_lower,i and any point on the opposite boundary is less than the minimum
           channel width W_min ... the i-th upper and lower points are replaced.
           Similarly, the i-th points are regenerated if the distance between y_upper,i
-          and y_lower,i exceeds W_max". 'euclidean' (SPEC): the distance from each new
-          point to the opposite polyline. 'vertical': the W_min check made the same way
-          as the W_max one, between y_upper,i and y_lower,i at the same x.
-        default: euclidean
+          and y_lower,i exceeds W_max". 'euclidean' (SPEC's first choice): the distance
+          from each new point to the opposite polyline. 'vertical' (the default, chosen
+          by the sensitivity study, docs/fidelity.md): the W_min check made the same
+          way as the W_max one, between y_upper,i and y_lower,i at the same x.
+        default: vertical
       length:
         type: number
         description: Total channel length (m)
@@ -902,10 +904,11 @@ properties:
         - joint_l2
         description: >-
           Reading (SPEC §10) of "cost = 5000 ||COT|| - 5000 v_avg" (Eq. 21).
-          'scalar' (SPEC): |COT| of Eq. (20). 'joint_l2': the Euclidean norm of the
-          per-joint COT vector, each joint's sum_t |u_i phi_i'| dt over G m_total X_CM
-          (their sum is the scalar COT).
-        default: scalar
+          'scalar' (SPEC's first choice): |COT| of Eq. (20). 'joint_l2' (the
+          default, chosen by the sensitivity study, docs/fidelity.md): the Euclidean
+          norm of the per-joint COT vector, each joint's sum_t |u_i phi_i'| dt over
+          G m_total X_CM (their sum is the scalar COT).
+        default: joint_l2
       controller:
         type: string
         enum: *id001

@@ -24,7 +24,7 @@ from shcsnake.figures._style import (
     require_columns,
     style_context,
 )
-from shcsnake.metrics import average_velocity, cost_of_transport
+from shcsnake.metrics import COT_DISTANCES, average_velocity, cost_of_transport
 
 __all__ = ["cot_vs_t_start", "plot_fig05"]
 
@@ -37,6 +37,7 @@ def cot_vs_t_start(
     *,
     m_total: float,
     gravity: float = 9.81,
+    distance: str = COT_DISTANCES[0],
 ) -> pd.DataFrame:
     """COT (Eq. 20) of each controller's run for every t_start (Fig. 5D).
 
@@ -48,6 +49,9 @@ def cot_vs_t_start(
     m_total : float, kg
         Total robot mass.
     gravity : float, m/s²
+    distance : str
+        Reading of Eq. (20)'s denominator (``metrics.cot_distance``): ``position``
+        (as printed, X_CM(t_max) from the start) or ``displacement`` (since t_start).
 
     Returns
     -------
@@ -62,7 +66,7 @@ def cot_vs_t_start(
         x = s["x_cm"].to_numpy(float)
         e = s["energy"].to_numpy(float)
         for t0 in t_starts:
-            cot = cost_of_transport(t, x, e, m_total, gravity, float(t0))
+            cot = cost_of_transport(t, x, e, m_total, gravity, float(t0), distance)
             rows.append((c, float(t0), cot))
     return pd.DataFrame(rows, columns=["controller", "t_start", "cot"])
 
@@ -92,6 +96,7 @@ def plot_fig05(
     gravity: float = 9.81,
     t_max: float = 8.0,
     t_starts: Sequence[float] | None = None,
+    distance: str = COT_DISTANCES[0],
     trajectory_controllers: tuple[str, str] = ("serpenoid", "shc_lu"),
 ) -> Figure:
     """Figure 5 from the open-water time series.
@@ -108,6 +113,8 @@ def plot_fig05(
         End of the joint-trajectory window of panels A–B (from rest at t = 0).
     t_starts : sequence of float, s, optional
         t_start values of panel D (default 0 … 5 s every 0.1 s).
+    distance : str
+        Reading of Eq. (20) in panel D (``metrics.cot_distance``).
     trajectory_controllers : (str, str)
         Controllers of panels A and B.
 
@@ -172,7 +179,9 @@ def plot_fig05(
         half = max(abs(ylo), abs(yhi), 0.25)
         ax_c.set_ylim(-half, 1.6 * half)
 
-        cot = cot_vs_t_start(series, t_starts, m_total=m_total, gravity=gravity)
+        cot = cot_vs_t_start(
+            series, t_starts, m_total=m_total, gravity=gravity, distance=distance
+        )
         for c in present:
             d = cot[cot["controller"] == c]
             ax_d.plot(
