@@ -1,0 +1,171 @@
+"""What the SLURM profile (config.yaml beside this file) asks the cluster.
+
+config.yaml is a YTE template: Snakemake runs the code below once, while it reads the
+profile, and puts the answers into the profile's keys. Every function degrades to
+"no answer" (None) where SLURM is not installed, so the profile still parses on a
+laptop (a dry-run, ``snakemake --lint``).
+
+- ``partition()``: the partition to submit to: ``$SHCSNAKE_SLURM_PARTITION`` if set,
+  otherwise the cluster's default partition (the one ``sinfo`` marks with ``*``).
+- ``largest_node(partition)``: (CPUs, memory in MB) of the biggest node in it. The
+  profile sets ``cores`` to those CPUs, which caps every rule's threads and the width
+  of every group job, so that no job asks for more CPUs than a node has (a job that
+  does stays PENDING for ever on a cluster without EnforcePartLimits).
+- ``status_command()``: ``"squeue"`` where the cluster keeps no accounting database
+  (``AccountingStorageType=accounting_storage/none``: ``sacct`` exists but fails, and
+  the executor plugin would wait for ever); None (the plugin's own choice) otherwise.
+- ``use_sbatch_check()``: puts ``bin/`` of this directory first on PATH, so that every
+  submission goes through ``bin/sbatch``, which validates it with
+  ``sbatch --test-only`` and fails at once, naming the rule and the resource, when no
+  node of the partition can ever run it.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+PARTITION_ENV = "SHCSNAKE_SLURM_PARTITION"
+HERE = Path(__file__).resolve().parent
+
+
+def _run(*cmd: str) -> str | None:
+    """stdout of ``cmd``, or None if it is not installed, fails or hangs."""
+    if shutil.which(cmd[0]) is None:
+        return None
+    try:
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return res.stdout if res.returncode == 0 else None
+
+
+def partition() -> str | None:
+    """``$SHCSNAKE_SLURM_PARTITION``, else the cluster's default partition."""
+    chosen = os.environ.get(PARTITION_ENV, "").strip()
+    if chosen:
+        return chosen
+    out = _run("sinfo", "--noheader", "--format=%P")
+    for name in (out or "").split():
+        if name.endswith("*"):
+            return name[:-1]
+    return None
+
+
+def largest_node(part: str | None = None) -> tuple[int, int] | None:
+    """(CPUs, memory MB) of the largest node of ``part`` (all nodes if None)."""
+    cmd = ["sinfo", "--noheader", "--Node", "--format=%c %m"]
+    if part:
+        cmd.append(f"--partition={part}")
+    out = _run(*cmd)
+    nodes = []
+    for line in (out or "").splitlines():
+        fields = line.split()
+        if len(fields) == 2 and all(f.rstrip("+").isdigit() for f in fields):
+            nodes.append(tuple(int(f.rstrip("+")) for f in fields))
+    if not nodes:
+        return None
+    return max(c for c, _ in nodes), max(m for _, m in nodes)
+
+
+def max_cpus() -> int | None:
+    """CPUs of the largest node of the partition jobs go to (None: unknown)."""
+    node = largest_node(partition())
+    return node[0] if node else None
+
+
+def status_command() -> str | None:
+    """``squeue`` where SLURM keeps no accounting, None (plugin default) otherwise."""
+    out = _run("scontrol", "show", "config")
+    for line in (out or "").splitlines():
+        key, _, value = line.partition("=")
+        if key.strip() == "AccountingStorageType":
+            return "squeue" if value.strip() == "accounting_storage/none" else None
+    return None
+
+
+def use_sbatch_check() -> None:
+    """Put this profile's ``bin/sbatch`` (the pre-flight check) first on PATH."""
+    bindir = str(HERE / "bin")
+    path = os.environ.get("PATH", "").split(os.pathsep)
+    if bindir not in path and shutil.which("sbatch"):
+        os.environ["PATH"] = os.pathsep.join([bindir, *path])
+
+
+JOBSTEP_ARGS = "--executor slurm-jobstep --jobs 1"
+
+
+def run_group_jobs_in_parallel() -> bool:
+    """Let a group job run its rules side by side inside its allocation.
+
+    snakemake-executor-plugin-slurm (2.8.0, and upstream at the time of writing, issue
+    snakemake-executor-plugin-slurm#469) starts a group job's inner Snakemake with
+    ``--executor slurm-jobstep --jobs 1``: the group's rules then run one after the
+    other, each through ``srun`` and a Snakemake of its own, however many CPUs the group
+    was given. For group jobs only, this swaps those arguments for the local executor
+    with the group's CPUs (``--executor local --cores N``), which is how Snakemake ran
+    cluster jobs before version 8: one Snakemake per SLURM job, the group's rules in
+    parallel up to N. Single-rule jobs keep the plugin's srun. Returns whether the
+    plugin was patched (False: plugin absent, or its command line has changed).
+    """
+    try:
+        from snakemake_executor_plugin_slurm import Executor
+    except ImportError:
+        return False
+    if getattr(Executor, "_shcsnake_parallel_groups", False):
+        return True
+    # what the plugin adds to every job's command line (a stand-in for its executor)
+    settings = SimpleNamespace(pass_command_as_script=False)
+    stub = SimpleNamespace(workflow=SimpleNamespace(executor_settings=settings))
+    if Executor.additional_general_args(stub) != JOBSTEP_ARGS:
+        return False
+    plugin_format_job_exec = Executor.format_job_exec
+
+    def format_job_exec(self, job):
+        command = plugin_format_job_exec(self, job)
+        if job.is_group() and JOBSTEP_ARGS in command:
+            command = command.replace(
+                JOBSTEP_ARGS, f"--executor local --cores {job.threads}"
+            )
+        return command
+
+    Executor.format_job_exec = format_job_exec
+    Executor._shcsnake_parallel_groups = True
+    return True
+
+
+def cap_status_interval(seconds: int) -> bool:
+    """Check the status of running SLURM jobs at least every ``seconds`` s.
+
+    The plugin waits ``--slurm-init-seconds-before-status-checks`` between checks after
+    a job has finished, and 10 s more after every check in which none has, up to 180 s:
+    a group job that runs for a minute is noticed up to 40 s after it ended, and the
+    workflow's next stage waits that long. This caps the wait (one squeue or sacct
+    call per check). Returns whether the plugin was patched.
+    """
+    try:
+        from snakemake_executor_plugin_slurm import Executor
+    except ImportError:
+        return False
+    plugin_interval = getattr(Executor, "next_seconds_between_status_checks", None)
+    if not isinstance(plugin_interval, property) or plugin_interval.fset is None:
+        return False
+
+    def set_interval(self, value):
+        plugin_interval.fset(self, value if value is None else min(value, seconds))
+
+    Executor.next_seconds_between_status_checks = property(
+        plugin_interval.fget, set_interval
+    )
+    return True
+
+
+if __name__ == "__main__":  # python workflow/profiles/slurm/cluster.py: what it found
+    part = partition()
+    print(f"partition: {part}", f"largest node (CPUs, MB): {largest_node(part)}")
+    print(f"status command: {status_command() or 'plugin default (sacct)'}")
+    sys.exit(0)
