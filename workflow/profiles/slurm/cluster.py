@@ -164,6 +164,32 @@ def cap_status_interval(seconds: int) -> bool:
     return True
 
 
+def show_group_job_errors() -> bool:
+    """Print the plugin's error message for a failed group job.
+
+    Snakemake (9.27) drops the message when a group job fails (GroupJob.log_error
+    ignores it), so a group job that sbatch refused, or that SLURM reports FAILED or
+    TIMEOUT, shows only "Error in group NAME". This logs the plugin's message first.
+    Returns whether the plugin was patched.
+    """
+    try:
+        from snakemake_executor_plugin_slurm import Executor
+    except ImportError:
+        return False
+    if getattr(Executor, "_shcsnake_group_errors", False):
+        return True
+    plugin_print_job_error = Executor.print_job_error
+
+    def print_job_error(self, job_info, msg=None, **kwargs):
+        if msg and job_info.job.is_group():
+            self.logger.error(f"Error in group job {job_info.job.groupid}: {msg}")
+        plugin_print_job_error(self, job_info, msg=msg, **kwargs)
+
+    Executor.print_job_error = print_job_error
+    Executor._shcsnake_group_errors = True
+    return True
+
+
 if __name__ == "__main__":  # python workflow/profiles/slurm/cluster.py: what it found
     part = partition()
     print(f"partition: {part}", f"largest node (CPUs, MB): {largest_node(part)}")

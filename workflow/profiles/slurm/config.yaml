@@ -19,6 +19,7 @@ __definitions__:
     cluster.use_sbatch_check()
     cluster.run_group_jobs_in_parallel()
     cluster.cap_status_interval(10)
+    cluster.show_group_job_errors()
     PARTITION = cluster.partition()
     MAX_CPUS = cluster.max_cpus()
     STATUS_COMMAND = cluster.status_command()
