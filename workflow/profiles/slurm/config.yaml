@@ -18,7 +18,7 @@ __definitions__:
     _spec.loader.exec_module(cluster)
     cluster.use_sbatch_check()
     cluster.run_group_jobs_in_parallel()
-    cluster.cap_status_interval(10)
+    cluster.cap_status_interval(5)
     cluster.show_group_job_errors()
     PARTITION = cluster.partition()
     MAX_CPUS = cluster.max_cpus()
@@ -45,33 +45,40 @@ retries: 1               # resubmit a failed job once (e.g. after a node failure
 slurm-status-command: ?STATUS_COMMAND
 # s before the first status check, and between checks after a job has finished (the
 # plugin adds 10 s per check in which nothing finished, up to 180 s; its default is 40)
-slurm-init-seconds-before-status-checks: 5
+slurm-init-seconds-before-status-checks: 2
 
-# Grouped jobs: each group's jobs run in one SLURM job (one snakemake start-up instead
-# of one per rule), in parallel up to `cores`. group-components: how many independent
-# parts of a group go into one SLURM job (the quick and the full run: all of them).
+# Grouped jobs: the jobs of a group run in one SLURM job, side by side up to `cores`
+# CPUs, under one Snakemake (cluster.py: run_group_jobs_in_parallel), instead of one
+# SLURM job and two Snakemake start-ups per rule. Two groups, because the merge of the
+# shards and results/runs.parquet are made on the submitting host (localrules):
+# `simulate` is everything before them (channels, learning, every simulation, and the
+# figures drawn from those alone); `summarise` everything that reads runs.parquet.
+# A rule of `simulate` that comes to need runs.parquet makes Snakemake stop at once
+# ("depends on rule(s) ... from outside the group"): move it to `summarise`.
 groups:
-  generate_channels: sims
-  learn_weights: sims
-  simulate_open_water: sims
-  simulate_straight: sims
-  simulate_uneven_shard: sims
-  compute_stats: post
-  make_tables: post
-  make_scorecard: post
-  plot_fig04: post
-  plot_fig05: post
-  plot_fig06: post
-  plot_fig07: post
-  plot_fig08: post
-  plot_fig09: post
-  plot_fig10: post
-  plot_figS1: post
-  plot_figS2: post
-  plot_figS3: post
+  generate_channels: simulate
+  learn_weights: simulate
+  simulate_open_water: simulate
+  simulate_straight: simulate
+  simulate_uneven_shard: simulate
+  plot_fig04: simulate
+  plot_fig05: simulate
+  plot_fig07: simulate
+  plot_fig08: simulate
+  plot_figS1: simulate
+  compute_stats: summarise
+  make_tables: summarise
+  make_scorecard: summarise
+  plot_fig06: summarise
+  plot_fig09: summarise
+  plot_fig10: summarise
+  plot_figS2: summarise
+  plot_figS3: summarise
+# how many independent parts of a group one SLURM job takes: all of them, so the quick
+# and the full run are two SLURM jobs (lower it to spread a group over several nodes)
 group-components:
-  sims: 100
-  post: 100
+  simulate: 100
+  summarise: 100
 
 # Rules set threads, runtime (min) and mem_mb themselves; these cover any that do not.
 # No partition: the cluster's default, unless $SHCSNAKE_SLURM_PARTITION names one (or
