@@ -64,6 +64,7 @@ def main() -> None:
 
     from shcsnake.channels import generate_uneven_channels
     from shcsnake.experiments import (
+        learned_weights,
         open_environment,
         run_environment,
         straight_environment,
@@ -88,11 +89,14 @@ def main() -> None:
     )
     for name, env in envs.items():
         for c in controllers:
-            run_environment(cfg, c, env, 0.1, record=False)  # warm-up (JIT)
+            w = learned_weights(cfg, c)
+            run_environment(cfg, c, env, 0.1, weights=w, record=False)  # warm-up
             result = {}
 
-            def once(c=c, env=env, result=result):
-                result["run"] = run_environment(cfg, c, env, duration, record=False)
+            def once(c=c, env=env, result=result, w=w):
+                result["run"] = run_environment(
+                    cfg, c, env, duration, weights=w, record=False
+                )
 
             secs = _time(once, repeats)
             frac = result["run"].summary["contact_fraction"]
@@ -102,7 +106,7 @@ def main() -> None:
     print(
         "\n(best of",
         repeats,
-        "repeats; one core; includes noise generation and metrics)",
+        "repeats; one core; includes the in-loop noise draws and the metrics)",
     )
 
 

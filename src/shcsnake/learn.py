@@ -14,8 +14,8 @@ Two layers:
 
 * :func:`descend` is the generic, simulator-free descent (tested on quadratics).
 * :func:`learn` wires it to :func:`shcsnake.sim.simulate`, a process pool, a progress
-  bar, ``iterations.parquet`` (written after every iteration, resumable) and
-  ``weights.json``.
+  bar, a checkpoint (written after every iteration, resumable), ``iterations.parquet``
+  and ``weights.json``.
 
 Weight analyses for Figures 6–7 (SPEC §5, Eqs. (24)–(27)) live here too:
 :func:`weight_amplitude`, :func:`weight_phase_deg`, :func:`weight_phase_offsets_deg`,
@@ -45,8 +45,10 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from shcsnake.io import atomic_path
+from shcsnake.metrics import wrap_deg
 
 __all__ = [
+    "CHECKPOINT",
     "COT_PENALTY",
     "LEARN_KEY",
     "IterationRecord",
@@ -84,6 +86,11 @@ _LAMBDA_SHAPE = (N_JOINTS, N_LAMBDA)
 
 # Parquet metadata key holding the provenance / resume information.
 _META_KEY = b"shcsnake.learning"
+
+#: The checkpoint in the output directory: the iterations so far, rewritten after every
+#: iteration. It is not an output (Snakemake deletes the outputs of a failed or killed
+#: job, never this file), so a rerun resumes from it.
+CHECKPOINT = "iterations.checkpoint.parquet"
 
 
 def lambda_columns(prefix: str = "lambda") -> list[str]:
@@ -448,6 +455,29 @@ class SimulatorCost:
         self.duration = float(lc["duration"])
         self.cot_weight = float(lc["cost_cot_weight"])
         self.velocity_weight = float(lc["cost_velocity_weight"])
+        self.cot_norm = str(lc.get("cot_norm", "scalar"))
+
+    def cot_term(self, summary: Mapping[str, Any]) -> float:
+        """‖COT‖ of Eq. (21) under ``learning.cot_norm`` (SPEC §10).
+
+        ``scalar``: the run's COT (Eq. 20). ``joint_l2``: the Euclidean norm of the
+        per-joint COTs (:func:`shcsnake.metrics.joint_cot`).
+        """
+        cot = float(summary["cot"])
+        if self.cot_norm == "scalar" or not math.isfinite(cot):
+            return cot
+        from shcsnake.metrics import INTEGRAL_COLUMNS, Integrals, Readings, joint_cot
+        from shcsnake.robot import Robot
+
+        ig = Integrals(*(summary["integrals"][c] for c in INTEGRAL_COLUMNS[:7]))
+        per_joint = joint_cot(
+            ig,
+            summary["joint_energy"],
+            Robot.from_config(self.cfg).total_mass,
+            self.cfg["sim"]["gravity"],
+            Readings.from_config(self.cfg).cot_distance,
+        )
+        return float(np.linalg.norm(per_joint))
 
     def __call__(self, lam: np.ndarray) -> tuple[float, float, float]:
         from shcsnake.sim import simulate
@@ -462,11 +492,11 @@ class SimulatorCost:
         )
         s = run.summary
         if s.get("status", "ok") != "ok":
-            v, cot = math.nan, math.nan
+            v, cot, term = math.nan, math.nan, math.nan
         else:
-            v, cot = float(s["v_avg"]), float(s["cot"])
+            v, cot, term = float(s["v_avg"]), float(s["cot"]), self.cot_term(s)
         cost = eq21_cost(
-            v, cot, cot_weight=self.cot_weight, velocity_weight=self.velocity_weight
+            v, term, cot_weight=self.cot_weight, velocity_weight=self.velocity_weight
         )
         return cost, v, cot
 
@@ -488,23 +518,21 @@ def parallel_map(workers: int) -> Iterator[MapFn]:
         yield pool.map
 
 
-_HASH_EXCLUDED_SECTIONS = ("open_water", "straight", "uneven", "stats")
 _HASH_EXCLUDED_LEARNING = ("max_iterations", "tolerance", "weights_file")
 
 
 def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
     """12-hex hash of everything that determines the descent trajectory.
 
-    The config without the sections that only configure other experiments
-    (``open_water``, ``straight``, ``uneven``, ``stats``) and without
+    The config sections that change a simulation (``shcsnake.config.
+    SIMULATION_SECTIONS``), the ``seed`` and the ``learning`` section without
     ``learning.max_iterations``, ``learning.tolerance`` and ``learning.weights_file``
     (they decide where the trajectory stops, not its course), plus ``lam0``.
     """
-    from shcsnake.config import config_hash
+    from shcsnake.config import SIMULATION_SECTIONS, config_hash
 
-    c = {k: v for k, v in copy.deepcopy(dict(cfg)).items()}
-    for key in _HASH_EXCLUDED_SECTIONS:
-        c.pop(key, None)
+    keep = (*SIMULATION_SECTIONS, "seed", "learning")
+    c = copy.deepcopy({k: v for k, v in dict(cfg).items() if k in keep})
     for key in _HASH_EXCLUDED_LEARNING:
         c.get("learning", {}).pop(key, None)
     c["__lam0__"] = np.asarray(lam0, dtype=np.float64).tolist()
@@ -565,10 +593,10 @@ def learn(
         Processes evaluating the 41 runs of an iteration. The result does not depend
         on it (results are gathered in input order).
     out_dir : path
-        Receives ``iterations.parquet`` (rewritten atomically after every iteration)
-        and ``weights.json`` (at the end). An existing ``iterations.parquet`` written
-        with the same :func:`learning_hash` is resumed; otherwise (with a warning) the
-        descent starts over.
+        Receives ``iterations.parquet`` and ``weights.json`` (at the end) and the
+        checkpoint :data:`CHECKPOINT` (rewritten atomically after every iteration).
+        An existing checkpoint written with the same :func:`learning_hash` is
+        resumed; otherwise (with a warning) the descent starts over.
     progress : bool, optional(default=True)
         tqdm progress bar on stderr.
     lam0 : array_like (5, 4), optional
@@ -595,6 +623,7 @@ def learn(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     it_path, w_path = out / "iterations.parquet", out / "weights.json"
+    ckpt = out / CHECKPOINT
     meta = {
         "learning_hash": learning_hash(cfg, lam_start),
         "config_hash": config_hash(dict(cfg)),
@@ -604,21 +633,21 @@ def learn(
     }
 
     start: tuple[IterationRecord, ...] = ()
-    if it_path.exists():
+    if ckpt.exists():
         try:
-            df, old = read_iterations(it_path)
+            df, old = read_iterations(ckpt)
             if old.get("learning_hash") == meta["learning_hash"]:
                 start = frame_to_records(df)
             else:
                 warnings.warn(
-                    f"{it_path} was written with a different configuration "
+                    f"{ckpt} was written with a different configuration "
                     f"(hash {old.get('learning_hash')!r} != {meta['learning_hash']!r}); "
                     "starting the descent over",
                     stacklevel=2,
                 )
         except (OSError, ValueError, pa.ArrowException) as exc:
             warnings.warn(
-                f"cannot resume from {it_path} ({exc}); starting the descent over",
+                f"cannot resume from {ckpt} ({exc}); starting the descent over",
                 stacklevel=2,
             )
 
@@ -635,7 +664,7 @@ def learn(
     )
 
     def checkpoint(rec: IterationRecord, records: tuple[IterationRecord, ...]) -> None:
-        _write_iterations(it_path, records, meta)
+        _write_iterations(ckpt, records, meta)
         bar.update(1)
         bar.set_postfix(
             cost=f"{rec.cost:.1f}",
@@ -741,12 +770,6 @@ def _validate_w(w: Any) -> np.ndarray:
     return arr
 
 
-def _wrap_deg(d: np.ndarray) -> np.ndarray:
-    """Wrap angles to (−180, 180]."""
-    r = np.mod(np.asarray(d, dtype=np.float64) + 180.0, 360.0) - 180.0
-    return np.where(r <= -180.0, r + 360.0, r)
-
-
 def weight_amplitude(w: Any) -> np.ndarray:
     """Weight amplitude of each joint: the maximum of row j of w (SPEC §5, Fig. 7).
 
@@ -805,7 +828,7 @@ def weight_phase_deg(w: Any) -> np.ndarray:
         y = im / np.where(bad, 1.0, total)  # Eq. (26)
     phase = np.rad2deg(np.arctan2(y, x))  # Eq. (27), with atan2
     # round away floating-point dust (e.g. -179.99999999999997 for a 180° centroid)
-    phase = _wrap_deg(np.round(phase, 9) + 0.0)
+    phase = wrap_deg(np.round(phase, 9) + 0.0)
     return np.where(bad, np.nan, phase)
 
 
@@ -820,7 +843,7 @@ def weight_phase_offsets_deg(w: Any) -> np.ndarray:
     -------
     ndarray (joints − 1,), degrees
     """
-    return _wrap_deg(np.diff(weight_phase_deg(w)))
+    return wrap_deg(np.diff(weight_phase_deg(w)))
 
 
 def weight_analysis(weight_sets: Mapping[str, Any]) -> pd.DataFrame:
