@@ -1,23 +1,26 @@
-"""What the SLURM profile (config.yaml beside this file) asks the cluster.
+"""What the SLURM profile (config.yaml beside this file) asks the cluster and changes.
 
-config.yaml is a YTE template: Snakemake runs the code below once, while it reads the
-profile, and puts the answers into the profile's keys. Every function degrades to
-"no answer" (None) where SLURM is not installed, so the profile still parses on a
-laptop (a dry-run, ``snakemake --lint``).
+config.yaml is a YTE template: Snakemake runs it while it reads the profile, before
+any job. What it asks puts values into the profile's keys; every query degrades to
+"no answer" (None, the key is left out) where SLURM is not installed, so the profile
+still parses on a laptop (a dry-run, ``snakemake --lint``).
 
-- ``partition()``: the partition to submit to: ``$SHCSNAKE_SLURM_PARTITION`` if set,
-  otherwise the cluster's default partition (the one ``sinfo`` marks with ``*``).
-- ``largest_node(partition)``: (CPUs, memory in MB) of the biggest node in it. The
-  profile sets ``cores`` to those CPUs, which caps every rule's threads and the width
-  of every group job, so that no job asks for more CPUs than a node has (a job that
-  does stays PENDING for ever on a cluster without EnforcePartLimits).
+Queries:
+- ``partition()``: ``$SHCSNAKE_SLURM_PARTITION`` if set, else the cluster's default
+  partition (the one ``sinfo`` marks with ``*``).
+- ``largest_node(partition)``: (CPUs, memory in MB) of its biggest node; ``max_cpus()``
+  gives the profile's ``cores``, which caps every rule's threads and the width of every
+  group job (a job asking for more CPUs than any node has stays PENDING for ever on a
+  cluster without EnforcePartLimits).
 - ``status_command()``: ``"squeue"`` where the cluster keeps no accounting database
-  (``AccountingStorageType=accounting_storage/none``: ``sacct`` exists but fails, and
-  the executor plugin would wait for ever); None (the plugin's own choice) otherwise.
-- ``use_sbatch_check()``: puts ``bin/`` of this directory first on PATH, so that every
-  submission goes through ``bin/sbatch``, which validates it with
-  ``sbatch --test-only`` and fails at once, naming the rule and the resource, when no
-  node of the partition can ever run it.
+  (``sacct`` exists but fails, and the executor plugin would wait for ever), else None.
+
+Changes, each applied only where what it changes is found as expected:
+- ``use_sbatch_check()``: ``bin/`` first on PATH, so every submission goes through
+  ``bin/sbatch``, which fails a job at once, naming the rule and the resource, when
+  ``sbatch --test-only`` says no node of the partition can ever run it.
+- Workarounds for snakemake-executor-plugin-slurm 2.8.0: ``run_group_jobs_in_parallel``,
+  ``cap_status_interval`` and ``show_group_job_errors`` (see each).
 """
 
 from __future__ import annotations
@@ -25,7 +28,6 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -99,6 +101,15 @@ def use_sbatch_check() -> None:
 JOBSTEP_ARGS = "--executor slurm-jobstep --jobs 1"
 
 
+def _plugin_executor():
+    """The executor class of snakemake-executor-plugin-slurm (None: not installed)."""
+    try:
+        from snakemake_executor_plugin_slurm import Executor
+    except ImportError:
+        return None
+    return Executor
+
+
 def run_group_jobs_in_parallel() -> bool:
     """Let a group job run its rules side by side inside its allocation.
 
@@ -112,18 +123,17 @@ def run_group_jobs_in_parallel() -> bool:
     parallel up to N. Single-rule jobs keep the plugin's srun. Returns whether the
     plugin was patched (False: plugin absent, or its command line has changed).
     """
-    try:
-        from snakemake_executor_plugin_slurm import Executor
-    except ImportError:
+    executor = _plugin_executor()
+    if executor is None:
         return False
-    if getattr(Executor, "_shcsnake_parallel_groups", False):
+    if getattr(executor, "_shcsnake_parallel_groups", False):
         return True
     # what the plugin adds to every job's command line (a stand-in for its executor)
     settings = SimpleNamespace(pass_command_as_script=False)
     stub = SimpleNamespace(workflow=SimpleNamespace(executor_settings=settings))
-    if Executor.additional_general_args(stub) != JOBSTEP_ARGS:
+    if executor.additional_general_args(stub) != JOBSTEP_ARGS:
         return False
-    plugin_format_job_exec = Executor.format_job_exec
+    plugin_format_job_exec = executor.format_job_exec
 
     def format_job_exec(self, job):
         command = plugin_format_job_exec(self, job)
@@ -133,8 +143,8 @@ def run_group_jobs_in_parallel() -> bool:
             )
         return command
 
-    Executor.format_job_exec = format_job_exec
-    Executor._shcsnake_parallel_groups = True
+    executor.format_job_exec = format_job_exec
+    executor._shcsnake_parallel_groups = True
     return True
 
 
@@ -147,20 +157,24 @@ def cap_status_interval(seconds: int) -> bool:
     workflow's next stage waits that long. This caps the wait (one squeue or sacct
     call per check). Returns whether the plugin was patched.
     """
-    try:
-        from snakemake_executor_plugin_slurm import Executor
-    except ImportError:
+    executor = _plugin_executor()
+    if executor is None:
         return False
-    plugin_interval = getattr(Executor, "next_seconds_between_status_checks", None)
+    if getattr(executor, "_shcsnake_status_interval", None) is not None:
+        executor._shcsnake_status_interval = seconds
+        return True
+    plugin_interval = getattr(executor, "next_seconds_between_status_checks", None)
     if not isinstance(plugin_interval, property) or plugin_interval.fset is None:
         return False
 
     def set_interval(self, value):
-        plugin_interval.fset(self, value if value is None else min(value, seconds))
+        cap = executor._shcsnake_status_interval
+        plugin_interval.fset(self, value if value is None else min(value, cap))
 
-    Executor.next_seconds_between_status_checks = property(
+    executor.next_seconds_between_status_checks = property(
         plugin_interval.fget, set_interval
     )
+    executor._shcsnake_status_interval = seconds
     return True
 
 
@@ -172,21 +186,20 @@ def show_group_job_errors() -> bool:
     TIMEOUT, shows only "Error in group NAME". This logs the plugin's message first.
     Returns whether the plugin was patched.
     """
-    try:
-        from snakemake_executor_plugin_slurm import Executor
-    except ImportError:
+    executor = _plugin_executor()
+    if executor is None:
         return False
-    if getattr(Executor, "_shcsnake_group_errors", False):
+    if getattr(executor, "_shcsnake_group_errors", False):
         return True
-    plugin_print_job_error = Executor.print_job_error
+    plugin_print_job_error = executor.print_job_error
 
     def print_job_error(self, job_info, msg=None, **kwargs):
         if msg and job_info.job.is_group():
             self.logger.error(f"Error in group job {job_info.job.groupid}: {msg}")
         plugin_print_job_error(self, job_info, msg=msg, **kwargs)
 
-    Executor.print_job_error = print_job_error
-    Executor._shcsnake_group_errors = True
+    executor.print_job_error = print_job_error
+    executor._shcsnake_group_errors = True
     return True
 
 
@@ -194,4 +207,3 @@ if __name__ == "__main__":  # python workflow/profiles/slurm/cluster.py: what it
     part = partition()
     print(f"partition: {part}", f"largest node (CPUs, MB): {largest_node(part)}")
     print(f"status command: {status_command() or 'plugin default (sacct)'}")
-    sys.exit(0)
