@@ -1,10 +1,11 @@
 __use_yte__: true
 __definitions__:
   - |
-    import importlib.util, sys
+    # load cluster.py from this profile's directory (Snakemake's profile reader keeps it
+    # in a local variable `profile_dir`; the repository's path is the fallback)
+    import importlib.util, os, sys
     from pathlib import Path
     def _profile_dir():
-        # Snakemake's profile reader holds the profile's directory as `profile_dir`
         frame = sys._getframe()
         while frame is not None:
             if isinstance(frame.f_locals.get("profile_dir"), Path):
@@ -16,13 +17,13 @@ __definitions__:
     )
     cluster = importlib.util.module_from_spec(_spec)
     _spec.loader.exec_module(cluster)
-    cluster.use_sbatch_check()
-    cluster.run_group_jobs_in_parallel()
-    cluster.cap_status_interval(5)
-    cluster.show_group_job_errors()
-    PARTITION = cluster.partition()
-    MAX_CPUS = cluster.max_cpus()
-    STATUS_COMMAND = cluster.status_command()
+    cluster.use_sbatch_check()            # every sbatch first asks --test-only
+    cluster.run_group_jobs_in_parallel()  # a group job's rules side by side
+    cluster.cap_status_interval(5)        # status checks at most 5 s apart
+    cluster.show_group_job_errors()       # print why a group job failed
+    CHOSEN_PARTITION = os.environ.get(cluster.PARTITION_ENV, "").strip()
+    MAX_CPUS = cluster.max_cpus()              # of the largest node of the partition
+    STATUS_COMMAND = cluster.status_command()  # "squeue" without accounting, else None
 
 # SLURM profile: snakemake --profile workflow/profiles/slurm (docs/workflow.md, "Running
 # on SLURM"). Needs snakemake-executor-plugin-slurm (pinned in requirements.lock).
@@ -44,7 +45,8 @@ retries: 1               # resubmit a failed job once (e.g. after a node failure
 # default (sacct). Override with --slurm-status-command sacct|squeue.
 slurm-status-command: ?STATUS_COMMAND
 # s before the first status check, and between checks after a job has finished (the
-# plugin adds 10 s per check in which nothing finished, up to 180 s; its default is 40)
+# plugin's default is 40, and it adds 10 s per check in which nothing finished, up to
+# 180 s; cap_status_interval(5) above keeps checks at most 5 s apart)
 slurm-init-seconds-before-status-checks: 2
 
 # Grouped jobs: the jobs of a group run in one SLURM job, side by side up to `cores`
@@ -86,5 +88,5 @@ group-components:
 default-resources:
   runtime: 60
   mem_mb: 2000
-  ?if PARTITION and cluster.PARTITION_ENV in cluster.os.environ:
-    slurm_partition: ?PARTITION
+  ?if CHOSEN_PARTITION:
+    slurm_partition: ?CHOSEN_PARTITION
