@@ -6,7 +6,9 @@
 # slurmctld and slurmd in the foreground as background processes, and then
 #   1. runs the quick workflow locally and through SLURM side by side
 #      (benchmarks/bench_slurm.py: both times, their ratio, outputs compared byte for
-#      byte) with the shipped profile: --profile workflow/profiles/slurm;
+#      byte) with the shipped profile: --profile workflow/profiles/slurm. With
+#      --local-results DIR (what .ci/run passes: the results/ that .ci/workflow.sh just
+#      made locally) only the SLURM run happens, compared with DIR;
 #   2. checks that the jobs went through SLURM (the job ids in Snakemake's log, every
 #      one COMPLETED), and the results against the reference (shcsnake report-diff);
 #   3. checks the bad cases: a partition that does not exist, and a rule that asks for
@@ -16,6 +18,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
+local_results=
+if [ "${1:-}" = --local-results ]; then
+  local_results=${2:?--local-results needs a directory}
+fi
 
 skip() {
   echo "slurm.sh: SKIPPED, $*"
@@ -157,9 +163,15 @@ REPO=$(pwd)
 PY=$REPO/.venv/bin/python
 export MPLBACKEND=Agg
 
-echo "== slurm: the quick workflow, local (--cores 2) and through SLURM, side by side"
 BENCH="$STATE/bench"
-timeout -k 30 2400 "$PY" "$REPO/benchmarks/bench_slurm.py" --keep "$BENCH" \
+if [ -n "$local_results" ] && [ -d "$local_results" ]; then
+  echo "== slurm: the quick workflow through SLURM, compared with $local_results (local)"
+  bench_args=(--against "$local_results")
+else
+  echo "== slurm: the quick workflow, local (--cores 2) and through SLURM, side by side"
+  bench_args=()
+fi
+timeout -k 30 2400 "$PY" "$REPO/benchmarks/bench_slurm.py" --keep "$BENCH" "${bench_args[@]}" \
   || fail "bench_slurm.py (a run failed or the outputs differ)"
 RUN="$BENCH/slurm-0"
 

@@ -4,6 +4,7 @@
     python benchmarks/bench_slurm.py --repeat 3      # alternating order, median ratio
     python benchmarks/bench_slurm.py --full          # the paper's scale
     python benchmarks/bench_slurm.py --keep /tmp/b   # keep both working directories
+    python benchmarks/bench_slurm.py --against results   # SLURM only, vs a local run's results
 
 Runs ``snakemake --cores N`` (local) and ``snakemake --profile workflow/profiles/slurm``
 (through SLURM; needs a cluster, e.g. the one-node cluster of .ci/slurm.sh), each from
@@ -14,7 +15,9 @@ statistics' CSVs, results/fidelity.csv and every parquet file. Exit code 0 when 
 runs succeeded and their outputs are identical, 1 otherwise, 2 without SLURM.
 
 Before timing, a few short simulations load (or compile) the numba cache, so that
-neither run pays for compilation; with --repeat the order alternates.
+neither run pays for compilation; with --repeat the order alternates. With --against
+DIR (CI, after .ci/workflow.sh made results/ locally) only the SLURM run happens and
+its outputs are compared with DIR.
 """
 
 from __future__ import annotations
@@ -100,6 +103,11 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=1, help="pairs of runs")
     parser.add_argument("--timeout", type=float, default=1800, help="s per run")
     parser.add_argument("--keep", type=Path, help="keep the working directories here")
+    parser.add_argument(
+        "--against",
+        type=Path,
+        help="no local run: compare with this results/ directory",
+    )
     args = parser.parse_args()
     if (
         shutil.which("sinfo") is None
@@ -112,15 +120,32 @@ def main() -> int:
 
     root = args.keep or Path(tempfile.mkdtemp(prefix="bench_slurm."))
     scale = "full (config.yaml)" if args.full else "quick (quick.yaml)"
+
+    def fresh(name: str) -> Path:
+        work = root / name
+        shutil.rmtree(work, ignore_errors=True)
+        work.mkdir(parents=True)
+        return work
+
     ratios, ok = [], True
-    for k in range(args.repeat):
+    pairs = 0 if args.against is not None else args.repeat
+    if args.against is not None:  # SLURM only, against a local run made before
+        work = fresh("slurm-0")
+        seconds = run_workflow("slurm", work, args)
+        ids = slurm_job_ids(work)
+        n_files, diffs = compare(args.against.resolve(), work / "results")
+        ok = not diffs and n_files > 0
+        print(
+            f"{scale}: SLURM {seconds:.1f} s ({len(ids)} SLURM jobs: {' '.join(ids)}); "
+            f"outputs {'byte-identical to' if ok else 'DIFFER from'} {args.against} "
+            f"({n_files} files compared)"
+        )
+        for line in diffs:
+            print(f"  {line}")
+    for k in range(pairs):
         order = ("local", "slurm") if k % 2 == 0 else ("slurm", "local")
-        seconds, dirs = {}, {}
-        for how in order:
-            dirs[how] = root / f"{how}-{k}"
-            shutil.rmtree(dirs[how], ignore_errors=True)
-            dirs[how].mkdir(parents=True)
-            seconds[how] = run_workflow(how, dirs[how], args)
+        dirs = {how: fresh(f"{how}-{k}") for how in order}
+        seconds = {how: run_workflow(how, dirs[how], args) for how in order}
         ratio = seconds["slurm"] / seconds["local"]
         ratios.append(ratio)
         ids = slurm_job_ids(dirs["slurm"])
@@ -135,7 +160,7 @@ def main() -> int:
         )
         for line in diffs:
             print(f"  {line}")
-    if args.repeat > 1:
+    if pairs > 1:
         print(f"median ratio SLURM / local: {statistics.median(ratios):.2f}")
     if args.keep is None:
         shutil.rmtree(root, ignore_errors=True)
