@@ -102,7 +102,10 @@ JOBSTEP_ARGS = "--executor slurm-jobstep --jobs 1"
 
 
 def _plugin_executor():
-    """The executor class of snakemake-executor-plugin-slurm (None: not installed)."""
+    """The executor class of snakemake-executor-plugin-slurm (None: not installed).
+
+    The functions below patch it (or, in the tests, a subclass passed as ``executor``).
+    """
     try:
         from snakemake_executor_plugin_slurm import Executor
     except ImportError:
@@ -110,7 +113,7 @@ def _plugin_executor():
     return Executor
 
 
-def run_group_jobs_in_parallel() -> bool:
+def run_group_jobs_in_parallel(executor=None) -> bool:
     """Let a group job run its rules side by side inside its allocation.
 
     snakemake-executor-plugin-slurm (2.8.0, and upstream at the time of writing, issue
@@ -123,10 +126,10 @@ def run_group_jobs_in_parallel() -> bool:
     parallel up to N. Single-rule jobs keep the plugin's srun. Returns whether the
     plugin was patched (False: plugin absent, or its command line has changed).
     """
-    executor = _plugin_executor()
+    executor = executor or _plugin_executor()
     if executor is None:
         return False
-    if getattr(executor, "_shcsnake_parallel_groups", False):
+    if vars(executor).get("_shcsnake_parallel_groups"):
         return True
     # what the plugin adds to every job's command line (a stand-in for its executor)
     settings = SimpleNamespace(pass_command_as_script=False)
@@ -148,7 +151,7 @@ def run_group_jobs_in_parallel() -> bool:
     return True
 
 
-def cap_status_interval(seconds: int) -> bool:
+def cap_status_interval(seconds: int, executor=None) -> bool:
     """Check the status of running SLURM jobs at least every ``seconds`` s.
 
     The plugin waits ``--slurm-init-seconds-before-status-checks`` between checks after
@@ -157,10 +160,10 @@ def cap_status_interval(seconds: int) -> bool:
     workflow's next stage waits that long. This caps the wait (one squeue or sacct
     call per check). Returns whether the plugin was patched.
     """
-    executor = _plugin_executor()
+    executor = executor or _plugin_executor()
     if executor is None:
         return False
-    if getattr(executor, "_shcsnake_status_interval", None) is not None:
+    if vars(executor).get("_shcsnake_status_interval") is not None:
         executor._shcsnake_status_interval = seconds
         return True
     plugin_interval = getattr(executor, "next_seconds_between_status_checks", None)
@@ -178,7 +181,7 @@ def cap_status_interval(seconds: int) -> bool:
     return True
 
 
-def show_group_job_errors() -> bool:
+def show_group_job_errors(executor=None) -> bool:
     """Print the plugin's error message for a failed group job.
 
     Snakemake (9.27) drops the message when a group job fails (GroupJob.log_error
@@ -186,10 +189,10 @@ def show_group_job_errors() -> bool:
     TIMEOUT, shows only "Error in group NAME". This logs the plugin's message first.
     Returns whether the plugin was patched.
     """
-    executor = _plugin_executor()
+    executor = executor or _plugin_executor()
     if executor is None:
         return False
-    if getattr(executor, "_shcsnake_group_errors", False):
+    if vars(executor).get("_shcsnake_group_errors"):
         return True
     plugin_print_job_error = executor.print_job_error
 

@@ -1,0 +1,270 @@
+"""Tests of the SLURM profile (workflow/profiles/slurm) without a SLURM cluster.
+
+What the profile asks the cluster comes from stand-in ``sinfo``/``scontrol``/``sbatch``
+scripts on PATH; the plugin workarounds are checked on subclasses of the pinned
+plugin's executor (the real class is left alone). The profile on a real cluster is
+.ci/slurm.sh's job.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+PROFILE = REPO / "workflow" / "profiles" / "slurm"
+WRAPPER = PROFILE / "bin" / "sbatch"
+
+
+def _load_cluster():
+    spec = importlib.util.spec_from_file_location(
+        "slurm_cluster", PROFILE / "cluster.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+cluster = _load_cluster()
+
+
+def _script(path: Path, text: str) -> None:
+    path.write_text("#!/bin/sh\n" + text)
+    path.chmod(0o755)
+
+
+@pytest.fixture
+def fake_slurm(tmp_path, monkeypatch):
+    """Stand-in SLURM commands: partitions debug* (2 CPUs) and big (16 CPUs)."""
+    bindir = tmp_path / "fakebin"
+    bindir.mkdir()
+    _script(
+        bindir / "sinfo",
+        'case "$*" in\n'
+        '  *--partition=big*) echo "16 128000"; echo "8 64000" ;;\n'
+        '  *--Node*) echo "2 24105" ;;\n'
+        "  *%R*) echo debug; echo big ;;\n"
+        '  *%P*) echo "debug* big" ;;\n'
+        "esac\n",
+    )
+    _script(
+        bindir / "scontrol",
+        'echo "AccountingStorageType   = ${FAKE_ACCOUNTING:-accounting_storage/none}"\n'
+        'echo "MinJobAge               = 300 sec"\n',
+    )
+    # the real sbatch: --test-only fails if $FAKE_REFUSE is set; records every call
+    _script(
+        bindir / "sbatch",
+        'echo "$*" >> "$FAKE_SBATCH_LOG"\n'
+        'case " $* " in *" --test-only "*)\n'
+        '  if [ -n "${FAKE_REFUSE:-}" ]; then\n'
+        '    echo "allocation failure: Requested node configuration is not available" >&2\n'
+        "    exit 1\n"
+        "  fi\n"
+        "  exit 0 ;;\n"
+        "esac\n"
+        "echo 4242\n",
+    )
+    monkeypatch.setenv("PATH", f"{bindir}{os.pathsep}/usr/bin{os.pathsep}/bin")
+    monkeypatch.setenv("FAKE_SBATCH_LOG", str(tmp_path / "sbatch.log"))
+    monkeypatch.delenv("SHCSNAKE_SLURM_PARTITION", raising=False)
+    return tmp_path
+
+
+def render_profile() -> dict[str, object]:
+    """The profile as Snakemake reads it: key -> value (YTE template evaluated)."""
+    from snakemake.profiles import ProfileConfigFileParser
+
+    path = os.environ["PATH"]
+    try:
+        with open(PROFILE / "config.yaml") as stream:
+            return dict(ProfileConfigFileParser().parse(stream))
+    finally:
+        os.environ["PATH"] = path  # use_sbatch_check() prepends bin/ to PATH
+
+
+def test_cluster_queries(fake_slurm):
+    assert cluster.partition() == "debug"
+    assert cluster.largest_node("debug") == (2, 24105)
+    assert cluster.largest_node("big") == (16, 128000)
+    assert cluster.max_cpus() == 2
+    assert cluster.status_command() == "squeue"
+
+
+def test_status_command_with_accounting(fake_slurm, monkeypatch):
+    monkeypatch.setenv("FAKE_ACCOUNTING", "accounting_storage/slurmdbd")
+    assert cluster.status_command() is None
+
+
+def test_no_slurm_no_answers(tmp_path, monkeypatch):
+    monkeypatch.setenv("PATH", str(tmp_path))
+    assert cluster.partition() is None
+    assert cluster.largest_node() is None
+    assert cluster.status_command() is None
+
+
+def test_profile_on_a_cluster_without_accounting(fake_slurm):
+    profile = render_profile()
+    assert profile["executor"] == "slurm"
+    assert profile["cores"] == "2"  # learn_weights' 4 threads capped to the node
+    assert profile["slurm-status-command"] == "squeue"
+    assert not any("slurm_partition" in r for r in profile["default-resources"])
+
+
+def test_profile_with_accounting_and_a_chosen_partition(fake_slurm, monkeypatch):
+    monkeypatch.setenv("FAKE_ACCOUNTING", "accounting_storage/slurmdbd")
+    monkeypatch.setenv("SHCSNAKE_SLURM_PARTITION", "big")
+    profile = render_profile()
+    assert "slurm-status-command" not in profile  # the plugin's default, sacct
+    assert profile["cores"] == "16"
+    assert "slurm_partition=big" in profile["default-resources"]
+
+
+def test_profile_without_slurm(tmp_path, monkeypatch):
+    monkeypatch.setenv("PATH", f"{tmp_path}{os.pathsep}/usr/bin{os.pathsep}/bin")
+    if any((Path(d) / "sinfo").exists() for d in ("/usr/bin", "/bin")):
+        pytest.skip("SLURM is installed on this machine")
+    profile = render_profile()
+    assert "cores" not in profile and "slurm-status-command" not in profile
+    assert profile["executor"] == "slurm"
+
+
+def test_groups_name_remote_rules_of_the_workflow(fake_slurm, tmp_path):
+    profile = render_profile()
+    grouped = {item.split("=")[0] for item in profile["groups"]}
+    rules = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--list-rules", "-s", str(REPO / "Snakefile"),
+         "--directory", str(tmp_path), "--configfile", str(REPO / "config/quick.yaml")],
+        capture_output=True, text=True, check=True, cwd=tmp_path,
+    ).stdout.split()  # fmt: skip
+    assert grouped <= set(rules), grouped - set(rules)
+    block = re.search(
+        r"^localrules:\n((?:\s+\w+,?\n)+)", (REPO / "Snakefile").read_text(), re.M
+    )
+    local = set(re.findall(r"\w+", block.group(1)))
+    assert not grouped & local  # a local rule would make its whole group run locally
+    assert {"simulate_uneven_shard", "learn_weights", "compute_stats"} <= grouped
+
+
+def test_dry_run_makes_two_group_jobs(fake_slurm, tmp_path):
+    env = dict(os.environ)
+    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env['PATH']}"
+    env.pop("SNAKEMAKE_PROFILE", None)
+    res = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-s", str(REPO / "Snakefile"),
+         "--directory", str(tmp_path), "--configfile", str(REPO / "config/quick.yaml"),
+         "--profile", str(PROFILE)],
+        capture_output=True, text=True, cwd=tmp_path, env=env, timeout=300,
+    )  # fmt: skip
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out[-3000:]
+    assert sorted(re.findall(r"Group job (\w+)", out)) == ["simulate", "summarise"]
+
+
+def _wrapper(*args: str, refuse: bool = False) -> subprocess.CompletedProcess:
+    env = dict(os.environ)
+    env["PATH"] = f"{WRAPPER.parent}{os.pathsep}{env['PATH']}"
+    if refuse:
+        env["FAKE_REFUSE"] = "1"
+    return subprocess.run(
+        [str(WRAPPER), *args], capture_output=True, text=True, env=env
+    )
+
+
+RULE_JOB = ("--parsable", "--comment", "rule_learn_weights",
+            "--output", "/w/.snakemake/slurm_logs/rule_learn_weights/%j.log")  # fmt: skip
+GROUP_JOB = ("--parsable", "--comment", "rule_simulate_generate_channels",
+             "--output", "/w/.snakemake/slurm_logs/group_simulate_generate_channels/%j.log")  # fmt: skip
+
+
+def test_sbatch_check_passes_good_jobs_through(fake_slurm):
+    res = _wrapper(*RULE_JOB, "-p", "debug", "--mem", "2000", "--cpus-per-task=2",
+                   "--wrap=snakemake ...")  # fmt: skip
+    assert res.returncode == 0 and res.stdout.strip() == "4242", res.stderr
+    calls = (fake_slurm / "sbatch.log").read_text().splitlines()
+    assert len(calls) == 2 and calls[0].startswith("--test-only ")
+    assert calls[1] == calls[0].removeprefix("--test-only ")  # same arguments
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("-p", "debug", "--mem", "2000", "--cpus-per-task=4"),
+         "rule learn_weights: asks for 4 CPUs (--cpus-per-task=4"),
+        (("-p", "debug", "--mem", "99999999", "--cpus-per-task=1"),
+         "rule learn_weights: asks for 99999999 MB of memory (mem_mb) but the largest "
+         "node of partition 'debug' has 24105 MB"),
+        (("-p", "nope", "--mem", "2000", "--cpus-per-task=1"),
+         "rule learn_weights: partition 'nope' does not exist (partitions: big,debug)"),
+    ],
+)  # fmt: skip
+def test_sbatch_check_names_rule_and_resource(fake_slurm, args, message):
+    res = _wrapper(*RULE_JOB, *args, "--wrap=x", refuse=True)
+    assert res.returncode == 1
+    assert message in res.stderr, res.stderr
+    assert "Requested node configuration is not available" in res.stderr
+    calls = (fake_slurm / "sbatch.log").read_text().splitlines()
+    assert len(calls) == 1  # nothing submitted
+
+
+def test_sbatch_check_names_group_jobs(fake_slurm):
+    res = _wrapper(*GROUP_JOB, "--cpus-per-task=64", "--wrap=x", refuse=True)
+    assert res.returncode == 1
+    assert "group job simulate_generate_channels: asks for 64 CPUs" in res.stderr
+    assert "partition 'debug' has 2" in res.stderr  # the default partition
+
+
+def _probe():
+    """A subclass of the pinned plugin's executor, for the workarounds to patch."""
+    from snakemake_executor_plugin_slurm import Executor
+
+    class Probe(Executor):
+        pass
+
+    return Probe
+
+
+def test_group_jobs_run_in_parallel():
+    probe = _probe()
+    command = (
+        "python -m snakemake --cores 8 --executor slurm-jobstep --jobs 1 --mode remote"
+    )
+    probe.format_job_exec = lambda self, job: command  # stands for the plugin's
+    assert cluster.run_group_jobs_in_parallel(probe)
+    group = SimpleNamespace(is_group=lambda: True, threads=3)
+    single = SimpleNamespace(is_group=lambda: False, threads=3)
+    patched = probe.format_job_exec(None, group)
+    assert "slurm-jobstep" not in patched and "--jobs 1" not in patched
+    assert patched.endswith("--cores 8 --executor local --cores 3 --mode remote")
+    assert probe.format_job_exec(None, single) == command
+
+
+def test_status_interval_capped():
+    probe = _probe()
+    assert cluster.cap_status_interval(5, probe)
+    executor = probe.__new__(probe)  # no __init__: only the interval is used
+    executor.next_seconds_between_status_checks = 50  # what the plugin would set
+    assert executor.next_seconds_between_status_checks == 5
+    executor.next_seconds_between_status_checks = 2
+    assert executor.next_seconds_between_status_checks == 2
+
+
+def test_group_job_error_message_shown():
+    probe = _probe()
+    printed = []
+    probe.print_job_error = lambda self, job_info, msg=None, **kw: printed.append(msg)
+    assert cluster.show_group_job_errors(probe)
+    errors = []
+    executor = probe.__new__(probe)
+    executor.logger = SimpleNamespace(error=errors.append)
+    job = SimpleNamespace(is_group=lambda: True, groupid="simulate")
+    executor.print_job_error(SimpleNamespace(job=job), msg="sbatch said no")
+    assert errors == ["Error in group job simulate: sbatch said no"]
+    assert printed == ["sbatch said no"]
