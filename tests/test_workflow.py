@@ -199,8 +199,10 @@ class TestDag:
         assert res.returncode == 0, res.stderr
         quick = load_config(QUICK)
         written = configs()
-        assert list(written) == [f"{config_hash(quick)}.yaml"]
-        assert yaml.safe_load(next(iter(written.values()))) == quick
+        assert yaml.safe_load(written[f"{config_hash(quick)}.yaml"]) == quick
+        # the sensitivity study's readings have theirs too; each is named by its hash
+        for name, text in written.items():
+            assert name == f"{config_hash(yaml.safe_load(text))}.yaml"
         # a dry run with another config plans a rerun but writes nothing
         other = ("--config", "seed=11")
         res = snakemake(tmp_path, target, "-n", "--cores", "1", *other)
@@ -210,7 +212,7 @@ class TestDag:
         # a run with it writes its own file and leaves the first one alone
         res = snakemake(tmp_path, target, "--cores", "1", *other, bin_dir=stub_bin)
         assert res.returncode == 0, res.stderr
-        assert len(configs()) == 2
+        assert f"{config_hash(load_config(QUICK, ['seed=11']))}.yaml" in configs()
         assert {k: v for k, v in configs().items() if k in written} == written
 
     @pytest.mark.parametrize(
@@ -235,6 +237,10 @@ class TestConfig:
         [
             ({"uneven": {"n_chanels": 3}}, "n_chanels"),
             ({"stats": {"n_resamples": "many"}}, "n_resamples"),
+            # issue 12 §3: these validated, then failed inside a job
+            ({"uneven": {"n_channels": 6, "shards": 10}}, "uneven.shards"),
+            ({"open_water": {"duration": float("nan")}}, "open_water.duration"),
+            ({"straight": {"series_width": 0.305}}, "straight.series_width"),
         ],
     )
     def test_bad_config_stops_before_any_job(self, tmp_path, overlay, name):
@@ -248,6 +254,14 @@ class TestConfig:
         assert name in out
         assert "rule " not in out and "Job stats" not in out
         assert not (work / "results").exists()
+
+    def test_yaml_11_exponent_floats_are_numbers(self, tmp_path):
+        overlay = tmp_path / "eta.yaml"
+        overlay.write_text("shc:\n  eta: 1e-9\n")
+        work = tmp_path / "w"
+        work.mkdir()
+        res = snakemake(work, "-n", "--cores", "1", configfiles=(QUICK, overlay))
+        assert res.returncode == 0, res.stdout + res.stderr
 
     def test_cross_field_check_stops_before_any_job(self, tmp_path):
         bad = tmp_path / "bad.yaml"
@@ -301,7 +315,7 @@ class TestLint:
 
     def test_every_report_item_has_a_caption(self):
         report = REPO / "workflow" / "report"
-        for name in ["workflow", "table4", "table5", *FIGURES]:
+        for name in ["workflow", "table4", "table5", "power", *FIGURES]:
             text = (report / f"{name}.rst").read_text().strip()
             assert text and "TODO" not in text, name
 
@@ -337,6 +351,8 @@ elif cmd == "learn":
 elif cmd == "stats":
     for name in ("kruskal", "dunn", "bca"):
         write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
+elif cmd == "power":
+    write(out, "a,b\\n1,2\\n")
 elif cmd == "tables":
     for name in ("table4", "table5"):
         for ext in ("csv", "md", "tex"):
@@ -655,7 +671,9 @@ def test_second_snakemake_does_not_change_a_run_in_progress(quick_run, tmp_path)
                 break
             time.sleep(0.2)
         dry = snakemake(work, "-n", "--cores", "2", configfiles=(FULL,))
-        assert dry.returncode == 0, dry.stderr[-3000:]
+        # it parses the Snakefile; it may then stop at the running jobs' markers
+        out = dry.stdout + dry.stderr
+        assert dry.returncode == 0 or "Incomplete files" in out, out[-3000:]
         assert proc.poll() is None, "the run ended before the dry run: no overlap"
         assert proc.wait(timeout=1800) == 0
     finally:

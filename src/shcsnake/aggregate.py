@@ -32,10 +32,12 @@ from shcsnake.io import read_parquet_metadata, write_parquet_atomic
 
 __all__ = [
     "CATEGORIES",
+    "EXTRA_CATEGORIES",
     "PROVENANCE_KEY",
     "RUN_COLUMNS",
     "SORT_KEYS",
     "aggregate_files",
+    "aggregate_frames",
     "aggregate_runs",
     "git_commit",
     "make_provenance",
@@ -63,6 +65,9 @@ CATEGORIES: dict[str, tuple[str, ...]] = {
     "status": ("ok", "diverged", "excluded"),
     "progress": ("continual", "intermittent", "ceased"),
 }
+# Labels a column may also hold, appended to its categories only when present (so the
+# study's tables keep their categories): the rows of ``shcsnake simulate --out``.
+EXTRA_CATEGORIES: dict[str, tuple[str, ...]] = {"experiment": ("single",)}
 
 # Integer columns that may be missing in some experiments (kept as nullable Int64).
 _INT_COLUMNS = ("channel", "seed")
@@ -112,7 +117,9 @@ def aggregate_runs(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
         raise ValueError("run tables have no 'controller' column")
     for col, cats in CATEGORIES.items():
         if col in df.columns:
-            df[col] = _as_category(df[col], col, cats)
+            present = set(df[col].dropna().astype(str))
+            extra = [c for c in EXTRA_CATEGORIES.get(col, ()) if c in present]
+            df[col] = _as_category(df[col], col, cats + tuple(extra))
     for col in _INT_COLUMNS:
         if col in df.columns:
             df[col] = _as_integer(df[col])
@@ -213,18 +220,21 @@ def make_provenance(
 ) -> dict[str, Any]:
     """Provenance of an aggregated table.
 
-    ``config_hash`` is :func:`shcsnake.config.config_hash` of ``cfg``; without a
-    config, the single value of the rows' ``config_hash`` column, else ``"unknown"``.
+    ``config_hash`` is the config the rows were simulated under: the single value of
+    their ``config_hash`` column; when they have none or several, the hash of ``cfg``
+    (:func:`shcsnake.config.config_hash`) if given, else ``"unknown"``. So the table
+    does not depend on config keys that change no row (a rerun of the aggregation after
+    ``stats.n_resamples`` changed would record the same hash).
     """
     from shcsnake.config import config_hash
 
     row_hashes: list[str] = []
     if "config_hash" in df.columns:
         row_hashes = sorted({str(v) for v in df["config_hash"].dropna().unique()})
-    if cfg is not None:
-        chash = config_hash(cfg)
-    elif len(row_hashes) == 1:
+    if len(row_hashes) == 1:
         chash = row_hashes[0]
+    elif cfg is not None:
+        chash = config_hash(cfg)
     else:
         chash = "unknown"
     return {
@@ -262,13 +272,21 @@ def aggregate_files(
     out: str | Path,
     cfg: dict[str, Any] | None = None,
 ) -> pd.DataFrame:
-    """Read run tables, aggregate them and write ``out``; return the table.
+    """Read run tables, aggregate them and write ``out``; return the table."""
+    return aggregate_frames([pd.read_parquet(p) for p in inputs], out, cfg)
+
+
+def aggregate_frames(
+    frames: Sequence[pd.DataFrame],
+    out: str | Path,
+    cfg: dict[str, Any] | None = None,
+) -> pd.DataFrame:
+    """Aggregate run tables and write ``out`` with its provenance; return the table.
 
     With ``cfg``, v_avg and the COTs are evaluated under its metric readings
     (:func:`shcsnake.metrics.apply_readings`), so one set of simulations serves every
     reading of Eqs. (19)–(20).
     """
-    frames = [pd.read_parquet(p) for p in inputs]
     df = aggregate_runs(frames)
     if cfg is not None:
         from shcsnake.metrics import apply_readings

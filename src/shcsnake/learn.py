@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import contextlib
 import copy
-import json
 import math
 import multiprocessing
 import sys
@@ -42,10 +41,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import pyarrow as pa
-import pyarrow.parquet as pq
 
-from shcsnake.io import atomic_path
+from shcsnake.io import atomic_path, output_set, read_parquet_metadata, write_parquet
 from shcsnake.metrics import wrap_deg
+from shcsnake.weights import json_float, write_weights
+from shcsnake.weights import read_weights as load_weights
 
 __all__ = [
     "CHECKPOINT",
@@ -83,9 +83,6 @@ COT_PENALTY = 10.0
 N_JOINTS = 5
 N_LAMBDA = 4
 _LAMBDA_SHAPE = (N_JOINTS, N_LAMBDA)
-
-# Parquet metadata key holding the provenance / resume information.
-_META_KEY = b"shcsnake.learning"
 
 #: The checkpoint in the output directory: the iterations so far, rewritten after every
 #: iteration. It is not an output (Snakemake deletes the outputs of a failed or killed
@@ -264,14 +261,37 @@ def descend(
             f"max_iterations must be an integer >= 0, got {max_iterations!r}"
         )
     max_iterations = int(max_iterations)
+    records = _resumed(start, lam.shape, max_iterations, tolerance)
+    converged = bool(records) and records[-1].max_step <= tolerance
+    if records and not converged:
+        last = records[-1]
+        lam = last.lam - learning_rate * last.grad
+    while not converged and len(records) < max_iterations:
+        rec = _iteration(cost_fn, map_fn, lam, fd_step, learning_rate, len(records))
+        records.append(rec)
+        if on_iteration is not None:
+            on_iteration(rec, tuple(records))
+        if rec.max_step <= tolerance:
+            converged = True
+        else:
+            lam = lam - learning_rate * rec.grad
+    return _result(records, lam, converged)
 
+
+def _resumed(
+    start: LearnResult | Sequence[IterationRecord] | None,
+    shape: tuple[int, ...],
+    max_iterations: int,
+    tolerance: float,
+) -> list[IterationRecord]:
+    """The records a descent resumes from: up to the first converged one and the cap."""
     prior = start.records if isinstance(start, LearnResult) else tuple(start or ())
     records: list[IterationRecord] = []
     for rec in prior[:max_iterations]:
-        if rec.lam.shape != lam.shape:
+        if rec.lam.shape != shape:
             raise ValueError(
                 f"start record {rec.iteration} has lam of shape {rec.lam.shape}, "
-                f"expected {lam.shape}"
+                f"expected {shape}"
             )
         records.append(rec)
         if rec.max_step <= tolerance:
@@ -282,48 +302,48 @@ def descend(
                 f"start records must be iterations 0, 1, 2, …; record {k} is "
                 f"iteration {rec.iteration}"
             )
+    return records
 
-    converged = bool(records) and records[-1].max_step <= tolerance
-    if records and not converged:
-        last = records[-1]
-        lam = last.lam - learning_rate * last.grad
 
-    while not converged and len(records) < max_iterations:
-        points = _stencil(lam, fd_step)
-        results = list(map_fn(cost_fn, points))
-        if len(results) != len(points):
-            raise RuntimeError(
-                f"map_fn returned {len(results)} results for {len(points)} points"
-            )
-        costs = np.array([float(r[0]) for r in results])
-        if not np.all(np.isfinite(costs)):
-            bad = int(np.flatnonzero(~np.isfinite(costs))[0])
-            raise RuntimeError(
-                f"cost_fn returned a non-finite cost {costs[bad]} at {points[bad]!r}"
-            )
-        n_pen = sum(1 for r in results if not (_finite(r[1]) and _finite(r[2])))
-        grad = ((costs[1::2] - costs[2::2]) / (2.0 * fd_step)).reshape(lam.shape)
-        step = learning_rate * grad
-        max_step = float(np.max(np.abs(step)))
-        rec = IterationRecord(
-            iteration=len(records),
-            lam=lam.copy(),
-            cost=float(costs[0]),
-            v_avg=float(results[0][1]),
-            cot=float(results[0][2]),
-            grad=grad,
-            grad_norm=float(np.linalg.norm(grad)),
-            max_step=max_step,
-            n_penalized=int(n_pen),
+def _iteration(
+    cost_fn: CostFn,
+    map_fn: MapFn,
+    lam: np.ndarray,
+    fd_step: float,
+    learning_rate: float,
+    k: int,
+) -> IterationRecord:
+    """Iteration k: the cost at the stencil, the central differences and Eq. (22)'s step."""
+    points = _stencil(lam, fd_step)
+    results = list(map_fn(cost_fn, points))
+    if len(results) != len(points):
+        raise RuntimeError(
+            f"map_fn returned {len(results)} results for {len(points)} points"
         )
-        records.append(rec)
-        if on_iteration is not None:
-            on_iteration(rec, tuple(records))
-        if max_step <= tolerance:
-            converged = True
-        else:
-            lam = lam - step
+    costs = np.array([float(r[0]) for r in results])
+    if not np.all(np.isfinite(costs)):
+        bad = int(np.flatnonzero(~np.isfinite(costs))[0])
+        raise RuntimeError(
+            f"cost_fn returned a non-finite cost {costs[bad]} at {points[bad]!r}"
+        )
+    n_pen = sum(1 for r in results if not (_finite(r[1]) and _finite(r[2])))
+    grad = ((costs[1::2] - costs[2::2]) / (2.0 * fd_step)).reshape(lam.shape)
+    return IterationRecord(
+        iteration=k,
+        lam=lam.copy(),
+        cost=float(costs[0]),
+        v_avg=float(results[0][1]),
+        cot=float(results[0][2]),
+        grad=grad,
+        grad_norm=float(np.linalg.norm(grad)),
+        max_step=float(np.max(np.abs(learning_rate * grad))),
+        n_penalized=int(n_pen),
+    )
 
+
+def _result(
+    records: list[IterationRecord], lam: np.ndarray, converged: bool
+) -> LearnResult:
     if records:
         last = records[-1]
         return LearnResult(
@@ -480,17 +500,29 @@ class SimulatorCost:
         return float(np.linalg.norm(per_joint))
 
     def __call__(self, lam: np.ndarray) -> tuple[float, float, float]:
-        from shcsnake.sim import simulate
+        return self.many([lam])[0]
 
-        run = simulate(
-            self.cfg,
-            self.controller,
-            self.duration,
-            seed_key=(LEARN_KEY,),
-            weights=np.asarray(lam, dtype=np.float64),
+    def many(
+        self, lams: Sequence[np.ndarray], threads: int = 1
+    ) -> list[tuple[float, float, float]]:
+        """(cost, v_avg, cot) of each λ: one batch of runs, ``threads`` at a time.
+
+        Every run is exactly the run :meth:`__call__` makes (the same seed key, so
+        common random numbers across the stencil).
+        """
+        from shcsnake.sim import RunSpec, simulate_many
+
+        specs = [
+            RunSpec(seed_key=(LEARN_KEY,), weights=np.asarray(lam, dtype=np.float64))
+            for lam in lams
+        ]
+        runs = simulate_many(
+            self.cfg, self.controller, self.duration, specs, threads=threads,
             record=False,
-        )
-        s = run.summary
+        )  # fmt: skip
+        return [self._score(run.summary) for run in runs]
+
+    def _score(self, s: Mapping[str, Any]) -> tuple[float, float, float]:
         if s.get("status", "ok") != "ok":
             v, cot, term = math.nan, math.nan, math.nan
         else:
@@ -499,6 +531,12 @@ class SimulatorCost:
             v, term, cot_weight=self.cot_weight, velocity_weight=self.velocity_weight
         )
         return cost, v, cot
+
+
+@contextlib.contextmanager
+def batch_map(threads: int) -> Iterator[MapFn]:
+    """A map that evaluates a whole stencil as one batch of ``threads``-wide runs."""
+    yield lambda fn, points: fn.many(list(points), threads=threads)
 
 
 @contextlib.contextmanager
@@ -539,36 +577,108 @@ def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
     return config_hash(c)
 
 
-def _atomic_write_bytes(path: Path, write: Callable[[str], None]) -> None:
-    atomic_path(path, lambda tmp: write(str(tmp)))
-
-
 def _write_iterations(
     path: Path, records: Sequence[IterationRecord], meta: Mapping[str, Any]
 ) -> None:
-    table = pa.Table.from_pandas(records_to_frame(records), preserve_index=False)
-    md = dict(table.schema.metadata or {})
-    md[_META_KEY] = json.dumps(dict(meta), sort_keys=True).encode()
-    table = table.replace_schema_metadata(md)
-    _atomic_write_bytes(path, lambda tmp: pq.write_table(table, tmp))
+    frame = records_to_frame(records)
+    atomic_path(path, lambda tmp: write_parquet(frame, tmp, dict(meta), "snappy"))
 
 
 def read_iterations(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Read ``iterations.parquet``: (table, learning metadata dict)."""
-    table = pq.read_table(path)
-    raw = (table.schema.metadata or {}).get(_META_KEY)
-    meta = json.loads(raw) if raw else {}
-    return table.to_pandas(), meta
-
-
-def _json_float(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
+    return pd.read_parquet(path), read_parquet_metadata(path)
 
 
 def _lu_lambda(cfg: Mapping[str, Any]) -> np.ndarray:
     from shcsnake.control.shc import lu_lambda
 
     return np.asarray(lu_lambda(cfg), dtype=np.float64)
+
+
+def _checkpointed(ckpt: Path, meta: Mapping[str, Any]) -> tuple[IterationRecord, ...]:
+    """The iterations of a checkpoint written with the same learning hash, else none."""
+    if not ckpt.exists():
+        return ()
+    try:
+        df, old = read_iterations(ckpt)
+    except (OSError, ValueError, pa.ArrowException) as exc:
+        warnings.warn(
+            f"cannot resume from {ckpt} ({exc}); starting the descent over",
+            stacklevel=3,
+        )
+        return ()
+    if old.get("learning_hash") == meta["learning_hash"]:
+        return frame_to_records(df)
+    warnings.warn(
+        f"{ckpt} was written with a different configuration "
+        f"(hash {old.get('learning_hash')!r} != {meta['learning_hash']!r}); "
+        "starting the descent over",
+        stacklevel=3,
+    )
+    return ()
+
+
+def _progress(
+    n_max: int, n_done: int, progress: bool, ckpt: Path, meta: Mapping[str, Any]
+) -> tuple[Any, Callable[[IterationRecord, tuple[IterationRecord, ...]], None]]:
+    """The progress bar and the per-iteration callback (checkpoint, bar, warnings)."""
+    from tqdm import tqdm
+
+    bar = tqdm(
+        total=n_max,
+        initial=min(n_done, n_max),
+        desc="learn",
+        unit="it",
+        file=sys.stderr,
+        disable=not progress,
+        dynamic_ncols=True,
+    )
+
+    def checkpoint(rec: IterationRecord, records: tuple[IterationRecord, ...]) -> None:
+        _write_iterations(ckpt, records, meta)
+        bar.update(1)
+        bar.set_postfix(
+            cost=f"{rec.cost:.1f}",
+            v=f"{rec.v_avg:.3f}",
+            cot=f"{rec.cot:.3f}",
+            step=f"{rec.max_step:.3g}",
+        )
+        if rec.n_penalized:
+            warnings.warn(
+                f"iteration {rec.iteration}: {rec.n_penalized} evaluations had an "
+                f"undefined COT or diverged and were scored with COT = {COT_PENALTY}",
+                stacklevel=2,
+            )
+
+    return bar, checkpoint
+
+
+def _write_outputs(
+    out: Path, result: LearnResult, meta: Mapping[str, Any], controller: str
+) -> None:
+    """iterations.parquet and weights.json, both or neither.
+
+    A final rewrite: it covers resumed records truncated by a smaller cap or a looser
+    tolerance, and a run without iterations (or a stale file of another config).
+    """
+    from shcsnake import __version__
+
+    info = {
+        "iterations": result.iterations,
+        "converged": result.converged,
+        "cost": json_float(result.cost),
+        "v_avg": json_float(result.v_avg),
+        "cot": json_float(result.cot),
+        "config_hash": meta["config_hash"],
+        "learning_hash": meta["learning_hash"],
+        "controller": controller,
+        "seed_key": [LEARN_KEY],
+        "version": __version__,
+    }
+    it_path, w_path = out / "iterations.parquet", out / "weights.json"
+    with output_set(it_path, w_path) as (it_tmp, w_tmp):
+        _write_iterations(it_tmp, result.records, meta)
+        write_weights(w_tmp, result.lam, info)
 
 
 def learn(
@@ -590,7 +700,8 @@ def learn(
     iterations : int, optional
         Total iteration cap (default ``learning.max_iterations``).
     workers : int, optional(default=1)
-        Processes evaluating the 41 runs of an iteration. The result does not depend
+        Threads evaluating the 41 runs of an iteration (a process pool for a cost
+        without ``many``). The result does not depend
         on it (results are gathered in input order).
     out_dir : path
         Receives ``iterations.parquet`` and ``weights.json`` (at the end) and the
@@ -622,7 +733,6 @@ def learn(
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    it_path, w_path = out / "iterations.parquet", out / "weights.json"
     ckpt = out / CHECKPOINT
     meta = {
         "learning_hash": learning_hash(cfg, lam_start),
@@ -632,55 +742,14 @@ def learn(
         "lam0": lam_start.tolist(),
     }
 
-    start: tuple[IterationRecord, ...] = ()
-    if ckpt.exists():
-        try:
-            df, old = read_iterations(ckpt)
-            if old.get("learning_hash") == meta["learning_hash"]:
-                start = frame_to_records(df)
-            else:
-                warnings.warn(
-                    f"{ckpt} was written with a different configuration "
-                    f"(hash {old.get('learning_hash')!r} != {meta['learning_hash']!r}); "
-                    "starting the descent over",
-                    stacklevel=2,
-                )
-        except (OSError, ValueError, pa.ArrowException) as exc:
-            warnings.warn(
-                f"cannot resume from {ckpt} ({exc}); starting the descent over",
-                stacklevel=2,
-            )
+    start = _checkpointed(ckpt, meta)
+    bar, checkpoint = _progress(n_max, len(start), progress, ckpt, meta)
 
-    from tqdm import tqdm
-
-    bar = tqdm(
-        total=n_max,
-        initial=min(len(start), n_max),
-        desc="learn",
-        unit="it",
-        file=sys.stderr,
-        disable=not progress,
-        dynamic_ncols=True,
-    )
-
-    def checkpoint(rec: IterationRecord, records: tuple[IterationRecord, ...]) -> None:
-        _write_iterations(ckpt, records, meta)
-        bar.update(1)
-        bar.set_postfix(
-            cost=f"{rec.cost:.1f}",
-            v=f"{rec.v_avg:.3f}",
-            cot=f"{rec.cot:.3f}",
-            step=f"{rec.max_step:.3g}",
-        )
-        if rec.n_penalized:
-            warnings.warn(
-                f"iteration {rec.iteration}: {rec.n_penalized} evaluations had an "
-                f"undefined COT or diverged and were scored with COT = {COT_PENALTY}",
-                stacklevel=2,
-            )
-
+    # a cost with a many() method (SimulatorCost) runs its stencil as one batch in
+    # threads (the compiled loop releases the GIL); any other goes through processes
+    mapper = batch_map(workers) if hasattr(fn, "many") else parallel_map(workers)
     try:
-        with parallel_map(workers) as map_fn:
+        with mapper as map_fn:
             result = descend(
                 fn,
                 lam_start,
@@ -695,66 +764,8 @@ def learn(
     finally:
         bar.close()
 
-    # final rewrite: covers resumed records truncated by a smaller cap or a looser
-    # tolerance, and a run without iterations (or a stale file of another config)
-    _write_iterations(it_path, result.records, meta)
-    weights = {
-        "lambda": result.lam.tolist(),
-        "iterations": result.iterations,
-        "converged": result.converged,
-        "cost": _json_float(result.cost),
-        "v_avg": _json_float(result.v_avg),
-        "cot": _json_float(result.cot),
-        "config_hash": meta["config_hash"],
-        "learning_hash": meta["learning_hash"],
-        "controller": str(lc["controller"]),
-        "seed_key": [LEARN_KEY],
-        "version": __version__,
-    }
-    text = json.dumps(weights, indent=2) + "\n"
-    _atomic_write_bytes(w_path, lambda tmp: Path(tmp).write_text(text))
+    _write_outputs(out, result, meta, str(lc["controller"]))
     return result
-
-
-def load_weights(path: str | Path) -> np.ndarray:
-    """Read the learned λ (5, 4) from a ``weights.json`` written by :func:`learn`.
-
-    Raises
-    ------
-    FileNotFoundError
-        No such file (the message says how to create it).
-    ValueError
-        Not JSON, no ``lambda`` key, or not a finite 5-by-4 array.
-    """
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except FileNotFoundError:
-        raise FileNotFoundError(
-            f"learned weights not found: {p}; run `shcsnake learn --out {p.parent}` "
-            f"or `snakemake results/learning/weights.json` first"
-        ) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"learned weights file {p} is not valid JSON: {exc}") from None
-    if not isinstance(data, dict) or "lambda" not in data:
-        raise ValueError(f"learned weights file {p} has no 'lambda' key")
-    try:
-        lam = np.array(data["lambda"], dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"learned weights file {p}: 'lambda' must be a 5-by-4 array of numbers, "
-            f"got {data['lambda']!r}"
-        ) from None
-    if lam.shape != _LAMBDA_SHAPE:
-        raise ValueError(
-            f"learned weights file {p}: 'lambda' must have shape (5, 4) "
-            f"(joints x [lambda1..lambda4]), got {lam.shape}"
-        )
-    if not np.all(np.isfinite(lam)):
-        raise ValueError(f"learned weights file {p}: 'lambda' has non-finite values")
-    return lam
 
 
 # ----------------------------------------------------------------- weight analyses

@@ -6,10 +6,12 @@ rule learn_weights:
         iterations=ITERATIONS,
         weights=WEIGHTS,
     log:
-        "logs/learning/learn.log",
+        f"{LOGS}/learning/learn.log",
     conda:
         ENV
     threads: 4
+    # the longest job, and the learned controllers wait for it: start it first
+    priority: 10
     resources:
         runtime=240,
         mem_mb=4000,

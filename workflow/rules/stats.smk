@@ -10,7 +10,7 @@ rule compute_stats:
         dunn=f"{RESULTS}/stats/{{metric}}/dunn.csv",
         bca=f"{RESULTS}/stats/{{metric}}/bca.csv",
     log:
-        "logs/stats/{metric}.log",
+        f"{LOGS}/stats/{{metric}}.log",
     conda:
         ENV
     threads: 1
@@ -30,3 +30,34 @@ rule compute_stats:
         " --value {wildcards.metric} --group controller --seed {params.seed}"
         " --n-resamples {params.n_resamples} --confidence {params.confidence}"
         " --alpha {params.alpha} --out {params.out} > {log} 2>&1"
+
+
+# The a priori sample size of §2.3.3 (one-way ANOVA, G*Power's calculation) from the
+# config's stats.power_* keys, one group per uneven-channel controller.
+rule power_analysis:
+    output:
+        report(
+            f"{RESULTS}/stats/power.csv",
+            caption="../report/power.rst",
+            category="Tables",
+            subcategory="Uneven channels",
+            labels={"table": "Power analysis"},
+        ),
+    log:
+        f"{LOGS}/stats/power.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        config=get_effective_config,
+        effect_size=lookup(dpath="stats/power_effect_size", within=config),
+        alpha=lookup(dpath="stats/power_alpha", within=config),
+        power=lookup(dpath="stats/power_target", within=config),
+        controllers=lookup(dpath="uneven/controllers", within=config),
+        n_channels=lookup(dpath="uneven/n_channels", within=config),
+        version=VERSION,
+    shell:
+        "shcsnake power --config {params.config} --out {output} > {log} 2>&1"

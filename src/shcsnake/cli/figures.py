@@ -31,7 +31,12 @@ import numpy as np
 import pandas as pd
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import add_config_options, config_from_args, to_json
+from shcsnake.cli._common import (
+    add_config_options,
+    config_from_args,
+    read_weights_file,
+    to_json,
+)
 
 __all__ = ["FIGURES", "FIGURE_INPUTS", "figure_inputs", "register", "run"]
 
@@ -165,12 +170,7 @@ def _one(files: Files, role: str) -> Path:
 
 
 def _learned_lambda(path: Path) -> np.ndarray:
-    from shcsnake.learn import load_weights
-
-    try:
-        return load_weights(_need(path))
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
+    return read_weights_file(_need(path), "learning/weights.json")
 
 
 def _weights(cfg: dict[str, Any], weights: Path, controllers: list[str]) -> dict:
@@ -331,6 +331,7 @@ _DRAW: dict[str, Callable[[dict[str, Any], Files], Any]] = {
 def run(args: argparse.Namespace) -> int:
     """Run ``shcsnake figures``; return the exit code."""
     from shcsnake.figures._style import save_figure
+    from shcsnake.io import check_output, output_set
 
     root = Path(args.results)
     if not root.is_dir():
@@ -338,15 +339,17 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".png":
         raise UsageError(f"--out must name a .png file, got {out}")
+    png, pdf = check_output(out), check_output(out.with_suffix(".pdf"))
     cfg = config_from_args(args)
+    from shcsnake.readings import tree_path
+
+    # a reading's tree takes the stages it shares from the tree that made them
     files = {
-        role: [root / p for p in paths]
+        role: [Path(tree_path(cfg, p, str(root))) for p in paths]
         for role, paths in figure_inputs(args.figure, cfg).items()
     }
     fig = _DRAW[args.figure](cfg, files)
-    try:
-        png, pdf = save_figure(fig, out)
-    except OSError as exc:
-        raise UsageError(f"--out {out}: cannot write ({exc.strerror or exc})") from None
+    with output_set(png, pdf) as temps:
+        save_figure(fig, temps[0])
     print(to_json({"figure": args.figure, "png": str(png), "pdf": str(pdf)}))
     return 0

@@ -3,7 +3,7 @@
 SPEC §9::
 
     shcsnake stats RUNS.parquet --value COLUMN --group COLUMN --out DIR
-        [--seed N] [--n-resamples B] [--confidence C] [--alpha A]
+        [--seed N] [--n-resamples B] [--confidence C] [--alpha A] [--mc-replicates R]
         [--query PANDAS_QUERY] [--order G1,G2,...] [--config FILE] [--set KEY=VALUE]
 
 writes ``DIR/kruskal.csv``, ``DIR/dunn.csv`` and ``DIR/bca.csv`` (see
@@ -11,6 +11,11 @@ writes ``DIR/kruskal.csv``, ``DIR/dunn.csv`` and ``DIR/bca.csv`` (see
 result. The seed, resamples, confidence and alpha default to the config's ``seed`` and
 ``stats.n_resamples``, ``stats.confidence``, ``stats.alpha`` (packaged config unless
 ``--config``; ``--set`` overrides keys).
+
+``shcsnake power [--config FILE] [--set KEY=VALUE] --out results/stats/power.csv``
+writes the a priori sample size of §2.3.3 (:func:`shcsnake.stats.power_analysis`: the
+config's ``stats.power_effect_size``, ``stats.power_alpha``, ``stats.power_target``, one
+group per uneven-channel controller) and prints it as one line of JSON.
 """
 
 from __future__ import annotations
@@ -22,9 +27,16 @@ from typing import Any
 import pandas as pd
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import add_config_options, config_from_args, to_json
+from shcsnake.cli._common import (
+    add_config_options,
+    config_from_args,
+    read_parquet_table,
+    to_json,
+)
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "run_power"]
+
+STATS_FILES = ("kruskal", "dunn", "bca")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -62,6 +74,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="family-wise level of the Dunn intervals (default: config stats.alpha)",
     )
     p.add_argument(
+        "--mc-replicates",
+        type=int,
+        default=None,
+        metavar="R",
+        help="bootstrap seeds of the Monte-Carlo error of each BCa bound "
+        "(default: 20; 0 skips it)",
+    )
+    p.add_argument(
         "--query",
         default=None,
         metavar="PANDAS_QUERY",
@@ -77,15 +97,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_config_options(p)  # --config, --set, --seed
     p.set_defaults(func=run)
 
-
-def _read_runs(path: Path) -> pd.DataFrame:
-    if not path.is_file():
-        raise UsageError(f"RUNS.parquet not found: {path}")
-    try:
-        return pd.read_parquet(path)
-    except Exception as exc:  # pyarrow raises several types for a bad file
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise UsageError(f"cannot read {path} as parquet: {msg}") from None
+    q = subparsers.add_parser(
+        "power",
+        help="a priori sample size of the uneven-channel study (one-way ANOVA)",
+        description="G*Power's one-way ANOVA calculation of paper §2.3.3 from the "
+        "config's stats.power_effect_size, stats.power_alpha and stats.power_target, "
+        "one group per uneven-channel controller: total and per-group sample size, the "
+        "achieved power, and the power of the design's uneven.n_channels.",
+    )
+    q.add_argument(
+        "--out", required=True, metavar="FILE.csv", help="output CSV (one row)"
+    )
+    add_config_options(q)
+    q.set_defaults(func=run_power)
 
 
 def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
@@ -102,9 +126,10 @@ def _check_columns(df: pd.DataFrame, value: str, group: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``shcsnake stats``; return the exit code."""
-    from shcsnake.stats import run_stats
+    from shcsnake.io import output_set
+    from shcsnake.stats import MC_REPLICATES, run_stats
 
-    df = _read_runs(Path(args.runs))
+    df = read_parquet_table(args.runs, "RUNS.parquet")
     if args.query:
         try:
             df = df.query(args.query)
@@ -127,27 +152,31 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--confidence must be in (0, 1), got {confidence}")
     if not 0.0 < alpha < 1.0:
         raise UsageError(f"--alpha must be in (0, 1), got {alpha}")
+    mc_replicates = MC_REPLICATES if args.mc_replicates is None else args.mc_replicates
+    if mc_replicates < 0:
+        raise UsageError(f"--mc-replicates must be >= 0, got {mc_replicates}")
 
     order = None
     if args.order:
         order = _parse_order(args.order, df[args.group])
 
-    try:
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
+    files = [out / f"{name}.csv" for name in STATS_FILES]
+    with output_set(*files) as temps:  # all three or none
         res = run_stats(
             df,
             args.value,
             args.group,
-            args.out,
+            temps[0].parent,
             seed=seed,
             n_resamples=n_resamples,
             confidence=confidence,
             alpha=alpha,
             order=order,
+            mc_replicates=mc_replicates,
         )
-    except OSError as exc:
-        raise UsageError(
-            f"--out {args.out}: cannot write ({exc.strerror or exc})"
-        ) from None
     kw = res.kruskal
     summary = {
         "value": args.value,
@@ -158,10 +187,24 @@ def run(args: argparse.Namespace) -> int:
         "n_total": kw.n_total,
         "seed": seed,
         "n_resamples": n_resamples,
+        "mc_replicates": mc_replicates,
         "reason": kw.reason,
         "out": str(Path(args.out)),
     }
     print(to_json(summary))
+    return 0
+
+
+def run_power(args: argparse.Namespace) -> int:
+    """Run ``shcsnake power``; return the exit code."""
+    from shcsnake.io import check_output
+    from shcsnake.stats import power_analysis, write_power
+
+    cfg = config_from_args(args)
+    check_output(args.out)
+    result = power_analysis(cfg)
+    path = write_power(result, args.out)
+    print(to_json(result | {"out": str(path)}))
     return 0
 
 

@@ -11,6 +11,7 @@ properties:
     description: Root seed of every numpy SeedSequence
     default: 1507644
     minimum: 0
+    maximum: 9223372036854775807
   robot:
     type: object
     description: Link geometry, tail (1) to head (6) (Table 3)
@@ -983,6 +984,21 @@ properties:
         - mp4
         description: Video file format; mp4 needs ffmpeg on PATH
         default: gif
+  tree:
+    type: object
+    description: >-
+      Set by the sensitivity study for each reading (do not set by hand): the reading's
+      results tree and, for each stage it cannot change, the tree its outputs come from.
+    additionalProperties: false
+    properties:
+      results:
+        type: string
+        description: This configuration's results tree
+      from:
+        type: object
+        description: Stage (or stage/controller) -> results tree that makes it
+        additionalProperties:
+          type: string
 required:
 - seed
 - robot
