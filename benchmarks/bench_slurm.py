@@ -3,6 +3,7 @@
     python benchmarks/bench_slurm.py                 # quick config, once each
     python benchmarks/bench_slurm.py --repeat 3      # alternating order, median ratio
     python benchmarks/bench_slurm.py --full          # the paper's scale
+    python benchmarks/bench_slurm.py --target sensitivity   # another target
     python benchmarks/bench_slurm.py --keep /tmp/b   # keep both working directories
     python benchmarks/bench_slurm.py --against results   # SLURM only, vs a local run's results
 
@@ -11,8 +12,9 @@ Runs ``snakemake --cores N`` (local) and ``snakemake --profile workflow/profiles
 scratch in its own working directory (snakemake --directory), and prints the two wall
 times and their ratio (SLURM / local; the target of issue 13 is <= 1.3 for the quick
 run on the one-node cluster). Then compares the outputs byte for byte: the tables' and
-statistics' CSVs, results/fidelity.csv and every parquet file. Exit code 0 when both
-runs succeeded and their outputs are identical, 1 otherwise, 2 without SLURM.
+statistics' CSVs, fidelity.csv and every parquet file of every results tree, and the
+sensitivity study's CSVs. Exit code 0 when both runs succeeded and their outputs are
+identical, 1 otherwise, 2 without SLURM.
 
 Before timing, a few short simulations load (or compile) the numba cache, so that
 neither run pays for compilation; with --repeat the order alternates. With --against
@@ -35,7 +37,8 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-COMPARED = ("tables/*.csv", "stats/*/*.csv", "fidelity.csv", "**/*.parquet")
+COMPARED = ("**/tables/*.csv", "**/stats/*/*.csv", "**/fidelity.csv", "**/*.parquet",
+            "sensitivity/*.csv")  # fmt: skip
 JOB_ID = re.compile(r"submitted with SLURM jobid (\d+)")
 
 
@@ -52,8 +55,9 @@ def warm_numba_cache() -> None:
 def run_workflow(how: str, work: Path, args: argparse.Namespace) -> float:
     """Run the workflow from scratch in ``work`` (local or SLURM); return seconds."""
     config = REPO / "config" / ("config.yaml" if args.full else "quick.yaml")
-    base = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
-            "--directory", str(work), "--configfile", str(config)]  # fmt: skip
+    base = [sys.executable, "-m", "snakemake", *args.target,
+            "--snakefile", str(REPO / "Snakefile"), "--directory", str(work),
+            "--configfile", str(config)]  # fmt: skip
     if how == "local":
         cmd = [*base, "--cores", str(args.cores)]
     else:
@@ -100,6 +104,9 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--full", action="store_true", help="paper scale, not quick")
     parser.add_argument("--cores", type=int, default=2, help="local run (default 2)")
+    parser.add_argument(
+        "--target", nargs="*", default=[], help="Snakemake targets (default: all)"
+    )
     parser.add_argument("--repeat", type=int, default=1, help="pairs of runs")
     parser.add_argument("--timeout", type=float, default=1800, help="s per run")
     parser.add_argument("--keep", type=Path, help="keep the working directories here")

@@ -136,36 +136,64 @@ def test_profile_without_slurm(tmp_path, monkeypatch):
     assert profile["executor"] == "slurm"
 
 
+def _local_rules() -> set[str]:
+    """Rules of the workflow marked ``localrule: True``."""
+    local = set()
+    for path in [REPO / "Snakefile", *(REPO / "workflow").rglob("*.smk")]:
+        for block in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
+            if re.search(r"^\s+localrule:\s*True", block, re.M):
+                local.add(block.split(":", 1)[0].strip())
+    return local
+
+
 def test_groups_name_remote_rules_of_the_workflow(fake_slurm, tmp_path):
     profile = render_profile()
-    grouped = {item.split("=")[0] for item in profile["groups"]}
+    grouped = {item.split("=")[0] for item in profile["groups"] if "__" not in item}
     rules = subprocess.run(
         [sys.executable, "-m", "snakemake", "--list-rules", "-s", str(REPO / "Snakefile"),
          "--directory", str(tmp_path), "--configfile", str(REPO / "config/quick.yaml")],
         capture_output=True, text=True, check=True, cwd=tmp_path,
     ).stdout.split()  # fmt: skip
     assert grouped <= set(rules), grouped - set(rules)
-    block = re.search(
-        r"^localrules:\n((?:\s+\w+,?\n)+)", (REPO / "Snakefile").read_text(), re.M
-    )
-    local = set(re.findall(r"\w+", block.group(1)))
+    local = _local_rules()
+    assert {"merge_uneven_shards", "aggregate_runs"} <= local
     assert not grouped & local  # a local rule would make its whole group run locally
     assert {"simulate_uneven_shard", "learn_weights", "compute_stats"} <= grouped
 
 
-def test_dry_run_makes_two_group_jobs(fake_slurm, tmp_path):
+def _dry_run(workdir: Path, *targets: str) -> str:
     env = dict(os.environ)
     env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env['PATH']}"
     env.pop("SNAKEMAKE_PROFILE", None)
     res = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "-s", str(REPO / "Snakefile"),
-         "--directory", str(tmp_path), "--configfile", str(REPO / "config/quick.yaml"),
+        [sys.executable, "-m", "snakemake", *targets, "-n", "-s", str(REPO / "Snakefile"),
+         "--directory", str(workdir), "--configfile", str(REPO / "config/quick.yaml"),
          "--profile", str(PROFILE)],
-        capture_output=True, text=True, cwd=tmp_path, env=env, timeout=300,
+        capture_output=True, text=True, cwd=workdir, env=env, timeout=300,
     )  # fmt: skip
     out = res.stdout + res.stderr
     assert res.returncode == 0, out[-3000:]
+    return out
+
+
+def test_dry_run_makes_two_group_jobs(fake_slurm, tmp_path):
+    out = _dry_run(tmp_path)
     assert sorted(re.findall(r"Group job (\w+)", out)) == ["simulate", "summarise"]
+
+
+def test_sensitivity_groups_per_reading(fake_slurm, tmp_path):
+    out = _dry_run(tmp_path, "sensitivity")
+    groups = re.findall(r"Group job (\w+)", out)
+    assert len(groups) == len(set(groups))  # one SLURM job per group
+    readings = {p.stem for p in (REPO / "config" / "readings").glob("*.yaml")}
+    for group in groups:
+        reading, _, stage = group.rpartition("__")
+        assert stage in ("simulate", "summarise") and (
+            not reading or reading in readings
+        )
+    ungrouped = set(re.findall(r"^(?:local)?rule (\w+):", out, re.M))
+    local = _local_rules()
+    assert {r.rpartition("__")[2] for r in ungrouped} <= local, ungrouped
 
 
 def _wrapper(*args: str, refuse: bool = False) -> subprocess.CompletedProcess:

@@ -98,6 +98,31 @@ def use_sbatch_check() -> None:
         os.environ["PATH"] = os.pathsep.join([bindir, *path])
 
 
+def readings(repo: Path) -> list[str]:
+    """The readings of the sensitivity study: the names of config/readings/*.yaml."""
+    return sorted(path.stem for path in (repo / "config" / "readings").glob("*.yaml"))
+
+
+def group_settings(
+    stages: dict[str, list[str]], reading_names: list[str], per_job: int = 100
+) -> tuple[dict[str, str], dict[str, int]]:
+    """The profile's ``groups`` and ``group-components``.
+
+    ``stages`` maps a group to its rules in the default tree. The sensitivity study
+    runs the pipeline once more per reading, as a module whose rules are named
+    ``READING__RULE``; each reading gets groups of its own (``READING__GROUP``), so the
+    readings can run side by side on different nodes. Names of rules that a reading
+    does not have are ignored by Snakemake. ``per_job``: how many independent parts of
+    a group one SLURM job takes.
+    """
+    default = {rule: group for group, rules in stages.items() for rule in rules}
+    groups = dict(default)
+    for name in reading_names:
+        groups.update({f"{name}__{r}": f"{name}__{g}" for r, g in default.items()})
+    components = {group: per_job for group in sorted(set(groups.values()))}
+    return groups, components
+
+
 JOBSTEP_ARGS = "--executor slurm-jobstep --jobs 1"
 
 

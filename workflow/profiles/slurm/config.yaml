@@ -24,6 +24,20 @@ __definitions__:
     CHOSEN_PARTITION = os.environ.get(cluster.PARTITION_ENV, "").strip()
     MAX_CPUS = cluster.max_cpus()              # of the largest node of the partition
     STATUS_COMMAND = cluster.status_command()  # "squeue" without accounting, else None
+    STAGES = {  # the rules of each group (see groups: below)
+        "simulate": [
+            "generate_channels", "learn_weights", "simulate_open_water",
+            "simulate_straight", "simulate_uneven_shard",
+            "plot_fig04", "plot_fig05", "plot_fig07", "plot_fig08", "plot_figS1",
+        ],
+        "summarise": [
+            "compute_stats", "make_tables", "make_scorecard",
+            "plot_fig06", "plot_fig09", "plot_fig10", "plot_figS2", "plot_figS3",
+        ],
+    }
+    GROUPS, GROUP_COMPONENTS = cluster.group_settings(
+        STAGES, cluster.readings(_profile_dir().resolve().parents[2]), per_job=100
+    )
 
 # SLURM profile: snakemake --profile workflow/profiles/slurm (docs/workflow.md, "Running
 # on SLURM"). Needs snakemake-executor-plugin-slurm (pinned in requirements.lock).
@@ -52,35 +66,16 @@ slurm-init-seconds-before-status-checks: 2
 # Grouped jobs: the jobs of a group run in one SLURM job, side by side up to `cores`
 # CPUs, under one Snakemake (cluster.py: run_group_jobs_in_parallel), instead of one
 # SLURM job and two Snakemake start-ups per rule. Two groups, because the merge of the
-# shards and results/runs.parquet are made on the submitting host (localrules):
+# shards and results/runs.parquet are made on the submitting host (local rules):
 # `simulate` is everything before them (channels, learning, every simulation, and the
 # figures drawn from those alone); `summarise` everything that reads runs.parquet.
+# Each reading of the sensitivity study gets its own two (READING__simulate, ...).
 # A rule of `simulate` that comes to need runs.parquet makes Snakemake stop at once
 # ("depends on rule(s) ... from outside the group"): move it to `summarise`.
-groups:
-  generate_channels: simulate
-  learn_weights: simulate
-  simulate_open_water: simulate
-  simulate_straight: simulate
-  simulate_uneven_shard: simulate
-  plot_fig04: simulate
-  plot_fig05: simulate
-  plot_fig07: simulate
-  plot_fig08: simulate
-  plot_figS1: simulate
-  compute_stats: summarise
-  make_tables: summarise
-  make_scorecard: summarise
-  plot_fig06: summarise
-  plot_fig09: summarise
-  plot_fig10: summarise
-  plot_figS2: summarise
-  plot_figS3: summarise
-# how many independent parts of a group one SLURM job takes: all of them, so the quick
-# and the full run are two SLURM jobs (lower it to spread a group over several nodes)
-group-components:
-  simulate: 100
-  summarise: 100
+groups: ?GROUPS
+# how many independent parts of a group one SLURM job takes: all of them (100), so the
+# quick and the full run are two SLURM jobs (lower it to spread a group over nodes)
+group-components: ?GROUP_COMPONENTS
 
 # Rules set threads, runtime (min) and mem_mb themselves; these cover any that do not.
 # No partition: the cluster's default, unless $SHCSNAKE_SLURM_PARTITION names one (or
