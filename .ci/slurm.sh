@@ -35,6 +35,7 @@ fail() {
 command -v apt-get >/dev/null 2>&1 || skip "needs apt-get (Debian or Ubuntu)"
 
 # one test cluster per machine at a time; never take over a SLURM we did not write
+mkdir -p /run/lock
 exec 9>/run/lock/shcsnake-slurm.lock
 flock -w 1800 9 || fail "another .ci/slurm.sh holds /run/lock/shcsnake-slurm.lock"
 CONF=/etc/slurm/slurm.conf
@@ -56,10 +57,11 @@ installed=$(dpkg-query -W -f='${Status}\n' "${PKGS[@]}" 2>/dev/null | grep -c "o
 if [ "$installed" = "${#PKGS[@]}" ]; then
   echo "already installed"
 else
-  if ! apt-cache show slurmctld >/dev/null 2>&1; then
-    "${APT[@]}" update
-  fi
-  "${APT[@]}" install --no-install-recommends "${PKGS[@]}" >/dev/null
+  # package lists: fetched if there are none, refetched if they are stale
+  apt-cache show slurmctld >/dev/null 2>&1 || "${APT[@]}" update
+  "${APT[@]}" install --no-install-recommends "${PKGS[@]}" >/dev/null \
+    || { "${APT[@]}" update && "${APT[@]}" install --no-install-recommends "${PKGS[@]}" >/dev/null; } \
+    || fail "apt-get could not install ${PKGS[*]}"
 fi
 slurmctld -V
 
