@@ -179,6 +179,8 @@ def _dry_run(workdir: Path, *targets: str) -> str:
 def test_dry_run_makes_two_group_jobs(fake_slurm, tmp_path):
     out = _dry_run(tmp_path)
     assert sorted(re.findall(r"Group job (\w+)", out)) == ["simulate", "summarise"]
+    ungrouped = set(re.findall(r"^(?:local)?rule (\w+):", out, re.M))
+    assert ungrouped <= _local_rules(), ungrouped - _local_rules()  # no lone SLURM job
 
 
 def test_sensitivity_groups_per_reading(fake_slurm, tmp_path):

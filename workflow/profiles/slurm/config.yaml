@@ -29,6 +29,7 @@ __definitions__:
             "generate_channels", "learn_weights", "simulate_open_water",
             "simulate_straight", "simulate_uneven_shard",
             "plot_fig04", "plot_fig05", "plot_fig07", "plot_fig08", "plot_figS1",
+            "power_analysis",
         ],
         "summarise": [
             "compute_stats", "make_tables", "make_scorecard",
@@ -67,8 +68,10 @@ slurm-init-seconds-before-status-checks: 2
 # CPUs, under one Snakemake (cluster.py: run_group_jobs_in_parallel), instead of one
 # SLURM job and two Snakemake start-ups per rule. Two groups, because the merge of the
 # shards and results/runs.parquet are made on the submitting host (local rules):
-# `simulate` is everything before them (channels, learning, every simulation, and the
-# figures drawn from those alone); `summarise` everything that reads runs.parquet.
+# `simulate` is everything before them (channels, learning, every simulation, the
+# figures drawn from those alone, the power analysis); `summarise` everything that
+# reads runs.parquet. A remote rule in neither group is a SLURM job of its own (the
+# videos, which are not in the default target).
 # Each reading of the sensitivity study gets its own two (READING__simulate, ...).
 # A rule of `simulate` that comes to need runs.parquet makes Snakemake stop at once
 # ("depends on rule(s) ... from outside the group"): move it to `summarise`.
