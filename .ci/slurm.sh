@@ -14,7 +14,8 @@
 #   3. checks the bad cases: a partition that does not exist, and a rule that asks for
 #      more CPUs or memory than the node has, fail at once naming rule and resource.
 # The daemons it started are always stopped by pid (trap), the cluster's files removed.
-# Exits non-zero on any failure; skips (exit 0, with a message) without root or apt-get.
+# Exits non-zero on any failure; skips (exit 0, with a message) without root or apt-get,
+# or when apt-get cannot install the packages (no mirror reachable).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -61,7 +62,7 @@ else
   apt-cache show slurmctld >/dev/null 2>&1 || "${APT[@]}" update
   "${APT[@]}" install --no-install-recommends "${PKGS[@]}" >/dev/null \
     || { "${APT[@]}" update && "${APT[@]}" install --no-install-recommends "${PKGS[@]}" >/dev/null; } \
-    || fail "apt-get could not install ${PKGS[*]}"
+    || skip "apt-get could not install ${PKGS[*]} (no package mirror reachable?)"
 fi
 slurmctld -V
 
