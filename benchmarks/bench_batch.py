@@ -10,7 +10,7 @@ Measured in one process, side by side (issue 14):
 * one learning iteration: the 41 runs of 10 s of the finite-difference stencil, as one
   batch (what ``shcsnake learn`` does) vs one after another;
 * ``shcsnake simulate --duration 300`` in a fresh process vs the kernel's time for the
-  same steps, and the start-up of ``shcsnake --help`` and of a 0.01 s simulation;
+  same steps, and the start-up of ``shcsnake --help`` and of a 0.05 s simulation;
 * the peak resident memory of that 300 s simulation.
 
 Wall times are the best of a few repeats (the machine may be shared).
@@ -94,10 +94,10 @@ def main() -> None:
     kernel = _per_step(cfg, "shc_lu", None, 1, 1, 300.0, 1) * 300.0 / cfg["sim"]["dt"]
     sim300, rss = _fresh(["simulate", "--controller", "shc_lu", "--duration", "300"])
     help_s, _ = _fresh(["--help"])
-    first, _ = _fresh(["simulate", "--controller", "shc_lu", "--duration", "0.01"])
+    first, _ = _fresh(["simulate", "--controller", "shc_lu", "--duration", "0.05"])
     print(
         f"\nshcsnake simulate --duration 300: {sim300:.2f} s wall in a fresh process; "
-        f"the kernel alone {kernel / 1e6:.2f} s; start-up (--duration 0.01) "
+        f"the kernel alone {kernel / 1e6:.2f} s; start-up (--duration 0.05) "
         f"{first:.2f} s; ratio (wall − start-up) / kernel "
         f"{(sim300 - first) / (kernel / 1e6):.2f}"
     )

@@ -94,6 +94,18 @@ def test_console_entry_point_help():
     assert out.returncode == 0 and "simulate" in out.stdout
 
 
+def test_one_open_water_simulation_loads_neither_pandas_nor_matplotlib():
+    # start-up (issue 14): a run that writes no table needs no table library
+    code = (
+        "import sys; from shcsnake.cli import main; "
+        "main(['simulate', '--controller', 'shc_lu', '--duration', '0.05']); "
+        "print(sorted(m for m in ('pandas', 'matplotlib', 'tqdm') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
 def test_simulate_uneven_channel_from_file(capsys, tmp_path):
     path = tmp_path / "channels.parquet"
     assert main(["channels", "--n", "3", "--seed", "11", "--out", str(path)]) == 0

@@ -48,12 +48,14 @@ import math
 import os
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
-import pandas as pd
 
 from shcsnake.io import atomic_path, read_parquet_metadata, write_parquet
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "CHANNEL_PARAM_KEYS",
@@ -333,6 +335,8 @@ def generate_uneven_channels(
     ``seed`` (int64). ``attrs`` holds ``seed``, ``params`` and ``generator_stats``.
     ``progress`` shows a tqdm bar on stderr.
     """
+    import pandas as pd
+
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
         raise ValueError(f"n must be a positive integer, got {n!r}")
     seed = _check_seed(seed)
@@ -405,6 +409,8 @@ def read_channels_metadata(path: str | os.PathLike) -> dict[str, Any]:
 
 def read_channels(path: str | os.PathLike) -> pd.DataFrame:
     """Read a channels parquet; ``attrs`` gets the seed and params from its metadata."""
+    import pandas as pd
+
     df = pd.read_parquet(path)
     meta = read_channels_metadata(path)
     df.attrs.update({k: meta[k] for k in ("seed", "params") if k in meta})
@@ -413,6 +419,8 @@ def read_channels(path: str | os.PathLike) -> pd.DataFrame:
 
 def read_channel(path_or_df: str | os.PathLike | pd.DataFrame, channel: int) -> Walls:
     """Walls of one channel from a channels frame or parquet file."""
+    import pandas as pd
+
     channel = _check_channel(channel)
     if isinstance(path_or_df, pd.DataFrame):
         df = path_or_df[path_or_df["channel"] == channel]
@@ -442,6 +450,8 @@ def channel_width_profile(walls: Walls) -> pd.DataFrame:
     upper (lower) vertex to the whole opposite polyline (vertices and segments).
     ``clearance`` is their minimum, the quantity the W_min rule bounds.
     """
+    import pandas as pd
+
     x, lo, hi = validate_walls(walls)
     if x.size == 1:
         cu = cl = hi - lo

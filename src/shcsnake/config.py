@@ -61,7 +61,11 @@ class ConfigError(ValueError):
 _EXPONENT_FLOAT = re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$")
 
 
-class _Loader(yaml.SafeLoader):
+# libyaml's parser where PyYAML has it (~10x faster to read the config and its schema)
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _Loader(_SAFE_LOADER):  # type: ignore[misc, valid-type]
     """PyYAML's safe loader that also reads ``1e-9`` (no dot) as a float."""
 
 
@@ -93,7 +97,7 @@ def default_config_path() -> Path:
 def load_schema() -> dict[str, Any]:
     """The JSON schema of the configuration."""
     text = (resources.files("shcsnake") / "data" / "config.schema.yaml").read_text()
-    return yaml.safe_load(text)
+    return yaml.load(text, Loader=_SAFE_LOADER)  # noqa: S506 (a safe loader)
 
 
 def _check_finite(node: Any, where: str = "") -> None:

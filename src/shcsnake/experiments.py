@@ -9,11 +9,9 @@ shard or core count produces it.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
-from tqdm import tqdm
 
 from shcsnake import ALL_CONTROLLERS, __version__
 from shcsnake.config import config_hash
@@ -26,6 +24,9 @@ from shcsnake.metrics import (
 )
 from shcsnake.robot import Robot
 from shcsnake.sim import Run, RunSpec, simulate_many
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "EXPERIMENT_IDS",
@@ -248,7 +249,10 @@ def run_environments(
 ) -> list[Run]:
     """:func:`run_environment` for each of ``envs``, ``threads`` runs at a time."""
     specs = [_spec(env, controller, weights) for env in envs]
-    runs = simulate_many(cfg, controller, duration, specs, threads=threads)
+    series = record or any(env.experiment == "uneven" for env in envs)  # progress
+    runs = simulate_many(
+        cfg, controller, duration, specs, threads=threads, record=series
+    )
     for env, run in zip(envs, runs, strict=True):
         if env.experiment == "uneven":
             extra = _uneven_summary(cfg, run, float(env.walls.x[-1]))
@@ -302,6 +306,8 @@ def environments(
     n_shards: int = 1,
 ) -> list[Environment]:
     """The environments of an experiment (for uneven: the channels of shard k of N)."""
+    import pandas as pd
+
     if experiment == "open_water":
         return [open_environment()]
     if experiment == "straight":
@@ -358,11 +364,15 @@ def run_experiment(
 
     ``threads`` runs are simulated at a time (each exactly as alone).
     """
+    import pandas as pd
+
     envs = environments(
         cfg, experiment, channels=channels, shard=shard, n_shards=n_shards
     )
     duration = cfg[experiment]["duration"]
     rows, series = [], []
+    from tqdm import tqdm
+
     bar = tqdm(
         total=len(envs), desc=f"{experiment} {controller}", disable=not progress,
         leave=False,

@@ -22,11 +22,10 @@ reference of the whole step).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numba
 import numpy as np
-import pandas as pd
 from numpy.typing import NDArray
 
 from shcsnake import ALL_CONTROLLERS, __version__, control
@@ -48,6 +47,9 @@ from shcsnake.dynamics import (
 )
 from shcsnake.fluid import drag_forces, drag_forces_numpy
 from shcsnake.metrics import Readings, summarise
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "Run",
@@ -465,7 +467,11 @@ def _finish(cfg, controller, duration, spec, packed, rec, out, cols, record) -> 
     """The :class:`Run` of one finished loop: status, SPEC §5 summary, series."""
     status, last, contact_steps, r, joint_energy = out
     rows = rec[:r]
-    series = pd.DataFrame(rows, columns=cols) if record else None
+    series = None
+    if record:
+        import pandas as pd
+
+        series = pd.DataFrame(rows, columns=cols)
     status_s = "ok" if status == STATUS_OK else "diverged"
     summary = summarise(
         series if record else dict(zip(cols, rows.T, strict=True)),

@@ -85,9 +85,10 @@ def run(args: argparse.Namespace) -> int:
     if env.experiment == "open_water":  # a single run gets its own seed identity
         env = dataclasses.replace(env, experiment="single")
     try:
-        result = run_environment(
-            cfg, args.controller, env, args.duration, weights=weights
-        )
+        result = run_environment(  # the series only where it is written
+            cfg, args.controller, env, args.duration, weights=weights,
+            record=bool(args.series),
+        )  # fmt: skip
     except SimulationError as exc:
         raise UsageError(str(exc)) from None
     s = result.summary
