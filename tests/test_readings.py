@@ -299,3 +299,22 @@ class TestSharing:
             c = tree_config(cfg, overlay, name)
             validate_config(c)
             assert c != cfg
+
+
+class TestLoadReadings:
+    def test_bad_names_are_rejected(self, tmp_path):
+        from shcsnake.readings import DEFAULT_TREE, load_readings
+
+        for name, match in (("not-an-id", "identifier"), (DEFAULT_TREE, "default")):
+            d = tmp_path / name
+            d.mkdir()
+            (d / f"{name}.yaml").write_text("# words\nshc:\n  x_min: 0.0005\n")
+            with pytest.raises(ValueError, match=match):
+                load_readings(d)
+
+    def test_an_overlay_must_be_a_mapping(self, tmp_path):
+        from shcsnake.readings import load_readings
+
+        (tmp_path / "a.yaml").write_text("- 1\n- 2\n")
+        with pytest.raises(ValueError, match="mapping"):
+            load_readings(tmp_path)
