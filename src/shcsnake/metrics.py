@@ -1,8 +1,9 @@
 """Performance metrics of one run (paper Eqs. 19–20; SPEC §5).
 
 * v_avg = (X_CM(t_end) − X_CM(t_start)) / (t_end − t_start)                       (Eq. 19)
-* COT = Σ_t Σ_i |u_i φ̇_i| dt / (G m_total (X_CM(t_end) − X_CM(t_start)))         (Eq. 20)
-  (the paper's Eq. 20 omits dt); NaN where the net progress is ≤ 0.
+* COT = Σ_{t ≥ t_start} Σ_i |u_i φ̇_i| dt / (G m_total X_CM(t_end))                (Eq. 20)
+  with X_CM measured from the start of the run (the default reading, below; the paper's
+  Eq. 20 omits dt); NaN where that distance is ≤ 0.
 * joint amplitude: half the peak-to-peak of φ_i over the last ``steady_fraction`` of the run;
 * phase offset: φ_{i+1} phase minus φ_i phase at the dominant frequency (positive: joint
   i+1 leads), wrapped to (−180°, 180°].
