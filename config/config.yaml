@@ -1,6 +1,9 @@
 # shcsnake — full-scale reproduction of Mohammadi et al. (2025), Frontiers in Electronics.
 # Every physical and controller parameter of the paper's Tables 1–3 lives here;
-# SPEC.md (shared/) fixes the conventions. Units are SI unless noted.
+# SPEC.md (shared/) fixes the conventions. Units are SI unless noted. Where the paper's
+# words allow more than one model, the key is a "reading" (SPEC §10); its value here is
+# the one the sensitivity study chose (docs/fidelity.md §6), the alternatives are the
+# overlays in config/readings/.
 # Validated against workflow/schemas/config.schema.yaml before anything runs.
 
 seed: 1507644               # root of every SeedSequence (doi suffix of the paper)
