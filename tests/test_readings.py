@@ -318,3 +318,25 @@ class TestLoadReadings:
         (tmp_path / "a.yaml").write_text("- 1\n- 2\n")
         with pytest.raises(ValueError, match="mapping"):
             load_readings(tmp_path)
+
+
+@pytest.mark.parametrize(
+    "section, key, values",
+    [
+        ("metrics", "v_avg_divisor", "shcsnake.metrics:V_AVG_DIVISORS"),
+        ("metrics", "cot_distance", "shcsnake.metrics:COT_DISTANCES"),
+        ("uneven", "width_min_rule", "shcsnake.channels:WIDTH_MIN_RULES"),
+        ("learning", "cot_norm", "shcsnake.learn:COT_NORMS"),
+    ],
+)
+def test_code_defaults_are_the_schemas_and_the_configs(cfg, section, key, values):
+    # a caller that omits the key gets the same reading as the default config
+    import importlib
+
+    from shcsnake.config import load_schema
+
+    module, name = values.split(":")
+    options = getattr(importlib.import_module(module), name)
+    entry = load_schema()["properties"][section]["properties"][key]
+    assert set(options) == set(entry["enum"])
+    assert options[0] == entry["default"] == cfg[section][key]

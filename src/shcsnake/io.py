@@ -40,6 +40,7 @@ __all__ = [
     "OutputError",
     "atomic_path",
     "check_output",
+    "error_reason",
     "output_set",
     "read_parquet_metadata",
     "write_parquet",
@@ -70,7 +71,8 @@ def check_output(path: str | Path) -> Path:
     return p
 
 
-def _reason(exc: BaseException) -> str:
+def error_reason(exc: BaseException) -> str:
+    """One line for an error message: an OSError's strerror, else the first line."""
     if isinstance(exc, OSError) and exc.strerror:
         return exc.strerror
     text = str(exc).strip()
@@ -122,7 +124,7 @@ def output_set(*paths: str | Path) -> Iterator[list[Path]]:
                 os.replace(tmp, target)
     except OSError as exc:
         names = ", ".join(map(str, targets))
-        raise OutputError(f"cannot write {names}: {_reason(exc)}") from None
+        raise OutputError(f"cannot write {names}: {error_reason(exc)}") from None
     finally:
         for d in staging.values():
             shutil.rmtree(d, ignore_errors=True)

@@ -75,6 +75,10 @@ __all__ = [
 #: only the effect of the weights. 2206 = §2.2.6.
 LEARN_KEY = 4  # experiments.EXPERIMENT_IDS["learning"]
 
+#: Values of ``learning.cot_norm`` (the first is the default): ‖COT‖ of Eq. (21) as the
+#: Euclidean norm of the per-joint COTs, or as the scalar |COT| (SPEC's first choice).
+COT_NORMS = ("joint_l2", "scalar")
+
 #: COT substituted in Eq. (21) when a run's COT is undefined (NaN: net progress ≤ 0,
 #: SPEC §5) or the run diverged. Typical COT values are ≈ 0.1, so this is a large but
 #: finite penalty (cost ≈ 5000 × 10 = 5e4 against ≈ −1000 for a swimming robot).
@@ -475,7 +479,7 @@ class SimulatorCost:
         self.duration = float(lc["duration"])
         self.cot_weight = float(lc["cost_cot_weight"])
         self.velocity_weight = float(lc["cost_velocity_weight"])
-        self.cot_norm = str(lc.get("cot_norm", "joint_l2"))
+        self.cot_norm = str(lc.get("cot_norm", COT_NORMS[0]))
 
     def cot_term(self, summary: Mapping[str, Any]) -> float:
         """‖COT‖ of Eq. (21) under ``learning.cot_norm`` (SPEC §10).

@@ -55,29 +55,30 @@ __all__ = [
     "wrap_deg",
 ]
 
-#: Values of ``metrics.v_avg_divisor``: t_max − t_start (SPEC) or t_max (Eq. 19 printed).
+#: Values of ``metrics.v_avg_divisor`` (the first is the default): t_max − t_start (SPEC)
+#: or t_max (Eq. 19 printed).
 V_AVG_DIVISORS = ("elapsed", "t_max")
-#: Values of ``metrics.cot_distance``: X_CM(t_max) − X_CM(0) (Eq. 20 as printed, the
-#: default) or X_CM(t_max) − X_CM(t_start) (SPEC's first choice).
+#: Values of ``metrics.cot_distance`` (the first is the default): X_CM(t_max) − X_CM(0)
+#: (Eq. 20 as printed) or X_CM(t_max) − X_CM(t_start) (SPEC's first choice).
 COT_DISTANCES = ("position", "displacement")
 
 
 class Readings(NamedTuple):
     """Which reading of Eqs. (19) and (20) to evaluate (SPEC §10)."""
 
-    v_avg_divisor: str = "elapsed"
-    cot_distance: str = "position"
+    v_avg_divisor: str = V_AVG_DIVISORS[0]
+    cot_distance: str = COT_DISTANCES[0]
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> Readings:
         m = cfg["metrics"]
-        r = cls(m.get("v_avg_divisor", "elapsed"), m.get("cot_distance", "position"))
+        r = cls(**{k: m.get(k, d) for k, d in cls._field_defaults.items()})
         if r.v_avg_divisor not in V_AVG_DIVISORS or r.cot_distance not in COT_DISTANCES:
             raise ValueError(f"unknown metric reading {r}")
         return r
 
 
-#: SPEC's readings (the defaults).
+#: The default readings (those of config/config.yaml).
 DEFAULT_READINGS = Readings()
 
 
@@ -129,7 +130,7 @@ def integrals(
     )  # fmt: skip
 
 
-def eq19(ig: Integrals, divisor: str = "elapsed") -> float:
+def eq19(ig: Integrals, divisor: str = V_AVG_DIVISORS[0]) -> float:
     """Eq. (19): mean forward speed of the CM from t_start (m/s), under ``divisor``."""
     dx = ig.x_end - ig.x_first
     if divisor == "t_max":
@@ -171,7 +172,7 @@ def average_velocity(
     t: NDArray[np.float64],
     x_cm: NDArray[np.float64],
     t_start: float = 0.0,
-    divisor: str = "elapsed",
+    divisor: str = V_AVG_DIVISORS[0],
 ) -> float:
     """Eq. (19) of a series: mean forward speed of the CM from t_start (m/s)."""
     return eq19(integrals(t, x_cm, np.zeros(np.size(t)), t_start), divisor)

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from shcsnake.cli import UsageError
 from shcsnake.config import load_config
+from shcsnake.io import error_reason
 
 if TYPE_CHECKING:  # numpy and pandas load where they are used (start-up)
     import numpy as np
@@ -122,13 +123,6 @@ def check_duration(option: str, duration: float, cfg: dict[str, Any]) -> float:
 # ----------------------------------------------------------------- inputs
 
 
-def _first_line(exc: BaseException) -> str:
-    if isinstance(exc, OSError) and exc.strerror:
-        return exc.strerror
-    text = str(exc).strip()
-    return text.splitlines()[0] if text else type(exc).__name__
-
-
 def _existing(path: str | Path, option: str) -> Path:
     p = Path(path)
     if not p.exists():
@@ -153,7 +147,7 @@ def _read_table(path, option, columns, kind: str) -> pd.DataFrame:
     try:
         df = reader(p)
     except Exception as exc:  # pyarrow and pandas raise several types for a bad file
-        msg = f"{option}: cannot read {p} as {kind}: {_first_line(exc)}"
+        msg = f"{option}: cannot read {p} as {kind}: {error_reason(exc)}"
         raise UsageError(msg) from None
     return _require(df, columns, f"{option} {p}")
 
