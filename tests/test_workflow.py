@@ -602,13 +602,11 @@ def test_one_and_two_cores_give_identical_tables(quick_run, tmp_path):
     assert _outputs(work)
 
 
-@pytest.mark.slow
-def test_interrupted_run_resumes_to_identical_outputs(quick_run, tmp_path):
-    work = tmp_path / "w"
-    work.mkdir()
+def _start_quick_run(work: Path, *extra: str) -> subprocess.Popen:
+    """The quick workflow in ``work``, in the background, in its own process group."""
     cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "-s", str(SNAKEFILE)]
-    cmd += ["--directory", str(work), "--configfile", str(QUICK)]
-    proc = subprocess.Popen(
+    cmd += ["--directory", str(work), "--configfile", str(QUICK), *extra]
+    return subprocess.Popen(
         cmd,
         cwd=REPO,
         env=_env(),
@@ -616,6 +614,13 @@ def test_interrupted_run_resumes_to_identical_outputs(quick_run, tmp_path):
         stderr=subprocess.DEVNULL,
         start_new_session=True,
     )
+
+
+@pytest.mark.slow
+def test_interrupted_run_resumes_to_identical_outputs(quick_run, tmp_path):
+    work = tmp_path / "w"
+    work.mkdir()
+    proc = _start_quick_run(work)
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and proc.poll() is None:
         if list((work / "results").glob("uneven/*/shard*.parquet")):
@@ -651,18 +656,8 @@ def test_second_snakemake_does_not_change_a_run_in_progress(quick_run, tmp_path)
     ``snakemake -n`` with the full config: the outputs must equal the clean run's.
     """
     work = _copy_run(quick_run, tmp_path / "w")
-    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "-s", str(SNAKEFILE)]
-    cmd += ["--directory", str(work), "--configfile", str(QUICK)]
-    cmd += ["--forcerun", "learn_weights"]
     started = time.time()
-    proc = subprocess.Popen(
-        cmd,
-        cwd=REPO,
-        env=_env(),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
-    )
+    proc = _start_quick_run(work, "--forcerun", "learn_weights")
     try:
         deadline = time.monotonic() + 120
         log = work / "logs" / "learning" / "learn.log"
