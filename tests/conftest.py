@@ -37,4 +37,5 @@ def make_body(kl, mass, mu_n, j_total, *, half_length=None, coefficients=None, e
         v=np.ascontiguousarray(np.asarray(kl).T @ np.diag(mass) @ np.asarray(kl)),
         half_width=float(e1),
         total_mass=float(np.sum(mass)),
+        links=tuple(range(n)),
     )

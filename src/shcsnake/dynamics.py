@@ -60,6 +60,11 @@ class Body(NamedTuple):
     v: NDArray[np.float64]  # (n, n) KLᵀ diag(m) KL
     half_width: float  # e1 (m): each link is a 2 l_i × 2 e1 rectangle in plan view
     total_mass: float  # m_total (kg)
+    #: (0, 1, …, n−1). A tuple's length is a compile-time constant, so the kernels that
+    #: take n from it get loops of fixed trip count, which LLVM unrolls and schedules
+    #: across iterations (the same operations in the same order: the bits do not
+    #: change; the dynamics costs about half as much as with n read from a shape).
+    links: tuple[int, ...]
 
 
 def pack_body(cfg: dict[str, Any]) -> Body:
@@ -80,6 +85,7 @@ def pack_body(cfg: dict[str, Any]) -> Body:
         v=np.ascontiguousarray(kl.T @ np.diag(robot.mass) @ kl),
         half_width=robot.e1,
         total_mass=robot.total_mass,
+        links=tuple(range(kl.shape[0])),
     )
 
 
@@ -215,9 +221,10 @@ def link_states(cs, thetad, px, py, pxd, pyd, kl, xc, yc, vx, vy):
 
 
 @kernel
-def _cholesky_solve(a, b, out):
-    """Solve a x = b for symmetric positive definite a (overwritten by its factor)."""
-    n = b.size
+def _cholesky_solve(a, b, out, links):
+    """Solve a x = b (n × n) for symmetric positive definite a (overwritten by its
+    factor); the caller passes n, a compile-time constant where it can."""
+    n = len(links) + 2
     for j in range(n):
         d = a[j, j]
         for k in range(j):
@@ -254,7 +261,7 @@ def generalised_acceleration(cs, thetad, body, fx, fy, tau, u, scratch, qdd):
     torque on each link (drag, rotational drag, contact). u : (n−1,) joint torques.
     scratch : a record with caller-owned arrays mm (n+2, n+2), rhs (n+2,), hh (n, n).
     """
-    n = thetad.size
+    n = len(body.links)
     kl = body.kl
     v = body.v
     mass = body.mass
@@ -322,7 +329,7 @@ def generalised_acceleration(cs, thetad, body, fx, fy, tau, u, scratch, qdd):
     mm[n, n + 1] = sxy
     mm[n + 1, n] = sxy
     mm[n + 1, n + 1] = m_t + syy
-    _cholesky_solve(mm, rhs, qdd)
+    _cholesky_solve(mm, rhs, qdd, body.links)
 
 
 def generalised_acceleration_numpy(
