@@ -318,6 +318,40 @@ class TestContactForcesAgainstNumpy:
         np.testing.assert_array_equal(out[1], res[1])
 
 
+class TestSideSpan:
+    """The points a side skips are exactly points the per-point test would skip."""
+
+    def test_side_span_keeps_every_point_short_of_the_bound(self, rng):
+        from shcsnake.contact import _side, _side_span
+
+        kept = skipped = 0
+        for _ in range(3000):
+            theta = rng.uniform(-np.pi, np.pi)
+            c, s = math.cos(theta), math.sin(theta)
+            yc, sgn = rng.uniform(-0.2, 0.2), rng.choice([-1.0, 1.0])
+            # bounds near the outline, and one that some corner touches exactly
+            bound = yc + rng.uniform(-0.15, 0.15)
+            side = int(rng.integers(4))
+            a1, b1, sa, sb, ns, _ = _side(side, L, E1, 18, 18, 0.01, 0.01)
+            if rng.random() < 0.1:
+                bound = yc + (a1 * s + b1 * c)
+            j0, j1 = _side_span(a1, b1, sa, sb, ns, c, s, yc, bound, sgn)
+            assert 0 <= j0 <= j1 <= ns
+            for j in range(ns):  # the loop's own test, as _wall_contact writes it
+                py = yc + ((a1 + j * sa) * s + (b1 + j * sb) * c)
+                if sgn * (bound - py) > 0.0:
+                    assert j0 <= j < j1, (side, theta, bound, j, j0, j1)
+            kept += j1 - j0
+            skipped += ns - (j1 - j0)
+        assert skipped > kept / 4  # it does skip (most of the far sides)
+
+    def test_side_span_keeps_the_whole_side_of_a_non_finite_state(self):
+        from shcsnake.contact import _side_span
+
+        assert _side_span(-L, -E1, 0.01, 0.0, 18, np.nan, 0.0, 0.0, 0.1, 1.0) == (0, 18)
+        assert _side_span(-L, -E1, 0.01, 0.0, 18, 1.0, 0.0, np.nan, 0.1, 1.0) == (0, 18)
+
+
 class TestLinkContactForces:
     def test_link_contact_forces_wrapper_matches_kernel(self, cfg):
         z = np.zeros(1)

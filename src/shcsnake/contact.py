@@ -48,15 +48,17 @@ Contact count
 Fast bound
     Each link's axis-aligned bounding box is tested against the highest lower-wall
     point and the lowest upper-wall point over its x-interval (found by bisection plus
-    a short scan). A link that cannot reach a wall costs about 40 ns, and within a link
-    a point beyond that bound skips the wall lookup.
+    a short scan). A link that cannot reach a wall costs about 40 ns. Within a link, a
+    point beyond that bound skips the wall lookup, and because a point's height is
+    affine along a side, the run of such points at either end of a side is not
+    visited at all (:func:`_side_span`, with a margin far above rounding).
 
 Notes
 -----
 Benchmarks (``benchmarks/bench_contact.py``, one core, numba 0.68, called from jitted
 code). A 6-link robot pressed flat 0.5 mm into the wall of a 0.25 m straight channel
-(118 contact points) takes ≈ 2.1 µs per call. Resting on a wall of seeded uneven
-channel 0 (8–15 points) it takes ≈ 1.4–1.5 µs, and free in a 0.7 m channel ≈ 0.2 µs.
+(118 contact points) takes ≈ 2.0 µs per call. Resting on a wall of seeded uneven
+channel 0 (12–15 points) it takes ≈ 1.1–1.2 µs, and free in a 0.7 m channel ≈ 0.1 µs.
 A call from Python adds ≈ 1 µs of dispatch. The NumPy reference takes ≈ 1 ms.
 """
 
@@ -300,6 +302,38 @@ def _side(side, l, e1, n_l, n_s, h_l, h_s):
 
 
 @kernel
+def _side_span(a1, b1, sa, sb, ns, c, s, yc, bound, sgn):
+    """Points j0 ≤ j < j1 of a side that may lie short of the wall's extreme ``bound``.
+
+    A point's height y_c + (a1 + j sa) s + (b1 + j sb) c is affine in j, so the points
+    that are beyond the bound by more than _PAD (far more than rounding) form a prefix
+    or a suffix of the side: they are skipped, exactly as the per-point test would
+    skip them. A non-finite state keeps the whole side.
+    """
+    g0 = sgn * (bound - (yc + (a1 * s + b1 * c)))  # > 0: point 0 is short of it
+    dg = -sgn * (sa * s + sb * c)  # its change per point
+    if g0 != g0 or dg != dg:
+        return 0, ns
+    if dg > 0.0:  # points short of the bound from j > t on
+        t = (-_PAD - g0) / dg
+        if t < 0.0:
+            return 0, ns
+        if t >= ns:
+            return ns, ns
+        return int(t), ns
+    if dg < 0.0:  # up to j < t
+        t = (-_PAD - g0) / dg
+        if t <= 0.0:
+            return 0, 0
+        if t >= ns:
+            return 0, ns
+        return 0, int(t) + 1
+    if g0 > -_PAD:
+        return 0, ns
+    return 0, 0
+
+
+@kernel
 def _wall_at(k, m, x, wx, wy):
     """Wall ordinate at x on segment k (flat outside the vertices, like np.interp)."""
     if k < 0:
@@ -465,7 +499,8 @@ def _wall_contact(  # noqa: PLR0913
     geom = False
     for side in range(4):
         a1, b1, sa, sb, ns, h = _side(side, l, e1, n_l, n_s, h_l, h_s)
-        for j in range(ns):
+        j0, j1 = _side_span(a1, b1, sa, sb, ns, c, s, yc, bound, sgn)
+        for j in range(j0, j1):
             a = a1 + j * sa
             b = b1 + j * sb
             rx = a * c - b * s
