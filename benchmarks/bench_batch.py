@@ -13,7 +13,8 @@ Measured in one process, side by side (issue 14):
   same steps, and the start-up of ``shcsnake --help`` and of a 0.05 s simulation;
 * the peak resident memory of that 300 s simulation.
 
-Wall times are the best of a few repeats (the machine may be shared).
+Wall times are the best of a few repeats (the machine may be shared). Each figure is
+printed beside issue 14's target for it on a 2-core machine, and whether it meets it.
 """
 
 from __future__ import annotations
@@ -34,6 +35,13 @@ from shcsnake.learn import SimulatorCost, _stencil
 from shcsnake.sim import RunSpec, simulate_many
 
 SHCSNAKE = os.path.join(os.path.dirname(sys.executable), "shcsnake")
+
+
+def _verdict(value: float, target: float) -> str:
+    """``target ≤ X: met`` or ``missed by Y %`` (every target here is an upper bound)."""
+    if value <= target:
+        return f"(target ≤ {target:g}: met)"
+    return f"(target ≤ {target:g}: missed by {100 * (value / target - 1):.0f} %)"
 
 
 def _per_step(cfg, controller, walls, n_runs, threads, duration, repeats) -> float:
@@ -70,15 +78,18 @@ def main() -> None:
 
     print(f"per-run µs per step ({t} threads; {dur:g} s runs)")
     print(f"{'case':<34} {'single':>8} {'batched':>8} {'ratio':>6}")
-    for label, controller, walls in (
-        ("open water, serpenoid", "serpenoid", None),
-        ("open water, SHC", "shc_lu", None),
-        ("straight 0.25 m, SHC (+T)", "shc_lu_T", straight_channel(0.25)),
-        ("straight 0.25 m, serpenoid (+T)", "serpenoid_T", straight_channel(0.25)),
+    for label, controller, walls, target in (
+        ("open water, serpenoid", "serpenoid", None, 0.6),
+        ("open water, SHC", "shc_lu", None, 0.6),
+        ("straight 0.25 m, SHC (+T)", "shc_lu_T", straight_channel(0.25), 1.2),
+        ("straight 0.25 m, serpenoid (+T)", "serpenoid_T", straight_channel(0.25), 1.2),
     ):
         one = _per_step(cfg, controller, walls, 1, 1, dur, repeats)
         many = _per_step(cfg, controller, walls, 4 * t, t, dur, repeats)
-        print(f"{label:<34} {one:8.3f} {many:8.3f} {one / many:6.2f}")
+        print(
+            f"{label:<34} {one:8.3f} {many:8.3f} {one / many:6.2f}  "
+            f"{_verdict(many, target)}"
+        )
 
     cost = SimulatorCost(cfg)
     lam = np.tile(np.asarray(cfg["shc"]["lambda"], dtype=float), (5, 1))
@@ -88,21 +99,24 @@ def main() -> None:
     serial = best_of(lambda: cost.many(points, threads=1), 1)
     print(
         f"\nlearning iteration ({len(points)} runs of {cost.duration:g} s): "
-        f"{batched:.3f} s batched in {t} threads, {serial:.3f} s one by one"
+        f"{batched:.3f} s batched in {t} threads, {serial:.3f} s one by one "
+        f"{_verdict(batched, 0.3)}"
     )
 
     kernel = _per_step(cfg, "shc_lu", None, 1, 1, 300.0, 1) * 300.0 / cfg["sim"]["dt"]
     sim300, rss = _fresh(["simulate", "--controller", "shc_lu", "--duration", "300"])
     help_s, _ = _fresh(["--help"])
     first, _ = _fresh(["simulate", "--controller", "shc_lu", "--duration", "0.05"])
+    ratio = (sim300 - first) / (kernel / 1e6)
     print(
         f"\nshcsnake simulate --duration 300: {sim300:.2f} s wall in a fresh process; "
-        f"the kernel alone {kernel / 1e6:.2f} s; start-up (--duration 0.05) "
-        f"{first:.2f} s; ratio (wall − start-up) / kernel "
-        f"{(sim300 - first) / (kernel / 1e6):.2f}"
+        f"the kernel alone {kernel / 1e6:.2f} s\n"
+        f"  ratio (wall − start-up) / kernel {ratio:.2f} {_verdict(ratio, 1.2)}\n"
+        f"  start-up (--duration 0.05) {first:.2f} s {_verdict(first, 1.0)}"
     )
     print(
-        f"shcsnake --help: {help_s:.2f} s; peak RSS of the 300 s run: {rss / 1024:.0f} MB"
+        f"shcsnake --help: {help_s:.2f} s {_verdict(help_s, 1.0)}; peak RSS of the "
+        f"300 s run: {rss / 1024:.0f} MB {_verdict(rss / 1024, 1024)}"
     )
 
 

@@ -53,9 +53,17 @@ def main() -> None:
         n_jobs = sum(1 for _ in Path(work, "logs").rglob("*.log"))
     scale = "full (config.yaml)" if args.full else "quick (quick.yaml)"
     what = "pipeline + sensitivity study" if args.sensitivity else "pipeline"
+    target = (
+        ""
+        if args.sensitivity or args.cores != 2
+        else (
+            f" (issue 14's target ≤ {90 if args.full else 20} s with a warm cache: "
+            f"{'met' if seconds <= (90 if args.full else 20) else 'missed'})"
+        )
+    )
     print(
         f"{what} {scale}, --cores {args.cores}: {seconds:.1f} s "
-        f"= {seconds / 60:.1f} min ({n_jobs} job logs)"
+        f"= {seconds / 60:.1f} min ({n_jobs} job logs){target}"
     )
 
 
