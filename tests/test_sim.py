@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -9,12 +11,14 @@ from shcsnake.channels import straight_channel
 from shcsnake.config import load_config
 from shcsnake.control import shc
 from shcsnake.sim import (
+    RunSpec,
     SimulationError,
     _run,
     pack_run,
     run_numpy,
     series_columns,
     simulate,
+    simulate_many,
 )
 
 
@@ -89,6 +93,37 @@ class TestRunMechanics:
         a = simulate(cfg, "shc_lu", 3.0, seed_key=(1, 2, 3))
         b = simulate(cfg, "shc_lu", 3.0, seed_key=(1, 2, 3))
         assert a.series.equals(b.series)
+
+    @pytest.mark.parametrize("controller", ["shc_lu_T", "serpenoid_T"])
+    def test_batch_in_threads_gives_each_run_the_single_run_bytes(
+        self, cfg, controller
+    ):
+        # runs of differing work per step (open water, contact in two widths) and
+        # differing seeds, three threads over four runs: each exactly as alone
+        specs = [
+            RunSpec(seed_key=(5, 0)),
+            RunSpec(walls=straight_channel(0.25), seed_key=(5, 1)),
+            RunSpec(walls=straight_channel(0.30), seed_key=(5, 2), start=(0.1, 0.01)),
+            RunSpec(seed_key=(5, 3), steering=False),
+        ]
+        batch = simulate_many(cfg, controller, 2.0, specs, threads=3)
+        for spec, run in zip(specs, batch, strict=True):
+            alone = simulate(
+                cfg, controller, 2.0, walls=spec.walls, seed_key=spec.seed_key,
+                start=spec.start, steering=spec.steering,
+            )  # fmt: skip
+            assert run.series.equals(alone.series)
+            # repr of a float is exact, and NaN (a run too short for a COT) is "NaN"
+            assert json.dumps(run.summary, sort_keys=True) == json.dumps(
+                alone.summary, sort_keys=True
+            )
+        assert batch[1].summary["contact_fraction"] > 0 == batch[0].summary[
+            "contact_fraction"
+        ]
+
+    def test_batch_rejects_a_bad_thread_count(self, cfg):
+        with pytest.raises(SimulationError, match="threads must be an integer"):
+            simulate_many(cfg, "shc_lu", 0.1, [RunSpec()], threads=0)
 
     def test_huge_dt_reports_diverged_with_identity(self):
         cfg = load_config(overrides=["sim.dt=0.05"])
