@@ -117,9 +117,8 @@ class TestRunMechanics:
             assert json.dumps(run.summary, sort_keys=True) == json.dumps(
                 alone.summary, sort_keys=True
             )
-        assert batch[1].summary["contact_fraction"] > 0 == batch[0].summary[
-            "contact_fraction"
-        ]
+        assert batch[0].summary["contact_fraction"] == 0
+        assert batch[1].summary["contact_fraction"] > 0
 
     def test_batch_rejects_a_bad_thread_count(self, cfg):
         with pytest.raises(SimulationError, match="threads must be an integer"):
