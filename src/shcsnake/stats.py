@@ -37,12 +37,12 @@ from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
-import scikit_posthocs as sp
 from numpy.typing import ArrayLike
-from scipy import special, stats
-from statsmodels.stats.power import FTestAnovaPower
 
 from shcsnake.io import write_text_atomic
+
+# scipy.stats, scikit-posthocs and statsmodels (~1.1 s to import) are imported by the
+# functions that use them: the tables and the scorecard need only the formatting helpers
 
 __all__ = [
     "BCaResult",
@@ -360,6 +360,8 @@ def kruskal_wallis(
     >>> round(kruskal_wallis(d, "v", "g").H, 6)
     6.402439
     """
+    from scipy import stats
+
     gr = _split_groups(df, value, group, order)
     n = tuple(int(v.size) for v in gr.values)
     tested = [v for v in gr.values if v.size]
@@ -435,6 +437,8 @@ def dunn_sidak(
     >>> t[["group_a", "group_b", "mean_rank_diff"]].values.tolist()
     [['a', 'b', -3.0], ['a', 'c', -5.5], ['b', 'c', -2.5]]
     """
+    from scipy import stats
+
     if not 0.0 < alpha < 1.0:
         raise ValueError(f"alpha must be in (0, 1), got {alpha!r}")
     gr = _split_groups(df, value, group, order)
@@ -471,6 +475,8 @@ def dunn_sidak(
 def _rank_summary(gr: _Groups, pooled: np.ndarray) -> tuple[list[float], float, float]:
     """Mean rank of each group in the pooled ranking, the tie correction
     ``sum(t**3 - t) / (12 (N - 1))`` and the rank variance ``N (N + 1) / 12 - ties``."""
+    from scipy import stats
+
     n_total = int(pooled.size)
     ranks = stats.rankdata(pooled) if n_total else pooled
     bounds = np.cumsum([0] + [v.size for v in gr.values])
@@ -490,6 +496,8 @@ def _rank_summary(gr: _Groups, pooled: np.ndarray) -> tuple[list[float], float, 
 def _posthoc_dunn(gr: _Groups, pooled: np.ndarray) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Unadjusted and Šidák-adjusted p of ``scikit_posthocs.posthoc_dunn``, indexed by
     the group's position."""
+    import scikit_posthocs as sp
+
     long = pd.DataFrame(
         {
             "value": pooled,
@@ -620,6 +628,8 @@ def bca_interval(
         constant data or a degenerate bootstrap distribution; ``mean`` is NaN only
         without values.
     """
+    from scipy import stats
+
     n_resamples = _check_n_resamples(n_resamples)
     confidence = _check_confidence(confidence)
     x, n_dropped = _finite(x)
@@ -823,6 +833,8 @@ def bca_from_distribution(
 
 
 def _bca_quantiles(tb: np.ndarray, p0: float, a: float, confidence: float) -> Interval:
+    from scipy import special
+
     z0 = special.ndtri(p0)
     z = special.ndtri((1.0 - confidence) / 2.0)
     with np.errstate(all="ignore"):
@@ -870,6 +882,8 @@ def bootstrap_convergence(
         Tidy: columns ``n_resamples``, ``method`` (``"percentile"`` | ``"BCa"``),
         ``lower``, ``upper``, ``reason``; NaN bounds for degenerate data.
     """
+    from scipy import stats
+
     n_resamples = _check_n_resamples(n_resamples)
     step = _check_n_resamples(step)
     confidence = _check_confidence(confidence)
@@ -1008,6 +1022,8 @@ def anova_power(
     >>> round(anova_power(305), 3)
     0.952
     """
+    from statsmodels.stats.power import FTestAnovaPower
+
     return float(
         FTestAnovaPower().power(
             effect_size=effect_size, nobs=nobs_total, alpha=alpha, k_groups=k_groups
@@ -1033,6 +1049,8 @@ def anova_sample_size(
     >>> round(r.nobs_total, 1), r.n_per_group, round(r.achieved_power, 3)
     (301.9, 61, 0.952)
     """
+    from statsmodels.stats.power import FTestAnovaPower
+
     nobs = float(
         FTestAnovaPower().solve_power(
             effect_size=effect_size,
