@@ -1,6 +1,6 @@
 """Batched runs vs the single-run path: prints figures, asserts nothing.
 
-    python benchmarks/bench_batch.py [--quick]
+    python benchmarks/bench_batch.py [--quick] [--pipeline]
 
 Measured in one process, side by side (issue 14):
 
@@ -11,7 +11,9 @@ Measured in one process, side by side (issue 14):
   batch (what ``shcsnake learn`` does) vs one after another;
 * ``shcsnake simulate --duration 300`` in a fresh process vs the kernel's time for the
   same steps, and the start-up of ``shcsnake --help`` and of a 0.05 s simulation;
-* the peak resident memory of that 300 s simulation.
+* the peak resident memory of that 300 s simulation;
+* with ``--pipeline``, the whole quick and full reproductions from scratch
+  (``bench_pipeline.py`` and ``bench_pipeline.py --full``, ~4 min more).
 
 Wall times are the best of a few repeats (the machine may be shared). Each figure is
 printed beside issue 14's target for it on a 2-core machine, and whether it meets it.
@@ -70,6 +72,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter runs")
     parser.add_argument("--threads", type=int, default=os.cpu_count() or 2)
+    parser.add_argument(
+        "--pipeline", action="store_true", help="also time the quick and full pipeline"
+    )
     args = parser.parse_args()
     cfg = load_config()
     repeats = 2 if args.quick else 3
@@ -118,6 +123,13 @@ def main() -> None:
         f"shcsnake --help: {help_s:.2f} s {_verdict(help_s, 1.0)}; peak RSS of the "
         f"300 s run: {rss / 1024:.0f} MB {_verdict(rss / 1024, 1024)}"
     )
+    if args.pipeline:
+        print()
+        script = os.path.join(
+            os.path.dirname(os.path.abspath(__file__)), "bench_pipeline.py"
+        )
+        for extra in ([], ["--full"]):
+            subprocess.run([sys.executable, script, *extra], check=True)
 
 
 if __name__ == "__main__":
