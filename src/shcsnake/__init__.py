@@ -21,3 +21,7 @@ CONTROLLER_LABELS = {
     "shc_anguilliform": "Anguilliform SHC",
     "shc_learned": "Learned SHC",
 }
+
+#: The runs that count in the uneven-channel results (Table 5, Figure 10, statistics):
+#: the robot entered the uneven section and did not leave it (SPEC §5), i.e. status ok.
+VALID_UNEVEN_QUERY = "experiment == 'uneven' and status == 'ok'"

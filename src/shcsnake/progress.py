@@ -37,6 +37,8 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
+from shcsnake import VALID_UNEVEN_QUERY  # re-exported: the runs that count (SPEC §5)
+
 __all__ = [
     "PROGRESS_CATEGORIES",
     "VALID_UNEVEN_QUERY",
@@ -48,9 +50,6 @@ __all__ = [
 
 PROGRESS_CATEGORIES = ("continual", "intermittent", "ceased")
 
-#: The runs that count in the uneven-channel results (Table 5, Figure 10, statistics):
-#: the robot entered the uneven section and did not leave it (SPEC §5), i.e. status ok.
-VALID_UNEVEN_QUERY = "experiment == 'uneven' and status == 'ok'"
 
 _TOL = 1e-9  # s and m: float round-off allowance at the boundaries
 

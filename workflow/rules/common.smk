@@ -110,7 +110,7 @@ PHYSICS_HASH = config_hash(
 
 STATS_METRICS = ("v_avg", "cot")
 STATS_FILES = ("kruskal", "dunn", "bca")
-STATS_QUERY = "experiment == 'uneven' and status == 'ok'"
+STATS_QUERY = shcsnake.VALID_UNEVEN_QUERY
 TABLES = ("table4", "table5")
 TABLE_FORMATS = ("csv", "md", "tex")
 

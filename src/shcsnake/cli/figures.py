@@ -27,6 +27,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from shcsnake import VALID_UNEVEN_QUERY
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -40,8 +41,6 @@ if TYPE_CHECKING:  # loaded where used: start-up
     import pandas as pd
 
 __all__ = ["FIGURES", "FIGURE_INPUTS", "figure_inputs", "register", "run"]
-
-UNEVEN_QUERY = "experiment == 'uneven' and status == 'ok'"
 
 _RUNS = ("runs.parquet",)
 _CHANNELS = ("channels/uneven.parquet",)
@@ -297,7 +296,7 @@ def _convergence(cfg, files, value: str):
     path = _one(files, "runs")
     runs = _parquet(path)
     try:
-        df = runs.query(UNEVEN_QUERY)
+        df = runs.query(VALID_UNEVEN_QUERY)
     except Exception as exc:
         raise UsageError(f"{path}: cannot select uneven runs ({exc})") from None
     if df.empty:
