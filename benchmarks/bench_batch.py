@@ -29,7 +29,7 @@ import sys
 import time
 
 import numpy as np
-from _timing import best_of
+from _timing import best_of, verdict
 
 from shcsnake.channels import straight_channel
 from shcsnake.config import load_config
@@ -37,13 +37,6 @@ from shcsnake.learn import SimulatorCost, _stencil
 from shcsnake.sim import RunSpec, simulate_many
 
 SHCSNAKE = os.path.join(os.path.dirname(sys.executable), "shcsnake")
-
-
-def _verdict(value: float, target: float) -> str:
-    """``target ≤ X: met`` or ``missed by Y %`` (every target here is an upper bound)."""
-    if value <= target:
-        return f"(target ≤ {target:g}: met)"
-    return f"(target ≤ {target:g}: missed by {100 * (value / target - 1):.0f} %)"
 
 
 def _per_step(cfg, controller, walls, n_runs, threads, duration, repeats) -> float:
@@ -93,7 +86,7 @@ def main() -> None:
         many = _per_step(cfg, controller, walls, 4 * t, t, dur, repeats)
         print(
             f"{label:<34} {one:8.3f} {many:8.3f} {one / many:6.2f}  "
-            f"{_verdict(many, target)}"
+            f"{verdict(many, target)}"
         )
 
     cost = SimulatorCost(cfg)
@@ -105,7 +98,7 @@ def main() -> None:
     print(
         f"\nlearning iteration ({len(points)} runs of {cost.duration:g} s): "
         f"{batched:.3f} s batched in {t} threads, {serial:.3f} s one by one "
-        f"{_verdict(batched, 0.3)}"
+        f"{verdict(batched, 0.3)}"
     )
 
     kernel = _per_step(cfg, "shc_lu", None, 1, 1, 300.0, 1) * 300.0 / cfg["sim"]["dt"]
@@ -116,12 +109,12 @@ def main() -> None:
     print(
         f"\nshcsnake simulate --duration 300: {sim300:.2f} s wall in a fresh process; "
         f"the kernel alone {kernel / 1e6:.2f} s\n"
-        f"  ratio (wall − start-up) / kernel {ratio:.2f} {_verdict(ratio, 1.2)}\n"
-        f"  start-up (--duration 0.05) {first:.2f} s {_verdict(first, 1.0)}"
+        f"  ratio (wall − start-up) / kernel {ratio:.2f} {verdict(ratio, 1.2)}\n"
+        f"  start-up (--duration 0.05) {first:.2f} s {verdict(first, 1.0)}"
     )
     print(
-        f"shcsnake --help: {help_s:.2f} s {_verdict(help_s, 1.0)}; peak RSS of the "
-        f"300 s run: {rss / 1024:.0f} MB {_verdict(rss / 1024, 1024)}"
+        f"shcsnake --help: {help_s:.2f} s {verdict(help_s, 1.0)}; peak RSS of the "
+        f"300 s run: {rss / 1024:.0f} MB {verdict(rss / 1024, 1024)}"
     )
     if args.pipeline:
         print()

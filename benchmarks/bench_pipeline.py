@@ -18,6 +18,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from _timing import verdict
+
 REPO = Path(__file__).resolve().parent.parent
 
 
@@ -53,14 +55,9 @@ def main() -> None:
         n_jobs = sum(1 for _ in Path(work, "logs").rglob("*.log"))
     scale = "full (config.yaml)" if args.full else "quick (quick.yaml)"
     what = "pipeline + sensitivity study" if args.sensitivity else "pipeline"
-    target = (
-        ""
-        if args.sensitivity or args.cores != 2
-        else (
-            f" (issue 14's target ≤ {90 if args.full else 20} s with a warm cache: "
-            f"{'met' if seconds <= (90 if args.full else 20) else 'missed'})"
-        )
-    )
+    target = ""  # issue 14's targets: 2 cores, a warm numba cache
+    if not args.sensitivity and args.cores == 2:
+        target = " " + verdict(seconds, 90.0 if args.full else 20.0)
     print(
         f"{what} {scale}, --cores {args.cores}: {seconds:.1f} s "
         f"= {seconds / 60:.1f} min ({n_jobs} job logs){target}"

@@ -63,7 +63,7 @@ class Body(NamedTuple):
     #: (0, 1, …, n−1). A tuple's length is a compile-time constant, so the kernels that
     #: take n from it get loops of fixed trip count, which LLVM unrolls and schedules
     #: across iterations (the same operations in the same order: the bits do not
-    #: change; the dynamics costs about half as much as with n read from a shape).
+    #: change; q̈ costs 390 ns instead of 530 ns with n read from an array's shape).
     links: tuple[int, ...]
 
 
@@ -222,8 +222,11 @@ def link_states(cs, thetad, px, py, pxd, pyd, kl, xc, yc, vx, vy):
 
 @kernel
 def _cholesky_solve(a, b, out, links):
-    """Solve a x = b (n × n) for symmetric positive definite a (overwritten by its
-    factor); the caller passes n, a compile-time constant where it can."""
+    """Solve a x = b for symmetric positive definite a (overwritten by its factor).
+
+    a is (n+2) × (n+2) for the n links of ``links`` (:attr:`Body.links`), whose
+    length is a compile-time constant, so the loops unroll.
+    """
     n = len(links) + 2
     for j in range(n):
         d = a[j, j]

@@ -365,14 +365,13 @@ def run_experiment(
     ``threads`` runs are simulated at a time (each exactly as alone).
     """
     import pandas as pd
+    from tqdm import tqdm
 
     envs = environments(
         cfg, experiment, channels=channels, shard=shard, n_shards=n_shards
     )
     duration = cfg[experiment]["duration"]
     rows, series = [], []
-    from tqdm import tqdm
-
     bar = tqdm(
         total=len(envs), desc=f"{experiment} {controller}", disable=not progress,
         leave=False,

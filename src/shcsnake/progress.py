@@ -50,7 +50,6 @@ __all__ = [
 
 PROGRESS_CATEGORIES = ("continual", "intermittent", "ceased")
 
-
 _TOL = 1e-9  # s and m: float round-off allowance at the boundaries
 
 

@@ -9,10 +9,10 @@ A reading shares every result it cannot change: :func:`stage_key` condenses what
 stage's outputs depend on, and :func:`tree_configs` gives each reading's config a
 ``tree`` section that names, for each stage (and, for the simulations, each
 controller), the results tree its outputs come from: the first tree with the same key
-(the default tree, then the readings in name order), the reading's own tree otherwise. So a metrics reading reruns no simulation
-(the run rows keep the integrals Eqs. 19-20 are evaluated from), a contact reading
-regenerates no channel, and learning reruns only for readings that change open-water
-physics or the learning itself.
+(the default tree, then the readings in name order), the reading's own tree otherwise.
+So a metrics reading reruns no simulation (the run rows keep the integrals Eqs. 19-20
+are evaluated from), a contact reading regenerates no channel, and learning reruns only
+for readings that change open-water physics or the learning itself.
 """
 
 from __future__ import annotations
