@@ -7,6 +7,7 @@
 # Validated against workflow/schemas/config.schema.yaml before anything runs.
 
 seed: 1507644               # root of every SeedSequence (doi suffix of the paper)
+replicates: 5               # channel draws judged (SPEC §11): the study's own + 4 redrawn
 
 robot:                      # Table 3; links numbered tail (1) -> head (6)
   half_length: [0.09, 0.09, 0.09, 0.09, 0.09, 0.11]   # l_i (m)

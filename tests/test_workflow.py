@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
@@ -119,6 +120,15 @@ class TestDag:
             assert counts[rule] == 1
         assert counts["compute_stats"] == 2
         assert counts["make_tables"] == 1
+        # replicated channel draws: draw 0 is the study's; the others, one job each
+        # for the channels, per controller, and the claims
+        draws = cfg["replicates"]
+        assert counts["generate_replicate_channels"] == draws - 1
+        assert counts["simulate_replicate"] == (draws - 1) * len(
+            cfg["uneven"]["controllers"]
+        )
+        assert counts["summarise_replicate"] == draws
+        assert counts["collect_replicates"] == 1
         for fig in FIGURES:
             assert counts[f"plot_{fig}"] == 1
         # parsing writes nothing into results/ (issue 12 §1)
@@ -514,6 +524,42 @@ def test_quick_workflow_runs_end_to_end(quick_run):
     assert (runs["experiment"] == "uneven").sum() == 5 * 6
     prov = read_provenance(quick_run / "results" / "runs.parquet")
     assert {"config_hash", "git_commit", "versions"} <= set(prov)
+
+
+@pytest.mark.slow
+def test_quick_draw_zero_is_the_study_and_the_scorecard_is_three_way(quick_run):
+    """Draw 0 of the replicates gives every claim the scorecard's own value (the BCa
+    bounds unrounded: draws carry no Monte-Carlo error), the other draw differs, and
+    fidelity.md opens with the three counts."""
+    res = quick_run / "results"
+    card = pd.read_csv(res / "fidelity.csv").set_index("id")
+    draws = pd.read_csv(res / "replicates" / "claims.csv")
+    assert sorted(draws["draw"].unique()) == [0, 1]
+    d0 = draws[draws["draw"] == 0].set_index("id")
+    assert list(d0.index) == list(card.index)
+    assert (d0["reads_draw"] == card["reads_draw"]).all()
+    for cid, row in card.iterrows():
+        ours, mine = row["ours"], d0.loc[cid, "ours"]
+        if cid.startswith("t5.") and ("_lower" in cid or "_upper" in cid):
+            assert float(mine) == pytest.approx(float(ours), abs=0.006), cid
+        elif pd.isna(ours):
+            assert pd.isna(mine) or str(mine) in ("", "nan"), cid
+        else:
+            try:
+                assert float(mine) == pytest.approx(float(ours), rel=1e-9), cid
+            except ValueError:
+                assert str(mine) == str(ours), cid
+    d1 = draws[draws["draw"] == 1].set_index("id")
+    drawn = card.index[card["reads_draw"]]
+    assert (d1.loc[drawn, "value"] != d0.loc[drawn, "value"]).any()
+    fixed = card.index[~card["reads_draw"]]
+    pd.testing.assert_series_equal(d1.loc[fixed, "ours"], d0.loc[fixed, "ours"])
+    first = (res / "fidelity.md").read_text().splitlines()[0]
+    n = card["sampling_verdict"].value_counts()
+    assert first == (
+        f"Summary: {n.get('holds', 0)} holds, {n.get('consistent', 0)} consistent, "
+        f"{n.get('inconsistent', 0)} inconsistent (of {len(card)} claims; 2 draws)"
+    )
 
 
 @pytest.mark.slow

@@ -57,12 +57,20 @@ class Ours:
     ``error`` is the Monte-Carlo standard error of a value that comes from a random
     method (a bootstrap bound); the scorecard then says when the verdict is within
     two errors of flipping.
+
+    Two fields serve the judgement over replicated channel draws (SPEC §11,
+    :mod:`shcsnake.replicates`): ``count`` = (runs in the class, runs) of a
+    percentage or a count of runs (Fisher's exact test against the paper's count),
+    and ``statistic``, the test statistic behind a p-value (Kruskal–Wallis H, or the
+    signed Dunn z, positive where ``a`` ranks higher).
     """
 
     value: Any
     ok: bool | None = None
     note: str = ""
     error: float | None = None
+    count: tuple[int, int] | None = None
+    statistic: float | None = None
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -90,6 +98,10 @@ class Inputs:
     cfg: dict[str, Any] | None = None
     frames: dict[str, Any] = field(default_factory=dict)
 
+    #: What a claim can read that a replicated channel draw changes: the uneven runs,
+    #: their statistics and the channels themselves (:attr:`reads`).
+    DRAWN = frozenset({"uneven", "stats", "channels"})
+
     def __post_init__(self) -> None:
         r = Path(self.results)
         self.runs_path = Path(self.runs) if self.runs else r / "runs.parquet"
@@ -101,6 +113,13 @@ class Inputs:
             Path(self.channels) if self.channels else r / "channels" / "uneven.parquet"
         )
         self._cache: dict[str, Any] = {}
+        #: the inputs read so far: experiment names of the run rows, "stats",
+        #: "channels", "weights" (:meth:`reading` resets it for one claim)
+        self.reads: set[str] = set()
+
+    def reads_draw(self) -> bool:
+        """Whether anything read since the last reset depends on the channel draw."""
+        return bool(self.reads & self.DRAWN)
 
     def _load(self, key: str, path: Path, reader: Callable[[Path], Any]) -> Any:
         if key in self.frames:
@@ -125,18 +144,21 @@ class Inputs:
     def stat(self, value: str, name: str) -> pd.DataFrame:
         """``stats/{value}/{name}.csv`` (``name``: kruskal, dunn or bca)."""
         path = self.stats_dir / value / f"{name}.csv"
+        self.reads.add("stats")
         return self._load(f"stats/{value}/{name}", path, pd.read_csv)
 
     def learned_lambda(self) -> np.ndarray:
         """The learned λ (5 × 4) of ``learning/weights.json``."""
         from shcsnake.learn import load_weights
 
+        self.reads.add("weights")
         if "weights" in self.frames:
             return np.asarray(self.frames["weights"], dtype=float)
         return self._load("weights", self.weights_path, load_weights)
 
     def channel_table(self) -> pd.DataFrame:
         """``channels/uneven.parquet``: the wall vertices of the uneven channels."""
+        self.reads.add("channels")
         return self._load("channels", self.channels_path, pd.read_parquet)
 
     @cached_property
@@ -172,6 +194,7 @@ def _str(s: pd.Series) -> pd.Series:
 
 
 def _experiment(inp: Inputs, name: str) -> pd.DataFrame:
+    inp.reads.add(name)
     runs = inp.run_rows()
     for col in ("experiment", "controller"):
         if col not in runs.columns:
@@ -245,11 +268,17 @@ def _uneven(inp: Inputs, c: str) -> pd.DataFrame:
 
 
 def _progress_pct(inp: Inputs, c: str, cat: str) -> float:
+    return _progress_count(inp, c, cat).value
+
+
+def _progress_count(inp: Inputs, c: str, cat: str) -> Ours:
+    """% of ``c``'s valid uneven runs in ``cat``, with the count (runs in ``cat``, runs)."""
     r = _uneven(inp, c)
     if r.empty:
-        return np.nan
-    _col(r, "progress")
-    return float(progress_percentages(r, [c]).loc[c, cat])
+        return Ours(np.nan, count=(0, 0))
+    k = int((_str(_col(r, "progress")) == cat).sum())
+    pct = float(progress_percentages(r, [c]).loc[c, cat])
+    return Ours(pct, None, f"{k}/{len(r)} valid runs", count=(k, len(r)))
 
 
 def _bca(inp: Inputs, value: str, c: str, col: str) -> float:
@@ -268,16 +297,16 @@ def _mean_v(inp: Inputs, c: str) -> float:
         return float(_col(_uneven(inp, c), "v_avg").mean())
 
 
-def _dunn(inp: Inputs, value: str, a: str, b: str) -> tuple[float, float]:
-    """(Šidák-adjusted p, mean rank of a − mean rank of b)."""
+def _dunn(inp: Inputs, value: str, a: str, b: str) -> tuple[float, float, float]:
+    """(Šidák-adjusted p, mean rank of a − mean rank of b, signed z: + if a higher)."""
     d = inp.stat(value, "dunn")
     ga, gb = _str(d["group_a"]), _str(d["group_b"])
-    fwd = d[(ga == a) & (gb == b)]
-    if len(fwd):
-        return float(fwd["p_adj"].iloc[0]), float(fwd["mean_rank_diff"].iloc[0])
-    rev = d[(ga == b) & (gb == a)]
-    if len(rev):
-        return float(rev["p_adj"].iloc[0]), -float(rev["mean_rank_diff"].iloc[0])
+    for sel, sign in (((ga == a) & (gb == b), 1.0), ((ga == b) & (gb == a), -1.0)):
+        hit = d[sel]
+        if len(hit):
+            diff = sign * float(hit["mean_rank_diff"].iloc[0])
+            z = sign * float(hit["z"].iloc[0]) if "z" in hit else np.nan
+            return float(hit["p_adj"].iloc[0]), diff, z
     raise Missing(f"stats/{value}/dunn.csv has no pair {a}–{b}")
 
 
@@ -572,23 +601,26 @@ def n_channels(inp: Inputs) -> Ours:
 
 
 @metric
-def n_valid(inp: Inputs, controller: str) -> float:
-    """Valid (not excluded) uneven runs of ``controller``."""
-    return float(len(_uneven(inp, controller)))
+def n_valid(inp: Inputs, controller: str) -> Ours:
+    """Valid (not excluded) uneven runs of ``controller``, with (valid, channels run)."""
+    valid = len(_uneven(inp, controller))
+    un = _experiment(inp, "uneven")
+    total = int((_str(un["controller"]) == controller).sum())
+    return Ours(float(valid), None, f"{valid}/{total} channels", count=(valid, total))
 
 
 @metric
-def progress_percentage(inp: Inputs, controller: str, category: str) -> float:
+def progress_percentage(inp: Inputs, controller: str, category: str) -> Ours:
     """% of ``controller``'s valid uneven runs in progress ``category`` (Table 5)."""
     if category not in PROGRESS_CATEGORIES:
         raise ValueError(f"unknown progress category {category!r}")
-    return _progress_pct(inp, controller, category)
+    return _progress_count(inp, controller, category)
 
 
 @metric
 def progress_gap(inp: Inputs, a: str, b: str, category: str) -> float:
     """Percentage points of runs in ``category``: a − b."""
-    return progress_percentage(inp, a, category) - progress_percentage(inp, b, category)
+    return _progress_pct(inp, a, category) - _progress_pct(inp, b, category)
 
 
 @metric
@@ -705,7 +737,10 @@ def kruskal_p(inp: Inputs, value: str) -> Ours:
         raise Missing(f"stats/{value}/kruskal.csv is empty")
     r = k.iloc[0]
     return Ours(
-        float(r["p"]), None, f"H = {float(r['H']):.4g}, n = {float(r['n_total']):.0f}"
+        float(r["p"]),
+        None,
+        f"H = {float(r['H']):.4g}, n = {float(r['n_total']):.0f}",
+        statistic=float(r["H"]),
     )
 
 
@@ -715,11 +750,11 @@ def dunn_p(inp: Inputs, value: str, a: str, b: str, direction: int | None) -> Ou
 
     With a direction, a significant result must point that way (``ok``).
     """
-    p, d = _dunn(inp, value, a, b)
+    p, d, z = _dunn(inp, value, a, b)
     ok = None
     if direction is not None and p < ALPHA:
         ok = bool(np.sign(d) == direction)
-    return Ours(p, ok, f"mean-rank diff ({a} − {b}) {d:+.4g}")
+    return Ours(p, ok, f"mean-rank diff ({a} − {b}) {d:+.4g}", statistic=z)
 
 
 @metric

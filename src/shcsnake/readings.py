@@ -177,10 +177,19 @@ def tree_path(cfg: dict[str, Any], rel: str, root: str | None = None) -> str:
     >>> [tree_path(cfg, p) for p in ("channels/u.parquet", "uneven/a/shard0.parquet",
     ...                              "uneven/b.parquet", "runs.parquet")]
     ['r/channels/u.parquet', 'r/uneven/a/shard0.parquet', 'r/x/uneven/b.parquet', 'r/x/runs.parquet']
+    >>> [tree_path(cfg, p) for p in ("replicates/2/uneven/a.parquet",
+    ...                              "replicates/2/uneven/b.parquet", "replicates/2/claims.csv")]
+    ['r/replicates/2/uneven/a.parquet', 'r/x/replicates/2/uneven/b.parquet', 'r/x/replicates/2/claims.csv']
     """
     tree = cfg.get("tree") or {}
     own = root if root is not None else tree.get("results", "results")
     stage, _, rest = rel.partition("/")
+    if stage == "replicates" and rest.count("/") >= 2:
+        # replicates/<draw>/<stage>/...: a channel draw's outputs of <stage> are made
+        # by the tree that makes the stage itself
+        draw, _, inner = rest.partition("/")
+        src = tree_path(cfg, inner, root).removesuffix(inner).rstrip("/")
+        return f"{src}/replicates/{draw}/{inner}"
     if stage in SIMULATED and rest:
         name = rest.split("/")[0].split(".")[0].removesuffix("_series")
         src = tree_source(cfg, stage, name)

@@ -68,6 +68,12 @@ COLUMNS = (
     "verdict",
     "note",
 )
+#: Columns a row carries beyond :data:`COLUMNS` for the judgement over channel draws
+#: (:mod:`shcsnake.replicates`): the test statistic behind a p-value, the count behind
+#: a percentage of runs, and whether the claim read anything a draw changes.
+DRAW_COLUMNS = ("statistic", "count_k", "count_n", "reads_draw")
+#: ... and the verdict over draws, with its note (:func:`shcsnake.replicates.judge`).
+SAMPLING_COLUMNS = ("sampling_verdict", "sampling_note")
 
 RULES = (
     "A measured number holds when ours is within the row's tolerance of the paper's "
@@ -82,6 +88,20 @@ RULES = (
     "(sign of the Dunn mean-rank difference). p-values get no difference columns.",
     "`n/a`: an input (file, experiment, controller, column) is missing. An undefined "
     "value of ours (NaN) *fails*.",
+)
+
+#: How a claim is judged over the replicated channel draws (SPEC §11).
+SAMPLING_RULES = (
+    "Over draws: a claim that holds on the primary draw *holds*. One that does not, "
+    "and reads the uneven channels (their runs, statistics or walls), is *consistent* "
+    "when the paper's value lies within our sampling distribution over the draws: "
+    "Fisher's exact test (p ≥ 0.05) of our pooled runs against the paper's count for "
+    "a percentage of runs or a count of valid runs; the paper's statistic (H, or the "
+    "signed Dunn z recovered from its p) inside the 95 % prediction interval of ours "
+    "for a test; the paper's number inside that prediction interval for any other "
+    "number; the condition holding in at least one draw for a condition without a "
+    "number. Otherwise, and for every failing claim that reads no channel, "
+    "*inconsistent*.",
 )
 
 
@@ -218,17 +238,28 @@ class Claim:
             "tolerance": self.check.tolerance,
             "verdict": "n/a",
             "note": "",
+            "statistic": np.nan,
+            "count_k": np.nan,
+            "count_n": np.nan,
+            "reads_draw": False,
         }
+        inp.reads.clear()
         try:
             r = self.ours(inp)
         except Missing as exc:
-            row["note"] = str(exc)
+            row["note"], row["reads_draw"] = str(exc), inp.reads_draw()
             return row
         except Exception as exc:  # a claim must never crash the scorecard
             row["note"] = f"error: {type(exc).__name__}: {exc}"
+            row["reads_draw"] = inp.reads_draw()
             return row
+        row["reads_draw"] = inp.reads_draw()
         if not isinstance(r, Ours):
             r = Ours(r)
+        if r.statistic is not None:
+            row["statistic"] = float(r.statistic)
+        if r.count is not None:
+            row["count_k"], row["count_n"] = (float(x) for x in r.count)
         v = float(r.value) if _is_num(r.value) else r.value
         row["ours"], row["note"] = v, r.note
         if self.check.kind == "flag":
@@ -344,8 +375,11 @@ SECTIONS, CLAIMS = load_claims()
 
 
 def scorecard(inp: Inputs, claims: Sequence[Claim] = CLAIMS) -> pd.DataFrame:
-    """Evaluate ``claims`` on ``inp``: one row per claim, columns :data:`COLUMNS`."""
-    return pd.DataFrame([c.evaluate(inp) for c in claims], columns=list(COLUMNS))
+    """Evaluate ``claims`` on ``inp``: one row per claim, columns :data:`COLUMNS`
+    and :data:`DRAW_COLUMNS`."""
+    return pd.DataFrame(
+        [c.evaluate(inp) for c in claims], columns=[*COLUMNS, *DRAW_COLUMNS]
+    )
 
 
 def summary_counts(card: pd.DataFrame) -> dict[str, int]:
@@ -369,10 +403,30 @@ def format_cell(v: Any) -> str:
     return str(v).replace("|", "\\|").replace("\n", " ")
 
 
-def format_markdown(card: pd.DataFrame, title: str = "Fidelity scorecard") -> str:
-    """The scorecard as Markdown: header with the rules, summary line, table by section."""
+def sampling_summary(card: pd.DataFrame, draws: int) -> str:
+    """``Summary: N holds, M consistent, K inconsistent (of C claims; R draws)``."""
+    from shcsnake.replicates import sampling_counts
+
+    n = sampling_counts(card)
+    na = f", {n['n/a']} n/a" if n["n/a"] else ""
+    return (
+        f"Summary: {n['holds']} holds, {n['consistent']} consistent, "
+        f"{n['inconsistent']} inconsistent{na} (of {len(card)} claims; {draws} draws)"
+    )
+
+
+def format_markdown(
+    card: pd.DataFrame, title: str = "Fidelity scorecard", draws: int | None = None
+) -> str:
+    """The scorecard as Markdown: header with the rules, summary line, table by section.
+
+    With the verdicts over channel draws (``sampling_verdict``, ``draws`` of them) the
+    file opens with their summary line and the table has their column.
+    """
     n = summary_counts(card)
-    lines = [
+    sampled = "sampling_verdict" in card.columns and draws is not None
+    lines = [sampling_summary(card, draws), ""] if sampled else []
+    lines += [
         f"# {title}",
         "",
         "Every number and claim of the paper's results (§3.1–3.3), Discussion (§4) and "
@@ -383,48 +437,69 @@ def format_markdown(card: pd.DataFrame, title: str = "Fidelity scorecard") -> st
         "**paper** (the paper's value), **ours** (the same quantity from our results), "
         "**Δ** = ours − paper and **Δ %** = Δ / |paper| (numbers only), **tolerance** "
         "(the rule applied), **verdict** (`holds` / `fails` / `n/a`), **note** (our "
-        "inputs, or why a claim is n/a).",
+        "inputs, or why a claim is n/a)"
+        + (
+            ", **over draws** (`holds` / `consistent` / `inconsistent` over the "
+            f"{draws} channel draws, and why; docs/statistics.md)."
+            if sampled
+            else "."
+        ),
         "",
         "Rules:",
         "",
         *[f"- {r}" for r in RULES],
+        *([f"- {r}" for r in SAMPLING_RULES] if sampled else []),
         "",
-        f"**Summary: {n['holds']} holds, {n['fails']} fails, {n['n/a']} n/a** "
-        f"(of {len(card)} claims).",
+        f"**Tolerance: {n['holds']} holds, {n['fails']} fails, {n['n/a']} n/a** "
+        f"(of {len(card)} claims, on the primary draw).",
         "",
     ]
+    head = "| id | statement | paper | ours | Δ | Δ % | tolerance | verdict | note |"
+    if sampled:
+        head += " over draws |"
     for section in SECTIONS:
         sub = card[card["section"] == section]
         if sub.empty:
             continue
         k = summary_counts(sub)
+        counts = f"{k['holds']} holds, {k['fails']} fails, {k['n/a']} n/a"
+        if sampled:
+            from shcsnake.replicates import sampling_counts
+
+            m = sampling_counts(sub)
+            counts += (
+                f"; over draws {m['holds']} holds, {m['consistent']} consistent, "
+                f"{m['inconsistent']} inconsistent"
+            )
         lines += [
             f"## {section}",
             "",
-            f"{k['holds']} holds, {k['fails']} fails, {k['n/a']} n/a.",
+            counts + ".",
             "",
-            "| id | statement | paper | ours | Δ | Δ % | tolerance | verdict | note |",
-            "|---|---|---|---|---|---|---|---|---|",
+            head,
+            "|---" * head.count(" |") + "|",
         ]
         for r in sub.itertuples(index=False):
             verdict = {"holds": "holds", "fails": "**fails**"}.get(r.verdict, r.verdict)
-            lines.append(
-                "| "
-                + " | ".join(
-                    [
-                        f"`{r.id}`",
-                        format_cell(r.statement),
-                        format_cell(r.paper),
-                        format_cell(r.ours),
-                        format_cell(r.diff_abs) if np.isfinite(r.diff_abs) else "",
-                        format_cell(r.diff_pct) if np.isfinite(r.diff_pct) else "",
-                        format_cell(r.tolerance),
-                        verdict,
-                        format_cell(r.note),
-                    ]
+            cells = [
+                f"`{r.id}`",
+                format_cell(r.statement),
+                format_cell(r.paper),
+                format_cell(r.ours),
+                format_cell(r.diff_abs) if np.isfinite(r.diff_abs) else "",
+                format_cell(r.diff_pct) if np.isfinite(r.diff_pct) else "",
+                format_cell(r.tolerance),
+                verdict,
+                format_cell(r.note),
+            ]
+            if sampled:
+                sv = r.sampling_verdict
+                mark = f"**{sv}**" if sv == "inconsistent" else sv
+                cells.append(
+                    mark
+                    + (f": {format_cell(r.sampling_note)}" if r.sampling_note else "")
                 )
-                + " |"
-            )
+            lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
     return "\n".join(lines)
 
@@ -439,10 +514,12 @@ def _csv(card: pd.DataFrame) -> str:
     return out.to_csv(index=False, float_format="%.6g", lineterminator="\n")
 
 
-def write_scorecard(card: pd.DataFrame, md_path: str | Path) -> tuple[Path, Path]:
+def write_scorecard(
+    card: pd.DataFrame, md_path: str | Path, draws: int | None = None
+) -> tuple[Path, Path]:
     """Write ``md_path`` and the CSV beside it (same stem, ``.csv``), both atomically."""
     md_path = Path(md_path)
     csv_path = md_path.with_suffix(".csv")
     write_text_atomic(csv_path, _csv(card))
-    write_text_atomic(md_path, format_markdown(card))
+    write_text_atomic(md_path, format_markdown(card, draws=draws))
     return md_path, csv_path

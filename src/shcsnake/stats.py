@@ -58,6 +58,7 @@ __all__ = [
     "bca_interval",
     "bootstrap_convergence",
     "bca_mc_error",
+    "compute_stats",
     "dunn_sidak",
     "format_with_error",
     "group_order",
@@ -68,6 +69,7 @@ __all__ = [
     "round_to_error",
     "run_stats",
     "stable_from",
+    "stats_frames",
     "supported_decimals",
     "write_power",
 ]
@@ -1197,6 +1199,35 @@ def run_stats(
     -------
     StatsResult
     """
+    res = compute_stats(
+        df, value, group, seed=seed, n_resamples=n_resamples, confidence=confidence,
+        alpha=alpha, order=order, mc_replicates=mc_replicates,
+    )  # fmt: skip
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {name: out / f"{name}.csv" for name in STATS_TABLES}
+    for name, frame in stats_frames(res).items():
+        _write_csv_atomic(frame, paths[name])
+    return StatsResult(kruskal=res.kruskal, dunn=res.dunn, bca=res.bca, paths=paths)
+
+
+#: The tables of one metric's statistics (``stats/<metric>/<name>.csv``).
+STATS_TABLES = ("kruskal", "dunn", "bca")
+
+
+def compute_stats(
+    df: pd.DataFrame,
+    value: str,
+    group: str,
+    *,
+    seed: int,
+    n_resamples: int,
+    confidence: float = 0.95,
+    alpha: float = 0.05,
+    order: Sequence[Hashable] | None = None,
+    mc_replicates: int = MC_REPLICATES,
+) -> StatsResult:
+    """:func:`run_stats` without writing: the results (``paths`` empty)."""
     order = group_order(df, group, order)
     kw = kruskal_wallis(df, value, group, order)
     dunn = dunn_sidak(df, value, group, order, alpha=alpha)
@@ -1210,12 +1241,13 @@ def run_stats(
         order=order,
         mc_replicates=mc_replicates,
     )
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {name: out / f"{name}.csv" for name in ("kruskal", "dunn", "bca")}
-    kw_frame = pd.DataFrame([_kruskal_row(kw)])
-    bca_frame = pd.DataFrame([asdict(r) for r in bca], columns=list(BCA_COLUMNS))
-    _write_csv_atomic(kw_frame, paths["kruskal"])
-    _write_csv_atomic(dunn.table, paths["dunn"])
-    _write_csv_atomic(bca_frame, paths["bca"])
-    return StatsResult(kruskal=kw, dunn=dunn, bca=bca, paths=paths)
+    return StatsResult(kruskal=kw, dunn=dunn, bca=bca, paths={})
+
+
+def stats_frames(res: StatsResult) -> dict[str, pd.DataFrame]:
+    """The tables of ``kruskal.csv``, ``dunn.csv`` and ``bca.csv`` (:data:`STATS_TABLES`)."""
+    return {
+        "kruskal": pd.DataFrame([_kruskal_row(res.kruskal)]),
+        "dunn": res.dunn.table,
+        "bca": pd.DataFrame([asdict(r) for r in res.bca], columns=list(BCA_COLUMNS)),
+    }

@@ -28,6 +28,7 @@ from shcsnake.config import (
     validate_config,
 )
 from shcsnake.io import write_text_atomic
+from shcsnake.replicates import draw_seed
 from shcsnake.readings import (
     DEFAULT_TREE,
     METRIC_READING_KEYS,
@@ -93,6 +94,7 @@ EFFECTIVE_CONFIGS = {EFFECTIVE_CONFIG: config}
 ENV = "../envs/shcsnake.yaml"
 
 RUNS = f"{RESULTS}/runs.parquet"
+REPLICATE_CLAIMS = f"{RESULTS}/replicates/claims.csv"
 CHANNELS = f"{RESULTS}/channels/uneven.parquet"  # what generate_channels writes
 CHANNELS_IN = result("channels/uneven.parquet")  # what the simulations read
 ITERATIONS = f"{RESULTS}/learning/iterations.parquet"
@@ -118,6 +120,8 @@ OPEN_WATER_CONTROLLERS = config["open_water"]["controllers"]
 STRAIGHT_CONTROLLERS = config["straight"]["controllers"]
 UNEVEN_CONTROLLERS = config["uneven"]["controllers"]
 UNEVEN_SHARDS = list(range(config["uneven"]["shards"]))
+# Channel draws (SPEC §11): 0 is the study's own, 1 ... replicates - 1 redraw them.
+DRAWS = list(range(config["replicates"]))
 
 # Supplementary videos: the format is a config choice (videos.format, default gif; mp4
 # needs ffmpeg), so the DAG does not depend on what the host has installed.
@@ -128,6 +132,7 @@ wildcard_constraints:
     video="|".join(VIDEOS),
     controller="|".join(shcsnake.ALL_CONTROLLERS),
     shard=r"\d+",
+    draw=r"\d+",
     metric="|".join(STATS_METRICS),
 
 
@@ -237,6 +242,25 @@ def get_run_tables():
     )
 
 
+def get_draw_seed(wildcards):
+    """params: the root seed of channel draw ``wildcards.draw``."""
+    return draw_seed(config["seed"], int(wildcards.draw))
+
+
+def get_draw_inputs(wildcards):
+    """The channels and the uneven run tables of channel draw ``wildcards.draw``.
+
+    Draw 0 is the study's own (the uneven stage's merged tables); the others are
+    made by the replicate rules.
+    """
+    draw = int(wildcards.draw)
+    base = "" if draw == 0 else f"replicates/{draw}/"
+    return {
+        "channels": result(f"{base}channels/uneven.parquet"),
+        "uneven": [result(f"{base}uneven/{c}.parquet") for c in UNEVEN_CONTROLLERS],
+    }
+
+
 def stats_files(metrics=STATS_METRICS, names=STATS_FILES):
     return expand(
         f"{RESULTS}/stats/{{metric}}/{{name}}.csv", metric=metrics, name=names
@@ -303,6 +327,7 @@ FIGURES = {
     "figS1": figure("Supplementary", "Figure S1"),
     "figS2": figure("Supplementary", "Figure S2", **STATS_PARAMS),
     "figS3": figure("Supplementary", "Figure S3", **STATS_PARAMS),
+    "figR1": figure("Uneven channels", "Figure R1"),
 }
 
 
@@ -359,5 +384,12 @@ def get_final_output():
         + [f"{RESULTS}/stats/power.csv"]
         + expand(f"{RESULTS}/tables/{{t}}.{{ext}}", t=TABLES, ext=TABLE_FORMATS)
         + expand(f"{RESULTS}/figures/{{fig}}.{{ext}}", fig=FIGURES, ext=("png", "pdf"))
+        + expand(
+            f"{RESULTS}/replicates/{{draw}}/uneven/{{c}}.parquet",
+            draw=DRAWS[1:],
+            c=UNEVEN_CONTROLLERS,
+        )
+        + expand(f"{RESULTS}/replicates/{{draw}}/claims.csv", draw=DRAWS)
+        + [REPLICATE_CLAIMS]
         + [f"{RESULTS}/fidelity.md", f"{RESULTS}/fidelity.csv"]
     )

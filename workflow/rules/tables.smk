@@ -48,6 +48,7 @@ rule make_scorecard:
         stats=stats_files(),
         weights=WEIGHTS_FILE,
         channels=CHANNELS_IN,
+        replicates=REPLICATE_CLAIMS,
     output:
         md=report(
             f"{RESULTS}/fidelity.md",
@@ -73,4 +74,5 @@ rule make_scorecard:
     shell:
         "shcsnake scorecard --runs {input.runs} --stats {params.stats}"
         " --weights {input.weights} --channels {input.channels}"
+        " --replicates {input.replicates}"
         " --config {params.config} --out {output.md} > {log} 2>&1"

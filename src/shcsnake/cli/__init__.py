@@ -26,6 +26,7 @@ COMMANDS = (
     "tables",
     "figures",
     "scorecard",
+    "replicates",
     "sensitivity",
     "report_diff",
     "animate",

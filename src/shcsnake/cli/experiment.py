@@ -37,6 +37,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_config_options(p)
     p.add_argument("--out", required=True, metavar="RUNS.parquet")
     p.add_argument("--series", metavar="SERIES.parquet", help="kept time series")
+    p.add_argument(
+        "--threads",
+        type=int,
+        default=1,
+        help="runs simulated at a time, in threads; each run's bytes are the same "
+        "whatever the number (default: 1)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -57,6 +64,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(
             f"need 0 <= --shard < --n-shards, got {args.shard} of {args.n_shards}"
         )
+    if args.threads < 1:
+        raise UsageError(f"--threads must be >= 1, got {args.threads}")
     if args.experiment == "uneven" and not args.channels:
         raise UsageError("the uneven experiment needs --channels FILE")
     duration = cfg[args.experiment]["duration"]
@@ -79,6 +88,7 @@ def run(args: argparse.Namespace) -> int:
         n_shards=args.n_shards,
         weights=weights,
         progress=not args.quiet,
+        threads=args.threads,
     )
     if runs.empty:
         raise UsageError(

@@ -69,6 +69,10 @@ FIGURE_INPUTS: dict[str, dict[str, tuple[str, ...]]] = {
     "figS1": {"iterations": ("learning/iterations.parquet",)},
     "figS2": {"runs": _RUNS, "bca": ("stats/cot/bca.csv",)},
     "figS3": {"runs": _RUNS, "bca": ("stats/v_avg/bca.csv",)},
+    "figR1": {
+        "table5": ("replicates/table5.csv",),
+        "spread": ("replicates/table5_spread.csv",),
+    },
 }
 FIGURES = tuple(FIGURE_INPUTS)
 
@@ -103,7 +107,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``figures`` parser to the ``shcsnake`` sub-commands."""
     p = subparsers.add_parser(
         "figures",
-        help="draw one of Figures 4-10, S1-S3 (PNG + PDF)",
+        help="draw one of Figures 4-10, S1-S3 and R1 (Table 5 over channel draws; PNG + PDF)",
         description=textwrap.fill(
             "Draw one figure of the paper from a results directory and write it as "
             "PNG and, beside it with the same stem, PDF (deterministic metadata), "
@@ -324,6 +328,12 @@ def _figS3(cfg, files):
     return plot_figS3(*_convergence(cfg, files, "v_avg"))
 
 
+def _figR1(cfg, files):
+    from shcsnake.figures.figR1 import plot_figR1
+
+    return plot_figR1(_csv(_one(files, "table5")), _csv(_one(files, "spread")))
+
+
 _DRAW: dict[str, Callable[[dict[str, Any], Files], Any]] = {
     "fig04": _fig04,
     "fig05": _fig05,
@@ -335,6 +345,7 @@ _DRAW: dict[str, Callable[[dict[str, Any], Files], Any]] = {
     "figS1": _figS1,
     "figS2": _figS2,
     "figS3": _figS3,
+    "figR1": _figR1,
 }
 
 

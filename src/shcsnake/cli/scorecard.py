@@ -58,6 +58,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--config", metavar="FILE", help="config YAML (default: the paper's)"
     )
     p.add_argument(
+        "--replicates",
+        metavar="CLAIMS.csv",
+        help="the claims of every channel draw (replicates/claims.csv of the pipeline):"
+        " adds each claim's verdict over draws (holds / consistent / inconsistent)",
+    )
+    p.add_argument(
         "--strict",
         action="store_true",
         help="exit with status 1 when any claim fails",
@@ -123,11 +129,19 @@ def run(args: argparse.Namespace) -> int:
     )
     _check_inputs(args, inp)
     card = scorecard(inp)
+    n_draws = None
+    if args.replicates:
+        from shcsnake.replicates import CLAIM_COLUMNS, judge
+
+        draws = read_csv_table(args.replicates, "--replicates", CLAIM_COLUMNS)
+        card, n_draws = judge(card, draws), int(draws["draw"].nunique())
     with output_set(*outputs) as temps:
-        write_scorecard(card, temps[0])
+        write_scorecard(card, temps[0], draws=n_draws)
     n = summary_counts(card)
-    print(
-        f"{n['holds']} holds, {n['fails']} fails, {n['n/a']} n/a "
-        f"(of {len(card)} claims): wrote {outputs[0]} and {outputs[1]}"
-    )
+    line = f"{n['holds']} holds, {n['fails']} fails, {n['n/a']} n/a"
+    if n_draws is not None:
+        from shcsnake.scorecard import sampling_summary
+
+        line = sampling_summary(card, n_draws).removeprefix("Summary: ")
+    print(f"{line}; wrote {outputs[0]} and {outputs[1]}")
     return 1 if args.strict and n["fails"] else 0

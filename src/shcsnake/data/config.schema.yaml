@@ -12,6 +12,16 @@ properties:
     default: 1507644
     minimum: 0
     maximum: 9223372036854775807
+  replicates:
+    type: integer
+    description: >-
+      Draws of the uneven channels the claims are judged over (SPEC §11): draw 0 is
+      the study's own channels (root seed), draws 1 ... replicates - 1 redraw the
+      channels and every uneven-channel noise stream from a seed derived from the
+      root. 1 judges on the study's draw alone
+    default: 5
+    minimum: 1
+    maximum: 1000
   robot:
     type: object
     description: Link geometry, tail (1) to head (6) (Table 3)
@@ -1004,6 +1014,7 @@ properties:
           type: string
 required:
 - seed
+- replicates
 - robot
 - fluid
 - motor
