@@ -232,3 +232,42 @@ def test_cli(trees, tmp_path, capsys, monkeypatch):
         ["sensitivity", "--readings", f"none={tmp_path}", "--out", str(out)]
     )
     assert code == 2 and "no scorecard" in capsys.readouterr().err
+
+
+def test_summary_counts_the_verdicts_over_draws(tmp_path):
+    """A tree whose scorecard was judged over draws gets its consistent and
+    inconsistent counts; one without (an older tree) counts none."""
+    root = _write_tree_with_draws(tmp_path / "d")
+    card = pd.read_csv(root / "fidelity.csv", keep_default_na=False)
+    n = card["sampling_verdict"].value_counts()
+    plain = _tree(tmp_path / "p", perturb=True)
+    s = summary(parse_readings([f"drawn={root}", f"plain={plain}"]))
+    row = s.set_index("reading").loc["drawn"]
+    assert row["consistent"] == n.get("consistent", 0) > 0
+    assert row["inconsistent"] == n.get("inconsistent", 0)
+    assert row["holds"] + row["fails"] + row["n_a"] == len(CLAIMS)
+    assert row["holds"] + row["consistent"] + row["inconsistent"] + row["n_a"] == len(
+        CLAIMS
+    )
+    assert s.set_index("reading").loc["plain", "consistent"] == 0
+
+
+def _write_tree_with_draws(root: Path) -> Path:
+    """The perturbed tree, its failing claims that read the draw judged over two
+    draws in which each such claim's value equals the paper's (so: consistent)."""
+    from shcsnake.replicates import CLAIM_COLUMNS, judge
+
+    _tree(root, perturb=True)
+    card = scorecard(Inputs(root))
+    rows = []
+    for claim, r in zip(CLAIMS, card.itertuples(index=False), strict=True):
+        paper = claim.paper if isinstance(claim.paper, int | float) else np.nan
+        for draw, shift in ((0, -1e-3), (1, 1e-3)):
+            k, n = (r.count_k, r.count_n) if np.isfinite(r.count_k) else (0, 0)
+            rows.append({"id": r.id, "draw": draw, "seed": draw, "ours": "",
+                         "value": paper + shift * abs(paper or 1), "statistic": np.nan,
+                         "count_k": k, "count_n": n, "verdict": "holds",
+                         "reads_draw": r.reads_draw})  # fmt: skip
+    draws = pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
+    write_scorecard(judge(card, draws), root / "fidelity.md", draws=2)
+    return root

@@ -61,6 +61,7 @@ CLAIM_COLUMNS = (
     "reading",
     "ours",
     "verdict",
+    "sampling_verdict",
 )
 SUMMARY_COLUMNS = (
     "reading",
@@ -69,6 +70,8 @@ SUMMARY_COLUMNS = (
     "holds",
     "fails",
     "n_a",
+    "consistent",
+    "inconsistent",
     "holds_vs_reference",
     "flips_vs_reference",
     "table4_mean_abs_error_pct",
@@ -173,21 +176,36 @@ def claims_matrix(readings: Sequence[Reading]) -> pd.DataFrame:
             hit = card[card["id"] == cid]
             ours = hit["ours"].iloc[0] if len(hit) else ""
             verdict = hit["verdict"].iloc[0] if len(hit) else ABSENT
+            # the verdict over channel draws, where the tree's scorecard has one
+            over = ABSENT
+            if len(hit) and "sampling_verdict" in hit:
+                over = hit["sampling_verdict"].iloc[0]
             rows.append(
                 {
                     k: first.get(k, "")
                     for k in ("id", "section", "statement", "paper", "tolerance")
                 }  # fmt: skip
-                | {"reading": name, "ours": ours, "verdict": verdict}
+                | {
+                    "reading": name,
+                    "ours": ours,
+                    "verdict": verdict,
+                    "sampling_verdict": over,
+                }  # fmt: skip
             )
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
 
 
-def verdict_table(claims: pd.DataFrame) -> pd.DataFrame:
-    """Claims × readings table of verdicts (claim and reading order kept)."""
+def verdict_table(claims: pd.DataFrame, column: str = "verdict") -> pd.DataFrame:
+    """Claims × readings table of verdicts (claim and reading order kept).
+
+    ``column``: ``verdict`` (tolerance on the primary draw) or ``sampling_verdict``
+    (over the channel draws).
+    """
     ids = list(dict.fromkeys(claims["id"]))
     names = list(dict.fromkeys(claims["reading"]))
-    wide = claims.pivot(index="id", columns="reading", values="verdict")
+    if column not in claims:
+        claims = claims.assign(**{column: ABSENT})
+    wide = claims.pivot(index="id", columns="reading", values=column)
     return wide.reindex(index=ids, columns=names)
 
 
@@ -284,6 +302,8 @@ def summary(
         raise SensitivityError(f"reference {reference!r} is not a reading")
     verdicts = verdict_table(claims)
     counts = {n: verdicts[n].value_counts() for n in names}
+    over = verdict_table(claims, "sampling_verdict")
+    over_counts = {n: over[n].value_counts() for n in names}
     rows = []
     for r in readings:
         t4 = _optional_csv(r.path("tables", "table4.csv"))
@@ -300,6 +320,8 @@ def summary(
                 "holds": int(c.get("holds", 0)),
                 "fails": int(c.get("fails", 0)),
                 "n_a": int(c.get("n/a", 0)),
+                "consistent": int(over_counts[r.name].get("consistent", 0)),
+                "inconsistent": int(over_counts[r.name].get("inconsistent", 0)),
                 "holds_vs_reference": int(c.get("holds", 0))
                 - int(counts[reference].get("holds", 0)),
                 "flips_vs_reference": int(
@@ -365,13 +387,20 @@ def format_markdown(
         "",
         "## Summary",
         "",
-        "| reading | holds | fails | n/a | Δ holds | flips | Table 4 mean (max) "
-        "abs. error, % | Table 5 category MAE, pp | BCa CIs overlapping the paper's |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "`holds` / `fails` / `n/a`: each claim's tolerance on the primary channel "
+        "draw; `consistent` / `inconsistent`: of the claims that fail it, those whose "
+        "paper value lies / does not lie within our sampling distribution over the "
+        "reading's channel draws (SPEC §11, docs/statistics.md).",
+        "",
+        "| reading | holds | fails | n/a | consistent | inconsistent | Δ holds | flips "
+        "| Table 4 mean (max) abs. error, % | Table 5 category MAE, pp "
+        "| BCa CIs overlapping the paper's |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s in summ.itertuples(index=False):
         lines.append(
-            f"| `{s.reading}` | {s.holds} | {s.fails} | {s.n_a} | "
+            f"| `{s.reading}` | {s.holds} | {s.fails} | {s.n_a} | {s.consistent} | "
+            f"{s.inconsistent} | "
             f"{s.holds_vs_reference:+d} | {s.flips_vs_reference} | "
             f"{_num(s.table4_mean_abs_error_pct)} ({_num(s.table4_max_abs_error_pct)}) "
             f"| {_num(s.table5_category_mae_pp)} | {s.ci_overlaps} of {s.ci_compared} |"
