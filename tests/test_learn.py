@@ -276,7 +276,7 @@ class TestLearnIO:
         assert lam_cols[-1] == "lambda4_joint5"
         np.testing.assert_array_equal(df[lam_cols].to_numpy()[0].reshape(5, 4), LU)
         assert meta["learning_hash"] == L.learning_hash(cfg, LU)
-        assert meta["seed_key"] == [L.LEARN_KEY]
+        assert meta["seed_key"] == list(L.LEARN_KEY)
         w = json.loads((tmp_path / "weights.json").read_text())
         assert {"lambda", "iterations", "converged", "cost", "v_avg", "cot"} <= set(w)
         assert w["iterations"] == 4 and w["converged"] is False

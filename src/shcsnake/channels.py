@@ -11,8 +11,9 @@ back with :func:`read_channel`.
 
 Generator (paper §2.3.3, SPEC §4)
 ---------------------------------
-Channel ``c`` draws from ``default_rng(SeedSequence(seed, spawn_key=(c,)))``, so it does
-not depend on how many channels are generated. A straight lead-in of length
+Channel ``c`` draws from ``shcsnake.seeds.rng(seed, "channels", c)``, i.e.
+``default_rng(SeedSequence(seed, spawn_key=(7, c)))``, so it does not depend on how many
+channels are generated. A straight lead-in of length
 ``lead_in_length`` and width ``lead_in_width`` starts at x = 0 (vertices every ``dx``).
 After it, vertex i sits at ``x_i = x_{i-1} + dx`` and each wall takes an independent
 step ``y_i = y_{i-1} + N(0, sigma)`` (upper drawn first). The pair is redrawn while
@@ -52,6 +53,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
+from shcsnake import seeds
 from shcsnake.io import atomic_path, read_parquet_metadata, write_parquet
 
 if TYPE_CHECKING:
@@ -253,7 +255,7 @@ def _uneven_channel(
     wmax = p["width_max"]
     window = math.ceil(p["width_min"] / dx) + 1  # vertices that can be width_min close
     vertical = p.get("width_min_rule") == "vertical"
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(channel,)))
+    rng = seeds.rng(seed, "channels", channel)
 
     redraws = backtracks = flat_steps = 0
     first = n_lead + 1
@@ -293,7 +295,7 @@ def uneven_channel(
     Parameters
     ----------
     channel : int
-        Channel index c >= 0; the generator is ``SeedSequence(seed, spawn_key=(c,))``.
+        Channel index c >= 0; the generator is ``seeds.rng(seed, "channels", c)``.
     seed : int
         Root seed (non-negative).
     params : mapping
@@ -395,7 +397,8 @@ def write_channels(
             str(k): v for k, v in df.attrs.get("generator_stats", {}).items()
         },
         "version": __version__,
-        "generator": "numpy default_rng(SeedSequence(seed, spawn_key=(channel,)))",
+        "generator": "numpy default_rng(SeedSequence(seed, spawn_key="
+        f"({seeds.NAMESPACES['channels']}, channel)))",
     }
     frame = df.reset_index(drop=True)
     atomic_path(path, lambda tmp: write_parquet(frame, tmp, meta, "snappy"))

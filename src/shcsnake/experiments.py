@@ -1,9 +1,10 @@
 """The three experiments of §2.3: open water, straight channels and uneven channels.
 
 Each experiment is a list of environments run with one controller; every run gets its
-own seed, ``SeedSequence(config seed, spawn_key=(experiment id, controller id, env id))``,
-from stable integer ids (never list positions), so a run is identical whichever job,
-shard or core count produces it.
+own seed, ``SeedSequence(config seed, spawn_key=(experiment id, controller id, env id))``
+(:func:`shcsnake.seeds.spawn_key`, the experiment's namespace), from stable integer ids
+(never list positions), so a run is identical whichever job, shard or core count
+produces it.
 """
 
 from __future__ import annotations
@@ -23,13 +24,13 @@ from shcsnake.metrics import (
     performance,
 )
 from shcsnake.robot import Robot
+from shcsnake.seeds import spawn_key
 from shcsnake.sim import Run, RunSpec, simulate_many
 
 if TYPE_CHECKING:
     import pandas as pd
 
 __all__ = [
-    "EXPERIMENT_IDS",
     "Environment",
     "environments",
     "learned_weights",
@@ -44,13 +45,6 @@ __all__ = [
     "uneven_environment",
 ]
 
-EXPERIMENT_IDS = {
-    "open_water": 1,
-    "straight": 2,
-    "uneven": 3,
-    "learning": 4,
-    "single": 5,
-}
 SERIES_COLUMNS_UNEVEN = ["t", "x_cm", "y_cm", "theta_1", "theta_2", "theta_3", "theta_4",
                          "theta_5", "theta_6", "z_T", "x_tail", "x_head", "energy"]  # fmt: skip
 
@@ -157,12 +151,9 @@ def learned_weights(
     return read_weights(path or cfg["learning"]["weights_file"])
 
 
-def seed_key(env: Environment, controller: str) -> tuple[int, int, int]:
-    return (
-        EXPERIMENT_IDS[env.experiment],
-        ALL_CONTROLLERS.index(controller),
-        env.env_id,
-    )
+def seed_key(env: Environment, controller: str) -> tuple[int, ...]:
+    """Spawn key of a run: ``(experiment id, controller id, env id)``."""
+    return spawn_key(env.experiment, ALL_CONTROLLERS.index(controller), env.env_id)
 
 
 def _uneven_summary(

@@ -44,6 +44,7 @@ import pyarrow as pa
 
 from shcsnake.io import atomic_path, output_set, read_parquet_metadata, write_parquet
 from shcsnake.metrics import wrap_deg
+from shcsnake.seeds import spawn_key
 from shcsnake.weights import json_float, write_weights
 from shcsnake.weights import read_weights as load_weights
 
@@ -69,11 +70,12 @@ __all__ = [
     "weight_phase_offsets_deg",
 ]
 
-#: Spawn key of every learning evaluation: ``simulate(..., seed_key=(LEARN_KEY,))``.
-#: The same key for all evaluations gives common random numbers (CRN): the SHC noise
-#: realisation is identical at λ + h e_k and λ − h e_k, so the finite difference sees
-#: only the effect of the weights. 2206 = §2.2.6.
-LEARN_KEY = 4  # experiments.EXPERIMENT_IDS["learning"]
+#: Spawn key of every learning evaluation, ``simulate(..., seed_key=LEARN_KEY)``: the
+#: learning namespace of :mod:`shcsnake.seeds`, ``(4,)``. The same key for all
+#: evaluations gives common random numbers (CRN): the SHC noise realisation is identical
+#: at λ + h e_k and λ − h e_k, so the finite difference sees only the effect of the
+#: weights.
+LEARN_KEY = spawn_key("learning")
 
 #: Values of ``learning.cot_norm`` (the first is the default): ‖COT‖ of Eq. (21) as the
 #: Euclidean norm of the per-joint COTs, or as the scalar |COT| (SPEC's first choice).
@@ -467,7 +469,7 @@ class SimulatorCost:
     """Picklable Eq. (21) cost of one open-water run (the evaluation of :func:`learn`).
 
     ``SimulatorCost(cfg)(lam) -> (cost, v_avg, cot)`` runs
-    ``simulate(cfg, learning.controller, learning.duration, seed_key=(LEARN_KEY,),
+    ``simulate(cfg, learning.controller, learning.duration, seed_key=LEARN_KEY,
     weights=lam, record=False)``. A diverged run is scored like an undefined COT
     (v_avg and cot are then reported as NaN).
     """
@@ -517,7 +519,7 @@ class SimulatorCost:
         from shcsnake.sim import RunSpec, simulate_many
 
         specs = [
-            RunSpec(seed_key=(LEARN_KEY,), weights=np.asarray(lam, dtype=np.float64))
+            RunSpec(seed_key=LEARN_KEY, weights=np.asarray(lam, dtype=np.float64))
             for lam in lams
         ]
         runs = simulate_many(
@@ -676,7 +678,7 @@ def _write_outputs(
         "config_hash": meta["config_hash"],
         "learning_hash": meta["learning_hash"],
         "controller": controller,
-        "seed_key": [LEARN_KEY],
+        "seed_key": list(LEARN_KEY),
         "version": __version__,
     }
     it_path, w_path = out / "iterations.parquet", out / "weights.json"
@@ -742,7 +744,7 @@ def learn(
         "learning_hash": learning_hash(cfg, lam_start),
         "config_hash": config_hash(dict(cfg)),
         "version": __version__,
-        "seed_key": [LEARN_KEY],
+        "seed_key": list(LEARN_KEY),
         "lam0": lam_start.tolist(),
     }
 

@@ -47,6 +47,7 @@ from shcsnake.dynamics import (
 )
 from shcsnake.fluid import drag_forces, drag_forces_numpy
 from shcsnake.metrics import Readings, summarise
+from shcsnake.seeds import key_rng
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -390,9 +391,7 @@ def _pack_many(
 
 def _rng(cfg: dict[str, Any], seed_key: tuple[int, ...]) -> np.random.Generator:
     """The run's generator: ``SeedSequence(cfg seed, spawn_key=seed_key)``."""
-    return np.random.default_rng(
-        np.random.SeedSequence(cfg["seed"], spawn_key=seed_key)
-    )
+    return key_rng(cfg["seed"], seed_key)
 
 
 def simulate(
@@ -416,7 +415,8 @@ def simulate(
         stored with the run: ``open``, ``straight:0.30``, ``uneven:17``); start (initial
         CM, m; the robot starts straight along +x and at rest); steering (heading
         control, off in uneven channels, SPEC §3); seed_key (spawn key of the run's
-        ``SeedSequence(cfg["seed"], spawn_key=seed_key)``); weights (λ 5 × 4 of an SHC
+        ``SeedSequence(cfg["seed"], spawn_key=seed_key)``, made by
+        ``shcsnake.seeds.spawn_key``); weights (λ 5 × 4 of an SHC
         controller; required for the learned controllers, which
         ``shcsnake.weights.load_weights`` reads; overrides the others' λ); rho (18 × 18
         inhibition matrix overriding Eqs. 9–10).

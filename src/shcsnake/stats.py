@@ -272,25 +272,21 @@ def group_order(
     return tuple(present)
 
 
-# spawn-key prefix of the bootstrap streams (see experiments.EXPERIMENT_IDS)
-STATS_KEY = 6
-
-
 def group_rng(seed: int, k: int, replicate: int | None = None) -> np.random.Generator:
-    """Generator of group ``k``: ``default_rng(SeedSequence(seed, spawn_key=(6, k)))``.
+    """Generator of group ``k``: ``seeds.rng(seed, "bootstrap", k)``, i.e.
+    ``default_rng(SeedSequence(seed, spawn_key=(6, k)))``.
 
     Each group's bootstrap stream depends only on the root ``seed`` and the group's
-    index ``k`` in the group order, never on the other groups' data; the prefix keeps it
-    apart from the channel and run streams. ``replicate`` r = 1, 2, … gives the
-    independent streams ``spawn_key=(6, k, r)`` of the Monte-Carlo error
-    (:func:`bca_mc_error`); the reported interval always uses ``(6, k)``.
+    index ``k`` in the group order, never on the other groups' data; the bootstrap
+    namespace (:mod:`shcsnake.seeds`) keeps it apart from the channel and run streams.
+    ``replicate`` r = 1, 2, … gives the independent streams ``spawn_key=(6, k, r)`` of
+    the Monte-Carlo error (:func:`bca_mc_error`); the reported interval always uses
+    ``(6, k)``.
     """
-    key = (
-        (STATS_KEY, int(k))
-        if replicate is None
-        else (STATS_KEY, int(k), int(replicate))
-    )
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
+    from shcsnake import seeds
+
+    ids = (k,) if replicate is None else (k, replicate)
+    return seeds.rng(seed, "bootstrap", *ids)
 
 
 def _require_column(df: pd.DataFrame, name: str, what: str) -> None:
