@@ -39,6 +39,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
+from shcsnake import seeds
 from shcsnake.io import write_text_atomic
 
 # scipy.stats, scikit-posthocs and statsmodels (~1.1 s to import) are imported by the
@@ -283,8 +284,6 @@ def group_rng(seed: int, k: int, replicate: int | None = None) -> np.random.Gene
     the Monte-Carlo error (:func:`bca_mc_error`); the reported interval always uses
     ``(6, k)``.
     """
-    from shcsnake import seeds
-
     ids = (k,) if replicate is None else (k, replicate)
     return seeds.rng(seed, "bootstrap", *ids)
 
