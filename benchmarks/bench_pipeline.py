@@ -5,6 +5,11 @@
     python benchmarks/bench_pipeline.py --cores 1
     python benchmarks/bench_pipeline.py --sensitivity [--full]   # every reading too
 
+After the run it times one channel draw alone (issue 19's target: ≤ 40 s at full
+scale): the last draw's results are deleted and the same command rerun, so Snakemake
+redoes that draw's channels, simulations and claims and what reads them (the draws'
+collection, the scorecard and Figure R1): the marginal cost of one more draw.
+
 The run happens in a temporary working directory (snakemake --directory), so the
 repository's results/ is left alone.
 """
@@ -12,6 +17,7 @@ repository's results/ is left alone.
 from __future__ import annotations
 
 import argparse
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -53,15 +59,32 @@ def main() -> None:
             print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
             raise SystemExit(res.returncode)
         n_jobs = sum(1 for _ in Path(work, "logs").rglob("*.log"))
+        draw_seconds = None
+        draws = sorted(Path(work, "results", "replicates").glob("[1-9]*"))
+        if draws and not args.sensitivity:
+            shutil.rmtree(draws[-1])
+            t0 = time.perf_counter()
+            res = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+            draw_seconds = time.perf_counter() - t0
+            if res.returncode != 0:
+                print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
+                raise SystemExit(res.returncode)
     scale = "full (config.yaml)" if args.full else "quick (quick.yaml)"
     what = "pipeline + sensitivity study" if args.sensitivity else "pipeline"
-    target = ""  # issue 14's targets: 2 cores, a warm numba cache
-    if not args.sensitivity and args.cores == 2:
-        target = " " + verdict(seconds, 90.0 if args.full else 20.0)
+    target = ""  # issue 19's targets at full scale (2 cores, a warm numba cache)
+    if not args.sensitivity and args.cores == 2 and args.full:
+        target = " " + verdict(seconds, 360.0)
     print(
         f"{what} {scale}, --cores {args.cores}: {seconds:.1f} s "
-        f"= {seconds / 60:.1f} min ({n_jobs} job logs){target}"
+        f"= {seconds / 60:.1f} min ({n_jobs} job logs, {len(draws) + 1} channel "
+        f"draws){target}"
     )
+    if draw_seconds is not None:
+        target = " " + verdict(draw_seconds, 40.0) if args.full else ""
+        print(
+            f"one more channel draw ({scale}): {draw_seconds:.1f} s (its channels, "
+            f"simulations and claims, and what reads them){target}"
+        )
 
 
 if __name__ == "__main__":
