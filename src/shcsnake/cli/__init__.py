@@ -29,6 +29,7 @@ COMMANDS = (
     "replicates",
     "sensitivity",
     "report_diff",
+    "docs",
     "animate",
 )
 
