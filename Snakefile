@@ -11,7 +11,7 @@ import os
 
 from snakemake.utils import min_version, validate
 
-from shcsnake.config import coerce_exponent_floats
+from shcsnake.config import coerce_to_schema, load_schema
 
 min_version("9.0")
 
@@ -21,8 +21,10 @@ min_version("9.0")
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
-# Snakemake reads YAML 1.1, where 1e-9 (no dot) is a string; shcsnake reads a number.
-config.update(coerce_exponent_floats(config))
+# Strings where the schema wants a number, an integer or a boolean are read as YAML:
+# Snakemake's --config "uneven={shards: 5}" passes the nested 5 as a string, and YAML
+# 1.1 reads 1e-9 (no dot) as one (shcsnake.config.coerce_to_schema).
+config.update(coerce_to_schema(config, load_schema()))
 validate(config, "workflow/schemas/config.schema.yaml")
 
 

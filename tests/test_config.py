@@ -116,6 +116,28 @@ class TestYaml11Floats:
         assert cfg["uneven"]["n_channels"] == 10
         assert isinstance(cfg["uneven"]["n_channels"], int)
 
+    def test_strings_are_coerced_to_the_schemas_types(self):
+        from shcsnake.config import coerce_to_schema, load_schema
+
+        raw = {
+            "seed": "7",
+            "uneven": {"shards": "3", "width_max": "0.6", "n_channels": "many"},
+            "fluid": {"added_mass": "false"},
+            "shc": {"eta": "1e-9"},
+            "contact": {"force_factor": "spacing"},
+            "tree": {"results": "123"},
+        }
+        out = coerce_to_schema(raw, load_schema())
+        assert out == {
+            "seed": 7,
+            "uneven": {"shards": 3, "width_max": 0.6, "n_channels": "many"},
+            "fluid": {"added_mass": False},
+            "shc": {"eta": 1e-9},
+            "contact": {"force_factor": "spacing"},
+            "tree": {"results": "123"},  # a string where the schema says string
+        }
+        assert type(out["uneven"]["shards"]) is int
+
     def test_snakemake_config_strings_are_coerced(self):
         from shcsnake.config import coerce_exponent_floats
 

@@ -263,6 +263,24 @@ class TestConfig:
         res = snakemake(work, "-n", "--cores", "1", configfiles=(QUICK, overlay))
         assert res.returncode == 0, res.stdout + res.stderr
 
+    def test_nested_command_line_override_is_validated_and_used(self, tmp_path):
+        """--config "section={key: value}" (issue 23): Snakemake passes the nested
+        values as strings; they are read as the schema's types, then validated."""
+        from shcsnake.config import config_hash, load_config
+
+        override = "uneven={shards: 3, width_max: 0.6}"
+        res = snakemake(tmp_path, "-n", "-p", "--cores", "1", "--config", override)
+        assert res.returncode == 0, res.stdout + res.stderr
+        assert job_counts(res.stdout)["simulate_uneven_shard"] == 5 * 3
+        # the jobs read the same config as --configfile with the same values would
+        cfg = load_config(QUICK, ["uneven.shards=3", "uneven.width_max=0.6"])
+        assert f"--config results/config/{config_hash(cfg)}.yaml" in res.stdout
+        bad = snakemake(
+            tmp_path, "-n", "--cores", "1", "--config", "uneven={shards: x}"
+        )
+        assert bad.returncode != 0
+        assert "shards" in bad.stdout + bad.stderr
+
     def test_cross_field_check_stops_before_any_job(self, tmp_path):
         bad = tmp_path / "bad.yaml"
         bad.write_text(yaml.safe_dump({"robot": {"mass": [0.5, 0.5]}}))

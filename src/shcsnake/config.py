@@ -27,6 +27,7 @@ __all__ = [
     "ConfigError",
     "apply_overrides",
     "coerce_exponent_floats",
+    "coerce_to_schema",
     "config_hash",
     "default_config_path",
     "load_config",
@@ -82,6 +83,61 @@ def coerce_exponent_floats(node: Any) -> Any:
         return [coerce_exponent_floats(v) for v in node]
     if isinstance(node, str) and _EXPONENT_FLOAT.match(node):
         return float(node.replace("_", ""))
+    return node
+
+
+def _schema_types(schema: dict[str, Any]) -> set[str]:
+    """The JSON types ``schema`` allows, its ``oneOf``/``anyOf`` branches included."""
+    kind = schema.get("type", [])
+    types = {kind} if isinstance(kind, str) else set(kind)
+    for branch in schema.get("oneOf", []) + schema.get("anyOf", []):
+        types |= _schema_types(branch)
+    return types
+
+
+def _coerce_scalar(text: str, schema: dict[str, Any]) -> Any:
+    """``text`` read as YAML when that gives a value of a type ``schema`` allows."""
+    types = _schema_types(schema)
+    if "string" in types or not types & {"integer", "number", "boolean"}:
+        return text
+    try:
+        value = _yaml_load(text)
+    except yaml.YAMLError:
+        return text
+    if isinstance(value, bool):
+        return value if "boolean" in types else text
+    if isinstance(value, int) and types & {"integer", "number"}:
+        return value
+    if isinstance(value, float) and "number" in types:
+        return value
+    return text
+
+
+def coerce_to_schema(node: Any, schema: dict[str, Any]) -> Any:
+    """``node`` with each string made the integer, number or boolean ``schema`` wants.
+
+    Snakemake's ``--config KEY=VALUE`` reads the values inside a nested VALUE as
+    strings (``--config "uneven={shards: 5}"`` gives ``'5'``), and YAML 1.1 reads
+    ``1e-9`` as one. A string is read as YAML where the schema says integer, number
+    or boolean and the result has that type; anything else is left for the schema's
+    validation to report.
+
+    >>> schema = {"properties": {"uneven": {"properties": {"shards": {"type": "integer"}}}}}
+    >>> coerce_to_schema({"uneven": {"shards": "5"}}, schema)
+    {'uneven': {'shards': 5}}
+    """
+    if isinstance(node, dict):
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        default = extra if isinstance(extra, dict) else {}
+        return {k: coerce_to_schema(v, props.get(k, default)) for k, v in node.items()}
+    if isinstance(node, list):
+        items = schema.get("items")
+        return [
+            coerce_to_schema(v, items if isinstance(items, dict) else {}) for v in node
+        ]
+    if isinstance(node, str):
+        return _coerce_scalar(node, schema)
     return node
 
 
