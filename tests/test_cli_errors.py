@@ -430,3 +430,47 @@ def test_memory_estimate_bounds_what_a_run_allocates(cfg):
     tracemalloc.stop()
     estimate = run_memory_bytes(cfg, 20.0)
     assert peak <= estimate <= 4 * peak
+
+
+# ------------------------------------------------------------ special input files
+
+
+FIFO_INPUTS = {
+    "simulate --config": lambda f: [*SIMULATE, "--config", f],
+    "simulate --weights": lambda f: ["simulate", "--controller", "shc_learned"]
+    + ["--duration", "1", "--weights", f],
+    "learn --config": lambda f: ["learn", "--config", f, "--out", "unused"],
+    "table4 --weights": lambda f: ["table4", "--weights", f, "--out", "unused"],
+    "scorecard --weights": lambda f: ["scorecard", "--weights", f, "--out", "x.md"],
+    "experiment --channels": lambda f: ["experiment", "uneven", "--controller"]
+    + ["serpenoid", "--channels", f, "--out", "x.parquet"],
+}
+
+
+@pytest.mark.parametrize("case", FIFO_INPUTS)
+def test_fifo_input_is_refused_within_a_second(capsys, tmp_path, monkeypatch, case):
+    """A FIFO as an input file is refused at once (issue 23): opening one with no
+    writer would block forever. A 1 s alarm interrupts a reader that blocks."""
+    import signal
+    import time
+
+    monkeypatch.chdir(tmp_path)
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+
+    class Blocked(BaseException):  # not an OSError, which main() would report
+        pass
+
+    def blocked(signum, frame):
+        raise Blocked(f"{case} blocked on a FIFO")
+
+    previous = signal.signal(signal.SIGALRM, blocked)
+    start = time.perf_counter()
+    signal.setitimer(signal.ITIMER_REAL, 1.0)
+    try:
+        fails(capsys, FIFO_INPUTS[case](str(fifo)), "is not a regular file")
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    assert time.perf_counter() - start < 1.0
+    assert fifo.is_fifo() and not list(tmp_path.glob("unused*"))

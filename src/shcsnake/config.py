@@ -317,6 +317,11 @@ def merge_config(base: dict[str, Any], overlay: dict[str, Any]) -> dict[str, Any
 
 
 def _read_yaml(p: Path) -> dict[str, Any]:
+    from shcsnake.io import input_problem
+
+    problem = input_problem(p)
+    if problem:
+        raise ConfigError(f"config file {p} {problem}")
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:

@@ -4,6 +4,9 @@ An interrupted or failing command therefore never leaves a truncated output that
 Snakemake (or a user) could mistake for a finished one, and a command's outputs appear
 together or not at all:
 
+* :func:`input_problem` says why an input path that exists cannot be read as a file
+  (a directory, a FIFO, a device), so that a reader refuses it rather than blocking
+  on a FIFO with no writer; every reader of a named input file asks it first;
 * :func:`check_output` refuses a target that exists and is not a regular file (a
   directory, a device such as ``/dev/full``, a FIFO), before anything is computed;
 * :func:`output_set` hands out temporary paths for a set of targets and, when the
@@ -41,6 +44,7 @@ __all__ = [
     "atomic_path",
     "check_output",
     "error_reason",
+    "input_problem",
     "output_set",
     "read_parquet_metadata",
     "write_parquet",
@@ -54,6 +58,25 @@ METADATA_KEY = b"shcsnake"
 
 class OutputError(Exception):
     """An output cannot be written; the message names it and says why."""
+
+
+def input_problem(path: str | Path) -> str | None:
+    """Why the existing ``path`` is not a readable input file, or None.
+
+    None for a regular file and for a path that does not exist (each reader says
+    "not found" in its own words); otherwise "is a directory" or "is not a regular
+    file (a FIFO, socket or device)". Opening a FIFO blocks until something writes to
+    it, so a reader must not try.
+    """
+    p = Path(path)
+    try:
+        if not p.exists() or p.is_file():
+            return None
+    except OSError:  # e.g. a path too long: the reader's own open reports it
+        return None
+    if p.is_dir():
+        return "is a directory"
+    return "is not a regular file (a FIFO, socket or device)"
 
 
 def check_output(path: str | Path) -> Path:

@@ -114,6 +114,11 @@ def is_monte_carlo(file: str, column: str) -> bool:
 def _read_csv(path: Path) -> pd.DataFrame:
     import pandas as pd
 
+    from shcsnake.io import input_problem
+
+    problem = input_problem(path)
+    if problem:
+        raise ReportDiffError(f"cannot read {path}: it {problem}")
     try:
         return pd.read_csv(path, dtype=str, keep_default_na=False)
     except (OSError, UnicodeDecodeError, pd.errors.ParserError) as exc:

@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from shcsnake.io import write_text_atomic
+from shcsnake.io import input_problem, write_text_atomic
 
 __all__ = [
     "LAMBDA_SHAPE",
@@ -57,6 +57,9 @@ def json_float(x: float) -> float | None:
 
 
 def _read_text(p: Path) -> str:
+    problem = input_problem(p)
+    if problem:
+        raise WeightsError(f"learned weights file {p} {problem}")
     try:
         return p.read_text(encoding="utf-8")
     except FileNotFoundError:

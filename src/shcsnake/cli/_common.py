@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from shcsnake.cli import UsageError
 from shcsnake.config import load_config
-from shcsnake.io import error_reason
+from shcsnake.io import error_reason, input_problem
 
 if TYPE_CHECKING:  # numpy and pandas load where they are used (start-up)
     import numpy as np
@@ -127,8 +127,9 @@ def _existing(path: str | Path, option: str) -> Path:
     p = Path(path)
     if not p.exists():
         raise UsageError(f"{option}: file not found: {p}")
-    if not p.is_file():
-        raise UsageError(f"{option}: {p} is not a file")
+    problem = input_problem(p)
+    if problem:
+        raise UsageError(f"{option}: {p} {problem}")
     return p
 
 

@@ -12,6 +12,7 @@ from shcsnake.cli._common import (
     config_from_args,
     read_csv_table,
     read_parquet_table,
+    read_weights_file,
 )
 
 
@@ -117,6 +118,8 @@ def run_table4(args: argparse.Namespace) -> int:
     from shcsnake.weights import WeightsError
 
     _files(["table4"], args.out)
+    if args.weights and Path(args.weights).exists():  # a bad one, before simulating
+        read_weights_file(args.weights, "--weights")
     if args.runs:
         runs = _runs(args.runs, ["table4"])
     else:
