@@ -437,13 +437,17 @@ def test_memory_estimate_bounds_what_a_run_allocates(cfg):
 
 FIFO_INPUTS = {
     "simulate --config": lambda f: [*SIMULATE, "--config", f],
-    "simulate --weights": lambda f: ["simulate", "--controller", "shc_learned"]
-    + ["--duration", "1", "--weights", f],
+    "simulate --weights": lambda f: (
+        ["simulate", "--controller", "shc_learned"]
+        + ["--duration", "1", "--weights", f]
+    ),
     "learn --config": lambda f: ["learn", "--config", f, "--out", "unused"],
     "table4 --weights": lambda f: ["table4", "--weights", f, "--out", "unused"],
     "scorecard --weights": lambda f: ["scorecard", "--weights", f, "--out", "x.md"],
-    "experiment --channels": lambda f: ["experiment", "uneven", "--controller"]
-    + ["serpenoid", "--channels", f, "--out", "x.parquet"],
+    "experiment --channels": lambda f: (
+        ["experiment", "uneven", "--controller"]
+        + ["serpenoid", "--channels", f, "--out", "x.parquet"]
+    ),
 }
 
 
