@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -251,6 +252,90 @@ class TestFormat:
         assert c.column == column
 
 
+def _png(path: Path, pixels) -> Path:
+    """Write ``pixels`` (H, W, 3 in [0, 1]) as a PNG."""
+    from PIL import Image
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray((np.asarray(pixels) * 255).round().astype(np.uint8)).save(path)
+    return path
+
+
+def _figure(shift: float = 0.0, width: int = 40):
+    """A white 30 x ``width`` figure with a black bar, moved down by ``shift`` of its
+    height (a changed curve)."""
+    img = np.ones((30, width, 3))
+    row = 10 + round(shift * 30)
+    img[row : row + 6, 5:35] = 0.0
+    return img
+
+
+class TestNewFilesAndFigures:
+    """Issue 23: a CSV only the new results have, and figures (PNG)."""
+
+    def test_csv_only_in_new_is_a_change(self, ref, tmp_path):
+        new = _results(tmp_path / "new")
+        _write(new, {"stats/power.csv": KRUSKAL, "sensitivity/x.csv": KRUSKAL})
+        result = compare_dirs(ref, new)
+        assert [(c.file, c.row, c.new) for c in result.changes] == [
+            (
+                "stats/power.csv",
+                "(file)",
+                "file",
+            )  # not sensitivity/: not a reference kind
+        ]
+        assert "stats/power.csv" in format_markdown(result)
+
+    def test_identical_figure_is_no_change(self, ref, tmp_path):
+        _png(ref / "figures/fig09.png", _figure())
+        new = _results(tmp_path / "new")
+        _png(new / "figures/fig09.png", _figure())
+        result = compare_dirs(ref, new)
+        assert "figures/fig09.png" in result.files and not result.changed
+
+    def test_changed_figure_is_reported_with_its_pixel_difference(self, ref, tmp_path):
+        _png(ref / "figures/fig09.png", _figure())
+        new = _results(tmp_path / "new")
+        _png(new / "figures/fig09.png", _figure(shift=0.4))
+        (c,) = compare_dirs(ref, new).changes
+        assert (c.file, c.row) == ("figures/fig09.png", "(image)")
+        # 2 x 6 rows x 30 columns of 30 x 40 pixels went from black to white or back
+        assert c.diff == pytest.approx(2 * 6 * 30 / (30 * 40))
+        assert not compare_dirs(ref, new, image_tol=0.5).changed
+
+    def test_figure_of_another_size_is_a_change(self, ref, tmp_path):
+        _png(ref / "figures/fig09.png", _figure())
+        new = _results(tmp_path / "new")
+        _png(new / "figures/fig09.png", _figure(width=41))
+        (c,) = compare_dirs(ref, new).changes
+        assert (c.column, c.reference, c.new) == ("size", "40x30 px", "41x30 px")
+
+    def test_new_figure_and_missing_figure(self, ref, tmp_path):
+        new = _results(tmp_path / "new")
+        _png(new / "figures/fig04.png", _figure())
+        (c,) = compare_dirs(ref, new).changes
+        assert (c.file, c.row) == ("figures/fig04.png", "(file)")
+        _png(ref / "figures/fig05.png", _figure())
+        with pytest.raises(ReportDiffError, match="figures/fig05.png"):
+            compare_dirs(ref, new)
+
+    def test_unreadable_figure_is_unusable_input(self, ref, tmp_path):
+        _png(ref / "figures/fig09.png", _figure())
+        new = _results(tmp_path / "new")
+        (new / "figures").mkdir()
+        (new / "figures/fig09.png").write_bytes(b"not a png")
+        with pytest.raises(ReportDiffError, match="as an image"):
+            compare_dirs(ref, new)
+
+    def test_cli_reports_a_changed_figure(self, ref, tmp_path, capsys):
+        _png(ref / "figures/fig09.png", _figure())
+        new = _results(tmp_path / "new")
+        _png(new / "figures/fig09.png", _figure(shift=0.4))
+        assert main(["report-diff", str(ref), str(new)]) == 1
+        assert "figures/fig09.png | (image)" in capsys.readouterr().out
+        assert main(["report-diff", str(ref), str(new), "--image-tol", "0.5"]) == 0
+
+
 class TestUpdate:
     def test_update_reference_copies_and_prunes(self, tmp_path):
         new = _results(tmp_path / "results")
@@ -263,6 +348,17 @@ class TestUpdate:
             "stats/v_avg/kruskal.csv",
             "tables/table4.csv",
         ]
+        assert not compare_dirs(ref, new).changed
+
+    def test_update_copies_power_and_figures(self, tmp_path):
+        new = _results(tmp_path / "results")
+        _write(new, {"stats/power.csv": KRUSKAL})
+        _png(new / "figures/fig09.png", _figure())
+        ref = _png(tmp_path / "ref" / "figures/fig99.png", _figure()).parents[1]
+        actions = update_reference(ref, new)
+        assert {"copied stats/power.csv", "copied figures/fig09.png"} <= set(actions)
+        assert "removed figures/fig99.png" in actions
+        assert (ref / "stats/power.csv").is_file()
         assert not compare_dirs(ref, new).changed
 
 
@@ -296,6 +392,16 @@ class TestCli:
         new = _results(tmp_path / "n", {"tables/table4.csv": bump})
         assert main(["report-diff", str(ref), str(new)]) == 1
         assert main(["report-diff", str(ref), str(new), "--rtol", "0.01"]) == 0
+
+    @pytest.mark.parametrize("option", ["--rtol", "--bootstrap-rtol", "--image-tol"])
+    @pytest.mark.parametrize("value", ["x", "-1"])
+    def test_cli_bad_tolerance_is_one_line(self, ref, tmp_path, capsys, option, value):
+        with pytest.raises(SystemExit) as exit_:
+            main(["report-diff", str(ref), str(ref), option, value])
+        assert exit_.value.code == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith(f"shcsnake report-diff: error: argument {option}"), err
+        assert len(err.splitlines()) == 1 and "usage" not in err
 
     def test_cli_missing_dir_exits_2(self, ref, tmp_path, capsys):
         assert main(["report-diff", str(ref), str(tmp_path / "missing")]) == 2

@@ -17,7 +17,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 import yaml
 
@@ -548,25 +547,22 @@ def test_quick_workflow_matches_reference(quick_run):
     assert res.returncode == 0, res.stdout + res.stderr
 
 
-FIGURE_TOLERANCE = 0.01  # mean absolute pixel difference, on a 0–1 scale
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "name", sorted(p.name for p in (REPO / "reports/reference/figures").glob("*.png"))
 )
 def test_quick_figures_match_reference_images(quick_run, name):
-    """Image regression: each quick-run figure is within tolerance of the committed one.
+    """Image regression: each quick-run figure is within report-diff's image
+    tolerance of the committed one (``shcsnake report-diff`` compares them too).
 
-    Update after an intended change: ``cp results/figures/*.png reports/reference/figures/``.
+    Update after an intended change: ``shcsnake report-diff reports/reference results
+    --update``.
     """
-    from matplotlib.image import imread
+    from shcsnake.reportdiff import compare_images
 
-    ref = imread(REPO / "reports" / "reference" / "figures" / name)
-    new = imread(quick_run / "results" / "figures" / name)
-    assert new.shape == ref.shape, f"{name}: size {new.shape} != reference {ref.shape}"
-    diff = float(np.abs(new[..., :3] - ref[..., :3]).mean())
-    assert diff <= FIGURE_TOLERANCE, f"{name}: mean pixel difference {diff:.4f}"
+    ref = REPO / "reports" / "reference" / "figures" / name
+    new = quick_run / "results" / "figures" / name
+    assert compare_images(name, ref, new) == []
 
 
 @pytest.mark.slow

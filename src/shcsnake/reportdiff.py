@@ -1,8 +1,8 @@
-"""Compare result tables with a committed reference (SPEC §9 ``report-diff``).
+"""Compare result tables and figures with a committed reference (SPEC §9 ``report-diff``).
 
-Every CSV under the reference directory is compared with the CSV at the same relative
-path under the new directory (so ``reports/reference`` mirrors ``results``:
-``tables/table4.csv``, ``stats/v_avg/bca.csv``, ...).
+Every CSV and PNG under the reference directory is compared with the file at the same
+relative path under the new directory (so ``reports/reference`` mirrors ``results``:
+``tables/table4.csv``, ``stats/v_avg/bca.csv``, ``figures/fig09.png``, ...).
 
 Rules
 -----
@@ -10,7 +10,9 @@ Rules
   value is text (``controller``; ``group_a, group_b``); a table without such columns
   is matched by row number. A repeated key is numbered by its occurrence.
 * A cell is numeric when both sides parse as floats. Numbers are equal when
-  ``|a - b| <= rtol * max(|a|, |b|) + 1e-12`` (default ``rtol`` 1e-9). The columns
+  ``|a - b| <= rtol * max(|a|, |b|) + 1e-12`` (default ``rtol`` 1e-9): the
+  tolerance is relative to the larger of the two magnitudes, so it is symmetric
+  (swapping reference and new gives the same verdict). The columns
   that hold Monte-Carlo estimates, the BCa bootstrap bounds and their Monte-Carlo
   errors, are listed once in :data:`MONTE_CARLO_COLUMNS` (by file); they get
   ``bootstrap_rtol`` (default 0.05) instead. Every other number is deterministic and
@@ -19,11 +21,17 @@ Rules
   (``v_lower_paper``). Two missing values (empty, NaN) are equal.
 * Any other cell is compared as text, exactly.
 * A column or row present on one side only, and a file whose columns differ, is a
-  *change*, reported row by row. A missing directory, a CSV missing from the new
-  directory, an unreadable CSV or a reference without any CSV is *unusable input*.
+  *change*, reported row by row. A file of the reference's kind
+  (:data:`REFERENCE_PATTERNS`) present in the new directory only is a change too
+  (row ``(file)``). A missing directory, a CSV or PNG missing from the new directory,
+  an unreadable file or a reference without any CSV is *unusable input*.
+* A figure (PNG) is compared by its decoded pixels: it changed when its size differs
+  or the mean absolute difference of its RGB values (on a 0–1 scale) exceeds
+  ``image_tol`` (default 0.01). Fonts and anti-aliasing move a few pixels between
+  hosts; a changed curve moves many.
 
-:func:`update_reference` copies the selected CSVs of a results directory into the
-reference and removes reference CSVs that the results no longer have.
+:func:`update_reference` copies the selected CSVs and PNGs of a results directory into
+the reference and removes reference files that the results no longer have.
 """
 
 from __future__ import annotations
@@ -42,6 +50,7 @@ if TYPE_CHECKING:  # loaded where used: start-up
 
 __all__ = [
     "DEFAULT_BOOTSTRAP_RTOL",
+    "DEFAULT_IMAGE_TOL",
     "DEFAULT_RTOL",
     "MONTE_CARLO_COLUMNS",
     "REFERENCE_PATTERNS",
@@ -49,6 +58,7 @@ __all__ = [
     "DiffResult",
     "ReportDiffError",
     "compare_dirs",
+    "compare_images",
     "compare_tables",
     "format_markdown",
     "is_monte_carlo",
@@ -57,9 +67,17 @@ __all__ = [
 
 DEFAULT_RTOL = 1e-9
 DEFAULT_BOOTSTRAP_RTOL = 0.05
+#: Mean absolute RGB difference (0–1 scale) beyond which a figure has changed.
+DEFAULT_IMAGE_TOL = 0.01
 _ATOL = 1e-12
-# CSVs that make up the reference (relative to the results directory).
-REFERENCE_PATTERNS = ("*.csv", "tables/*.csv", "stats/*/*.csv")
+#: The files that make up the reference (relative to the results directory).
+REFERENCE_PATTERNS = (
+    "*.csv",
+    "tables/*.csv",
+    "stats/*.csv",
+    "stats/*/*.csv",
+    "figures/*.png",
+)
 _MISSING = "(missing)"
 
 #: The columns holding Monte-Carlo estimates, by file (a pattern of the path relative
@@ -216,8 +234,47 @@ def compare_tables(
     return changes
 
 
-def _csv_files(directory: Path) -> list[Path]:
-    return sorted(p.relative_to(directory) for p in directory.rglob("*.csv"))
+def _files(directory: Path, suffix: str) -> list[Path]:
+    """Every ``*suffix`` file under ``directory``, relative to it."""
+    return sorted(p.relative_to(directory) for p in directory.rglob(f"*{suffix}"))
+
+
+def _selected(directory: Path, patterns: Iterable[str]) -> list[Path]:
+    """The files of ``directory`` matching ``patterns``, relative to it."""
+    found = {p.relative_to(directory) for pat in patterns for p in directory.glob(pat)}
+    return sorted(p for p in found if (directory / p).is_file())
+
+
+def _pixels(path: Path):
+    """The RGB values of a PNG, in [0, 1], as a (height, width, 3) array."""
+    import numpy as np
+    from PIL import Image, UnidentifiedImageError
+
+    from shcsnake.io import input_problem
+
+    problem = input_problem(path)
+    if problem:
+        raise ReportDiffError(f"cannot read {path}: it {problem}")
+    try:
+        with Image.open(path) as image:
+            return np.asarray(image.convert("RGB"), dtype=np.float64) / 255.0
+    except (OSError, UnidentifiedImageError) as exc:
+        raise ReportDiffError(f"cannot read {path} as an image: {exc}") from None
+
+
+def compare_images(
+    name: str, ref: Path, new: Path, image_tol: float = DEFAULT_IMAGE_TOL
+) -> list[Change]:
+    """The change of figure ``name`` (none, or one): its size, or its mean pixel
+    difference when that exceeds ``image_tol``."""
+    a, b = _pixels(ref), _pixels(new)
+    if a.shape != b.shape:
+        sizes = [f"{x.shape[1]}x{x.shape[0]} px" for x in (a, b)]
+        return [Change(name, "(image)", "size", *sizes)]
+    diff = float(abs(a - b).mean())
+    if diff > image_tol:
+        return [Change(name, "(image)", "mean pixel difference", "", "", diff)]
+    return []
 
 
 def compare_dirs(
@@ -225,27 +282,29 @@ def compare_dirs(
     new: str | Path,
     rtol: float = DEFAULT_RTOL,
     bootstrap_rtol: float = DEFAULT_BOOTSTRAP_RTOL,
+    image_tol: float = DEFAULT_IMAGE_TOL,
 ) -> DiffResult:
-    """Compare every CSV under ``reference`` with its namesake under ``new``.
+    """Compare every CSV and PNG under ``reference`` with its namesake under ``new``,
+    and report the files of the reference's kind that only ``new`` has.
 
     Raises
     ------
     ReportDiffError
-        A directory is missing, the reference holds no CSV, a CSV is missing from
-        ``new`` or cannot be read.
+        A directory is missing, the reference holds no CSV, a CSV or PNG is missing
+        from ``new`` or cannot be read.
     """
     ref_dir, new_dir = Path(reference), Path(new)
     for d, what in ((ref_dir, "reference"), (new_dir, "new")):
         if not d.is_dir():
             raise ReportDiffError(f"{what} directory not found: {d}")
-    files = _csv_files(ref_dir)
-    if not files:
+    tables, figures = _files(ref_dir, ".csv"), _files(ref_dir, ".png")
+    if not tables:
         raise ReportDiffError(f"no CSV files in reference directory {ref_dir}")
-    missing = [str(f) for f in files if not (new_dir / f).is_file()]
+    missing = [str(f) for f in tables + figures if not (new_dir / f).is_file()]
     if missing:
         raise ReportDiffError(f"missing from {new_dir}: {', '.join(missing)}")
-    result = DiffResult(files=[f.as_posix() for f in files])
-    for f in files:
+    result = DiffResult(files=[f.as_posix() for f in tables + figures])
+    for f in tables:
         result.changes += compare_tables(
             f.as_posix(),
             _read_csv(ref_dir / f),
@@ -253,6 +312,14 @@ def compare_dirs(
             rtol=rtol,
             bootstrap_rtol=bootstrap_rtol,
         )
+    for f in figures:
+        result.changes += compare_images(
+            f.as_posix(), ref_dir / f, new_dir / f, image_tol=image_tol
+        )
+    known = set(tables + figures)
+    for f in _selected(new_dir, REFERENCE_PATTERNS):
+        if f not in known:
+            result.changes.append(Change(f.as_posix(), "(file)", "", _MISSING, "file"))
     return result
 
 
@@ -285,23 +352,21 @@ def update_reference(
     new: str | Path,
     patterns: Iterable[str] = REFERENCE_PATTERNS,
 ) -> list[str]:
-    """Make ``reference`` hold the CSVs of ``new`` matching ``patterns``.
+    """Make ``reference`` hold the CSVs and PNGs of ``new`` matching ``patterns``.
 
-    Returns one line per action (``copied X`` / ``removed X``). Reference CSVs that
-    no longer match a new file are removed; other files are left alone.
+    Returns one line per action (``copied X`` / ``removed X``). Reference CSVs and
+    PNGs that no longer match a new file are removed; other files are left alone.
     """
     ref_dir, new_dir = Path(reference), Path(new)
     if not new_dir.is_dir():
         raise ReportDiffError(f"new directory not found: {new_dir}")
-    selected = sorted(
-        {p.relative_to(new_dir) for pat in patterns for p in new_dir.glob(pat)}
-    )
-    if not selected:
+    selected = _selected(new_dir, patterns)
+    if not any(p.suffix == ".csv" for p in selected):
         raise ReportDiffError(f"no CSV files matching {list(patterns)} in {new_dir}")
     actions = []
     keep = set(selected)
     if ref_dir.is_dir():
-        for old in _csv_files(ref_dir):
+        for old in _files(ref_dir, ".csv") + _files(ref_dir, ".png"):
             if old not in keep:
                 (ref_dir / old).unlink()
                 actions.append(f"removed {old.as_posix()}")

@@ -36,8 +36,44 @@ class UsageError(Exception):
     """Bad command-line input: reported on one line, exit code 2."""
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's help, with every option's default said the same way.
+
+    An option with a default (not None, False or empty) whose help does not already
+    say it gets ``(default: VALUE)``; a help text that names a default in words
+    (``(default: learning.max_iterations)``) uses the same form.
+    """
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if (
+            not action.option_strings
+            or "(default: " in text
+            or default is None
+            or default is False
+            or default == []
+            or default is argparse.SUPPRESS
+        ):
+            return text
+        return f"{text} (default: %(default)s)".lstrip()
+
+
+class Parser(argparse.ArgumentParser):
+    """The parser of ``shcsnake`` and its commands: :class:`HelpFormatter`, and a bad
+    argument reported on one line (``shcsnake COMMAND: error: ...``, exit code 2)
+    like every other usage error, without the usage block."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="shcsnake",
         description="Simulate, analyse and plot the SHC snake-robot study "
         "(Frontiers in Electronics, 2025).",

@@ -43,7 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--fps",
         type=int,
         default=DEFAULT_FPS,
-        help=f"frames per second (default {DEFAULT_FPS})",
+        help="frames per second",
     )
     p.add_argument(
         "--channels", metavar="FILE", help="uneven channels parquet (video uneven)"
@@ -53,7 +53,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=int,
         default=0,
         metavar="N",
-        help="uneven channel number (default 0; generated from the config's seed "
+        help="uneven channel number (default: 0; generated from the config's seed "
         "unless --channels is given)",
     )
     p.add_argument(

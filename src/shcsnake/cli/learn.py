@@ -46,7 +46,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="output directory for iterations.parquet and weights.json",
     )
     p.add_argument(
-        "--config", default=None, metavar="FILE", help="config YAML (default: paper)"
+        "--config",
+        default=None,
+        metavar="FILE",
+        help="config YAML merged over the paper's (e.g. config/quick.yaml)",
     )
     p.add_argument(
         "--set",
@@ -61,8 +64,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=int,
         default=1,
         metavar="J",
-        help="processes evaluating the runs of an iteration (default 1); the "
-        "result does not depend on it",
+        help="processes evaluating the runs of an iteration; the result does "
+        "not depend on it",
     )
     p.add_argument(
         "--no-progress",

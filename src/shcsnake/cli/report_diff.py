@@ -1,8 +1,8 @@
-"""``shcsnake report-diff REFERENCE_DIR NEW_DIR [--rtol R] [--bootstrap-rtol R]``.
+"""``shcsnake report-diff REFERENCE_DIR NEW_DIR [--rtol R] [--bootstrap-rtol R] [--image-tol T]``.
 
 Exit 0 when nothing changed beyond tolerance, 1 when something did (the Markdown table
 on stdout says what), 2 on unusable input. ``--update`` instead makes REFERENCE_DIR
-hold NEW_DIR's tables and statistics CSVs (exit 0).
+hold NEW_DIR's tables, statistics CSVs and figures (exit 0).
 """
 
 from __future__ import annotations
@@ -23,18 +23,27 @@ def _tolerance(text: str) -> float:
 
 
 def register(subparsers) -> None:
-    from shcsnake.reportdiff import DEFAULT_BOOTSTRAP_RTOL, DEFAULT_RTOL
+    from shcsnake.reportdiff import (
+        DEFAULT_BOOTSTRAP_RTOL,
+        DEFAULT_IMAGE_TOL,
+        DEFAULT_RTOL,
+        REFERENCE_PATTERNS,
+    )
 
     p = subparsers.add_parser(
         "report-diff",
-        help="compare result CSVs with a reference",
-        description="Compare every CSV under REFERENCE_DIR with the CSV at the same "
-        "relative path under NEW_DIR (e.g. reports/reference and results). "
+        help="compare result CSVs and figures with a reference",
+        description="Compare every CSV and PNG under REFERENCE_DIR with the file at "
+        "the same relative path under NEW_DIR (e.g. reports/reference and results). "
         "Deterministic numbers must agree within --rtol, the Monte-Carlo ones (the "
         "BCa bootstrap bounds of stats/*/bca.csv and tables/table5.csv) within "
-        "--bootstrap-rtol, text exactly. "
-        "Prints a Markdown table of the changes. Exit 0: no change, 1: changes, "
-        "2: unusable input (missing directory or file, unreadable CSV).",
+        "--bootstrap-rtol, text exactly; a tolerance is relative to the larger of "
+        "the two values, |a - b| <= rtol max(|a|, |b|). A figure changed when its "
+        "size differs or its mean absolute pixel difference (RGB, 0-1) exceeds "
+        "--image-tol. A file of the reference's kind that only NEW_DIR has is a "
+        "change. Prints a Markdown table of the changes. Exit 0: no change, "
+        "1: changes, 2: unusable input (missing directory or file, unreadable CSV "
+        "or PNG).",
     )
     p.add_argument("reference", metavar="REFERENCE_DIR")
     p.add_argument("new", metavar="NEW_DIR")
@@ -42,21 +51,27 @@ def register(subparsers) -> None:
         "--rtol",
         type=_tolerance,
         default=DEFAULT_RTOL,
-        help=f"relative tolerance of deterministic numbers (default {DEFAULT_RTOL})",
+        help="tolerance of deterministic numbers, relative to the larger value",
     )
     p.add_argument(
         "--bootstrap-rtol",
         type=_tolerance,
         default=DEFAULT_BOOTSTRAP_RTOL,
-        help="relative tolerance of the BCa bootstrap bounds "
-        f"(default {DEFAULT_BOOTSTRAP_RTOL})",
+        help="tolerance of the BCa bootstrap bounds and their Monte-Carlo errors, "
+        "relative to the larger value",
+    )
+    p.add_argument(
+        "--image-tol",
+        type=_tolerance,
+        default=DEFAULT_IMAGE_TOL,
+        help="mean absolute pixel difference (RGB on a 0-1 scale) a figure may have",
     )
     p.add_argument(
         "--update",
         action="store_true",
-        help="copy NEW_DIR's *.csv, tables/*.csv and stats/*/*.csv into "
-        "REFERENCE_DIR (removing reference CSVs NEW_DIR no longer has) "
-        "instead of comparing",
+        help=f"copy NEW_DIR's {', '.join(REFERENCE_PATTERNS)} into REFERENCE_DIR "
+        "(removing reference CSVs and PNGs NEW_DIR no longer has) instead of "
+        "comparing",
     )
     p.set_defaults(func=run)
 
@@ -79,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
             args.new,
             rtol=args.rtol,
             bootstrap_rtol=args.bootstrap_rtol,
+            image_tol=args.image_tol,
         )
     except ReportDiffError as exc:
         raise UsageError(str(exc)) from None

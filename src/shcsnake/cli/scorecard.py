@@ -37,25 +37,34 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--results",
         default="results",
         metavar="DIR",
-        help="results directory with runs.parquet, stats/, learning/, channels/ "
-        "(default: results)",
+        help="results directory with runs.parquet, stats/, learning/, channels/",
     )
     p.add_argument(
         "--out",
         default="results/fidelity.md",
         metavar="FILE.md",
-        help="Markdown output; the CSV goes beside it (default: results/fidelity.md)",
-    )
-    p.add_argument("--runs", metavar="RUNS.parquet", help="default: DIR/runs.parquet")
-    p.add_argument("--stats", metavar="STATS_DIR", help="default: DIR/stats")
-    p.add_argument(
-        "--weights", metavar="JSON", help="default: DIR/learning/weights.json"
+        help="Markdown output; the CSV goes beside it",
     )
     p.add_argument(
-        "--channels", metavar="FILE", help="default: DIR/channels/uneven.parquet"
+        "--runs", metavar="RUNS.parquet", help="run table (default: DIR/runs.parquet)"
     )
     p.add_argument(
-        "--config", metavar="FILE", help="config YAML (default: the paper's)"
+        "--stats", metavar="STATS_DIR", help="statistics directory (default: DIR/stats)"
+    )
+    p.add_argument(
+        "--weights",
+        metavar="JSON",
+        help="learned weights (default: DIR/learning/weights.json)",
+    )
+    p.add_argument(
+        "--channels",
+        metavar="FILE",
+        help="uneven channels (default: DIR/channels/uneven.parquet)",
+    )
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        help="config YAML merged over the paper's (e.g. config/quick.yaml)",
     )
     p.add_argument(
         "--strict",
