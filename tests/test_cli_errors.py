@@ -478,3 +478,77 @@ def test_fifo_input_is_refused_within_a_second(capsys, tmp_path, monkeypatch, ca
         signal.signal(signal.SIGALRM, previous)
     assert time.perf_counter() - start < 1.0
     assert fifo.is_fifo() and not list(tmp_path.glob("unused*"))
+
+
+# ------------------------------------------------------------ workflow outputs
+
+
+@pytest.fixture(scope="module")
+def workflow_dir(tmp_path_factory) -> Path:
+    """A directory where Snakemake made (and tracks) results/tables/table4.{csv,md,tex},
+    results/fidelity.{md,csv} and results/learning/weights.json, each holding 'made'."""
+    work = tmp_path_factory.mktemp("workflow")
+    made = [f"results/tables/table4.{ext}" for ext in ("csv", "md", "tex")]
+    made += ["results/fidelity.md", "results/fidelity.csv"]
+    made += ["results/learning/weights.json"]
+    (work / "Snakefile").write_text(
+        f"rule all:\n    output: {made!r}\n"
+        "    run:\n"
+        "        for f in output:\n"
+        "            open(f, 'w').write('made')\n"
+    )
+    res = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "1", "--quiet"],
+        cwd=work,
+        capture_output=True,
+        text=True,
+    )
+    assert res.returncode == 0, res.stderr
+    return work
+
+
+GUARDED = {
+    "table4": lambda runs: ["table4", "--runs", runs],  # its default --out
+    "tables": lambda runs: (
+        ["tables", "--runs", runs, "--only", "4"] + ["--out", "results/tables"]
+    ),
+    "scorecard": lambda runs: ["scorecard", "--runs", runs],  # its default --out
+    "learn": lambda runs: ["learn", "--iterations", "0", "--out", "results/learning"],
+}
+
+
+@pytest.mark.parametrize("command", GUARDED)
+def test_workflow_outputs_are_not_replaced_without_force(
+    capsys, monkeypatch, workflow_dir, runs_file, command
+):
+    """Issue 23: a hand-run command does not overwrite what Snakemake made and tracks
+    (in a workflow directory, below it or from elsewhere); --force does."""
+    for cwd in (workflow_dir, workflow_dir / "results"):
+        monkeypatch.chdir(cwd)
+        argv = GUARDED[command](str(runs_file))
+        if cwd != workflow_dir:  # the same outputs, named from another directory
+            argv = [a.replace("results/", "") for a in argv]
+            if "--out" not in argv:
+                argv += ["--out", "tables" if command == "table4" else "fidelity.md"]
+        err = fails(capsys, argv, "is an output of the Snakemake workflow in")
+        assert "--force" in err
+    made = workflow_dir / "results"
+    assert {p.read_text() for p in made.rglob("*.*")} == {"made"}
+
+
+def test_force_replaces_a_workflow_output(capsys, monkeypatch, workflow_dir, runs_file):
+    monkeypatch.chdir(workflow_dir)
+    table = workflow_dir / "results/tables/table4.csv"
+    before = table.read_text()
+    try:
+        assert main(["table4", "--runs", str(runs_file), "--force"]) == 0
+        assert table.read_text().startswith("controller")
+    finally:
+        for ext in ("csv", "md", "tex"):
+            (table.with_suffix(f".{ext}")).write_text(before)
+
+
+def test_files_snakemake_did_not_make_are_replaced(capsys, tmp_path, runs_file):
+    (tmp_path / "table4.csv").write_text("old")
+    assert main(["table4", "--runs", str(runs_file), "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "table4.csv").read_text() != "old"

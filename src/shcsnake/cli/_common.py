@@ -25,6 +25,7 @@ if TYPE_CHECKING:  # numpy and pandas load where they are used (start-up)
 __all__ = [
     "MAX_SEED",
     "add_config_options",
+    "add_force_option",
     "check_duration",
     "check_seed",
     "config_from_args",
@@ -32,6 +33,7 @@ __all__ = [
     "read_channels_table",
     "read_csv_table",
     "read_parquet_table",
+    "refuse_workflow_outputs",
     "run_memory_bytes",
     "to_json",
     "weights_for",
@@ -216,6 +218,56 @@ def read_weights_file(path: str | Path, option: str) -> np.ndarray:
 
 
 # ----------------------------------------------------------------- output
+
+
+def add_force_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="replace outputs that a Snakemake workflow made and tracks (refused "
+        "otherwise: rewriting them behind Snakemake's back mixes runs)",
+    )
+
+
+def _snakemake_record(path: Path) -> Path | None:
+    """The workflow directory whose Snakemake metadata records ``path``, or None.
+
+    Snakemake keeps one record per output it made, in ``.snakemake/metadata/`` of the
+    working directory, named by the URL-safe base64 of the path relative to it
+    (split into parts below the file-name limit, all but the last prefixed ``@``).
+    """
+    from base64 import urlsafe_b64encode
+
+    p = Path(os.path.abspath(path))
+    for workdir in p.parents:
+        metadata = workdir / ".snakemake" / "metadata"
+        if not metadata.is_dir():
+            continue
+        name = urlsafe_b64encode(p.relative_to(workdir).as_posix().encode()).decode()
+        size = os.pathconf(metadata, "PC_NAME_MAX") - 1
+        parts = [name[i : i + size] for i in range(0, len(name), size)]
+        if metadata.joinpath(*[f"@{x}" for x in parts[:-1]], parts[-1]).is_file():
+            return workdir
+    return None
+
+
+def refuse_workflow_outputs(paths: Iterable[str | Path], force: bool) -> None:
+    """Refuse, without ``force``, to replace a file a Snakemake workflow made.
+
+    Snakemake deletes a job's outputs before running it, so the workflow's own calls
+    never meet an existing one; a hand-run command writing into ``results/`` would
+    otherwise change an output under a workflow that still believes it current.
+    """
+    if force:
+        return
+    for path in paths:
+        p = Path(path)
+        workdir = _snakemake_record(p) if p.is_file() else None
+        if workdir is not None:
+            raise UsageError(
+                f"{p} is an output of the Snakemake workflow in {workdir}; write "
+                "elsewhere (--out) or pass --force to replace it"
+            )
 
 
 def _clean(v: Any) -> Any:

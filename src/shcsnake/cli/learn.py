@@ -17,7 +17,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import check_duration
+from shcsnake.cli._common import (
+    add_force_option,
+    check_duration,
+    refuse_workflow_outputs,
+)
 
 if TYPE_CHECKING:  # loaded where used: start-up
     pass
@@ -73,6 +77,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action="store_false",
         help="no progress bar on stderr",
     )
+    add_force_option(p)
     p.set_defaults(func=run)
 
 
@@ -111,8 +116,10 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out} exists and is not a directory")
-    for name in ("iterations.parquet", "weights.json"):
-        check_output(out / name)
+    outputs = [out / "iterations.parquet", out / "weights.json"]
+    refuse_workflow_outputs(outputs, args.force)
+    for path in outputs:
+        check_output(path)
     lc = cfg["learning"]
     check_duration("learning.duration", lc["duration"], cfg)
     _check_start(cfg)

@@ -15,10 +15,12 @@ from pathlib import Path
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
+    add_force_option,
     read_channels_table,
     read_csv_table,
     read_parquet_table,
     read_weights_file,
+    refuse_workflow_outputs,
 )
 
 __all__ = ["register", "run"]
@@ -71,6 +73,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action="store_true",
         help="exit with status 1 when any claim fails",
     )
+    add_force_option(p)
     p.set_defaults(func=run)
 
 
@@ -120,6 +123,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".md":
         raise UsageError(f"--out must name a .md file, got {out}")
+    refuse_workflow_outputs([out, out.with_suffix(".csv")], args.force)
     outputs = [check_output(out), check_output(out.with_suffix(".csv"))]
     cfg = load_config(args.config)
     inp = Inputs(

@@ -8,11 +8,13 @@ from pathlib import Path
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
+    add_force_option,
     check_duration,
     config_from_args,
     read_csv_table,
     read_parquet_table,
     read_weights_file,
+    refuse_workflow_outputs,
 )
 
 
@@ -28,8 +30,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--stats", metavar="DIR", help="stats dir with v_avg/ and cot/ (Table 5)"
     )
-    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument(
+        "--out", required=True, metavar="DIR", help="directory of the table files"
+    )
     p.add_argument("--only", choices=["4", "5"], help="write just one table")
+    add_force_option(p)
     p.set_defaults(func=run_tables)
 
     q = sub.add_parser(
@@ -41,11 +46,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument(
         "--runs", metavar="RUNS.parquet", help="use these runs instead of simulating"
     )
-    q.add_argument("--out", default="results/tables", metavar="DIR")
+    q.add_argument(
+        "--out",
+        default="results/tables",
+        metavar="DIR",
+        help="directory of table4.csv/.md/.tex",
+    )
     q.add_argument(
         "--weights", metavar="JSON", help="learned weights (default: config's)"
     )
     add_config_options(q)
+    add_force_option(q)
     q.set_defaults(func=run_table4)
 
 
@@ -62,12 +73,15 @@ TITLES = {
 }
 
 
-def _files(names: list[str], out_dir: str) -> list[Path]:
-    """The files of tables ``names`` in ``out_dir``, checked writable (io.check_output)."""
+def _files(names: list[str], out_dir: str, force: bool = True) -> list[Path]:
+    """The files of tables ``names`` in ``out_dir``, checked writable (io.check_output)
+    and, without ``force``, not a Snakemake workflow's outputs."""
     from shcsnake.io import check_output
 
     out = Path(out_dir)
-    return [check_output(out / f"{n}.{ext}") for n in names for ext in TABLE_FORMATS]
+    files = [out / f"{n}.{ext}" for n in names for ext in TABLE_FORMATS]
+    refuse_workflow_outputs(files, force)
+    return [check_output(f) for f in files]
 
 
 def _write_tables(tables: dict[str, object], out_dir: str) -> None:
@@ -94,7 +108,7 @@ def run_tables(args: argparse.Namespace) -> int:
         raise UsageError(
             "Table 5 needs --stats DIR (with v_avg/bca.csv and cot/bca.csv)"
         )
-    _files(names, args.out)
+    _files(names, args.out, args.force)
     runs = _runs(args.runs, names)
     tables = {}
     if "table4" in names:
@@ -117,7 +131,7 @@ def run_table4(args: argparse.Namespace) -> int:
     from shcsnake.tables import TABLE4_ORDER, table4
     from shcsnake.weights import WeightsError
 
-    _files(["table4"], args.out)
+    _files(["table4"], args.out, args.force)
     if args.weights and Path(args.weights).exists():  # a bad one, before simulating
         read_weights_file(args.weights, "--weights")
     if args.runs:
