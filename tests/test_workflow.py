@@ -330,6 +330,31 @@ class TestLint:
         )
         assert res.returncode == 0, res.stderr
 
+    def test_conda_env_pins_the_lock_files_versions(self):
+        """workflow/envs/shcsnake.yaml is requirements.lock's stack (issue 23): every
+        package pinned to the locked version, and every dependency of the package."""
+        import tomllib
+
+        def norm(name: str) -> str:
+            return re.sub(r"[-_.]+", "-", name).lower()
+
+        lock = {}
+        for line in (REPO / "requirements.lock").read_text().splitlines():
+            if "==" in line and not line.startswith("#"):
+                name, version = line.split("==", 1)
+                lock[norm(name)] = version.strip()
+        env = yaml.safe_load((REPO / "workflow/envs/shcsnake.yaml").read_text())
+        pins = {}
+        for dep in env["dependencies"]:
+            name, _, version = dep.partition(" ==")
+            if version:
+                pins[norm(name).replace("matplotlib-base", "matplotlib")] = version
+        assert pins, "no pinned package"
+        assert {n: lock.get(n) for n in pins} == pins
+        project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
+        needed = {norm(re.split(r"[<>=!~ \[]", d)[0]) for d in project["dependencies"]}
+        assert needed - {"snakemake"} <= set(pins)
+
     def test_every_report_item_has_a_caption(self):
         report = REPO / "workflow" / "report"
         for name in ["workflow", "table4", "table5", "power", *FIGURES]:
