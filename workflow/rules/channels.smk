@@ -6,6 +6,8 @@ rule generate_channels:
         channels=CHANNELS,
     log:
         f"{LOGS}/channels/uneven.log",
+    benchmark:
+        f"{LOGS}/benchmarks/channels/uneven.tsv"
     conda:
         ENV
     threads: 1

@@ -7,6 +7,8 @@ rule learn_weights:
         weights=WEIGHTS,
     log:
         f"{LOGS}/learning/learn.log",
+    benchmark:
+        f"{LOGS}/benchmarks/learning/learn.tsv"
     # the longest job, and the learned controllers wait for it: start it first
     priority: 10
     conda:

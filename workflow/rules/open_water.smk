@@ -9,6 +9,8 @@ rule simulate_open_water:
         series=f"{RESULTS}/open_water/{{controller}}_series.parquet",
     log:
         f"{LOGS}/open_water/{{controller}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/open_water/{{controller}}.tsv"
     conda:
         ENV
     threads: 1

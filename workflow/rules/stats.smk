@@ -11,6 +11,8 @@ rule compute_stats:
         bca=f"{RESULTS}/stats/{{metric}}/bca.csv",
     log:
         f"{LOGS}/stats/{{metric}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/stats/{{metric}}.tsv"
     conda:
         ENV
     threads: 1
@@ -45,6 +47,8 @@ rule power_analysis:
         ),
     log:
         f"{LOGS}/stats/power.log",
+    benchmark:
+        f"{LOGS}/benchmarks/stats/power.tsv"
     conda:
         ENV
     threads: 1

@@ -9,6 +9,8 @@ rule simulate_straight:
         series=f"{RESULTS}/straight/{{controller}}_series.parquet",
     log:
         f"{LOGS}/straight/{{controller}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/straight/{{controller}}.tsv"
     conda:
         ENV
     threads: 1

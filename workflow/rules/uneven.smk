@@ -11,6 +11,8 @@ rule simulate_uneven_shard:
         series=f"{RESULTS}/uneven/{{controller}}/shard{{shard}}_series.parquet",
     log:
         f"{LOGS}/uneven/{{controller}}/shard{{shard}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/uneven/{{controller}}/shard{{shard}}.tsv"
     conda:
         ENV
     threads: 1
