@@ -27,6 +27,18 @@ class TestCliChannels:
         got = df[df["channel"] == 1]
         assert got["y_upper"].to_list() == ref.y_upper.tolist()
 
+    def test_cli_channels_set_overrides_a_key(self, tmp_path, capsys, cfg):
+        """--set (issue 23), like every command that reads the config."""
+        out = tmp_path / "channels.parquet"
+        argv = ["channels", "--n", "1", "--seed", "7", "--out", str(out)]
+        assert main([*argv, "--set", "uneven.width_max=0.6"]) == 0
+        df = pd.read_parquet(out)
+        ref = uneven_channel(0, 7, {**cfg["uneven"], "width_max": 0.6})
+        assert df["y_upper"].to_list() == ref.y_upper.tolist()
+        assert (
+            ref.y_upper.tolist() != uneven_channel(0, 7, cfg["uneven"]).y_upper.tolist()
+        )
+
     @pytest.mark.parametrize(
         "argv, match",
         [

@@ -552,3 +552,42 @@ def test_files_snakemake_did_not_make_are_replaced(capsys, tmp_path, runs_file):
     (tmp_path / "table4.csv").write_text("old")
     assert main(["table4", "--runs", str(runs_file), "--out", str(tmp_path)]) == 0
     assert (tmp_path / "table4.csv").read_text() != "old"
+
+
+# ------------------------------------------------------------ help texts
+
+
+def _options(parser):
+    import argparse
+
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, command in sub.choices.items():
+        for action in command._actions:
+            if action.option_strings and action.dest != "help":
+                yield name, command, action
+
+
+def test_every_option_has_help_and_says_its_default_one_way():
+    """Issue 23: no option without a help text, and a default always reads
+    '(default: X)' (cli.HelpFormatter adds it where the text does not say it)."""
+    import re
+
+    from shcsnake.cli import build_parser
+
+    for name, command, action in _options(build_parser()):
+        assert action.help, f"{name} {action.option_strings[0]} has no help text"
+        text = command.formatter_class("x")._get_help_string(action)
+        assert not re.search(r"\(default [^:]|\bdefault \d", text), (name, text)
+        shown = action.default not in (None, False, []) and action.default is not ...
+        if shown and "%(default)s" in text:
+            assert text.endswith("(default: %(default)s)"), (name, text)
+
+
+@pytest.mark.parametrize("command", ["simulate", "experiment", "channels", "table4"])
+def test_commands_reading_the_config_take_set(command):
+    from shcsnake.cli import build_parser
+
+    options = {
+        a.option_strings[0] for n, _, a in _options(build_parser()) if n == command
+    }
+    assert {"--config", "--set"} <= options

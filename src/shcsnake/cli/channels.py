@@ -14,7 +14,7 @@ import json
 import sys
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import check_seed
+from shcsnake.cli._common import add_config_options, config_from_args
 
 # The schema's bound on uneven.n_channels: about 20 kB of vertices and 10 ms a channel.
 MAX_CHANNELS = 10_000
@@ -32,22 +32,18 @@ def register(subparsers) -> None:
         default=None,
         help="number of channels (default: uneven.n_channels)",
     )
-    p.add_argument(
-        "--seed", type=int, default=None, help="root seed (default: the config's seed)"
-    )
     p.add_argument("--out", required=True, help="output parquet file")
-    p.add_argument("--config", default=None, help="config YAML (default: packaged)")
+    add_config_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from shcsnake.channels import generate_uneven_channels, write_channels
-    from shcsnake.config import load_config
     from shcsnake.io import check_output
 
-    cfg = load_config(args.config)
+    cfg = config_from_args(args)
     n = cfg["uneven"]["n_channels"] if args.n is None else args.n
-    seed = cfg["seed"] if args.seed is None else check_seed(args.seed)
+    seed = cfg["seed"]
     if not 1 <= n <= MAX_CHANNELS:
         raise UsageError(f"--n must be an integer in [1, {MAX_CHANNELS}], got {n}")
     if not args.out:

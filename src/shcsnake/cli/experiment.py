@@ -35,7 +35,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--weights", metavar="JSON", help="learned weights (for shc_learned*)"
     )
     add_config_options(p)
-    p.add_argument("--out", required=True, metavar="RUNS.parquet")
+    p.add_argument(
+        "--out",
+        required=True,
+        metavar="RUNS.parquet",
+        help="run table: one row per run (environment), SPEC §8",
+    )
     p.add_argument("--series", metavar="SERIES.parquet", help="kept time series")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)

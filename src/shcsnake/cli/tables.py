@@ -22,7 +22,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "tables",
         help="write Tables 4 and 5 (CSV, Markdown, LaTeX) from pipeline results",
-        description="Tables 4 and 5 with the paper's values in adjacent columns.",
+        description="Tables 4 and 5 with the paper's values in adjacent columns. "
+        "Reads no config (so takes no --config or --set): every number comes from "
+        "--runs and --stats, which were made under one.",
     )
     p.add_argument(
         "--runs", required=True, metavar="RUNS.parquet", help="aggregated runs"
