@@ -355,6 +355,25 @@ class TestLint:
         needed = {norm(re.split(r"[<>=!~ \[]", d)[0]) for d in project["dependencies"]}
         assert needed - {"snakemake"} <= set(pins)
 
+    def test_report_states_the_scale_of_its_config(self):
+        """workflow.rst renders the scale of the config the report is made with, so a
+        quick run's report does not read as the paper's (issue 23)."""
+        from types import SimpleNamespace
+
+        import jinja2
+
+        from shcsnake.config import load_config
+
+        template = jinja2.Template((REPO / "workflow/report/workflow.rst").read_text())
+        for cfg in (load_config(), load_config(QUICK)):
+            text = " ".join(
+                template.render(snakemake=SimpleNamespace(config=cfg)).split()
+            )
+            u = cfg["uneven"]
+            assert f"{u['duration']} s in {u['n_channels']} channels" in text
+            assert f"{cfg['stats']['n_resamples']} bootstrap resamples" in text
+            assert f"at most {cfg['learning']['max_iterations']} learning" in text
+
     def test_every_report_item_has_a_caption(self):
         report = REPO / "workflow" / "report"
         for name in ["workflow", "table4", "table5", "power", *FIGURES]:
