@@ -3,7 +3,8 @@
 #   snakemake --cores 2                                  full reproduction
 #   snakemake --cores 2 --configfile config/quick.yaml   CI scale
 #   snakemake --cores 2 sensitivity                      every reading of the paper
-#   snakemake --report reports/report.html               HTML report
+#   snakemake --report reports/report.html               HTML report (of a full run;
+#                                                        add the run's --configfile)
 #
 # The DAG, the outputs and the profiles are described in docs/workflow.md.
 

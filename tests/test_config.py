@@ -138,12 +138,11 @@ class TestYaml11Floats:
         }
         assert type(out["uneven"]["shards"]) is int
 
-    def test_snakemake_config_strings_are_coerced(self):
-        from shcsnake.config import coerce_exponent_floats
+    def test_yaml_11_exponent_strings_become_numbers_where_numbers_are_due(self):
+        from shcsnake.config import coerce_to_schema, load_schema
 
-        raw = yaml.safe_load("a: 1e-9\nb: [2e3, x]\nc: {d: '1e-9x'}\n")
-        assert coerce_exponent_floats(raw) == {
-            "a": 1e-9,
-            "b": [2000.0, "x"],
-            "c": {"d": "1e-9x"},
+        raw = yaml.safe_load("shc: {eta: 1e-9, x0: [2e3, x]}\ntree: {results: 1e-9}\n")
+        assert coerce_to_schema(raw, load_schema()) == {
+            "shc": {"eta": 1e-9, "x0": [2000.0, "x"]},
+            "tree": {"results": "1e-9"},  # a path: the schema says string
         }

@@ -26,7 +26,6 @@ __all__ = [
     "SIMULATION_SECTIONS",
     "ConfigError",
     "apply_overrides",
-    "coerce_exponent_floats",
     "coerce_to_schema",
     "config_hash",
     "default_config_path",
@@ -73,17 +72,6 @@ class _Loader(_SAFE_LOADER):  # type: ignore[misc, valid-type]
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float", _EXPONENT_FLOAT, list("-+0123456789")
 )
-
-
-def coerce_exponent_floats(node: Any) -> Any:
-    """``node`` with every string like ``1e-9`` made a float (for Snakemake's config)."""
-    if isinstance(node, dict):
-        return {k: coerce_exponent_floats(v) for k, v in node.items()}
-    if isinstance(node, list):
-        return [coerce_exponent_floats(v) for v in node]
-    if isinstance(node, str) and _EXPONENT_FLOAT.match(node):
-        return float(node.replace("_", ""))
-    return node
 
 
 def _schema_types(schema: dict[str, Any]) -> set[str]:
