@@ -430,3 +430,164 @@ def test_memory_estimate_bounds_what_a_run_allocates(cfg):
     tracemalloc.stop()
     estimate = run_memory_bytes(cfg, 20.0)
     assert peak <= estimate <= 4 * peak
+
+
+# ------------------------------------------------------------ special input files
+
+
+FIFO_INPUTS = {
+    "simulate --config": lambda f: [*SIMULATE, "--config", f],
+    "simulate --weights": lambda f: (
+        ["simulate", "--controller", "shc_learned"]
+        + ["--duration", "1", "--weights", f]
+    ),
+    "learn --config": lambda f: ["learn", "--config", f, "--out", "unused"],
+    "table4 --weights": lambda f: ["table4", "--weights", f, "--out", "unused"],
+    "scorecard --weights": lambda f: ["scorecard", "--weights", f, "--out", "x.md"],
+    "experiment --channels": lambda f: (
+        ["experiment", "uneven", "--controller"]
+        + ["serpenoid", "--channels", f, "--out", "x.parquet"]
+    ),
+}
+
+
+@pytest.mark.parametrize("case", FIFO_INPUTS)
+def test_fifo_input_is_refused_within_a_second(capsys, tmp_path, monkeypatch, case):
+    """A FIFO as an input file is refused at once (issue 23): opening one with no
+    writer would block forever. A 1 s alarm interrupts a reader that blocks."""
+    import signal
+    import time
+
+    monkeypatch.chdir(tmp_path)
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+
+    class Blocked(BaseException):  # not an OSError, which main() would report
+        pass
+
+    def blocked(signum, frame):
+        raise Blocked(f"{case} blocked on a FIFO")
+
+    previous = signal.signal(signal.SIGALRM, blocked)
+    start = time.perf_counter()
+    signal.setitimer(signal.ITIMER_REAL, 1.0)
+    try:
+        fails(capsys, FIFO_INPUTS[case](str(fifo)), "is not a regular file")
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    assert time.perf_counter() - start < 1.0
+    assert fifo.is_fifo() and not list(tmp_path.glob("unused*"))
+
+
+# ------------------------------------------------------------ workflow outputs
+
+
+@pytest.fixture(scope="module")
+def workflow_dir(tmp_path_factory) -> Path:
+    """A directory where Snakemake made (and tracks) results/tables/table4.{csv,md,tex},
+    results/fidelity.{md,csv} and results/learning/weights.json, each holding 'made'."""
+    work = tmp_path_factory.mktemp("workflow")
+    made = [f"results/tables/table4.{ext}" for ext in ("csv", "md", "tex")]
+    made += ["results/fidelity.md", "results/fidelity.csv"]
+    made += ["results/learning/weights.json"]
+    (work / "Snakefile").write_text(
+        f"rule all:\n    output: {made!r}\n"
+        "    run:\n"
+        "        for f in output:\n"
+        "            open(f, 'w').write('made')\n"
+    )
+    res = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "1", "--quiet"],
+        cwd=work,
+        capture_output=True,
+        text=True,
+    )
+    assert res.returncode == 0, res.stderr
+    return work
+
+
+GUARDED = {
+    "table4": lambda runs: ["table4", "--runs", runs],  # its default --out
+    "tables": lambda runs: (
+        ["tables", "--runs", runs, "--only", "4"] + ["--out", "results/tables"]
+    ),
+    "scorecard": lambda runs: ["scorecard", "--runs", runs],  # its default --out
+    "learn": lambda runs: ["learn", "--iterations", "0", "--out", "results/learning"],
+}
+
+
+@pytest.mark.parametrize("command", GUARDED)
+def test_workflow_outputs_are_not_replaced_without_force(
+    capsys, monkeypatch, workflow_dir, runs_file, command
+):
+    """Issue 23: a hand-run command does not overwrite what Snakemake made and tracks
+    (in a workflow directory, below it or from elsewhere); --force does."""
+    for cwd in (workflow_dir, workflow_dir / "results"):
+        monkeypatch.chdir(cwd)
+        argv = GUARDED[command](str(runs_file))
+        if cwd != workflow_dir:  # the same outputs, named from another directory
+            argv = [a.replace("results/", "") for a in argv]
+            if "--out" not in argv:
+                argv += ["--out", "tables" if command == "table4" else "fidelity.md"]
+        err = fails(capsys, argv, "is an output of the Snakemake workflow in")
+        assert "--force" in err
+    made = workflow_dir / "results"
+    assert {p.read_text() for p in made.rglob("*.*")} == {"made"}
+
+
+def test_force_replaces_a_workflow_output(capsys, monkeypatch, workflow_dir, runs_file):
+    monkeypatch.chdir(workflow_dir)
+    table = workflow_dir / "results/tables/table4.csv"
+    before = table.read_text()
+    try:
+        assert main(["table4", "--runs", str(runs_file), "--force"]) == 0
+        assert table.read_text().startswith("controller")
+    finally:
+        for ext in ("csv", "md", "tex"):
+            (table.with_suffix(f".{ext}")).write_text(before)
+
+
+def test_files_snakemake_did_not_make_are_replaced(capsys, tmp_path, runs_file):
+    (tmp_path / "table4.csv").write_text("old")
+    assert main(["table4", "--runs", str(runs_file), "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "table4.csv").read_text() != "old"
+
+
+# ------------------------------------------------------------ help texts
+
+
+def _options(parser):
+    import argparse
+
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, command in sub.choices.items():
+        for action in command._actions:
+            if action.option_strings and action.dest != "help":
+                yield name, command, action
+
+
+def test_every_option_has_help_and_says_its_default_one_way():
+    """Issue 23: no option without a help text, and a default always reads
+    '(default: X)' (cli.HelpFormatter adds it where the text does not say it)."""
+    import re
+
+    from shcsnake.cli import build_parser
+
+    for name, command, action in _options(build_parser()):
+        assert action.help, f"{name} {action.option_strings[0]} has no help text"
+        text = command.formatter_class("x")._get_help_string(action)
+        assert not re.search(r"\(default [^:]|\bdefault \d", text), (name, text)
+        shown = action.default not in (None, False, []) and action.default is not ...
+        if shown and "%(default)s" in text:
+            assert text.endswith("(default: %(default)s)"), (name, text)
+
+
+@pytest.mark.parametrize("command", ["simulate", "experiment", "channels", "table4"])
+def test_commands_reading_the_config_take_set(command):
+    from shcsnake.cli import build_parser
+
+    options = {
+        a.option_strings[0] for n, _, a in _options(build_parser()) if n == command
+    }
+    assert {"--config", "--set"} <= options

@@ -17,7 +17,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -35,7 +34,7 @@ SIMULATION_RULES = {
     "simulate_straight",
     "simulate_uneven_shard",
 }
-FIGURES = [f"fig{n:02d}" for n in range(4, 11)] + ["figS1", "figS2", "figS3"]
+FIGURES = [f"fig{n:02d}" for n in range(4, 11)] + ["figS1", "figS2", "figS3", "figR1"]
 
 
 def _env(bin_dir: Path = BIN) -> dict[str, str]:
@@ -273,6 +272,24 @@ class TestConfig:
         res = snakemake(work, "-n", "--cores", "1", configfiles=(QUICK, overlay))
         assert res.returncode == 0, res.stdout + res.stderr
 
+    def test_nested_command_line_override_is_validated_and_used(self, tmp_path):
+        """--config "section={key: value}" (issue 23): Snakemake passes the nested
+        values as strings; they are read as the schema's types, then validated."""
+        from shcsnake.config import config_hash, load_config
+
+        override = "uneven={shards: 3, width_max: 0.6}"
+        res = snakemake(tmp_path, "-n", "-p", "--cores", "1", "--config", override)
+        assert res.returncode == 0, res.stdout + res.stderr
+        assert job_counts(res.stdout)["simulate_uneven_shard"] == 5 * 3
+        # the jobs read the same config as --configfile with the same values would
+        cfg = load_config(QUICK, ["uneven.shards=3", "uneven.width_max=0.6"])
+        assert f"--config results/config/{config_hash(cfg)}.yaml" in res.stdout
+        bad = snakemake(
+            tmp_path, "-n", "--cores", "1", "--config", "uneven={shards: x}"
+        )
+        assert bad.returncode != 0
+        assert "shards" in bad.stdout + bad.stderr
+
     def test_cross_field_check_stops_before_any_job(self, tmp_path):
         bad = tmp_path / "bad.yaml"
         bad.write_text(yaml.safe_dump({"robot": {"mass": [0.5, 0.5]}}))
@@ -322,6 +339,50 @@ class TestLint:
             text=True,
         )
         assert res.returncode == 0, res.stderr
+
+    def test_conda_env_pins_the_lock_files_versions(self):
+        """workflow/envs/shcsnake.yaml is requirements.lock's stack (issue 23): every
+        package pinned to the locked version, and every dependency of the package."""
+        import tomllib
+
+        def norm(name: str) -> str:
+            return re.sub(r"[-_.]+", "-", name).lower()
+
+        lock = {}
+        for line in (REPO / "requirements.lock").read_text().splitlines():
+            if "==" in line and not line.startswith("#"):
+                name, version = line.split("==", 1)
+                lock[norm(name)] = version.strip()
+        env = yaml.safe_load((REPO / "workflow/envs/shcsnake.yaml").read_text())
+        pins = {}
+        for dep in env["dependencies"]:
+            name, _, version = dep.partition(" ==")
+            if version:
+                pins[norm(name).replace("matplotlib-base", "matplotlib")] = version
+        assert pins, "no pinned package"
+        assert {n: lock.get(n) for n in pins} == pins
+        project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
+        needed = {norm(re.split(r"[<>=!~ \[]", d)[0]) for d in project["dependencies"]}
+        assert needed - {"snakemake"} <= set(pins)
+
+    def test_report_states_the_scale_of_its_config(self):
+        """workflow.rst renders the scale of the config the report is made with, so a
+        quick run's report does not read as the paper's (issue 23)."""
+        from types import SimpleNamespace
+
+        import jinja2
+
+        from shcsnake.config import load_config
+
+        template = jinja2.Template((REPO / "workflow/report/workflow.rst").read_text())
+        for cfg in (load_config(), load_config(QUICK)):
+            text = " ".join(
+                template.render(snakemake=SimpleNamespace(config=cfg)).split()
+            )
+            u = cfg["uneven"]
+            assert f"{u['duration']} s in {u['n_channels']} channels" in text
+            assert f"{cfg['stats']['n_resamples']} bootstrap resamples" in text
+            assert f"at most {cfg['learning']['max_iterations']} learning" in text
 
     def test_every_report_item_has_a_caption(self):
         report = REPO / "workflow" / "report"
@@ -576,25 +637,22 @@ def test_quick_workflow_matches_reference(quick_run):
     assert res.returncode == 0, res.stdout + res.stderr
 
 
-FIGURE_TOLERANCE = 0.01  # mean absolute pixel difference, on a 0–1 scale
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "name", sorted(p.name for p in (REPO / "reports/reference/figures").glob("*.png"))
 )
 def test_quick_figures_match_reference_images(quick_run, name):
-    """Image regression: each quick-run figure is within tolerance of the committed one.
+    """Image regression: each quick-run figure is within report-diff's image
+    tolerance of the committed one (``shcsnake report-diff`` compares them too).
 
-    Update after an intended change: ``cp results/figures/*.png reports/reference/figures/``.
+    Update after an intended change: ``shcsnake report-diff reports/reference results
+    --update``.
     """
-    from matplotlib.image import imread
+    from shcsnake.reportdiff import compare_images
 
-    ref = imread(REPO / "reports" / "reference" / "figures" / name)
-    new = imread(quick_run / "results" / "figures" / name)
-    assert new.shape == ref.shape, f"{name}: size {new.shape} != reference {ref.shape}"
-    diff = float(np.abs(new[..., :3] - ref[..., :3]).mean())
-    assert diff <= FIGURE_TOLERANCE, f"{name}: mean pixel difference {diff:.4f}"
+    ref = REPO / "reports" / "reference" / "figures" / name
+    new = quick_run / "results" / "figures" / name
+    assert compare_images(name, ref, new) == []
 
 
 @pytest.mark.slow

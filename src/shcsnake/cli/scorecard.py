@@ -15,10 +15,12 @@ from pathlib import Path
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
+    add_force_option,
     read_channels_table,
     read_csv_table,
     read_parquet_table,
     read_weights_file,
+    refuse_workflow_outputs,
 )
 
 __all__ = ["register", "run"]
@@ -37,25 +39,34 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--results",
         default="results",
         metavar="DIR",
-        help="results directory with runs.parquet, stats/, learning/, channels/ "
-        "(default: results)",
+        help="results directory with runs.parquet, stats/, learning/, channels/",
     )
     p.add_argument(
         "--out",
         default="results/fidelity.md",
         metavar="FILE.md",
-        help="Markdown output; the CSV goes beside it (default: results/fidelity.md)",
-    )
-    p.add_argument("--runs", metavar="RUNS.parquet", help="default: DIR/runs.parquet")
-    p.add_argument("--stats", metavar="STATS_DIR", help="default: DIR/stats")
-    p.add_argument(
-        "--weights", metavar="JSON", help="default: DIR/learning/weights.json"
+        help="Markdown output; the CSV goes beside it",
     )
     p.add_argument(
-        "--channels", metavar="FILE", help="default: DIR/channels/uneven.parquet"
+        "--runs", metavar="RUNS.parquet", help="run table (default: DIR/runs.parquet)"
     )
     p.add_argument(
-        "--config", metavar="FILE", help="config YAML (default: the paper's)"
+        "--stats", metavar="STATS_DIR", help="statistics directory (default: DIR/stats)"
+    )
+    p.add_argument(
+        "--weights",
+        metavar="JSON",
+        help="learned weights (default: DIR/learning/weights.json)",
+    )
+    p.add_argument(
+        "--channels",
+        metavar="FILE",
+        help="uneven channels (default: DIR/channels/uneven.parquet)",
+    )
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        help="config YAML merged over the paper's (e.g. config/quick.yaml)",
     )
     p.add_argument(
         "--replicates",
@@ -68,6 +79,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action="store_true",
         help="exit with status 1 when any claim fails",
     )
+    add_force_option(p)
     p.set_defaults(func=run)
 
 
@@ -117,6 +129,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".md":
         raise UsageError(f"--out must name a .md file, got {out}")
+    refuse_workflow_outputs([out, out.with_suffix(".csv")], args.force)
     outputs = [check_output(out), check_output(out.with_suffix(".csv"))]
     cfg = load_config(args.config)
     inp = Inputs(
