@@ -1,9 +1,23 @@
 """Tests of the SLURM profile (workflow/profiles/slurm) without a SLURM cluster.
 
-What the profile asks the cluster comes from stand-in ``sinfo``/``scontrol``/``sbatch``
-scripts on PATH; the plugin workarounds are checked on subclasses of the pinned
-plugin's executor (the real class is left alone). The profile on a real cluster is
-.ci/slurm.sh's job.
+What the profile asks the cluster comes from stand-in SLURM commands on PATH (the
+``fake_slurm`` fixture): ``sinfo``, ``scontrol``, ``sbatch``, and every other command
+that the pinned executor plugins call (``squeue``, ``sacct``, ``scancel``, ``sacctmgr``,
+``sshare``, ``srun``), because snakemake-executor-plugin-slurm 2.8.0 refuses to import
+where ``sinfo`` exists but neither ``squeue`` nor ``sacct`` does, and would otherwise
+use the real ones where SLURM is installed. ``test_stand_ins_cover_the_plugins``
+scans the plugins' sources, so a plugin that starts calling another command fails
+here. The suite must pass both where SLURM is installed and where it is not; CI runs
+it with the real commands hidden (``.ci/hide_slurm.sh python -m pytest``: /dev/null
+bind-mounted over each in a private mount namespace; a PATH without them is not
+enough, since some tests build their PATH from /usr/bin). To check both by hand, as
+root on a machine with SLURM: ``python -m pytest tests/test_slurm_profile.py`` and
+``.ci/hide_slurm.sh python -m pytest tests/test_slurm_profile.py``.
+
+The plugin workarounds are checked on subclasses of the pinned plugin's executor (the
+real class is left alone), and each test asserts that what it patches still exists
+with the expected signature, so a plugin upgrade fails here, loudly, and not on a
+cluster. The profile on a real cluster is .ci/slurm.sh's job.
 """
 
 from __future__ import annotations
@@ -11,6 +25,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -38,6 +53,15 @@ cluster = _load_cluster()
 def _script(path: Path, text: str) -> None:
     path.write_text("#!/bin/sh\n" + text)
     path.chmod(0o755)
+
+
+# SLURM's user commands (any the plugins call must have a stand-in in fake_slurm)
+SLURM_COMMANDS = {
+    "sacct", "sacctmgr", "salloc", "sattach", "sbatch", "sbcast", "scancel",
+    "scontrol", "scrontab", "sdiag", "sh5util", "sinfo", "sprio", "squeue", "sreport",
+    "srun", "sshare", "sstat", "strigger", "sview",
+}  # fmt: skip
+STAND_IN_ONLY = ("scancel", "sacctmgr", "sshare", "srun")
 
 
 @pytest.fixture
@@ -72,6 +96,18 @@ def fake_slurm(tmp_path, monkeypatch):
         "esac\n"
         "echo 4242\n",
     )
+    # status queries: no job known; sacct fails where SLURM keeps no accounting
+    _script(bindir / "squeue", "exit 0\n")
+    _script(
+        bindir / "sacct",
+        'case "${FAKE_ACCOUNTING:-accounting_storage/none}" in *none)\n'
+        '  echo "sacct: error: Slurm accounting storage is disabled" >&2; exit 1 ;;\n'
+        "esac\n",
+    )
+    for name in STAND_IN_ONLY:  # called by the plugins, never by these tests
+        _script(
+            bindir / name, f'echo "{name}: stand-in, not expected here" >&2\nexit 1\n'
+        )
     monkeypatch.setenv("PATH", f"{bindir}{os.pathsep}/usr/bin{os.pathsep}/bin")
     monkeypatch.setenv("FAKE_SBATCH_LOG", str(tmp_path / "sbatch.log"))
     monkeypatch.delenv("SHCSNAKE_SLURM_PARTITION", raising=False)
@@ -96,6 +132,22 @@ def test_cluster_queries(fake_slurm):
     assert cluster.largest_node("big") == (16, 128000)
     assert cluster.max_cpus() == 2
     assert cluster.status_command() == "squeue"
+
+
+def test_stand_ins_cover_the_plugins(fake_slurm):
+    """Every SLURM command named in the pinned plugins' sources has a stand-in."""
+    named = set()
+    for package in (
+        "snakemake_executor_plugin_slurm",
+        "snakemake_executor_plugin_slurm_jobstep",
+    ):
+        source = Path(importlib.util.find_spec(package).origin).parent  # not imported
+        for path in source.glob("*.py"):
+            named |= SLURM_COMMANDS & set(re.findall(r"\w+", path.read_text()))
+    assert {"sbatch", "sinfo", "squeue", "sacct", "scontrol", "srun"} <= named
+    found = {name: shutil.which(name) for name in sorted(named)}
+    fakebin = str(fake_slurm / "fakebin")
+    assert all(where and where.startswith(fakebin) for where in found.values()), found
 
 
 def test_status_command_with_accounting(fake_slurm, monkeypatch):
@@ -129,8 +181,8 @@ def test_profile_with_accounting_and_a_chosen_partition(fake_slurm, monkeypatch)
 
 def test_profile_without_slurm(tmp_path, monkeypatch):
     monkeypatch.setenv("PATH", f"{tmp_path}{os.pathsep}/usr/bin{os.pathsep}/bin")
-    if any((Path(d) / "sinfo").exists() for d in ("/usr/bin", "/bin")):
-        pytest.skip("SLURM is installed on this machine")
+    if shutil.which("sinfo", path=f"/usr/bin{os.pathsep}/bin"):
+        pytest.skip("SLURM is installed (and not hidden) on this machine")
     profile = render_profile()
     assert "cores" not in profile and "slurm-status-command" not in profile
     assert profile["executor"] == "slurm"
