@@ -23,6 +23,7 @@ cluster. The profile on a real cluster is .ci/slurm.sh's job.
 from __future__ import annotations
 
 import importlib.util
+import inspect
 import os
 import re
 import shutil
@@ -114,16 +115,28 @@ def fake_slurm(tmp_path, monkeypatch):
     return tmp_path
 
 
-def render_profile() -> dict[str, object]:
-    """The profile as Snakemake reads it: key -> value (YTE template evaluated)."""
-    from snakemake.profiles import ProfileConfigFileParser
+def render_profile(parse=None) -> dict[str, object]:
+    """The profile as Snakemake reads it: key -> value (YTE template evaluated).
 
-    path = os.environ["PATH"]
+    ``parse(stream)`` reads it (default: Snakemake's profile reader). What reading it
+    changes in this process is undone: PATH (use_sbatch_check() prepends bin/) and
+    the plugin's executor class (the workarounds patch it).
+    """
+    from snakemake.profiles import ProfileConfigFileParser
+    from snakemake_executor_plugin_slurm import Executor
+
+    parse = parse or ProfileConfigFileParser().parse
+    path, methods = os.environ["PATH"], dict(vars(Executor))
     try:
         with open(PROFILE / "config.yaml") as stream:
-            return dict(ProfileConfigFileParser().parse(stream))
+            return dict(parse(stream))
     finally:
-        os.environ["PATH"] = path  # use_sbatch_check() prepends bin/ to PATH
+        os.environ["PATH"] = path
+        for name in set(vars(Executor)) - set(methods):
+            delattr(Executor, name)
+        for name, value in methods.items():
+            if vars(Executor)[name] is not value:
+                setattr(Executor, name, value)
 
 
 def test_cluster_queries(fake_slurm):
@@ -350,3 +363,122 @@ def test_group_job_error_message_shown():
     executor.print_job_error(SimpleNamespace(job=job), msg="sbatch said no")
     assert errors == ["Error in group job simulate: sbatch said no"]
     assert printed == ["sbatch said no"]
+
+
+# --- the workarounds against the pinned versions (requirements.lock) -------------------
+
+PINNED = ("snakemake", "snakemake-executor-plugin-slurm",
+          "snakemake-executor-plugin-slurm-jobstep", "snakemake-interface-executor-plugins")  # fmt: skip
+
+
+def test_installed_plugin_versions_are_the_pinned_ones():
+    """The tests below check the workarounds against what requirements.lock pins."""
+    from importlib import metadata
+
+    lock = dict(
+        line.split("==", 1)
+        for line in (REPO / "requirements.lock").read_text().splitlines()
+        if "==" in line
+    )
+    for name in PINNED:
+        assert metadata.version(name) == lock[name], name
+
+
+def test_workarounds_apply_to_the_pinned_plugin(capsys):
+    """Each patch finds what it patches, as it expects it, on the real class's methods."""
+    from snakemake_executor_plugin_slurm import Executor
+
+    probe = _probe()  # inherits the real methods: nothing replaced before patching
+    assert cluster.run_group_jobs_in_parallel(probe)
+    assert cluster.cap_status_interval(5, probe)
+    assert cluster.show_group_job_errors(probe)
+    assert capsys.readouterr().err == ""  # no "not applied" warning
+    for name in ("format_job_exec", "print_job_error"):
+        assert getattr(probe, name) is not getattr(Executor, name), name
+    assert "_shcsnake_parallel_groups" not in vars(Executor)  # the real class untouched
+    assert cluster._parameters(Executor.format_job_exec) == ["self", "job"]
+    assert cluster._parameters(Executor.print_job_error) == [
+        "self", "job_info", "msg", "**"]  # fmt: skip
+
+
+def test_workarounds_are_still_needed():
+    """What each works around is still so in the pinned versions (else: remove it)."""
+    import logging
+
+    from snakemake.jobs import GroupJob
+    from snakemake_executor_plugin_slurm import Executor
+
+    # issue 469: a group job's inner Snakemake runs its rules one at a time
+    settings = SimpleNamespace(pass_command_as_script=False)
+    stub = SimpleNamespace(workflow=SimpleNamespace(executor_settings=settings))
+    assert "--jobs 1" in Executor.additional_general_args(stub)
+    # issue 319: 10 s more between checks after each check in which nothing finished
+    source = inspect.getsource(Executor.check_active_jobs)
+    assert "self.next_seconds_between_status_checks + 10" in source
+    # issue 456: a failed group job's message is dropped
+    records = []
+    handler = logging.Handler()
+    handler.emit = records.append
+    snakemake_logger = logging.getLogger("snakemake.logging")
+    snakemake_logger.addHandler(handler)
+    try:
+        group = SimpleNamespace(groupid="simulate", jobs=[])
+        GroupJob.log_error(group, msg="sbatch said no")
+    finally:
+        snakemake_logger.removeHandler(handler)
+    assert records and "Error in group simulate" in records[0].getMessage()
+    assert not any("sbatch said no" in str(vars(r)) for r in records)
+
+
+def _changed(name):
+    """A subclass of the pinned executor where ``name`` is not what the patch expects."""
+    probe = _probe()
+    if name == "additional_general_args":
+        probe.additional_general_args = lambda self: "--executor slurm-jobstep"
+    elif name == "format_job_exec":
+        probe.format_job_exec = lambda self, job, extra: ""
+    elif name == "print_job_error":
+        probe.print_job_error = lambda self, job_info: None
+    else:
+        probe.next_seconds_between_status_checks = 40  # a plain attribute
+    return probe
+
+
+@pytest.mark.parametrize(
+    ("changed", "workaround", "issue"),
+    [
+        ("additional_general_args", cluster.run_group_jobs_in_parallel, "issues/469"),
+        ("format_job_exec", cluster.run_group_jobs_in_parallel, "issues/469"),
+        ("next_seconds_between_status_checks",
+         lambda executor: cluster.cap_status_interval(5, executor), "issues/319"),
+        ("print_job_error", cluster.show_group_job_errors, "issues/456"),
+    ],
+)  # fmt: skip
+def test_workaround_left_out_where_the_plugin_changed(
+    changed, workaround, issue, capsys
+):
+    probe = _changed(changed)
+    before = dict(vars(probe))
+    assert workaround(probe) is False
+    assert dict(vars(probe)) == before  # nothing patched
+    err = capsys.readouterr().err
+    assert "not applied" in err and issue in err and changed in err, err
+
+
+def test_profile_found_without_snakemake(fake_slurm, tmp_path, monkeypatch):
+    """The template finds cluster.py and the readings from elsewhere, parsed by YTE alone.
+
+    No Snakemake frame (its profile reader's locals) is on the stack here, and the
+    working directory is not the repository's root.
+    """
+    import yte
+
+    monkeypatch.chdir(tmp_path)
+    profile = render_profile(
+        lambda stream: yte.process_yaml(stream, require_use_yte=True)
+    )
+    assert profile["cores"] == 2 and profile["slurm-status-command"] == "squeue"
+    readings = {p.stem for p in (REPO / "config" / "readings").glob("*.yaml")}
+    assert readings and {f"{r}__simulate" for r in readings} <= set(
+        profile["groups"].values()
+    )

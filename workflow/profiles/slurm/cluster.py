@@ -19,20 +19,31 @@ Changes, each applied only where what it changes is found as expected:
 - ``use_sbatch_check()``: ``bin/`` first on PATH, so every submission goes through
   ``bin/sbatch``, which fails a job at once, naming the rule and the resource, when
   ``sbatch --test-only`` says no node of the partition can ever run it.
-- Workarounds for snakemake-executor-plugin-slurm 2.8.0: ``run_group_jobs_in_parallel``,
-  ``cap_status_interval`` and ``show_group_job_errors`` (see each).
+- Workarounds for what snakemake-executor-plugin-slurm 2.8.0 has no setting for, each
+  citing its upstream issue: ``run_group_jobs_in_parallel`` (#469),
+  ``cap_status_interval`` (#319) and ``show_group_job_errors`` (#456); where the
+  plugin no longer looks as they expect, they warn and change nothing.
+
+config.yaml loads this file from ``workflow/profiles/slurm`` of the checkout the
+``shcsnake`` package is installed from (editable, by tools/bootstrap.sh), else of the
+working directory; this file finds the repository (``REPO``, for the readings of the
+sensitivity study) from its own ``__file__``.
 """
 
 from __future__ import annotations
 
+import inspect
 import os
 import shutil
 import subprocess
+import sys
+from importlib import metadata
 from pathlib import Path
 from types import SimpleNamespace
 
 PARTITION_ENV = "SHCSNAKE_SLURM_PARTITION"
 HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[2]  # HERE is REPO/workflow/profiles/slurm
 
 
 def _run(*cmd: str) -> str | None:
@@ -98,7 +109,7 @@ def use_sbatch_check() -> None:
         os.environ["PATH"] = os.pathsep.join([bindir, *path])
 
 
-def readings(repo: Path) -> list[str]:
+def readings(repo: Path = REPO) -> list[str]:
     """The readings of the sensitivity study: the names of config/readings/*.yaml."""
     return sorted(path.stem for path in (repo / "config" / "readings").glob("*.yaml"))
 
@@ -123,6 +134,14 @@ def group_settings(
     return groups, components
 
 
+# The workarounds below are for what the pinned snakemake-executor-plugin-slurm (2.8.0,
+# requirements.lock) has no setting for; what it has settings for, config.yaml sets
+# (slurm-status-command, slurm-init-seconds-before-status-checks). Each patches one
+# method of the plugin's executor class, only after checking that the method is still
+# there with the signature it was written for; otherwise it warns and changes nothing
+# (the profile then works as the plugin alone would). tests/test_slurm_profile.py
+# asserts, against the pinned versions, that each still applies and is still needed.
+PLUGIN = "snakemake-executor-plugin-slurm"
 JOBSTEP_ARGS = "--executor slurm-jobstep --jobs 1"
 
 
@@ -138,29 +157,66 @@ def _plugin_executor():
     return Executor
 
 
+def _parameters(function) -> list[str] | None:
+    """``function``'s parameters: names, ``*`` and ``**`` (None: not a function)."""
+    try:
+        parameters = inspect.signature(function).parameters.values()
+    except (TypeError, ValueError):
+        return None
+    stars = {inspect.Parameter.VAR_POSITIONAL: "*", inspect.Parameter.VAR_KEYWORD: "**"}
+    return [stars.get(p.kind, p.name) for p in parameters]
+
+
+def _not_applied(workaround: str, issue: str, what: str) -> bool:
+    """Warn that a workaround was left out because the plugin changed; False."""
+    try:
+        version = metadata.version(PLUGIN)
+    except metadata.PackageNotFoundError:
+        version = "?"
+    print(
+        f"shcsnake SLURM profile: {workaround} not applied: {what} in {PLUGIN} "
+        f"{version} (written for 2.8.0; see {issue}: is the workaround still needed?)",
+        file=sys.stderr,
+    )
+    return False
+
+
 def run_group_jobs_in_parallel(executor=None) -> bool:
     """Let a group job run its rules side by side inside its allocation.
 
-    snakemake-executor-plugin-slurm (2.8.0, and upstream at the time of writing, issue
-    snakemake-executor-plugin-slurm#469) starts a group job's inner Snakemake with
-    ``--executor slurm-jobstep --jobs 1``: the group's rules then run one after the
-    other, each through ``srun`` and a Snakemake of its own, however many CPUs the group
-    was given. For group jobs only, this swaps those arguments for the local executor
-    with the group's CPUs (``--executor local --cores N``), which is how Snakemake ran
-    cluster jobs before version 8: one Snakemake per SLURM job, the group's rules in
-    parallel up to N. Single-rule jobs keep the plugin's srun. Returns whether the
-    plugin was patched (False: plugin absent, or its command line has changed).
+    Upstream: snakemake-executor-plugin-slurm#469 ("Group jobs run sequentially on
+    Slurm", open), also snakemake/snakemake#4223. The plugin (2.8.0) starts a group
+    job's inner Snakemake with ``--executor slurm-jobstep --jobs 1``: the group's rules
+    then run one after the other, each through ``srun`` and a Snakemake of its own,
+    however many CPUs the group was given; no setting changes it. For group jobs only,
+    this swaps those arguments for the local executor with the group's CPUs
+    (``--executor local --cores N``), which is how Snakemake ran cluster jobs before
+    version 8: one Snakemake per SLURM job, the group's rules in parallel up to N.
+    Single-rule jobs keep the plugin's srun. Patches ``Executor.format_job_exec(self,
+    job)`` (the executor interface's method that builds a job's command line). Returns
+    whether the plugin was patched (False: plugin absent, or changed).
     """
     executor = executor or _plugin_executor()
     if executor is None:
         return False
     if vars(executor).get("_shcsnake_parallel_groups"):
         return True
+    issue = "https://github.com/snakemake/snakemake-executor-plugin-slurm/issues/469"
     # what the plugin adds to every job's command line (a stand-in for its executor)
     settings = SimpleNamespace(pass_command_as_script=False)
     stub = SimpleNamespace(workflow=SimpleNamespace(executor_settings=settings))
-    if executor.additional_general_args(stub) != JOBSTEP_ARGS:
-        return False
+    try:
+        args = executor.additional_general_args(stub)
+    except Exception as error:  # any change of the plugin: warn, do not fail
+        args = repr(error)
+    if args != JOBSTEP_ARGS:
+        return _not_applied(
+            "run_group_jobs_in_parallel", issue, f"additional_general_args is {args!r}"
+        )
+    if _parameters(executor.format_job_exec) != ["self", "job"]:
+        return _not_applied(
+            "run_group_jobs_in_parallel", issue, "format_job_exec(self, job) changed"
+        )
     plugin_format_job_exec = executor.format_job_exec
 
     def format_job_exec(self, job):
@@ -179,11 +235,15 @@ def run_group_jobs_in_parallel(executor=None) -> bool:
 def cap_status_interval(seconds: int, executor=None) -> bool:
     """Check the status of running SLURM jobs at least every ``seconds`` s.
 
-    The plugin waits ``--slurm-init-seconds-before-status-checks`` between checks after
-    a job has finished, and 10 s more after every check in which none has, up to 180 s:
-    a group job that runs for a minute is noticed up to 40 s after it ended, and the
-    workflow's next stage waits that long. This caps the wait (one squeue or sacct
-    call per check). Returns whether the plugin was patched.
+    Upstream: snakemake-executor-plugin-slurm#319 (open: the plugin does not respect
+    Snakemake's ``--seconds-between-status-checks``). The plugin (2.8.0) waits
+    ``--slurm-init-seconds-before-status-checks`` (config.yaml sets it) between checks
+    after a job has finished, and 10 s more after every check in which none has, up to
+    180 s (``check_active_jobs``): a group job that runs for a minute is noticed up to
+    40 s after it ended, and the workflow's next stage waits that long. This caps the
+    wait (one squeue or sacct call per check) by wrapping the setter of the executor
+    interface's ``next_seconds_between_status_checks`` property. Returns whether the
+    plugin was patched.
     """
     executor = executor or _plugin_executor()
     if executor is None:
@@ -193,7 +253,11 @@ def cap_status_interval(seconds: int, executor=None) -> bool:
         return True
     plugin_interval = getattr(executor, "next_seconds_between_status_checks", None)
     if not isinstance(plugin_interval, property) or plugin_interval.fset is None:
-        return False
+        return _not_applied(
+            "cap_status_interval",
+            "https://github.com/snakemake/snakemake-executor-plugin-slurm/issues/319",
+            "next_seconds_between_status_checks is no settable property",
+        )
 
     def set_interval(self, value):
         cap = executor._shcsnake_status_interval
@@ -209,16 +273,25 @@ def cap_status_interval(seconds: int, executor=None) -> bool:
 def show_group_job_errors(executor=None) -> bool:
     """Print the plugin's error message for a failed group job.
 
-    Snakemake (9.27) drops the message when a group job fails (GroupJob.log_error
-    ignores it), so a group job that sbatch refused, or that SLURM reports FAILED or
-    TIMEOUT, shows only "Error in group NAME". This logs the plugin's message first.
-    Returns whether the plugin was patched.
+    Upstream: snakemake-executor-plugin-slurm#456 ("Silent failure when grouped job
+    runtime exceeds partition time limit", open): Snakemake (9.27) drops the message
+    when a group job fails (``GroupJob.log_error`` ignores it), so a group job that
+    sbatch refused, or that SLURM reports FAILED or TIMEOUT, shows only "Error in group
+    NAME". This logs the plugin's message first, from the executor interface's
+    ``print_job_error(self, job_info, msg=None, **kwargs)``. Returns whether the plugin
+    was patched.
     """
     executor = executor or _plugin_executor()
     if executor is None:
         return False
     if vars(executor).get("_shcsnake_group_errors"):
         return True
+    if _parameters(executor.print_job_error) != ["self", "job_info", "msg", "**"]:
+        return _not_applied(
+            "show_group_job_errors",
+            "https://github.com/snakemake/snakemake-executor-plugin-slurm/issues/456",
+            "print_job_error(self, job_info, msg=None, **kwargs) changed",
+        )
     plugin_print_job_error = executor.print_job_error
 
     def print_job_error(self, job_info, msg=None, **kwargs):

@@ -1,17 +1,23 @@
 __use_yte__: true
 __definitions__:
   - |
-    # load cluster.py from this profile's directory (Snakemake's profile reader keeps it
-    # in a local variable `profile_dir`; the repository's path is the fallback)
-    import importlib.util, os, sys
+    # load cluster.py from this profile's folder, workflow/profiles/slurm of the checkout
+    # that the shcsnake package is installed from (editable: tools/bootstrap.sh; the
+    # Snakefile imports it too), else of the working directory. (YTE gives a template
+    # no path of its own; find_spec locates the package without importing it.)
+    import importlib.util, os
     from pathlib import Path
     def _profile_dir():
-        frame = sys._getframe()
-        while frame is not None:
-            if isinstance(frame.f_locals.get("profile_dir"), Path):
-                return frame.f_locals["profile_dir"]
-            frame = frame.f_back
-        return Path("workflow/profiles/slurm")
+        package = importlib.util.find_spec("shcsnake")
+        roots = [Path(package.origin).resolve().parents[2]] if package and package.origin else []
+        for root in [*roots, Path.cwd()]:
+            if (root / "workflow/profiles/slurm/cluster.py").is_file():
+                return root / "workflow/profiles/slurm"
+        raise FileNotFoundError(
+            "SLURM profile: workflow/profiles/slurm/cluster.py not found beside the "
+            "shcsnake package nor in the working directory; run snakemake at the "
+            "repository's root, with the environment of tools/bootstrap.sh"
+        )
     _spec = importlib.util.spec_from_file_location(
         "shcsnake_slurm_cluster", _profile_dir() / "cluster.py"
     )
@@ -37,7 +43,7 @@ __definitions__:
         ],
     }
     GROUPS, GROUP_COMPONENTS = cluster.group_settings(
-        STAGES, cluster.readings(_profile_dir().resolve().parents[2]), per_job=100
+        STAGES, cluster.readings(), per_job=100
     )
 
 # SLURM profile: snakemake --profile workflow/profiles/slurm (docs/workflow.md, "Running
