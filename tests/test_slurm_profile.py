@@ -1,16 +1,32 @@
 """Tests of the SLURM profile (workflow/profiles/slurm) without a SLURM cluster.
 
-What the profile asks the cluster comes from stand-in ``sinfo``/``scontrol``/``sbatch``
-scripts on PATH; the plugin workarounds are checked on subclasses of the pinned
-plugin's executor (the real class is left alone). The profile on a real cluster is
-.ci/slurm.sh's job.
+What the profile asks the cluster comes from stand-in SLURM commands on PATH (the
+``fake_slurm`` fixture): ``sinfo``, ``scontrol``, ``sbatch``, and every other command
+that the pinned executor plugins call (``squeue``, ``sacct``, ``scancel``, ``sacctmgr``,
+``sshare``, ``srun``), because snakemake-executor-plugin-slurm 2.8.0 refuses to import
+where ``sinfo`` exists but neither ``squeue`` nor ``sacct`` does, and would otherwise
+use the real ones where SLURM is installed. ``test_stand_ins_cover_the_plugins``
+scans the plugins' sources, so a plugin that starts calling another command fails
+here. The suite must pass both where SLURM is installed and where it is not; CI runs
+it with the real commands hidden (``.ci/hide_slurm.sh python -m pytest``: /dev/null
+bind-mounted over each in a private mount namespace; a PATH without them is not
+enough, since some tests build their PATH from /usr/bin). To check both by hand, as
+root on a machine with SLURM: ``python -m pytest tests/test_slurm_profile.py`` and
+``.ci/hide_slurm.sh python -m pytest tests/test_slurm_profile.py``.
+
+The plugin workarounds are checked on subclasses of the pinned plugin's executor (the
+real class is left alone), and each test asserts that what it patches still exists
+with the expected signature, so a plugin upgrade fails here, loudly, and not on a
+cluster. The profile on a real cluster is .ci/slurm.sh's job.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import inspect
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -38,6 +54,15 @@ cluster = _load_cluster()
 def _script(path: Path, text: str) -> None:
     path.write_text("#!/bin/sh\n" + text)
     path.chmod(0o755)
+
+
+# SLURM's user commands (any the plugins call must have a stand-in in fake_slurm)
+SLURM_COMMANDS = {
+    "sacct", "sacctmgr", "salloc", "sattach", "sbatch", "sbcast", "scancel",
+    "scontrol", "scrontab", "sdiag", "sh5util", "sinfo", "sprio", "squeue", "sreport",
+    "srun", "sshare", "sstat", "strigger", "sview",
+}  # fmt: skip
+STAND_IN_ONLY = ("scancel", "sacctmgr", "sshare", "srun")
 
 
 @pytest.fixture
@@ -72,22 +97,46 @@ def fake_slurm(tmp_path, monkeypatch):
         "esac\n"
         "echo 4242\n",
     )
+    # status queries: no job known; sacct fails where SLURM keeps no accounting
+    _script(bindir / "squeue", "exit 0\n")
+    _script(
+        bindir / "sacct",
+        'case "${FAKE_ACCOUNTING:-accounting_storage/none}" in *none)\n'
+        '  echo "sacct: error: Slurm accounting storage is disabled" >&2; exit 1 ;;\n'
+        "esac\n",
+    )
+    for name in STAND_IN_ONLY:  # called by the plugins, never by these tests
+        _script(
+            bindir / name, f'echo "{name}: stand-in, not expected here" >&2\nexit 1\n'
+        )
     monkeypatch.setenv("PATH", f"{bindir}{os.pathsep}/usr/bin{os.pathsep}/bin")
     monkeypatch.setenv("FAKE_SBATCH_LOG", str(tmp_path / "sbatch.log"))
     monkeypatch.delenv("SHCSNAKE_SLURM_PARTITION", raising=False)
     return tmp_path
 
 
-def render_profile() -> dict[str, object]:
-    """The profile as Snakemake reads it: key -> value (YTE template evaluated)."""
-    from snakemake.profiles import ProfileConfigFileParser
+def render_profile(parse=None) -> dict[str, object]:
+    """The profile as Snakemake reads it: key -> value (YTE template evaluated).
 
-    path = os.environ["PATH"]
+    ``parse(stream)`` reads it (default: Snakemake's profile reader). What reading it
+    changes in this process is undone: PATH (use_sbatch_check() prepends bin/) and
+    the plugin's executor class (the workarounds patch it).
+    """
+    from snakemake.profiles import ProfileConfigFileParser
+    from snakemake_executor_plugin_slurm import Executor
+
+    parse = parse or ProfileConfigFileParser().parse
+    path, methods = os.environ["PATH"], dict(vars(Executor))
     try:
         with open(PROFILE / "config.yaml") as stream:
-            return dict(ProfileConfigFileParser().parse(stream))
+            return dict(parse(stream))
     finally:
-        os.environ["PATH"] = path  # use_sbatch_check() prepends bin/ to PATH
+        os.environ["PATH"] = path
+        for name in set(vars(Executor)) - set(methods):
+            delattr(Executor, name)
+        for name, value in methods.items():
+            if vars(Executor)[name] is not value:
+                setattr(Executor, name, value)
 
 
 def test_cluster_queries(fake_slurm):
@@ -96,6 +145,22 @@ def test_cluster_queries(fake_slurm):
     assert cluster.largest_node("big") == (16, 128000)
     assert cluster.max_cpus() == 2
     assert cluster.status_command() == "squeue"
+
+
+def test_stand_ins_cover_the_plugins(fake_slurm):
+    """Every SLURM command named in the pinned plugins' sources has a stand-in."""
+    named = set()
+    for package in (
+        "snakemake_executor_plugin_slurm",
+        "snakemake_executor_plugin_slurm_jobstep",
+    ):
+        source = Path(importlib.util.find_spec(package).origin).parent  # not imported
+        for path in source.glob("*.py"):
+            named |= SLURM_COMMANDS & set(re.findall(r"\w+", path.read_text()))
+    assert {"sbatch", "sinfo", "squeue", "sacct", "scontrol", "srun"} <= named
+    found = {name: shutil.which(name) for name in sorted(named)}
+    fakebin = str(fake_slurm / "fakebin")
+    assert all(where and where.startswith(fakebin) for where in found.values()), found
 
 
 def test_status_command_with_accounting(fake_slurm, monkeypatch):
@@ -129,8 +194,8 @@ def test_profile_with_accounting_and_a_chosen_partition(fake_slurm, monkeypatch)
 
 def test_profile_without_slurm(tmp_path, monkeypatch):
     monkeypatch.setenv("PATH", f"{tmp_path}{os.pathsep}/usr/bin{os.pathsep}/bin")
-    if any((Path(d) / "sinfo").exists() for d in ("/usr/bin", "/bin")):
-        pytest.skip("SLURM is installed on this machine")
+    if shutil.which("sinfo", path=f"/usr/bin{os.pathsep}/bin"):
+        pytest.skip("SLURM is installed (and not hidden) on this machine")
     profile = render_profile()
     assert "cores" not in profile and "slurm-status-command" not in profile
     assert profile["executor"] == "slurm"
@@ -298,3 +363,122 @@ def test_group_job_error_message_shown():
     executor.print_job_error(SimpleNamespace(job=job), msg="sbatch said no")
     assert errors == ["Error in group job simulate: sbatch said no"]
     assert printed == ["sbatch said no"]
+
+
+# --- the workarounds against the pinned versions (requirements.lock) -------------------
+
+PINNED = ("snakemake", "snakemake-executor-plugin-slurm",
+          "snakemake-executor-plugin-slurm-jobstep", "snakemake-interface-executor-plugins")  # fmt: skip
+
+
+def test_installed_plugin_versions_are_the_pinned_ones():
+    """The tests below check the workarounds against what requirements.lock pins."""
+    from importlib import metadata
+
+    lock = dict(
+        line.split("==", 1)
+        for line in (REPO / "requirements.lock").read_text().splitlines()
+        if "==" in line
+    )
+    for name in PINNED:
+        assert metadata.version(name) == lock[name], name
+
+
+def test_workarounds_apply_to_the_pinned_plugin(capsys):
+    """Each patch finds what it patches, as it expects it, on the real class's methods."""
+    from snakemake_executor_plugin_slurm import Executor
+
+    probe = _probe()  # inherits the real methods: nothing replaced before patching
+    assert cluster.run_group_jobs_in_parallel(probe)
+    assert cluster.cap_status_interval(5, probe)
+    assert cluster.show_group_job_errors(probe)
+    assert capsys.readouterr().err == ""  # no "not applied" warning
+    for name in ("format_job_exec", "print_job_error"):
+        assert getattr(probe, name) is not getattr(Executor, name), name
+    assert "_shcsnake_parallel_groups" not in vars(Executor)  # the real class untouched
+    assert cluster._parameters(Executor.format_job_exec) == ["self", "job"]
+    assert cluster._parameters(Executor.print_job_error) == [
+        "self", "job_info", "msg", "**"]  # fmt: skip
+
+
+def test_workarounds_are_still_needed():
+    """What each works around is still so in the pinned versions (else: remove it)."""
+    import logging
+
+    from snakemake.jobs import GroupJob
+    from snakemake_executor_plugin_slurm import Executor
+
+    # issue 469: a group job's inner Snakemake runs its rules one at a time
+    settings = SimpleNamespace(pass_command_as_script=False)
+    stub = SimpleNamespace(workflow=SimpleNamespace(executor_settings=settings))
+    assert "--jobs 1" in Executor.additional_general_args(stub)
+    # issue 319: 10 s more between checks after each check in which nothing finished
+    source = inspect.getsource(Executor.check_active_jobs)
+    assert "self.next_seconds_between_status_checks + 10" in source
+    # issue 456: a failed group job's message is dropped
+    records = []
+    handler = logging.Handler()
+    handler.emit = records.append
+    snakemake_logger = logging.getLogger("snakemake.logging")
+    snakemake_logger.addHandler(handler)
+    try:
+        group = SimpleNamespace(groupid="simulate", jobs=[])
+        GroupJob.log_error(group, msg="sbatch said no")
+    finally:
+        snakemake_logger.removeHandler(handler)
+    assert records and "Error in group simulate" in records[0].getMessage()
+    assert not any("sbatch said no" in str(vars(r)) for r in records)
+
+
+def _changed(name):
+    """A subclass of the pinned executor where ``name`` is not what the patch expects."""
+    probe = _probe()
+    if name == "additional_general_args":
+        probe.additional_general_args = lambda self: "--executor slurm-jobstep"
+    elif name == "format_job_exec":
+        probe.format_job_exec = lambda self, job, extra: ""
+    elif name == "print_job_error":
+        probe.print_job_error = lambda self, job_info: None
+    else:
+        probe.next_seconds_between_status_checks = 40  # a plain attribute
+    return probe
+
+
+@pytest.mark.parametrize(
+    ("changed", "workaround", "issue"),
+    [
+        ("additional_general_args", cluster.run_group_jobs_in_parallel, "issues/469"),
+        ("format_job_exec", cluster.run_group_jobs_in_parallel, "issues/469"),
+        ("next_seconds_between_status_checks",
+         lambda executor: cluster.cap_status_interval(5, executor), "issues/319"),
+        ("print_job_error", cluster.show_group_job_errors, "issues/456"),
+    ],
+)  # fmt: skip
+def test_workaround_left_out_where_the_plugin_changed(
+    changed, workaround, issue, capsys
+):
+    probe = _changed(changed)
+    before = dict(vars(probe))
+    assert workaround(probe) is False
+    assert dict(vars(probe)) == before  # nothing patched
+    err = capsys.readouterr().err
+    assert "not applied" in err and issue in err and changed in err, err
+
+
+def test_profile_found_without_snakemake(fake_slurm, tmp_path, monkeypatch):
+    """The template finds cluster.py and the readings from elsewhere, parsed by YTE alone.
+
+    No Snakemake frame (its profile reader's locals) is on the stack here, and the
+    working directory is not the repository's root.
+    """
+    import yte
+
+    monkeypatch.chdir(tmp_path)
+    profile = render_profile(
+        lambda stream: yte.process_yaml(stream, require_use_yte=True)
+    )
+    assert profile["cores"] == 2 and profile["slurm-status-command"] == "squeue"
+    readings = {p.stem for p in (REPO / "config" / "readings").glob("*.yaml")}
+    assert readings and {f"{r}__simulate" for r in readings} <= set(
+        profile["groups"].values()
+    )
