@@ -15,6 +15,7 @@ from shcsnake.control.shc import anguilliform_scale
 from shcsnake.scorecard import (
     CLAIMS,
     COLUMNS,
+    DRAW_COLUMNS,
     SECTIONS,
     Inputs,
     format_markdown,
@@ -163,7 +164,7 @@ def test_registry_is_complete_and_unique():
 
 def test_claims_that_hold(results):
     card = scorecard(Inputs(results))
-    assert list(card.columns) == list(COLUMNS)
+    assert list(card.columns) == [*COLUMNS, *DRAW_COLUMNS]
     for cid in ("t4.v_avg.serpenoid", "t4.cot_after_1s.shc_anguilliform",
                 "ow.angu.eff_vs_serp", "ow.angu.eff_vs_lu", "ow.angu.amp5_ratio",
                 "ow.serp.transient_30pct", "ow.learned.faster", "ow.weights.lu_40",
@@ -262,7 +263,7 @@ def test_cli_writes_markdown_and_csv(results, tmp_path, capsys):
     for s in SECTIONS:
         assert f"## {s}" in md
     csv = pd.read_csv(out.with_suffix(".csv"))
-    assert list(csv.columns) == list(COLUMNS)
+    assert list(csv.columns) == [*COLUMNS, *DRAW_COLUMNS]
     assert list(csv["id"]) == [c.id for c in CLAIMS]
     assert set(csv["verdict"]) <= {"holds", "fails", "n/a"}
     assert (csv["verdict"] != "n/a").all()  # every input present

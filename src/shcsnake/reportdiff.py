@@ -76,6 +76,8 @@ REFERENCE_PATTERNS = (
     "tables/*.csv",
     "stats/*.csv",
     "stats/*/*.csv",
+    "replicates/claims.csv",
+    "replicates/table5_spread.csv",
     "figures/*.png",
 )
 _MISSING = "(missing)"

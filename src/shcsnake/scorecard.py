@@ -450,8 +450,13 @@ def format_markdown(
         *[f"- {r}" for r in RULES],
         *([f"- {r}" for r in SAMPLING_RULES] if sampled else []),
         "",
-        f"**Tolerance: {n['holds']} holds, {n['fails']} fails, {n['n/a']} n/a** "
-        f"(of {len(card)} claims, on the primary draw).",
+        (
+            f"**Tolerance: {n['holds']} holds, {n['fails']} fails, {n['n/a']} n/a** "
+            f"(of {len(card)} claims, on the primary draw)."
+            if sampled
+            else f"**Summary: {n['holds']} holds, {n['fails']} fails, {n['n/a']} n/a** "
+            f"(of {len(card)} claims)."
+        ),
         "",
     ]
     head = "| id | statement | paper | ours | Δ | Δ % | tolerance | verdict | note |"
