@@ -175,11 +175,13 @@ def _outline(xs: np.ndarray, ys: np.ndarray, half_width: float) -> np.ndarray:
     """Link rectangles (n, 4, 2) from the body polyline (n+1,) and the half width e1."""
     import numpy as np
 
+    from shcsnake._fixed import fixed_norm
+
     p0 = np.stack([xs[:-1], ys[:-1]], axis=-1)
     p1 = np.stack([xs[1:], ys[1:]], axis=-1)
     d = p1 - p0
     n = np.stack([-d[:, 1], d[:, 0]], axis=-1)
-    n /= np.maximum(np.linalg.norm(n, axis=-1, keepdims=True), 1e-12)
+    n /= np.maximum(fixed_norm(n, axis=-1), 1e-12)[:, None]
     off = half_width * n
     return np.stack([p0 + off, p1 + off, p1 - off, p0 - off], axis=1)
 

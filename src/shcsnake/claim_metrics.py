@@ -35,6 +35,7 @@ import numpy as np
 import pandas as pd
 
 from shcsnake import STUDY_CONTROLLERS
+from shcsnake._fixed import line_slope
 from shcsnake.progress import (
     PROGRESS_CATEGORIES,
     progress_percentages,
@@ -356,7 +357,7 @@ def amplitudes_decrease(inp: Inputs, controller: str) -> Ours:
 def amplitude_slope(inp: Inputs, controller: str) -> Ours:
     """Least-squares slope of the joint amplitudes over joints 1…5 (deg per joint)."""
     amp = _ow_vec(inp, controller, "amp", 5)
-    slope = float(np.polyfit(np.arange(1, 6), amp, 1)[0])
+    slope = line_slope(np.arange(1, 6), amp)  # fixed order, no LAPACK (_fixed)
     return Ours(slope, None, f"amplitudes {_fmt_list(amp)}° (deg per joint)")
 
 

@@ -26,6 +26,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from shcsnake._fixed import fixed_matmul
 from shcsnake._jit import kernel
 from shcsnake.fluid import coefficients_from_config
 from shcsnake.robot import Robot
@@ -82,7 +83,9 @@ def pack_body(cfg: dict[str, Any]) -> Body:
         lambda2=fc.lambda2,
         lambda3=fc.lambda3,
         kl=kl,
-        v=np.ascontiguousarray(kl.T @ np.diag(robot.mass) @ kl),
+        v=np.ascontiguousarray(
+            fixed_matmul(kl.T * robot.mass[None, :], kl)
+        ),  # V = KLᵀ diag(m) KL
         half_width=robot.e1,
         total_mass=robot.total_mass,
         links=tuple(range(kl.shape[0])),

@@ -42,6 +42,7 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from shcsnake._fixed import fixed_norm
 from shcsnake.io import atomic_path, output_set, read_parquet_metadata, write_parquet
 from shcsnake.metrics import wrap_deg
 from shcsnake.weights import json_float, write_weights
@@ -339,7 +340,7 @@ def _iteration(
         v_avg=float(results[0][1]),
         cot=float(results[0][2]),
         grad=grad,
-        grad_norm=float(np.linalg.norm(grad)),
+        grad_norm=fixed_norm(grad),  # fixed order (shcsnake._fixed)
         max_step=float(np.max(np.abs(learning_rate * grad))),
         n_penalized=int(n_pen),
     )
@@ -501,7 +502,7 @@ class SimulatorCost:
             self.cfg["sim"]["gravity"],
             Readings.from_config(self.cfg).cot_distance,
         )
-        return float(np.linalg.norm(per_joint))
+        return fixed_norm(per_joint)  # Eq. (21): ‖COT‖, joint L2, fixed order (_fixed)
 
     def __call__(self, lam: np.ndarray) -> tuple[float, float, float]:
         return self.many([lam])[0]

@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from shcsnake._fixed import fixed_matmul, fixed_solve
+
 __all__ = ["Robot", "difference_matrix", "kl_matrix", "link_centres", "link_endpoints"]
 
 
@@ -43,8 +45,10 @@ def kl_matrix(
     d = difference_matrix(n)
     a = np.abs(d)
     e = np.ones(n)
-    k = (np.eye(n) - np.outer(e, m) / m.sum()) @ d.T @ np.linalg.solve(d @ d.T, a)
-    return np.ascontiguousarray(k @ np.diag(l))
+    # KL = (I − e mᵀ/m_t) Dᵀ (D Dᵀ)⁻¹ A L (SPEC §2), in fixed-order arithmetic (_fixed)
+    centre = np.eye(n) - np.outer(e, m) / m.sum()
+    k = fixed_matmul(fixed_matmul(centre, d.T), fixed_solve(fixed_matmul(d, d.T), a))
+    return np.ascontiguousarray(k * l[None, :])
 
 
 @dataclass(frozen=True)
@@ -94,7 +98,7 @@ class Robot:
 
     def straight_offsets(self) -> NDArray[np.float64]:
         """x of each link centre relative to the CM when θ = 0."""
-        return self.kl @ np.ones(self.n)
+        return fixed_matmul(self.kl, np.ones(self.n))
 
 
 def link_centres(
@@ -106,8 +110,8 @@ def link_centres(
     """Link centres (…, n) from absolute angles θ (…, n) and the CM (…,)."""
     theta = np.asarray(theta, dtype=float)
     kl = robot.kl
-    x = np.cos(theta) @ kl.T + np.asarray(px, dtype=float)[..., None]
-    y = np.sin(theta) @ kl.T + np.asarray(py, dtype=float)[..., None]
+    x = fixed_matmul(np.cos(theta), kl.T) + np.asarray(px, dtype=float)[..., None]
+    y = fixed_matmul(np.sin(theta), kl.T) + np.asarray(py, dtype=float)[..., None]
     return x, y
 
 

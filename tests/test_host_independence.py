@@ -1,0 +1,327 @@
+"""No output may depend on the host's CPU: no BLAS/LAPACK on a path to a result.
+
+BLAS and LAPACK (OpenBLAS here) choose their kernels for the CPU they run on, so a
+product or a solve can differ in the last bits between hosts, and the simulation
+amplifies such differences. The package therefore does its linear algebra with
+:mod:`shcsnake._fixed` (fixed summation order, element-wise IEEE operations only).
+
+* A static scan (AST) of ``src/shcsnake`` finds every operation that dispatches to
+  BLAS/LAPACK and fails on any outside :data:`ALLOWED`, the one allow-list.
+* The scanner is shown to catch planted snippets, so it cannot pass by seeing nothing.
+* The allow-listed NumPy twins are shown to be unreachable from the package's
+  other code (they are test references).
+* The helpers of ``_fixed`` match NumPy to ~1e-14 and equal a plain Python loop
+  in ascending order bit for bit.
+
+``.ci/host_independence.sh`` checks the whole quick pipeline with NumPy's SIMD paths
+and numba's target CPU switched (docs/guarantees.md, "Host independence").
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shcsnake import _fixed
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "shcsnake"
+
+_TWIN = (
+    "a plain-NumPy twin of a compiled kernel, called only by the other twins "
+    "(sim.run_numpy) and by tests: it cannot reach an output "
+    "(test_numpy_twins_are_unreachable)"
+)
+
+#: The one allow-list: (file relative to src/shcsnake, function) -> why the BLAS call
+#: there cannot reach an output.
+ALLOWED: dict[tuple[str, str], str] = {
+    ("dynamics.py", "link_states_numpy"): _TWIN,
+    ("dynamics.py", "generalised_acceleration_numpy"): _TWIN,
+    ("control/shc.py", "shc_forcing_numpy"): _TWIN,
+    ("control/shc.py", "shc_step_numpy"): _TWIN,
+    ("control/shc.py", "reference_numpy"): _TWIN,
+}
+
+#: Callables that run BLAS or LAPACK when given float arrays (NumPy and SciPy).
+BLAS_FUNCTIONS = frozenset(
+    {
+        "dot",
+        "vdot",
+        "inner",
+        "matmul",
+        "tensordot",
+        "einsum",
+        "multi_dot",
+        "matrix_power",
+        "lstsq",
+        "polyfit",
+        "cov",
+        "corrcoef",
+    }
+)
+#: Modules whose every function is BLAS/LAPACK-backed.
+BLAS_MODULES = ("numpy.linalg", "scipy.linalg", "scipy.sparse.linalg", "linalg")
+
+
+def _dotted(node: ast.AST) -> str:
+    """'np.linalg.solve' for the expression np.linalg.solve (else '')."""
+    parts = []
+    while isinstance(node, ast.Attribute):
+        parts.append(node.attr)
+        node = node.value
+    if isinstance(node, ast.Name):
+        parts.append(node.id)
+        return ".".join(reversed(parts))
+    return ""
+
+
+class _Scanner(ast.NodeVisitor):
+    def __init__(self) -> None:
+        self.scope: list[str] = []
+        self.found: list[tuple[str, int, str]] = []
+
+    def _hit(self, node: ast.AST, what: str) -> None:
+        self.found.append((".".join(self.scope) or "<module>", node.lineno, what))
+
+    def _scoped(self, node: ast.FunctionDef | ast.ClassDef) -> None:
+        self.scope.append(node.name)
+        self.generic_visit(node)
+        self.scope.pop()
+
+    visit_FunctionDef = visit_AsyncFunctionDef = visit_ClassDef = _scoped
+
+    def visit_BinOp(self, node: ast.BinOp) -> None:
+        if isinstance(node.op, ast.MatMult):
+            self._hit(node, "@")
+        self.generic_visit(node)
+
+    def visit_AugAssign(self, node: ast.AugAssign) -> None:
+        if isinstance(node.op, ast.MatMult):
+            self._hit(node, "@=")
+        self.generic_visit(node)
+
+    def visit_Call(self, node: ast.Call) -> None:
+        f = node.func
+        name = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", "")
+        if name in BLAS_FUNCTIONS:
+            self._hit(node, f"{_dotted(f) or name}()")
+        self.generic_visit(node)
+
+    def visit_Attribute(self, node: ast.Attribute) -> None:
+        if node.attr == "linalg":
+            self._hit(node, f"{_dotted(node) or 'linalg'}")
+            return  # one hit per chain
+        self.generic_visit(node)
+
+    def visit_Import(self, node: ast.Import) -> None:
+        for alias in node.names:
+            if alias.name.endswith(BLAS_MODULES):
+                self._hit(node, f"import {alias.name}")
+
+    def visit_ImportFrom(self, node: ast.ImportFrom) -> None:
+        mod = node.module or ""
+        for alias in node.names:
+            full = f"{mod}.{alias.name}"
+            if (
+                mod.endswith(BLAS_MODULES)
+                or full.endswith(BLAS_MODULES)
+                or (
+                    mod.split(".")[0] in ("numpy", "scipy")
+                    and alias.name in BLAS_FUNCTIONS
+                )
+            ):
+                self._hit(node, f"from {mod} import {alias.name}")
+
+
+def blas_operations(source: str) -> list[tuple[str, int, str]]:
+    """(enclosing function, line, operation) of every BLAS/LAPACK dispatch in source."""
+    scanner = _Scanner()
+    scanner.visit(ast.parse(source))
+    return scanner.found
+
+
+def _package_findings() -> dict[tuple[str, str], list[str]]:
+    found: dict[tuple[str, str], list[str]] = {}
+    for path in sorted(SRC.rglob("*.py")):
+        rel = path.relative_to(SRC).as_posix()
+        for func, line, what in blas_operations(path.read_text()):
+            found.setdefault((rel, func), []).append(f"line {line}: {what}")
+    return found
+
+
+def test_no_blas_outside_the_allow_list():
+    found = _package_findings()
+    unexpected = {k: v for k, v in found.items() if k not in ALLOWED}
+    assert not unexpected, (
+        "BLAS/LAPACK operations on a possible path to an output (use "
+        f"shcsnake._fixed, or allow-list them with a reason): {unexpected}"
+    )
+    stale = sorted(set(ALLOWED) - set(found))
+    assert not stale, f"allow-list entries with no BLAS operation left: {stale}"
+
+
+PLANTED = [
+    "y = a @ b",
+    "a @= b",
+    "y = np.dot(a, b)",
+    "y = a.dot(b)",
+    "y = numpy.matmul(a, b)",
+    "y = np.vdot(a, b) + np.inner(a, b)",
+    "y = np.einsum('i,i', a, b)",
+    "y = np.tensordot(a, b, 1)",
+    "x = np.linalg.solve(a, b)",
+    "x = np.linalg.norm(a)",
+    "x = scipy.linalg.cho_solve(c, b)",
+    "import scipy.linalg",
+    "import numpy.linalg as la",
+    "from numpy.linalg import fixed_norm",
+    "from scipy import linalg",
+    "from numpy import dot",
+    "k = np.polyfit(x, y, 1)",
+    "c = np.cov(x)",
+    "def f(a, b):\n    return a @ b",
+]
+
+
+@pytest.mark.parametrize("snippet", PLANTED)
+def test_scanner_catches_planted_operations(snippet):
+    assert blas_operations(snippet), f"the scanner missed: {snippet!r}"
+
+
+def test_scanner_names_the_enclosing_function_and_passes_clean_code():
+    source = "class C:\n    def f(self, a, b):\n        return (a * b).sum() + a @ b\n"
+    assert blas_operations(source) == [("C.f", 3, "@")]
+    clean = "y = np.outer(a, b) * 2 + np.sum(a * b)\nz = a.dotted + norm(a)\n"
+    assert blas_operations(clean) == []
+
+
+def test_numpy_twins_are_unreachable():
+    """Every ``*_numpy`` function is used only by ``*_numpy`` functions (or exported).
+
+    The allow-listed functions are such twins; with this, nothing outside the twins
+    (e.g. a CLI, the simulation, the metrics) can call them, so their BLAS results
+    never reach an output. ``run_numpy``, the root of the twins, is used by tests only.
+    """
+    assert all(func.endswith("_numpy") for _, func in ALLOWED)
+    trees = {
+        p.relative_to(SRC).as_posix(): ast.parse(p.read_text())
+        for p in SRC.rglob("*.py")
+    }
+    functions = [
+        n for t in trees.values() for n in ast.walk(t) if isinstance(n, ast.FunctionDef)
+    ]
+    twins = {f.name for f in functions if f.name.endswith("_numpy")}
+    assert {func for _, func in ALLOWED} <= twins
+    bad = []
+    for rel, tree in sorted(trees.items()):
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.FunctionDef) or node.name in twins:
+                continue
+            for sub in ast.walk(node):
+                name = (
+                    sub.attr
+                    if isinstance(sub, ast.Attribute)
+                    else getattr(sub, "id", "")
+                )
+                if name in twins:
+                    bad.append(f"{rel}:{node.name} uses {name}")
+    assert not bad, bad
+
+
+# ------------------------------------------------------------ the fixed-order helpers
+
+
+def _sequential(terms) -> float:
+    """Σ terms in the order given, one IEEE addition at a time, starting from 0."""
+    s = 0.0
+    for t in terms:
+        s += float(t)
+    return s
+
+
+@pytest.mark.parametrize("shape", [(6, 6, 6), (5, 37, 3), (1, 64, 9)])
+def test_matmul_is_numpy_matmul_in_ascending_order(rng, shape):
+    m, k, n = shape
+    a, b = rng.normal(size=(m, k)), rng.normal(size=(k, n))
+    got = _fixed.fixed_matmul(a, b)
+    np.testing.assert_allclose(got, a @ b, rtol=1e-14, atol=1e-14 * k)
+    want = np.array(
+        [
+            [_sequential(a[i, j] * b[j, c] for j in range(k)) for c in range(n)]
+            for i in range(m)
+        ]
+    )
+    assert got.tobytes() == want.tobytes()
+    assert _fixed.fixed_matmul(a, b).tobytes() == got.tobytes()
+
+
+def test_matmul_shapes_match_numpy(rng):
+    a, b = rng.normal(size=(4, 3, 5)), rng.normal(size=(5, 2))
+    v = rng.normal(size=5)
+    for x, y in ((a, b), (a, v), (v, b), (v, v), (a[0], b), (v, a.transpose(0, 2, 1))):
+        want = np.matmul(x, y)
+        got = _fixed.fixed_matmul(x, y)
+        assert np.shape(got) == np.shape(want)
+        np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14)
+    with pytest.raises(ValueError, match="do not match"):
+        _fixed.fixed_matmul(a, v[:4])
+
+
+def test_norm_is_the_ordered_sum_of_squares(rng):
+    x = rng.normal(size=(5, 4))
+    got = _fixed.fixed_norm(x)
+    assert math.isclose(got, float(np.linalg.norm(x)), rel_tol=1e-14)
+    assert got == math.sqrt(_sequential(v * v for v in x.ravel()))
+    rows = _fixed.fixed_norm(x, axis=-1)
+    assert (
+        rows.tobytes() == np.array([math.sqrt(_sequential(r * r)) for r in x]).tobytes()
+    )
+    np.testing.assert_allclose(
+        _fixed.fixed_norm(x, axis=0), np.linalg.norm(x, axis=0), rtol=1e-14
+    )
+
+
+@pytest.mark.parametrize("n", [1, 5, 8])
+def test_solve_matches_numpy_and_repeats_bit_for_bit(rng, n):
+    a = rng.normal(size=(n, n)) + n * np.eye(n)
+    b = rng.normal(size=(n, 3))
+    x = _fixed.fixed_solve(a, b)
+    np.testing.assert_allclose(x, np.linalg.solve(a, b), rtol=1e-13, atol=1e-14)
+    np.testing.assert_allclose(_fixed.fixed_matmul(a, x), b, atol=1e-13)
+    assert _fixed.fixed_solve(a, b).tobytes() == x.tobytes()
+    assert _fixed.fixed_solve(a, b[:, 0]).tobytes() == x[:, 0].copy().tobytes()
+
+
+def test_solve_pivots_and_rejects_singular():
+    # a zero leading entry needs a row exchange
+    x = _fixed.fixed_solve([[0.0, 1.0], [2.0, 0.0]], [3.0, 4.0])
+    assert x.tolist() == [2.0, 3.0]
+    with pytest.raises(ValueError, match="singular"):
+        _fixed.fixed_solve([[1.0, 2.0], [2.0, 4.0]], [1.0, 1.0])
+
+
+def test_line_slope_is_polyfit(rng):
+    x, y = np.arange(1.0, 6.0), rng.normal(size=5)
+    assert math.isclose(_fixed.line_slope(x, y), np.polyfit(x, y, 1)[0], rel_tol=1e-13)
+    assert _fixed.line_slope(x, 3.0 * x - 1.0) == 3.0
+    assert math.isnan(_fixed.line_slope([1.0, 1.0], [0.0, 2.0]))
+
+
+def test_kl_matrix_is_the_spec_formula(cfg):
+    """KL (robot.kl_matrix, now in fixed order) is SPEC §2's formula to ~1e-16."""
+    from shcsnake.robot import Robot, difference_matrix
+
+    r = Robot.from_config(cfg)
+    n, m = r.n, r.mass
+    d = difference_matrix(n)
+    want = (
+        (np.eye(n) - np.outer(np.ones(n), m) / m.sum())
+        @ d.T
+        @ np.linalg.solve(d @ d.T, np.abs(d))
+        @ np.diag(r.half_length)
+    )
+    np.testing.assert_allclose(r.kl, want, rtol=0, atol=1e-15)
