@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Host independence (docs/guarantees.md): the quick pipeline run twice in scratch
+# directories, once plainly and once with NumPy's dispatched SIMD paths switched off
+# (NPY_DISABLE_CPU_FEATURES = every feature this host has beyond NumPy's baseline,
+# asked of NumPy at run time) and numba compiling for a generic x86-64 CPU
+# (NUMBA_CPU_NAME=generic, with its own kernel cache), must write byte-identical
+# outputs. Lists the files that differ and exits 1 if any do.
+#
+#   bash .ci/host_independence.sh [VAR=VALUE ...]   # extra environment for run 2
+#
+# Called by .ci/run inside the venv. It never sets OPENBLAS_CORETYPE or
+# OPENBLAS_L2_SIZE (some machines set them for correctness); BLAS kernel choice is
+# kept off every output path by tests/test_host_independence.py instead.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repo=$(pwd)
+t0=$(date +%s)
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/host-independence.XXXXXX")
+trap 'rm -rf "$scratch"' EXIT
+
+features=$(python - <<'EOF'
+try:
+    from numpy._core import _multiarray_umath as m
+except ImportError:  # NumPy 1.x
+    from numpy.core import _multiarray_umath as m
+print(" ".join(f for f in m.__cpu_dispatch__ if m.__cpu_features__.get(f)))
+EOF
+)
+echo "CPU features beyond NumPy's baseline on this host: ${features:-none}"
+
+run() {  # run DIR [VAR=VALUE ...]: the quick pipeline with results under DIR
+  local dir=$1
+  shift
+  mkdir -p "$dir"
+  env "$@" snakemake -s "$repo/Snakefile" --directory "$dir" --cores 2 \
+    --configfile "$repo/config/quick.yaml" --profile workflow/profiles/default \
+    --quiet rules > "$dir.log" 2>&1 || { tail -n 40 "$dir.log"; exit 2; }
+}
+
+run "$scratch/plain"
+echo "plain run: $(( $(date +%s) - t0 )) s"
+switched=(NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR="$scratch/numba-generic")
+if [ -n "$features" ]; then
+  switched+=(NPY_DISABLE_CPU_FEATURES="$features")
+fi
+switched+=("$@")
+echo "switched run: ${switched[*]}"
+run "$scratch/switched" "${switched[@]}"
+echo "both runs: $(( $(date +%s) - t0 )) s"
+
+# every output file (benchmarks/ holds timings, not results)
+list() { (cd "$1" && find results -type f ! -path 'results/benchmarks/*' | LC_ALL=C sort); }
+differ=0
+n=0
+while read -r f; do
+  n=$((n + 1))
+  if ! cmp -s "$scratch/plain/$f" "$scratch/switched/$f"; then
+    echo "DIFFERS: $f"
+    differ=$((differ + 1))
+  fi
+done < <(list "$scratch/plain" | LC_ALL=C sort -u - <(list "$scratch/switched"))
+if [ "$differ" -gt 0 ]; then
+  echo "host independence: $differ of $n output files differ"
+  exit 1
+fi
+echo "host independence: all $n output files byte-identical ($(( $(date +%s) - t0 )) s)"
