@@ -8,6 +8,9 @@
 #
 #   bash .ci/host_independence.sh [VAR=VALUE ...]   # extra environment for run 2
 #
+# The scratch directory is removed on success and kept (its path printed) when files
+# differ or with KEEP_SCRATCH=1, so the two result trees can be compared.
+#
 # Called by .ci/run inside the venv. It never sets OPENBLAS_CORETYPE or
 # OPENBLAS_L2_SIZE (some machines set them for correctness); BLAS kernel choice is
 # kept off every output path by tests/test_host_independence.py instead.
@@ -16,7 +19,8 @@ cd "$(dirname "$0")/.."
 repo=$(pwd)
 t0=$(date +%s)
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/host-independence.XXXXXX")
-trap 'rm -rf "$scratch"' EXIT
+keep=${KEEP_SCRATCH:-0}
+trap '[ "$keep" = 1 ] && echo "scratch kept: $scratch" || rm -rf "$scratch"' EXIT
 
 features=$(python - <<'EOF'
 try:
@@ -61,6 +65,7 @@ while read -r f; do
 done < <(list "$scratch/plain" | LC_ALL=C sort -u - <(list "$scratch/switched"))
 if [ "$differ" -gt 0 ]; then
   echo "host independence: $differ of $n output files differ"
+  keep=1
   exit 1
 fi
 echo "host independence: all $n output files byte-identical ($(( $(date +%s) - t0 )) s)"
