@@ -83,9 +83,8 @@ def pack_body(cfg: dict[str, Any]) -> Body:
         lambda2=fc.lambda2,
         lambda3=fc.lambda3,
         kl=kl,
-        v=np.ascontiguousarray(
-            fixed_matmul(kl.T * robot.mass[None, :], kl)
-        ),  # V = KLᵀ diag(m) KL
+        # V = KLᵀ diag(m) KL, in fixed order (shcsnake._fixed)
+        v=np.ascontiguousarray(fixed_matmul(kl.T * robot.mass[None, :], kl)),
         half_width=robot.e1,
         total_mass=robot.total_mass,
         links=tuple(range(kl.shape[0])),
