@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The full reproduction (the README's first command, paper scale, 5 channel draws) in a
+# scratch directory, compared with the committed full-scale summary reports/full/ that
+# the docs' generated numbers come from (docs/fidelity.md, README). A change of the code
+# that moves a full-scale number fails here until `shcsnake docs --update results`
+# refreshes the summary and the docs. Called by .ci/run inside the venv.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repo=$(pwd)
+t0=$(date +%s)
+work=$(mktemp -d "${TMPDIR:-/tmp}/full.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+snakemake -s "$repo/Snakefile" --directory "$work" --cores 2 \
+  --profile workflow/profiles/default --quiet rules > "$work.log" 2>&1 \
+  || { tail -n 60 "$work.log"; exit 2; }
+echo "full reproduction: $(( $(date +%s) - t0 )) s"
+# the run's summary (the files reports/full holds), compared with the committed one as
+# report-diff compares the quick reference (tolerances: docs/workflow.md)
+python -c 'import sys; from shcsnake.docblocks import update_summary; update_summary(*sys.argv[1:])' \
+  "$work/results" "$work/summary"
+shcsnake report-diff reports/full "$work/summary"
+# and byte for byte: the outputs are host-independent, so any difference is a change of
+# the code, and the docs quote these files
+if ! diff -r reports/full "$work/summary" > "$work.diff"; then
+  head -n 40 "$work.diff"
+  echo "full.sh: reports/full differs from this run; after an intended change run" \
+    "\`shcsnake docs --update results\` on a full run's results and commit it"
+  exit 1
+fi
+echo "full.sh: the full-scale summary is byte-identical to reports/full ($(( $(date +%s) - t0 )) s)"
