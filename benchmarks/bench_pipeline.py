@@ -29,6 +29,12 @@ from _timing import verdict
 REPO = Path(__file__).resolve().parent.parent
 
 
+def _cpu_seconds(tsv: Path) -> float:
+    """The ``cpu_time`` column of a Snakemake benchmark record."""
+    head, row = tsv.read_text().splitlines()[:2]
+    return float(dict(zip(head.split("\t"), row.split("\t"), strict=True))["cpu_time"])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -69,6 +75,11 @@ def main() -> None:
             if res.returncode != 0:
                 print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
                 raise SystemExit(res.returncode)
+            # Snakemake's own records of the draw's jobs (benchmark: directives): their
+            # CPU seconds, which a busy host inflates far less than the wall time
+            records = Path(work, "logs", "benchmarks", "replicates", draws[-1].name)
+            draw_cpu = sum(_cpu_seconds(p) for p in records.glob("*.tsv"))
+            draw_jobs = len(list(records.glob("*.tsv")))
     scale = "full (config.yaml)" if args.full else "quick (quick.yaml)"
     what = "pipeline + sensitivity study" if args.sensitivity else "pipeline"
     target = ""  # issue 19's targets at full scale (2 cores, a warm numba cache)
@@ -83,7 +94,9 @@ def main() -> None:
         target = " " + verdict(draw_seconds, 40.0) if args.full else ""
         print(
             f"one more channel draw ({scale}): {draw_seconds:.1f} s (its channels, "
-            f"simulations and claims, and what reads them){target}"
+            f"simulations and claims, and what reads them){target}; its {draw_jobs} "
+            f"jobs used {draw_cpu:.1f} CPU s ({draw_cpu / args.cores:.1f} s on "
+            f"{args.cores} cores)"
         )
 
 

@@ -10,6 +10,8 @@ rule generate_replicate_channels:
         channels=f"{RESULTS}/replicates/{{draw}}/channels/uneven.parquet",
     log:
         f"{LOGS}/replicates/{{draw}}/channels.log",
+    benchmark:
+        f"{LOGS}/benchmarks/replicates/{{draw}}/channels.tsv"
     wildcard_constraints:
         draw=r"[1-9]\d*",
     conda:
@@ -37,6 +39,8 @@ rule simulate_replicate:
         runs=f"{RESULTS}/replicates/{{draw}}/uneven/{{controller}}.parquet",
     log:
         f"{LOGS}/replicates/{{draw}}/{{controller}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/replicates/{{draw}}/{{controller}}.tsv"
     wildcard_constraints:
         draw=r"[1-9]\d*",
     conda:
@@ -69,6 +73,8 @@ rule summarise_replicate:
         table5=f"{RESULTS}/replicates/{{draw}}/table5.csv",
     log:
         f"{LOGS}/replicates/{{draw}}/summary.log",
+    benchmark:
+        f"{LOGS}/benchmarks/replicates/{{draw}}/summary.tsv"
     conda:
         ENV
     threads: 1
