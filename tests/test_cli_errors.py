@@ -581,6 +581,8 @@ def test_every_option_has_help_and_says_its_default_one_way():
         shown = action.default not in (None, False, []) and action.default is not ...
         if shown and "%(default)s" in text:
             assert text.endswith("(default: %(default)s)"), (name, text)
+        if action.nargs == 0:  # a flag never shows its stored value (--no-progress)
+            assert "(default: True)" not in text % {"default": action.default}, name
 
 
 @pytest.mark.parametrize("command", ["simulate", "experiment", "channels", "table4"])

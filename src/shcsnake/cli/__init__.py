@@ -41,8 +41,9 @@ class UsageError(Exception):
 class HelpFormatter(argparse.HelpFormatter):
     """argparse's help, with every option's default said the same way.
 
-    An option with a default (not None, False or empty) whose help does not already
-    say it gets ``(default: VALUE)``; a help text that names a default in words
+    An option with a default (not None, False or empty, and not a flag such as
+    ``--no-progress``, whose stored True would read as the opposite) whose help does
+    not already say it gets ``(default: VALUE)``; a help text that names a default in words
     (``(default: learning.max_iterations)``) uses the same form.
     """
 
@@ -56,6 +57,7 @@ class HelpFormatter(argparse.HelpFormatter):
             or default is False
             or default == []
             or default is argparse.SUPPRESS
+            or action.nargs == 0  # a flag (store_true/store_false): its name says it
         ):
             return text
         return f"{text} (default: %(default)s)".lstrip()
