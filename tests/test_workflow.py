@@ -304,6 +304,9 @@ class TestConfig:
         overlay = yaml.safe_load(QUICK.read_text())
         assert _keys(overlay) <= _keys(full)
         for section, values in overlay.items():
+            if not isinstance(values, dict):  # a top-level value (replicates)
+                assert values != full[section], f"{section} is the paper's"
+                continue
             for key, value in values.items():
                 assert value != full[section][key], f"{section}.{key} is the paper's"
         quick = load_config(QUICK)
@@ -318,6 +321,7 @@ class TestConfig:
         assert quick["straight"]["width_max"] == 0.70
         assert quick["learning"]["max_iterations"] == 5
         assert quick["stats"]["n_resamples"] == 1000
+        assert quick["replicates"] == 2 and full["replicates"] == 5
         # everything else is the paper's
         for section in ("robot", "fluid", "motor", "sim", "shc", "contact"):
             assert quick[section] == full[section]
@@ -401,7 +405,6 @@ import sys
 from pathlib import Path
 
 cmd, args = sys.argv[1], sys.argv[2:]
-opt = dict(zip(args[::2], args[1::2]))
 line = " ".join(sys.argv[1:]) + "\\n"
 
 
@@ -415,7 +418,14 @@ if cmd in ("channels", "aggregate"):
     write(out)
 elif cmd == "experiment":
     write(out)
-    write(opt.get("--series", args[args.index("--series") + 1]))
+    if "--series" in args:
+        write(args[args.index("--series") + 1])
+elif cmd == "replicates" and args[0] == "draw":
+    for name in ("claims", "table5"):
+        write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
+elif cmd == "replicates" and args[0] == "collect":
+    for name in ("claims", "table5", "table5_spread"):
+        write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
 elif cmd == "learn":
     write(out / "iterations.parquet")
     write(out / "weights.json", "{{}}")
@@ -447,6 +457,9 @@ RUNS_DEPENDANTS = {
     *(f"plot_{f}" for f in ("fig06", "fig09", "fig10")),
     "plot_figS2",
     "plot_figS3",
+    "summarise_replicate",
+    "collect_replicates",
+    "plot_figR1",
 }
 
 

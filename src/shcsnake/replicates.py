@@ -257,7 +257,7 @@ def prediction_interval(
 
     >>> lo, hi = prediction_interval([1.0, 2.0, 3.0])
     >>> round(lo, 3), round(hi, 3)
-    (-2.984, 6.984)
+    (-2.968, 6.968)
     """
     from scipy.stats import t
 

@@ -110,7 +110,6 @@ rule collect_replicates:
         spread=f"{RESULTS}/replicates/table5_spread.csv",
     log:
         f"{LOGS}/replicates/collect.log",
-    localrule: True
     conda:
         ENV
     threads: 1

@@ -34,12 +34,15 @@ __definitions__:
         "simulate": [
             "generate_channels", "learn_weights", "simulate_open_water",
             "simulate_straight", "simulate_uneven_shard",
+            "generate_replicate_channels", "simulate_replicate",
             "plot_fig04", "plot_fig05", "plot_fig07", "plot_fig08", "plot_figS1",
             "power_analysis",
         ],
         "summarise": [
             "compute_stats", "make_tables", "make_scorecard",
+            "summarise_replicate", "collect_replicates",
             "plot_fig06", "plot_fig09", "plot_fig10", "plot_figS2", "plot_figS3",
+            "plot_figR1",
         ],
     }
     GROUPS, GROUP_COMPONENTS = cluster.group_settings(
