@@ -50,3 +50,13 @@ def advance(p, s, z_t, dt, ref, ref_d, rng):
 def observe(p, s, x_out, f_out):
     x_out[:] = 0.0
     f_out[:] = s.gain[0]
+
+
+def reference_numpy(p, s, steer, err, t, ref, ref_d):
+    a = p.amplitude * s.gain[0]
+    ref[:] = a * np.sin(p.omega * t)
+    ref_d[:] = a * p.omega * np.cos(p.omega * t)
+
+
+def advance_numpy(p, s, z_t, dt, ref, ref_d, rng):
+    s.gain[:] = 1.0 + z_t

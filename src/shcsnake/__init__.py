@@ -7,20 +7,69 @@ Frontiers in Electronics, doi:10.3389/felec.2025.1507644.
 
 __version__ = "0.1.0"
 
-# The study's controllers, in the order used everywhere (tables, plots, categories).
-STUDY_CONTROLLERS = ("serpenoid", "serpenoid_T", "shc_lu", "shc_lu_T", "shc_learned_T")
-ALL_CONTROLLERS = STUDY_CONTROLLERS + ("shc_anguilliform", "shc_learned")
+from typing import Any, NamedTuple
 
-# Display names, as in the paper's tables.
-CONTROLLER_LABELS = {
-    "serpenoid": "Serpenoid",
-    "serpenoid_T": "Serpenoid (+T)",
-    "shc_lu": "Lateral Undulation SHC",
-    "shc_lu_T": "Lateral Undulation SHC (+T)",
-    "shc_learned_T": "Learned SHC (+T)",
-    "shc_anguilliform": "Anguilliform SHC",
-    "shc_learned": "Learned SHC",
+
+class Look(NamedTuple):
+    """How a controller is shown: its name in the paper's tables, its short name on
+    crowded axes (Fig. 10B–D), its colour and marker in the figures."""
+
+    label: str
+    short: str
+    color: str
+    marker: str
+
+
+# The one registry of how the controllers are shown. Which controllers exist, and in
+# what order, is the config's: the keys of ``controllers`` (see :func:`controllers`).
+# Okabe–Ito colours: orange/vermillion (serpenoid), sky blue/blue (LU SHC), bluish
+# green (learned), reddish purple (anguilliform); the pairs with and without tactile
+# sensing share a hue (lighter without, darker with) and a marker.
+LOOKS: dict[str, Look] = {
+    "serpenoid": Look("Serpenoid", "Serp.", "#E69F00", "s"),
+    "serpenoid_T": Look("Serpenoid (+T)", "Serp.\n(+T)", "#D55E00", "s"),
+    "shc_lu": Look("Lateral Undulation SHC", "LU\nSHC", "#56B4E9", "o"),
+    "shc_lu_T": Look("Lateral Undulation SHC (+T)", "LU\nSHC\n(+T)", "#0072B2", "o"),
+    "shc_learned_T": Look("Learned SHC (+T)", "Learned\nSHC\n(+T)", "#009E73", "D"),
+    "shc_anguilliform": Look("Anguilliform SHC", "Angu.\nSHC", "#CC79A7", "^"),
+    "shc_learned": Look("Learned SHC", "Learned\nSHC", "#009E73", "D"),
 }
+
+#: Display names, as in the paper's tables (a controller without a look shows its name).
+CONTROLLER_LABELS: dict[str, str] = {c: look.label for c, look in LOOKS.items()}
+
+
+def controllers(cfg: dict[str, Any]) -> tuple[str, ...]:
+    """The controllers of ``cfg``, in the order used everywhere (tables, plots,
+    categories, seed ids): the order of its ``controllers`` section."""
+    return tuple(cfg["controllers"])
+
+
+def study_controllers(cfg: dict[str, Any]) -> tuple[str, ...]:
+    """The controllers compared in the channels (``uneven.controllers``; the paper's five
+    in the default config)."""
+    return tuple(cfg["uneven"]["controllers"])
+
+
+def controller_label(controller: str) -> str:
+    """Display name of a controller (the paper's wording); unknown names pass through."""
+    look = LOOKS.get(str(controller))
+    return look.label if look else str(controller)
+
+
+def __getattr__(name: str) -> tuple[str, ...]:
+    """``ALL_CONTROLLERS`` and ``STUDY_CONTROLLERS``: :func:`controllers` and
+    :func:`study_controllers` of the packaged default config (the paper's), read on
+    first use."""
+    if name not in ("ALL_CONTROLLERS", "STUDY_CONTROLLERS"):
+        raise AttributeError(f"module 'shcsnake' has no attribute {name!r}")
+    from shcsnake.config import default_config_path, read_yaml
+
+    cfg = read_yaml(default_config_path())
+    value = controllers(cfg) if name == "ALL_CONTROLLERS" else study_controllers(cfg)
+    globals()[name] = value
+    return value
+
 
 #: The runs that count in the uneven-channel results (Table 5, Figure 10, statistics):
 #: the robot entered the uneven section and did not leave it (SPEC §5), i.e. status ok.

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+import shcsnake
 from shcsnake import ALL_CONTROLLERS
 from shcsnake.io import read_parquet_metadata, write_parquet_atomic
 
@@ -53,15 +54,14 @@ RUN_COLUMNS = (
     ("experiment", "controller", "environment", "width", "channel", "seed")
     + ("spawn_key", "duration", "status", "reason", "v_avg", "cot", "cot_after_1s")
     + ("contact_fraction", "progress", "t_start")
-    + tuple(f"amp_{i}" for i in range(1, 6))
-    + tuple(f"phase_{i}" for i in range(1, 5))
+    + ("amp_*", "phase_*")  # amp_1 ... amp_n (one per joint), phase_1 ... phase_n-1
     + ("config_hash", "version")
 )
 
 # Label columns stored as ordered categoricals, with their order.
 CATEGORIES: dict[str, tuple[str, ...]] = {
     "experiment": ("open_water", "straight", "uneven"),
-    "controller": tuple(ALL_CONTROLLERS),
+    "controller": (),  # the config's controllers (aggregate_runs)
     "status": ("ok", "diverged", "excluded"),
     "progress": ("continual", "intermittent", "ceased"),
 }
@@ -87,7 +87,9 @@ PROVENANCE_KEY = b"shcsnake"  # the key shcsnake.io writes
 _PACKAGES = ("numpy", "scipy", "pandas", "pyarrow", "numba", "shcsnake")
 
 
-def aggregate_runs(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
+def aggregate_runs(
+    frames: Sequence[pd.DataFrame], controllers: Sequence[str] | None = None
+) -> pd.DataFrame:
     """Concatenate run tables into one tidy, deterministically ordered table.
 
     Parameters
@@ -95,6 +97,9 @@ def aggregate_runs(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
     frames : sequence of DataFrame
         Run tables with at least a ``controller`` column. Columns missing from a table
         are filled with missing values.
+    controllers : sequence of str, optional
+        The categories of ``controller``, in order: the config's controllers
+        (:func:`shcsnake.controllers`); the default config's when not given.
 
     Returns
     -------
@@ -115,7 +120,8 @@ def aggregate_runs(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
     df = pd.concat([f.reset_index(drop=True) for f in frames], ignore_index=True)
     if "controller" not in df.columns:
         raise ValueError("run tables have no 'controller' column")
-    for col, cats in CATEGORIES.items():
+    order = tuple(ALL_CONTROLLERS if controllers is None else controllers)
+    for col, cats in (CATEGORIES | {"controller": order}).items():
         if col in df.columns:
             present = set(df[col].dropna().astype(str))
             extra = [c for c in EXTRA_CATEGORIES.get(col, ()) if c in present]
@@ -123,13 +129,28 @@ def aggregate_runs(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
     for col in _INT_COLUMNS:
         if col in df.columns:
             df[col] = _as_integer(df[col])
-    first = [c for c in RUN_COLUMNS if c in df.columns]
+    first = [c for c in _run_columns(df.columns) if c in df.columns]
     df = df[first + [c for c in df.columns if c not in first]]
     keys = [c for c in SORT_KEYS if c in df.columns]
     df = df.sort_values(keys, kind="mergesort", na_position="last")
     df = df.reset_index(drop=True)
     df.attrs = {}
     return df
+
+
+def _run_columns(columns: Sequence[str]) -> list[str]:
+    """:data:`RUN_COLUMNS` with ``amp_*``/``phase_*`` expanded to the joints present."""
+    out = []
+    for col in RUN_COLUMNS:
+        if col.endswith("_*"):
+            stem = col[:-1]
+            numbered = [
+                c for c in columns if c.startswith(stem) and c[len(stem) :].isdigit()
+            ]
+            out += sorted(numbered, key=lambda c: int(c[len(stem) :]))
+        else:
+            out.append(col)
+    return out
 
 
 def _as_category(values: pd.Series, name: str, categories: tuple[str, ...]):
@@ -287,7 +308,7 @@ def aggregate_frames(
     (:func:`shcsnake.metrics.apply_readings`), so one set of simulations serves every
     reading of Eqs. (19)–(20).
     """
-    df = aggregate_runs(frames)
+    df = aggregate_runs(frames, None if cfg is None else shcsnake.controllers(cfg))
     if cfg is not None:
         from shcsnake.metrics import apply_readings
 

@@ -30,9 +30,11 @@ __all__ = [
     "config_hash",
     "default_config_path",
     "load_config",
+    "load_plugins",
     "load_schema",
     "merge_config",
     "parse_override",
+    "read_yaml",
     "validate_config",
 ]
 
@@ -50,6 +52,10 @@ SIMULATION_SECTIONS = (
     "controllers",
     "metrics",
 )
+
+
+#: The experiment sections, each with its own list of controllers.
+EXPERIMENTS = ("open_water", "straight", "uneven")
 
 
 class ConfigError(ValueError):
@@ -101,7 +107,9 @@ def _coerce_scalar(text: str, schema: dict[str, Any]) -> Any:
     return text
 
 
-def coerce_to_schema(node: Any, schema: dict[str, Any]) -> Any:
+def coerce_to_schema(
+    node: Any, schema: dict[str, Any], root: dict[str, Any] | None = None
+) -> Any:
     """``node`` with each string made the integer, number or boolean ``schema`` wants.
 
     Snakemake's ``--config KEY=VALUE`` reads the values inside a nested VALUE as
@@ -114,16 +122,21 @@ def coerce_to_schema(node: Any, schema: dict[str, Any]) -> Any:
     >>> coerce_to_schema({"uneven": {"shards": "5"}}, schema)
     {'uneven': {'shards': 5}}
     """
+    root = schema if root is None else root
+    ref = schema.get("$ref", "")
+    if ref.startswith("#/$defs/"):  # the shared definitions (one controller entry)
+        schema = root.get("$defs", {}).get(ref.removeprefix("#/$defs/"), {})
     if isinstance(node, dict):
         props = schema.get("properties", {})
         extra = schema.get("additionalProperties")
         default = extra if isinstance(extra, dict) else {}
-        return {k: coerce_to_schema(v, props.get(k, default)) for k, v in node.items()}
+        return {
+            k: coerce_to_schema(v, props.get(k, default), root) for k, v in node.items()
+        }
     if isinstance(node, list):
         items = schema.get("items")
-        return [
-            coerce_to_schema(v, items if isinstance(items, dict) else {}) for v in node
-        ]
+        items = items if isinstance(items, dict) else {}
+        return [coerce_to_schema(v, items, root) for v in node]
     if isinstance(node, str):
         return _coerce_scalar(node, schema)
     return node
@@ -212,12 +225,47 @@ def _check_cross_fields(cfg: dict[str, Any]) -> None:
             f"uneven.shards ({u['shards']}) must not exceed uneven.n_channels "
             f"({u['n_channels']}): every shard needs a channel"
         )
+    _check_controllers(cfg)
     learned = cfg["learning"]["controller"]
     if cfg["controllers"][learned]["family"] != "shc":
         raise ConfigError(
             f"learning.controller must be an SHC controller (its weights are learned), "
             f"got '{learned}' of family {cfg['controllers'][learned]['family']}"
         )
+
+
+def load_plugins(cfg: dict[str, Any]) -> None:
+    """Import the modules of ``cfg["plugins"]``; each registers what it adds."""
+    import importlib
+
+    for name in cfg.get("plugins", []):
+        try:
+            importlib.import_module(name)
+        except ImportError as exc:
+            raise ConfigError(f"plugins: cannot import '{name}' ({exc})") from None
+
+
+def _check_controllers(cfg: dict[str, Any]) -> None:
+    """Every controller's family is registered; every controller named is defined."""
+    from shcsnake import control
+
+    load_plugins(cfg)
+    defined = cfg["controllers"]
+    for name, spec in defined.items():
+        if spec["family"] not in control.FAMILIES:
+            raise ConfigError(
+                f"controllers.{name}.family: unknown family '{spec['family']}' "
+                f"(registered: {', '.join(control.FAMILIES)})"
+            )
+    named = [
+        (f"{s}.controllers", c) for s in EXPERIMENTS for c in cfg[s]["controllers"]
+    ]
+    for key, name in named + [("learning.controller", cfg["learning"]["controller"])]:
+        if name not in defined:
+            raise ConfigError(
+                f"{key}: unknown controller '{name}' (the controllers section defines "
+                f"{', '.join(defined)})"
+            )
 
 
 def _check_series_width(s: dict[str, Any]) -> None:
@@ -304,7 +352,8 @@ def merge_config(base: dict[str, Any], overlay: dict[str, Any]) -> dict[str, Any
     return out
 
 
-def _read_yaml(p: Path) -> dict[str, Any]:
+def read_yaml(p: Path) -> dict[str, Any]:
+    """The mapping in the YAML file ``p``; a clear ConfigError when it has none."""
     from shcsnake.io import input_problem
 
     problem = input_problem(p)
@@ -343,9 +392,9 @@ def load_config(
     path: str | Path | None = None, overrides: list[str] | None = None
 ) -> dict[str, Any]:
     """The packaged paper config with the overlay ``path`` and ``overrides``, validated."""
-    cfg = _read_yaml(default_config_path())
+    cfg = read_yaml(default_config_path())
     if path is not None:
-        cfg = merge_config(cfg, _read_yaml(Path(path)))
+        cfg = merge_config(cfg, read_yaml(Path(path)))
     cfg = apply_overrides(cfg, overrides or [])
     return validate_config(cfg)
 

@@ -98,7 +98,9 @@ def update_summary(results: str | Path, summary: str | Path) -> list[Path]:
     from shcsnake.io import write_text_atomic
 
     results, summary = Path(results), Path(summary)
-    missing = [f for f in (*SUMMARY_FILES, "runs.parquet") if not (results / f).is_file()]
+    missing = [
+        f for f in (*SUMMARY_FILES, "runs.parquet") if not (results / f).is_file()
+    ]
     if missing:
         raise FileNotFoundError(f"{results} has no {', '.join(missing)}")
     out = []
@@ -250,9 +252,12 @@ def _inconsistent(s: Path) -> str:
     bad = card[card["sampling_verdict"] == "inconsistent"]
     lines = [
         f"{len(bad)} claims are inconsistent with the paper"
-        + (" (the tolerance fails and, for those that read the channels, the paper's "
-           "value lies outside our sampling distribution over the draws):"
-           if len(bad) else "."),  # fmt: skip
+        + (
+            " (the tolerance fails and, for those that read the channels, the paper's "
+            "value lies outside our sampling distribution over the draws):"
+            if len(bad)
+            else "."
+        ),  # fmt: skip
         "",
         "| id | statement | paper | ours | why |",
         "|---|---|---|---|---|",

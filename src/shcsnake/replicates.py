@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+import shcsnake
 from shcsnake import STUDY_CONTROLLERS, VALID_UNEVEN_QUERY
 
 __all__ = [
@@ -108,9 +109,10 @@ def draw_runs(
     from shcsnake.aggregate import aggregate_runs
     from shcsnake.metrics import apply_readings
 
+    order = shcsnake.controllers(dict(cfg))
     rest = runs[runs["experiment"].astype(str) != "uneven"]
-    drawn = apply_readings(aggregate_runs(list(uneven)), dict(cfg))
-    return aggregate_runs([rest, drawn])
+    drawn = apply_readings(aggregate_runs(list(uneven), order), dict(cfg))
+    return aggregate_runs([rest, drawn], order)
 
 
 def draw_stats(cfg: Mapping[str, Any], runs: pd.DataFrame) -> dict[str, pd.DataFrame]:
@@ -213,10 +215,10 @@ def table5_spread(table5_draws: pd.DataFrame) -> pd.DataFrame:
     n_draws`` and ``pi_lower, pi_upper`` (the 95 % prediction interval of one more
     draw, :func:`prediction_interval`).
     """
-    from shcsnake.tables import TABLE5_COLUMNS
+    from shcsnake.tables import TABLE5_COLUMNS, TABLE5_ORDER
 
     rows = []
-    for c in STUDY_CONTROLLERS:
+    for c in TABLE5_ORDER:
         sub = table5_draws[table5_draws["controller"].astype(str) == c]
         if sub.empty:
             continue

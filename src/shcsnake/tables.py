@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shcsnake import CONTROLLER_LABELS, STUDY_CONTROLLERS
+from shcsnake import controller_label
 from shcsnake.io import write_text_atomic
 from shcsnake.progress import progress_percentages
 from shcsnake.stats import format_with_error, round_to_error
@@ -30,8 +30,6 @@ __all__ = [
     "write_table",
 ]
 
-LABELS = CONTROLLER_LABELS
-
 # Table 4 of the paper: (average velocity m/s, overall COT, COT after t = 1 s)
 PAPER_TABLE4 = {
     "serpenoid": (0.284, 0.126, 0.097),
@@ -39,7 +37,7 @@ PAPER_TABLE4 = {
     "shc_anguilliform": (0.166, 0.072, 0.072),
     "shc_learned": (0.319, 0.102, 0.101),
 }
-TABLE4_ORDER = ("serpenoid", "shc_lu", "shc_anguilliform", "shc_learned")
+TABLE4_ORDER = tuple(PAPER_TABLE4)
 TABLE4_COLUMNS = ("v_avg", "cot", "cot_after_1s")
 
 # Table 5 of the paper: continual, intermittent, ceased (%), COT CI, velocity CI
@@ -50,6 +48,9 @@ PAPER_TABLE5 = {
     "shc_lu_T": (45, 20, 34, 1.68, 3.24, 0.079, 0.096),
     "shc_learned_T": (45, 27, 27, 1.48, 2.73, 0.091, 0.106),
 }
+#: The rows of Tables 4 and 5 are the paper's: a controller of the config that is not
+#: in them (no paper values) is left out of the tables.
+TABLE5_ORDER = tuple(PAPER_TABLE5)
 TABLE5_COLUMNS = (
     "continual_pct",
     "intermittent_pct",
@@ -76,7 +77,7 @@ def table4(runs: pd.DataFrame) -> pd.DataFrame:
         rows.append(
             {
                 "controller": c,
-                "label": LABELS[c],
+                "label": controller_label(c),
                 "v_avg": ours[0],
                 "v_avg_paper": pv,
                 "cot": ours[1],
@@ -117,13 +118,13 @@ def table5(
     and its error, to two significant digits, is in the column ``<bound>_mcse``.
     """
     un = runs[runs["experiment"] == "uneven"]
-    pct = progress_percentages(runs, STUDY_CONTROLLERS)
+    pct = progress_percentages(runs, TABLE5_ORDER)
     bca = {"cot": bca_cot, "v_avg": bca_v}
     rows = []
-    for c in STUDY_CONTROLLERS:
+    for c in TABLE5_ORDER:
         row = {
             "controller": c,
-            "label": LABELS[c],
+            "label": controller_label(c),
             "n_channels": int((un["controller"].astype(str) == c).sum()),
             "n_valid": int(pct.loc[c, "n"]),
             "continual_pct": pct.loc[c, "continual"],

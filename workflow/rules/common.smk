@@ -130,7 +130,7 @@ VIDEO_FORMAT = lookup(dpath="videos/format", within=config, default="gif")
 
 wildcard_constraints:
     video="|".join(VIDEOS),
-    controller="|".join(shcsnake.ALL_CONTROLLERS),
+    controller="|".join(shcsnake.controllers(config)),
     shard=r"\d+",
     draw=r"\d+",
     metric="|".join(STATS_METRICS),

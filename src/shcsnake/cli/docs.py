@@ -39,9 +39,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=str(REPO / "reports" / "full"),
         help="the summary directory (default: reports/full of the repository)",
     )
-    p.add_argument(
-        "--check", action="store_true", help="exit 1 if any block is stale"
-    )
+    p.add_argument("--check", action="store_true", help="exit 1 if any block is stale")
     p.set_defaults(func=run)
 
 

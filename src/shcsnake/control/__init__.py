@@ -11,8 +11,10 @@ A controller *family* is one module that defines
   joint reference φ*, φ̇* or advances its own internal signals),
   ``advance(p, s, z_t, dt, ref, ref_d, rng)`` after it, and
   ``observe(p, s, x_out, f_out)`` for the recorder (kernel activity, forcing term);
-* optionally NumPy twins ``reference_numpy`` / ``advance_numpy`` (otherwise the
-  interpreter runs the kernel's own ``.py_func``).
+* the NumPy twins ``reference_numpy`` and ``advance_numpy``: the same laws written
+  again in plain NumPy, the reference :func:`shcsnake.sim.run_numpy` runs and the
+  kernels are tested against (``init_state`` and ``observe``, which set up and log
+  but hold no law, run as the kernel's own ``.py_func`` there).
 
 ``register(name, module)`` is the one registration a new family needs: the loop
 dispatches on the type of ``Params`` at compile time, so the family's kernels are
@@ -31,6 +33,7 @@ from shcsnake.control import serpenoid, shc
 
 __all__ = [
     "FAMILIES",
+    "TWINS",
     "advance",
     "family_of",
     "init_state",
@@ -40,6 +43,10 @@ __all__ = [
     "twin",
 ]
 
+# The kernels that hold a family's laws, and the name of each one's NumPy twin.
+_LAWS = ("reference", "advance")
+TWINS = {k: f"{k}_numpy" for k in _LAWS}
+
 #: Registered families by name (the ``family`` key of a controller in the config).
 FAMILIES: dict[str, ModuleType] = {}
 _BY_PARAMS: dict[type, ModuleType] = {}
@@ -47,7 +54,7 @@ _BY_PARAMS: dict[type, ModuleType] = {}
 
 def register(name: str, module: ModuleType) -> None:
     """Make ``module`` the controller family ``name`` (see the module docstring)."""
-    for attr in ("Params", "State", "pack", "init_state", "reference", "advance"):
+    for attr in ("Params", "State", "pack", "init_state", *_LAWS, *TWINS.values()):
         if not hasattr(module, attr):
             raise TypeError(f"controller family {name!r} lacks {attr!r}")
     FAMILIES[name] = module
@@ -63,9 +70,12 @@ def family_of(params: Any) -> ModuleType:
 
 
 def twin(params: Any, kernel: str) -> Any:
-    """The plain-Python/NumPy version of ``kernel`` for the family of ``params``."""
+    """The plain-Python/NumPy version of ``kernel`` for the family of ``params``: the
+    family's own twin of a law (:data:`TWINS`), the interpreted kernel otherwise."""
     module = family_of(params)
-    return getattr(module, f"{kernel}_numpy", None) or getattr(module, kernel).py_func
+    if kernel in TWINS:
+        return getattr(module, TWINS[kernel])
+    return getattr(module, kernel).py_func
 
 
 # ---- compile-time dispatch on the Params type (numba overloads) ----------------------

@@ -21,7 +21,17 @@ from numpy.typing import NDArray
 
 from shcsnake._jit import kernel
 
-__all__ = ["Params", "State", "advance", "init_state", "observe", "pack", "reference"]
+__all__ = [
+    "Params",
+    "State",
+    "advance",
+    "advance_numpy",
+    "init_state",
+    "observe",
+    "pack",
+    "reference",
+    "reference_numpy",
+]
 
 
 class Params(NamedTuple):
@@ -97,8 +107,8 @@ def observe(p, s, x_out, f_out):
 
 
 # --------------------------------------------------------------------------- NumPy
-# (``advance``, ``observe`` and ``init_state`` are scalar code: their twins are the
-# same functions run by the interpreter, ``advance.py_func`` etc.)
+# (``observe`` and ``init_state`` hold no law: the reference loop runs their
+# ``.py_func``.)
 
 
 def reference_numpy(p, s, steer, err, t, ref, ref_d) -> None:
@@ -110,3 +120,14 @@ def reference_numpy(p, s, steer, err, t, ref, ref_d) -> None:
     ref_d[:] = (
         s.alpha_d[0] * np.sin(arg) + s.alpha[0] * p.omega_h * np.cos(arg) + phi0_d
     )
+
+
+def advance_numpy(p, s, z_t, dt, ref, ref_d, rng) -> None:
+    """Reference of :func:`advance`: Eq. (7) as the first-order system
+    (α, α̇)' = (α̇, −c_α α̇ − k_α (α − α_ref) − k_T z_T), one semi-implicit Euler step
+    (the new α̇ moves α)."""
+    alpha, alpha_d = s.alpha[0], s.alpha_d[0]
+    alpha_dd = -p.c_alpha * alpha_d - p.k_alpha * (alpha - p.alpha_ref) - p.k_T * z_t
+    alpha_d = alpha_d + dt * alpha_dd
+    s.alpha_d[0] = alpha_d
+    s.alpha[0] = alpha + dt * alpha_d

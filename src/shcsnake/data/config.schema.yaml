@@ -5,6 +5,29 @@ title: shcsnake configuration
 description: Parameters of the paper's Tables 1-3 and experiment sizes. Units SI.
 type: object
 additionalProperties: false
+$defs:
+  controller:
+    type: object
+    additionalProperties: false
+    properties:
+      family:
+        type: string
+        description: >-
+          Controller family, a name registered in shcsnake.control (serpenoid, shc,
+          or one a module of `plugins` registers)
+      weights:
+        type: string
+        enum:
+        - lateral_undulation
+        - anguilliform
+        - learned
+        description: SHC weight set
+      tactile:
+        type: boolean
+        description: Tactile adaptation (+T)
+    required:
+    - family
+    - tactile
 properties:
   seed:
     type: integer
@@ -12,6 +35,14 @@ properties:
     default: 1507644
     minimum: 0
     maximum: 9223372036854775807
+  plugins:
+    type: array
+    description: >-
+      Modules imported before the config is checked, each registering what it adds
+      (a controller family: shcsnake.control.register); optional, none by default
+    items:
+      type: string
+      pattern: ^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$
   replicates:
     type: integer
     description: >-
@@ -459,178 +490,15 @@ properties:
     - substeps
   controllers:
     type: object
-    description: Controller parameter sets
-    additionalProperties: false
-    properties:
-      serpenoid:
-        type: object
-        additionalProperties: false
-        properties:
-          family:
-            type: string
-            enum:
-            - serpenoid
-            - shc
-            description: Controller family
-          weights:
-            type: string
-            enum:
-            - lateral_undulation
-            - anguilliform
-            - learned
-            description: SHC weight set
-          tactile:
-            type: boolean
-            description: Tactile adaptation (+T)
-        required:
-        - family
-        - tactile
-      serpenoid_T:
-        type: object
-        additionalProperties: false
-        properties:
-          family:
-            type: string
-            enum:
-            - serpenoid
-            - shc
-            description: Controller family
-          weights:
-            type: string
-            enum:
-            - lateral_undulation
-            - anguilliform
-            - learned
-            description: SHC weight set
-          tactile:
-            type: boolean
-            description: Tactile adaptation (+T)
-        required:
-        - family
-        - tactile
-      shc_lu:
-        type: object
-        additionalProperties: false
-        properties:
-          family:
-            type: string
-            enum:
-            - serpenoid
-            - shc
-            description: Controller family
-          weights:
-            type: string
-            enum:
-            - lateral_undulation
-            - anguilliform
-            - learned
-            description: SHC weight set
-          tactile:
-            type: boolean
-            description: Tactile adaptation (+T)
-        required:
-        - family
-        - tactile
-      shc_lu_T:
-        type: object
-        additionalProperties: false
-        properties:
-          family:
-            type: string
-            enum:
-            - serpenoid
-            - shc
-            description: Controller family
-          weights:
-            type: string
-            enum:
-            - lateral_undulation
-            - anguilliform
-            - learned
-            description: SHC weight set
-          tactile:
-            type: boolean
-            description: Tactile adaptation (+T)
-        required:
-        - family
-        - tactile
-      shc_learned_T:
-        type: object
-        additionalProperties: false
-        properties:
-          family:
-            type: string
-            enum:
-            - serpenoid
-            - shc
-            description: Controller family
-          weights:
-            type: string
-            enum:
-            - lateral_undulation
-            - anguilliform
-            - learned
-            description: SHC weight set
-          tactile:
-            type: boolean
-            description: Tactile adaptation (+T)
-        required:
-        - family
-        - tactile
-      shc_anguilliform:
-        type: object
-        additionalProperties: false
-        properties:
-          family:
-            type: string
-            enum:
-            - serpenoid
-            - shc
-            description: Controller family
-          weights:
-            type: string
-            enum:
-            - lateral_undulation
-            - anguilliform
-            - learned
-            description: SHC weight set
-          tactile:
-            type: boolean
-            description: Tactile adaptation (+T)
-        required:
-        - family
-        - tactile
-      shc_learned:
-        type: object
-        additionalProperties: false
-        properties:
-          family:
-            type: string
-            enum:
-            - serpenoid
-            - shc
-            description: Controller family
-          weights:
-            type: string
-            enum:
-            - lateral_undulation
-            - anguilliform
-            - learned
-            description: SHC weight set
-          tactile:
-            type: boolean
-            description: Tactile adaptation (+T)
-        required:
-        - family
-        - tactile
-    required: &id001
-    - serpenoid
-    - serpenoid_T
-    - shc_lu
-    - shc_lu_T
-    - shc_learned_T
-    - shc_anguilliform
-    - shc_learned
+    description: >-
+      Controller parameter sets, by name: the one list of controllers (their order is
+      the order of every table, plot and categorical); each names its family, a
+      module registered in shcsnake.control (checked by shcsnake.config)
+    minProperties: 1
+    propertyNames:
+      pattern: ^[A-Za-z][A-Za-z0-9_]*$
+    additionalProperties:
+      $ref: '#/$defs/controller'
   metrics:
     type: object
     description: "Summary metrics, SPEC \xA75"
@@ -692,7 +560,6 @@ properties:
         - shc_learned
         items:
           type: string
-          enum: *id001
         minItems: 1
     required:
     - duration
@@ -733,7 +600,6 @@ properties:
         - shc_learned_T
         items:
           type: string
-          enum: *id001
         minItems: 1
       series_width:
         type: number
@@ -839,7 +705,6 @@ properties:
         - shc_learned_T
         items:
           type: string
-          enum: *id001
         minItems: 1
       tail_start:
         type: number
@@ -921,7 +786,6 @@ properties:
         default: joint_l2
       controller:
         type: string
-        enum: *id001
         description: Controller whose weights are learned
         default: shc_lu_T
       weights_file:

@@ -5,10 +5,9 @@ The figure modules never touch the global ``matplotlib.rcParams``: they build a
 :class:`matplotlib.figure.Figure` (no pyplot state) inside :func:`style_context`, a
 temporary :func:`matplotlib.rc_context`. Only :func:`save_figure` writes files.
 
-Controllers appear in the study's order everywhere (SPEC §3):
-``serpenoid, serpenoid_T, shc_lu, shc_lu_T, shc_learned_T, shc_anguilliform,
-shc_learned``. Colours follow the Okabe–Ito colour-blind-safe palette; the pairs with
-and without tactile sensing share a hue (lighter without, darker with).
+Controllers appear in the config's order everywhere (the keys of ``controllers``, SPEC
+§3). Their labels, colours and markers come from the one registry
+:data:`shcsnake.LOOKS` (Okabe–Ito colour-blind-safe palette).
 """
 
 from __future__ import annotations
@@ -24,7 +23,7 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from shcsnake import ALL_CONTROLLERS
+from shcsnake import ALL_CONTROLLERS, LOOKS
 from shcsnake import CONTROLLER_LABELS as _PAPER_LABELS
 from shcsnake.io import atomic_path
 
@@ -44,6 +43,7 @@ __all__ = [
     "controller_color",
     "controller_label",
     "controller_linestyle",
+    "controller_marker",
     "controllers_present",
     "draw_robot",
     "draw_walls",
@@ -56,33 +56,17 @@ __all__ = [
     "style_context",
 ]
 
-#: The study's controllers in the order used in every table and plot.
+#: The paper's controllers in the order used in every table and plot (the default
+#: config's ``controllers``); others follow in order of appearance.
 CONTROLLERS: tuple[str, ...] = tuple(ALL_CONTROLLERS)
 
+# Labels, short labels, colours and markers: views of the one registry shcsnake.LOOKS.
 CONTROLLER_LABELS: dict[str, str] = dict(_PAPER_LABELS)
 
 #: Two-line labels for crowded categorical axes (Fig. 10B–D).
-CONTROLLER_SHORT_LABELS: dict[str, str] = {
-    "serpenoid": "Serp.",
-    "serpenoid_T": "Serp.\n(+T)",
-    "shc_lu": "LU\nSHC",
-    "shc_lu_T": "LU\nSHC\n(+T)",
-    "shc_learned_T": "Learned\nSHC\n(+T)",
-    "shc_anguilliform": "Angu.\nSHC",
-    "shc_learned": "Learned\nSHC",
-}
+CONTROLLER_SHORT_LABELS: dict[str, str] = {c: k.short for c, k in LOOKS.items()}
 
-# Okabe–Ito: orange/vermillion (serpenoid), sky blue/blue (LU SHC), bluish green
-# (learned), reddish purple (anguilliform).
-CONTROLLER_COLORS: dict[str, str] = {
-    "serpenoid": "#E69F00",
-    "serpenoid_T": "#D55E00",
-    "shc_lu": "#56B4E9",
-    "shc_lu_T": "#0072B2",
-    "shc_learned_T": "#009E73",
-    "shc_anguilliform": "#CC79A7",
-    "shc_learned": "#009E73",
-}
+CONTROLLER_COLORS: dict[str, str] = {c: k.color for c, k in LOOKS.items()}
 
 #: Kernel colours of Figs. 6A and 8C: positive (counter-clockwise) and negative cycle.
 KERNEL_POSITIVE = "#00BCD4"  # cyan
@@ -144,6 +128,13 @@ def new_figure(width: float, height: float, **kwargs: Any) -> Figure:
 def controller_label(controller: str) -> str:
     """Display name of a controller (the paper's wording); unknown names pass through."""
     return CONTROLLER_LABELS.get(str(controller), str(controller))
+
+
+def controller_marker(controller: str) -> str:
+    """Marker of a controller (shared by the pairs with and without +T); a circle for
+    unknown names."""
+    look = LOOKS.get(str(controller))
+    return look.marker if look else "o"
 
 
 def controller_color(controller: str) -> str:

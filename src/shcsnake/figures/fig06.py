@@ -20,6 +20,7 @@ from shcsnake.figures._style import (
     N_KERNELS,
     controller_color,
     controller_label,
+    controller_marker,
     controllers_present,
     new_figure,
     panel_label,
@@ -32,12 +33,6 @@ from shcsnake.learn import weight_amplitude, weight_phase_offsets_deg
 __all__ = ["plot_fig06"]
 
 N_JOINTS = 5
-_MARKERS = {
-    "serpenoid": "s",
-    "shc_lu": "o",
-    "shc_anguilliform": "^",
-    "shc_learned": "D",
-}
 
 
 def _joint_axis(ax, n: int, pairs: bool = False) -> None:
@@ -173,7 +168,7 @@ def plot_fig06(
                 joints,
                 weight_amplitude(w),
                 color=controller_color(name),
-                marker=_MARKERS.get(name, "o"),
+                marker=controller_marker(name),
                 label=controller_label(name),
             )
         _joint_axis(ax_c, jn)
@@ -190,7 +185,7 @@ def plot_fig06(
                 joints,
                 amp,
                 color=controller_color(c),
-                marker=_MARKERS.get(c, "o"),
+                marker=controller_marker(c),
                 label=controller_label(c),
             )
         ax_d.axhline(
@@ -224,7 +219,7 @@ def plot_fig06(
                 pairs + dx,
                 w_offsets[name],
                 color=controller_color(name),
-                marker=_MARKERS.get(name, "o"),
+                marker=controller_marker(name),
                 label=controller_label(name),
             )
         ax_e.axhline(40.0, color="k", ls="--", lw=0.8, label=r"$\delta_h$ = 40°")
@@ -244,7 +239,7 @@ def plot_fig06(
                 off_j,
                 ls="none",
                 color=controller_color(name),
-                marker=_MARKERS.get(name, "o"),
+                marker=controller_marker(name),
                 label=controller_label(name),
             )
             both = np.concatenate([off_w, off_j])

@@ -15,6 +15,7 @@ from shcsnake.figures._style import (
     controller_color,
     controller_label,
     controller_linestyle,
+    controller_marker,
     controllers_present,
     new_figure,
     panel_label,
@@ -23,14 +24,6 @@ from shcsnake.figures._style import (
 )
 
 __all__ = ["plot_fig09"]
-
-_MARKERS = {
-    "serpenoid": "s",
-    "serpenoid_T": "s",
-    "shc_lu": "o",
-    "shc_lu_T": "o",
-    "shc_learned_T": "D",
-}
 
 
 def plot_fig09(runs: pd.DataFrame, *, cot_log: bool = True) -> Figure:
@@ -67,7 +60,7 @@ def plot_fig09(runs: pd.DataFrame, *, cot_log: bool = True) -> Figure:
             kw = dict(
                 color=controller_color(c),
                 ls=controller_linestyle(c),
-                marker=_MARKERS.get(c, "o"),
+                marker=controller_marker(c),
                 ms=2.5,
                 mfc="white" if not c.endswith("_T") else controller_color(c),
                 label=controller_label(c),
