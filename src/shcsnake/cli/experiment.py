@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from shcsnake import ALL_CONTROLLERS
+from shcsnake import ALL_CONTROLLERS, controllers
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -24,7 +24,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("experiment", choices=["open_water", "straight", "uneven"])
     p.add_argument(
-        "--controller", required=True, help=f"one of {', '.join(ALL_CONTROLLERS)}"
+        "--controller",
+        required=True,
+        help="a controller of the config (one of "
+        f"{', '.join(ALL_CONTROLLERS)} in the default one)",
     )
     p.add_argument("--channels", metavar="FILE", help="uneven channels parquet")
     p.add_argument("--shard", type=int, default=0, help="shard index k (uneven)")
@@ -61,9 +64,10 @@ def run(args: argparse.Namespace) -> int:
     from shcsnake.io import check_output, output_set, write_parquet
 
     cfg = config_from_args(args)
-    if args.controller not in ALL_CONTROLLERS:
+    if args.controller not in controllers(cfg):
         raise UsageError(
-            f"unknown controller '{args.controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
+            f"unknown controller '{args.controller}' "
+            f"(choose from {', '.join(controllers(cfg))})"
         )
     if args.n_shards < 1 or not 0 <= args.shard < args.n_shards:
         raise UsageError(

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from shcsnake import ALL_CONTROLLERS
+from shcsnake import ALL_CONTROLLERS, controllers
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -26,7 +26,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "joint_amplitude_deg, joint_phase_offset_deg, contact_fraction, progress.",
     )
     p.add_argument(
-        "--controller", required=True, help=f"one of {', '.join(ALL_CONTROLLERS)}"
+        "--controller",
+        required=True,
+        help="a controller of the config (one of "
+        f"{', '.join(ALL_CONTROLLERS)} in the default one)",
     )
     p.add_argument("--duration", required=True, type=float, help="simulated seconds")
     p.add_argument(
@@ -70,9 +73,10 @@ def run(args: argparse.Namespace) -> int:
     from shcsnake.sim import SimulationError
 
     cfg = config_from_args(args)
-    if args.controller not in ALL_CONTROLLERS:
+    if args.controller not in controllers(cfg):
         raise UsageError(
-            f"unknown controller '{args.controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
+            f"unknown controller '{args.controller}' "
+            f"(choose from {', '.join(controllers(cfg))})"
         )
     check_duration("--duration", args.duration, cfg)
     outputs = [p for p in (args.out, args.series) if p]

@@ -16,6 +16,9 @@ A controller *family* is one module that defines
   kernels are tested against (``init_state`` and ``observe``, which set up and log
   but hold no law, run as the kernel's own ``.py_func`` there).
 
+Optionally ``SECTION``, the config section holding the family's parameters and its
+``steering`` (default: the family's name).
+
 ``register(name, module)`` is the one registration a new family needs: the loop
 dispatches on the type of ``Params`` at compile time, so the family's kernels are
 inlined into a loop specialised (and cached) for it.
@@ -40,6 +43,7 @@ __all__ = [
     "observe",
     "reference",
     "register",
+    "section",
     "twin",
 ]
 
@@ -59,6 +63,13 @@ def register(name: str, module: ModuleType) -> None:
             raise TypeError(f"controller family {name!r} lacks {attr!r}")
     FAMILIES[name] = module
     _BY_PARAMS[module.Params] = module
+
+
+def section(family: str) -> str:
+    """The config section holding ``family``'s parameters (its ``steering`` among them):
+    the module's ``SECTION``, else the family's own name (``serpenoid``, ``shc``)."""
+    module = FAMILIES.get(family)
+    return getattr(module, "SECTION", family)
 
 
 def family_of(params: Any) -> ModuleType:

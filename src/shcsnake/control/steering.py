@@ -17,6 +17,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from shcsnake import control
 from shcsnake._jit import kernel
 
 __all__ = [
@@ -49,11 +50,12 @@ class SteeringState(NamedTuple):
 
 
 def pack(cfg: dict[str, Any], family: str, on: bool) -> SteeringParams:
-    """Steering parameters of ``family`` from its config section (``serpenoid``, ``shc``).
+    """Steering parameters of ``family`` from its config section (``serpenoid``, ``shc``;
+    :func:`shcsnake.control.section`).
 
     A family without a ``steering`` section can only run with steering off.
     """
-    section = cfg.get(family, {}).get("steering")
+    section = cfg.get(control.section(family), {}).get("steering")
     if section is None:
         if on:
             raise ValueError(f"family '{family}' has no steering section: steering off")
