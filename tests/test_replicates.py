@@ -18,10 +18,9 @@ from shcsnake.replicates import (
     judge,
     paper_statistic,
     prediction_interval,
-    sampling_counts,
     table5_spread,
 )
-from shcsnake.scorecard import CLAIMS, Claim, Inputs, Ours, scorecard
+from shcsnake.scorecard import CLAIMS, Claim, Inputs, Ours, sampling_counts, scorecard
 
 BY_ID = {c.id: c for c in CLAIMS}
 

@@ -18,6 +18,7 @@ import pytest
 from test_scorecard import _open_water_rows, _straight_rows, _uneven_rows, _write_all
 
 import shcsnake.cli as cli
+from shcsnake.cli.sensitivity import write_sensitivity
 from shcsnake.scorecard import CLAIMS, Inputs, scorecard, write_scorecard
 from shcsnake.sensitivity import (
     ABSENT,
@@ -27,7 +28,6 @@ from shcsnake.sensitivity import (
     parse_readings,
     summary,
     table5_category_mae,
-    write_sensitivity,
 )
 from shcsnake.tables import table4, table5, write_table
 

@@ -46,7 +46,6 @@ from shcsnake import STUDY_CONTROLLERS, VALID_UNEVEN_QUERY
 
 __all__ = [
     "CLAIM_COLUMNS",
-    "SAMPLING_VERDICTS",
     "collect",
     "draw_config",
     "draw_seed",
@@ -71,8 +70,6 @@ CLAIM_COLUMNS = (
     "verdict",
     "reads_draw",
 )
-#: The verdicts over draws, in the order of the scorecard's summary line.
-SAMPLING_VERDICTS = ("holds", "consistent", "inconsistent", "n/a")
 #: Level of the Fisher tests and of the prediction intervals (95 %).
 ALPHA = 0.05
 #: Metrics whose value is a share or count of runs (judged by Fisher's exact test).
@@ -406,9 +403,3 @@ def judge(
             out.append(_judge_one(by_id[r.id], mine, valid_paper, n_paper, n_groups))
     verdicts, notes = zip(*out, strict=True) if out else ((), ())
     return card.assign(sampling_verdict=list(verdicts), sampling_note=list(notes))
-
-
-def sampling_counts(card: pd.DataFrame) -> dict[str, int]:
-    """How many claims have each verdict over draws (:data:`SAMPLING_VERDICTS`)."""
-    v = card["sampling_verdict"].value_counts()
-    return {k: int(v.get(k, 0)) for k in SAMPLING_VERDICTS}

@@ -47,10 +47,12 @@ __all__ = [
     "Missing",
     "Ours",
     "RULES",
+    "SAMPLING_VERDICTS",
     "SECTIONS",
     "format_cell",
     "format_markdown",
     "load_claims",
+    "sampling_counts",
     "scorecard",
     "summary_counts",
     "write_scorecard",
@@ -103,6 +105,10 @@ SAMPLING_RULES = (
     "number. Otherwise, and for every failing claim that reads no channel, "
     "*inconsistent*.",
 )
+
+
+#: The verdicts over draws (:mod:`shcsnake.replicates`), in the order of the summary line.
+SAMPLING_VERDICTS = ("holds", "consistent", "inconsistent", "n/a")
 
 
 def _is_num(v: Any) -> bool:
@@ -403,9 +409,14 @@ def format_cell(v: Any) -> str:
     return str(v).replace("|", "\\|").replace("\n", " ")
 
 
+def sampling_counts(card: pd.DataFrame) -> dict[str, int]:
+    """How many claims have each verdict over draws (:data:`SAMPLING_VERDICTS`)."""
+    v = card["sampling_verdict"].value_counts()
+    return {k: int(v.get(k, 0)) for k in SAMPLING_VERDICTS}
+
+
 def sampling_summary(card: pd.DataFrame, draws: int) -> str:
     """``Summary: N holds, M consistent, K inconsistent (of C claims; R draws)``."""
-    from shcsnake.replicates import sampling_counts
 
     n = sampling_counts(card)
     na = f", {n['n/a']} n/a" if n["n/a"] else ""
@@ -469,8 +480,6 @@ def format_markdown(
         k = summary_counts(sub)
         counts = f"{k['holds']} holds, {k['fails']} fails, {k['n/a']} n/a"
         if sampled:
-            from shcsnake.replicates import sampling_counts
-
             m = sampling_counts(sub)
             counts += (
                 f"; over draws {m['holds']} holds, {m['consistent']} consistent, "

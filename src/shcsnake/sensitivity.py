@@ -14,9 +14,10 @@ trees into
 * a Markdown report (:func:`format_markdown`) and a claims × readings heatmap
   (:func:`shcsnake.figures.sensitivity.plot_sensitivity`).
 
-:func:`write_sensitivity` writes all four (``claims.csv``, ``summary.csv``,
-``summary.md``, ``heatmap.png`` and ``.pdf``); ``shcsnake sensitivity`` is its command
-line. The first reading given is the *reference* the others are compared with (flips,
+:func:`shcsnake.cli.sensitivity.write_sensitivity` writes all four (``claims.csv``,
+``summary.csv``, ``summary.md``, ``heatmap.png`` and ``.pdf``) for ``shcsnake
+sensitivity``: the writer sits in the command layer, beside the figure it draws, so
+this module and :mod:`shcsnake.figures.sensitivity` do not import each other. The first reading given is the *reference* the others are compared with (flips,
 change in claims held) unless another is named.
 
 Nothing here recomputes a claim: each verdict is the one its own tree's scorecard gave,
@@ -27,14 +28,13 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from shcsnake.io import write_text_atomic
 from shcsnake.tables import TABLE4_COLUMNS
 
 __all__ = [
@@ -49,7 +49,6 @@ __all__ = [
     "summary",
     "table4_errors",
     "table5_category_mae",
-    "write_sensitivity",
 ]
 
 CLAIM_COLUMNS = (
@@ -457,37 +456,3 @@ def _never_section(verdicts, ours, info, names) -> list[str]:
     ]
     return out + (_claim_rows(never, verdicts, ours, info, names) if len(never) else
                   ["None."])  # fmt: skip
-
-
-# ----------------------------------------------------------------------- the files
-
-
-def write_sensitivity(
-    readings: Sequence[Reading] | Mapping[str, str | Path],
-    out_dir: str | Path,
-    reference: str | None = None,
-) -> dict[str, Path]:
-    """Write ``claims.csv``, ``summary.csv``, ``summary.md`` and ``heatmap.png``/``.pdf``
-    into ``out_dir``, each atomically; returns the paths by name."""
-    from shcsnake.figures._style import save_figure
-    from shcsnake.figures.sensitivity import plot_sensitivity
-
-    if isinstance(readings, Mapping):
-        readings = parse_readings([f"{k}={v}" for k, v in readings.items()])
-    claims = claims_matrix(readings)
-    summ = summary(readings, claims, reference)
-    out = Path(out_dir)
-    paths = {
-        "claims": write_text_atomic(
-            out / "claims.csv", claims.to_csv(index=False, lineterminator="\n")
-        ),
-        "summary": write_text_atomic(
-            out / "summary.csv",
-            summ.to_csv(index=False, float_format="%.6g", lineterminator="\n"),
-        ),
-        "markdown": write_text_atomic(
-            out / "summary.md", format_markdown(claims, summ, reference)
-        ),
-    }
-    png, pdf = save_figure(plot_sensitivity(claims, summ), out / "heatmap.png")
-    return paths | {"heatmap": png, "heatmap_pdf": pdf}

@@ -12,12 +12,17 @@ one line of JSON (readings, holds per reading, files). A reading without a
 from __future__ import annotations
 
 import argparse
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import to_json
 
-__all__ = ["register", "run"]
+if TYPE_CHECKING:
+    from shcsnake.sensitivity import Reading
+
+__all__ = ["register", "run", "write_sensitivity"]
 
 OUTPUTS = ("claims.csv", "summary.csv", "summary.md", "heatmap.png", "heatmap.pdf")
 
@@ -60,7 +65,6 @@ def run(args: argparse.Namespace) -> int:
         claims_matrix,
         parse_readings,
         summary,
-        write_sensitivity,
     )
 
     out = Path(args.out)
@@ -89,3 +93,41 @@ def run(args: argparse.Namespace) -> int:
         )
     )
     return 0
+
+
+def write_sensitivity(
+    readings: Sequence[Reading] | Mapping[str, str | Path],
+    out_dir: str | Path,
+    reference: str | None = None,
+) -> dict[str, Path]:
+    """Write ``claims.csv``, ``summary.csv``, ``summary.md`` and ``heatmap.png``/``.pdf``
+    into ``out_dir``, each atomically; returns the paths by name."""
+    from shcsnake.figures._style import save_figure
+    from shcsnake.figures.sensitivity import plot_sensitivity
+    from shcsnake.io import write_text_atomic
+    from shcsnake.sensitivity import (
+        claims_matrix,
+        format_markdown,
+        parse_readings,
+        summary,
+    )
+
+    if isinstance(readings, Mapping):
+        readings = parse_readings([f"{k}={v}" for k, v in readings.items()])
+    claims = claims_matrix(readings)
+    summ = summary(readings, claims, reference)
+    out = Path(out_dir)
+    paths = {
+        "claims": write_text_atomic(
+            out / "claims.csv", claims.to_csv(index=False, lineterminator="\n")
+        ),
+        "summary": write_text_atomic(
+            out / "summary.csv",
+            summ.to_csv(index=False, float_format="%.6g", lineterminator="\n"),
+        ),
+        "markdown": write_text_atomic(
+            out / "summary.md", format_markdown(claims, summ, reference)
+        ),
+    }
+    png, pdf = save_figure(plot_sensitivity(claims, summ), out / "heatmap.png")
+    return paths | {"heatmap": png, "heatmap_pdf": pdf}
