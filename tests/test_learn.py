@@ -16,6 +16,7 @@ import pytest
 from shcsnake import learn as L
 from shcsnake.cli import main
 from shcsnake.config import load_config
+from shcsnake.control import weight_phases as W
 
 HAVE_SIM = (
     importlib.util.find_spec("shcsnake.sim") is not None
@@ -414,38 +415,38 @@ class TestWeightAnalysis:
         w[0, 9 + k - 1] = -2.5  # the clockwise half is ignored (first K/2 only)
         expected = ((40.0 * (k - 1) + 180.0) % 360.0) - 180.0
         expected = 180.0 if expected == -180.0 else expected
-        np.testing.assert_allclose(L.weight_phase_deg(w), [expected], atol=1e-9)
+        np.testing.assert_allclose(W.weight_phase_deg(w), [expected], atol=1e-9)
 
     def test_weight_phase_symmetric_pair_is_midpoint(self):
         w = np.zeros((1, 18))
         w[0, [2, 3]] = 5.0  # kernels 3 and 4 → 80° and 120°
-        np.testing.assert_allclose(L.weight_phase_deg(w), [100.0])
+        np.testing.assert_allclose(W.weight_phase_deg(w), [100.0])
 
     def test_weight_phase_zero_row_is_nan(self):
-        assert np.isnan(L.weight_phase_deg(np.zeros((1, 18)))).all()
+        assert np.isnan(W.weight_phase_deg(np.zeros((1, 18)))).all()
 
     def test_weight_amplitude_is_row_max(self):
         w = np.zeros((2, 18))
         w[0, 3] = 7.0
         w[1, 4] = -2.0  # the −w^s half then holds +2
         w[1, 13] = 2.0
-        np.testing.assert_array_equal(L.weight_amplitude(w), [7.0, 2.0])
+        np.testing.assert_array_equal(W.weight_amplitude(w), [7.0, 2.0])
 
     def test_weight_analyses_lu_offsets_are_plus_40(self):
         w = _spec_weight_matrix(LU)
-        np.testing.assert_allclose(L.weight_phase_deg(w), [20, 60, 100, 140, 180])
-        np.testing.assert_allclose(L.weight_phase_offsets_deg(w), [40.0] * 4)
-        np.testing.assert_array_equal(L.weight_amplitude(w), [7.0] * 5)
+        np.testing.assert_allclose(W.weight_phase_deg(w), [20, 60, 100, 140, 180])
+        np.testing.assert_allclose(W.weight_phase_offsets_deg(w), [40.0] * 4)
+        np.testing.assert_array_equal(W.weight_amplitude(w), [7.0] * 5)
 
     def test_weight_phase_offsets_wrap(self):
         w = np.zeros((2, 18))
         w[0, 8] = 1.0  # 320° = −40°
         w[1, 0] = 1.0  # 0°
-        np.testing.assert_allclose(L.weight_phase_offsets_deg(w), [40.0])
+        np.testing.assert_allclose(W.weight_phase_offsets_deg(w), [40.0])
 
     def test_weight_analysis_is_tidy(self):
         w = _spec_weight_matrix(LU)
-        df = L.weight_analysis({"shc_lu": w, "half": 0.5 * w})
+        df = W.weight_analysis({"shc_lu": w, "half": 0.5 * w})
         assert list(df.columns) == [
             "weights",
             "joint",
@@ -463,7 +464,7 @@ class TestWeightAnalysis:
 
     def test_weight_analyses_reject_bad_shape(self):
         with pytest.raises(ValueError, match="K even"):
-            L.weight_phase_deg(np.ones((5, 9)))
+            W.weight_phase_deg(np.ones((5, 9)))
 
     @pytest.mark.skipif(not HAVE_SIM, reason="control.shc not available yet")
     def test_weight_analyses_lu_offsets_with_control_weight_matrix(self):
@@ -474,7 +475,7 @@ class TestWeightAnalysis:
         np.testing.assert_array_equal(lam, LU)
         w = weight_matrix(lam)
         np.testing.assert_allclose(w, _spec_weight_matrix(lam))
-        np.testing.assert_allclose(L.weight_phase_offsets_deg(w), [40.0] * 4)
+        np.testing.assert_allclose(W.weight_phase_offsets_deg(w), [40.0] * 4)
 
 
 # ------------------------------------------------------------------------------ CLI

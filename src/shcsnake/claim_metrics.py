@@ -150,7 +150,7 @@ class Inputs:
 
     def learned_lambda(self) -> np.ndarray:
         """The learned λ (5 × 4) of ``learning/weights.json``."""
-        from shcsnake.learn import load_weights
+        from shcsnake.weights import read_weights as load_weights
 
         self.reads.add("weights")
         if "weights" in self.frames:
@@ -404,7 +404,7 @@ def weight_phase_offsets(
     inp: Inputs, weights: str, target: float, tolerance: float
 ) -> Ours:
     """Mean weight phase offset Δδ^w (deg); ok when every offset is within tolerance."""
-    from shcsnake.learn import weight_phase_offsets_deg
+    from shcsnake.control.weight_phases import weight_phase_offsets_deg
 
     offs = weight_phase_offsets_deg(_weights(inp, weights))
     ok = bool(np.all(np.abs(offs - target) <= tolerance))
@@ -414,7 +414,7 @@ def weight_phase_offsets(
 @metric
 def median_weight_phase_offset(inp: Inputs, weights: str) -> Ours:
     """Median weight phase offset Δδ^w (deg)."""
-    from shcsnake.learn import weight_phase_offsets_deg
+    from shcsnake.control.weight_phases import weight_phase_offsets_deg
 
     offs = weight_phase_offsets_deg(_weights(inp, weights))
     return Ours(float(np.median(offs)), None, f"median of {_fmt_list(offs)}°")
@@ -423,7 +423,7 @@ def median_weight_phase_offset(inp: Inputs, weights: str) -> Ours:
 @metric
 def phase_prediction(inp: Inputs, controller: str, weights: str) -> Ours:
     """Mean |joint phase offset − weight phase offset| in open water (deg)."""
-    from shcsnake.learn import weight_phase_offsets_deg
+    from shcsnake.control.weight_phases import weight_phase_offsets_deg
     from shcsnake.metrics import wrap_deg
 
     wo = weight_phase_offsets_deg(_weights(inp, weights))
@@ -437,7 +437,7 @@ def phase_prediction(inp: Inputs, controller: str, weights: str) -> Ours:
 @metric
 def learned_weight_amplitudes(inp: Inputs) -> Ours:
     """Learned minus LU weight amplitude at the posterior (1–2) and anterior (4–5) joints."""
-    from shcsnake.learn import weight_amplitude
+    from shcsnake.control.weight_phases import weight_amplitude
 
     wl = weight_amplitude(_weights(inp, "learned"))
     wu = weight_amplitude(_weights(inp, "lu"))

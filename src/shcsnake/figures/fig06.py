@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from shcsnake.control.weight_phases import weight_amplitude, weight_phase_offsets_deg
 from shcsnake.figures._style import (
     N_KERNELS,
     controller_color,
@@ -28,7 +29,6 @@ from shcsnake.figures._style import (
     require_columns,
     style_context,
 )
-from shcsnake.learn import weight_amplitude, weight_phase_offsets_deg
 
 __all__ = ["plot_fig06"]
 

@@ -14,6 +14,7 @@ import numpy as np
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 
+from shcsnake.control.weight_phases import weight_amplitude
 from shcsnake.figures._style import (
     controller_color,
     controller_label,
@@ -21,7 +22,6 @@ from shcsnake.figures._style import (
     panel_label,
     style_context,
 )
-from shcsnake.learn import weight_amplitude
 
 __all__ = ["plot_fig07"]
 
