@@ -272,7 +272,7 @@ class TestLearnIO:
         assert list(df["iteration"]) == [0, 1, 2, 3]
         for col in ["iteration", "cost", "v_avg", "cot", "grad_norm", "max_step"]:
             assert col in df
-        lam_cols = L.lambda_columns()
+        lam_cols = L.lambda_columns(5)
         assert len(lam_cols) == 20 and lam_cols[0] == "lambda1_joint1"
         assert lam_cols[-1] == "lambda4_joint5"
         np.testing.assert_array_equal(df[lam_cols].to_numpy()[0].reshape(5, 4), LU)
@@ -521,7 +521,7 @@ def test_learn_one_real_iteration(tmp_path):
         res = L.learn(cfg, iterations=1, workers=2, out_dir=tmp_path, progress=False)
     df, meta = L.read_iterations(tmp_path / "iterations.parquet")
     assert len(df) == 1 and res.iterations == 1
-    np.testing.assert_array_equal(df[L.lambda_columns()].to_numpy()[0], LU.ravel())
+    np.testing.assert_array_equal(df[L.lambda_columns(5)].to_numpy()[0], LU.ravel())
     assert np.isfinite(df[["cost", "v_avg", "cot", "grad_norm"]].to_numpy()).all()
     assert df["v_avg"].iloc[0] > 0 and df["n_penalized"].iloc[0] == 0
     w = json.loads((tmp_path / "weights.json").read_text())

@@ -29,6 +29,7 @@ import contextlib
 import copy
 import math
 import multiprocessing
+import re
 import sys
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
@@ -81,9 +82,9 @@ COT_NORMS = ("joint_l2", "scalar")
 #: finite penalty (cost ≈ 5000 × 10 = 5e4 against ≈ −1000 for a swimming robot).
 COT_PENALTY = 10.0
 
-N_JOINTS = 5
+#: λ per joint: [λ1, λ2, λ3, λ4] of Eq. (13). The number of joints is the robot's
+#: (``Robot.n - 1``; the shape of λ is (joints, 4)).
 N_LAMBDA = 4
-_LAMBDA_SHAPE = (N_JOINTS, N_LAMBDA)
 
 #: The checkpoint in the output directory: the iterations so far, rewritten after every
 #: iteration. It is not an output (Snakemake deletes the outputs of a failed or killed
@@ -91,19 +92,25 @@ _LAMBDA_SHAPE = (N_JOINTS, N_LAMBDA)
 CHECKPOINT = "iterations.checkpoint.parquet"
 
 
-def lambda_columns(prefix: str = "lambda") -> list[str]:
-    """Names of the 20 λ columns, joint-major: ``lambda1_joint1 … lambda4_joint5``.
+def lambda_columns(n_joints: int, prefix: str = "lambda") -> list[str]:
+    """Names of the 4 ``n_joints`` λ columns, joint-major: ``lambda1_joint1 …
+    lambda4_joint{n_joints}`` (20 for the paper's five joints).
 
-    The order is ``lam.ravel()`` of the (5, 4) array: joint 1 (tail) λ1..λ4 first.
+    The order is ``lam.ravel()`` of the (joints, 4) array: joint 1 (tail) λ1..λ4 first.
 
-    >>> lambda_columns()[:5]
+    >>> lambda_columns(5)[:5]
     ['lambda1_joint1', 'lambda2_joint1', 'lambda3_joint1', 'lambda4_joint1', 'lambda1_joint2']
     """
     return [
         f"{prefix}{k}_joint{i}"
-        for i in range(1, N_JOINTS + 1)
+        for i in range(1, n_joints + 1)
         for k in range(1, N_LAMBDA + 1)
     ]
+
+
+def _n_joints(cfg: Mapping[str, Any]) -> int:
+    """The joints of the robot of ``cfg`` (links − 1)."""
+    return len(cfg["robot"]["half_length"]) - 1
 
 
 # --------------------------------------------------------------------------- descent
@@ -382,14 +389,18 @@ _SCALAR_COLUMNS = [
 
 def records_to_frame(records: Sequence[IterationRecord]) -> pd.DataFrame:
     """One row per iteration: ``iteration, cost, v_avg, cot, grad_norm, max_step,
-    n_penalized``, the 20 ``lambda{k}_joint{i}`` (λ at which the row was evaluated)
-    and the 20 ``grad_lambda{k}_joint{i}`` (its gradient). Records must hold (5, 4)
-    λ arrays."""
-    lam_cols, grad_cols = lambda_columns(), lambda_columns("grad_lambda")
+    n_penalized``, the ``lambda{k}_joint{i}`` (λ at which the row was evaluated) and
+    the ``grad_lambda{k}_joint{i}`` (its gradient), 20 each for five joints. Records
+    must hold λ arrays of one shape (joints, 4)."""
+    shape = records[0].lam.shape if records else (0, N_LAMBDA)
+    n = shape[0]
+    lam_cols, grad_cols = lambda_columns(n), lambda_columns(n, "grad_lambda")
     rows = []
     for r in records:
-        if r.lam.shape != _LAMBDA_SHAPE:
-            raise ValueError(f"records_to_frame needs (5, 4) lam, got {r.lam.shape}")
+        if r.lam.shape != shape or shape[1:] != (N_LAMBDA,):
+            raise ValueError(
+                f"records_to_frame needs ({n}, {N_LAMBDA}) lam, got {r.lam.shape}"
+            )
         row = {
             "iteration": r.iteration,
             "cost": r.cost,
@@ -419,12 +430,13 @@ def records_to_frame(records: Sequence[IterationRecord]) -> pd.DataFrame:
 
 def frame_to_records(df: pd.DataFrame) -> tuple[IterationRecord, ...]:
     """Inverse of :func:`records_to_frame` (bit-exact for float64)."""
-    lam_cols, grad_cols = lambda_columns(), lambda_columns("grad_lambda")
+    n = sum(1 for c in df.columns if re.fullmatch(r"lambda1_joint\d+", str(c)))
+    lam_cols, grad_cols = lambda_columns(n), lambda_columns(n, "grad_lambda")
     missing = [c for c in _SCALAR_COLUMNS + lam_cols + grad_cols if c not in df]
-    if missing:
-        raise ValueError(f"iterations table lacks columns {missing}")
-    lam = df[lam_cols].to_numpy(np.float64).reshape(-1, *_LAMBDA_SHAPE)
-    grad = df[grad_cols].to_numpy(np.float64).reshape(-1, *_LAMBDA_SHAPE)
+    if missing or not n:
+        raise ValueError(f"iterations table lacks columns {missing or ['lambda*']}")
+    lam = df[lam_cols].to_numpy(np.float64).reshape(-1, n, N_LAMBDA)
+    grad = df[grad_cols].to_numpy(np.float64).reshape(-1, n, N_LAMBDA)
     return tuple(
         IterationRecord(
             iteration=int(row.iteration),
@@ -725,8 +737,9 @@ def learn(
     if int(n_max) != n_max or n_max < 0:
         raise ValueError(f"iterations must be an integer >= 0, got {iterations!r}")
     lam_start = _lu_lambda(cfg) if lam0 is None else np.array(lam0, dtype=np.float64)
-    if lam_start.shape != _LAMBDA_SHAPE:
-        raise ValueError(f"lam0 must have shape (5, 4), got {lam_start.shape}")
+    shape = (_n_joints(cfg), N_LAMBDA)
+    if lam_start.shape != shape:
+        raise ValueError(f"lam0 must have shape {shape}, got {lam_start.shape}")
     fn = SimulatorCost(cfg) if cost_fn is None else cost_fn
 
     from shcsnake import __version__

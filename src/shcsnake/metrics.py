@@ -308,6 +308,7 @@ def summarise(
     # column-major like the DataFrame of the recorded block: the FFT of the phases
     # (joint_phase_offsets_deg) is then the same to the last bit either way
     phi = np.asfortranarray(np.column_stack([np.asarray(series[c]) for c in phi_cols]))
+    n_joints = len(phi_cols)  # the robot's (links - 1)
     ok = status == "ok"
     nan = float("nan")
     first = integrals(t, x, e, t_start) if ok else _NAN_INTEGRALS
@@ -318,9 +319,11 @@ def summarise(
         **performance(first, late, readings, m_total, gravity),
         "joint_amplitude_deg": joint_amplitudes_deg(phi, steady_fraction)
         if ok
-        else [nan] * 5,
+        else [nan] * n_joints,
         "joint_phase_offset_deg": (
-            joint_phase_offsets_deg(phi, steady_fraction) if ok else [nan] * 4
+            joint_phase_offsets_deg(phi, steady_fraction)
+            if ok
+            else [nan] * (n_joints - 1)
         ),
         "contact_fraction": float(contact_fraction),
         "integrals": integral_columns(first, late),

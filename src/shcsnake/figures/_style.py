@@ -13,6 +13,7 @@ Controllers appear in the config's order everywhere (the keys of ``controllers``
 from __future__ import annotations
 
 import contextlib
+import re
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -32,7 +33,6 @@ __all__ = [
     "CONTROLLER_COLORS",
     "CONTROLLER_LABELS",
     "CONTROLLER_SHORT_LABELS",
-    "JOINT_LABELS",
     "KERNEL_NEGATIVE",
     "KERNEL_POSITIVE",
     "N_KERNELS",
@@ -48,6 +48,9 @@ __all__ = [
     "draw_robot",
     "draw_walls",
     "joint_colors",
+    "joint_label",
+    "n_joints",
+    "n_links",
     "new_figure",
     "panel_label",
     "require_columns",
@@ -80,13 +83,6 @@ PROGRESS_COLORS: dict[str, str] = {
     "ceased": "#D62728",  # red
 }
 
-JOINT_LABELS: tuple[str, ...] = (
-    "joint 1 (tail)",
-    "joint 2",
-    "joint 3",
-    "joint 4",
-    "joint 5 (head)",
-)
 
 _RC: dict[str, Any] = {
     "font.size": 8.0,
@@ -293,17 +289,31 @@ def plot_kernels(
         )
 
 
-def plot_joint_angles(
-    ax: Axes, frame: pd.DataFrame, lw: float, n_joints: int = 5
-) -> None:
+def n_joints(frame: pd.DataFrame) -> int:
+    """The robot's joints in a time series: its ``phi_1`` … ``phi_n`` columns."""
+    return sum(1 for c in frame.columns if re.fullmatch(r"phi_\d+", str(c)))
+
+
+def n_links(frame: pd.DataFrame) -> int:
+    """The robot's links in a time series: its ``theta_1`` … ``theta_n`` columns."""
+    return sum(1 for c in frame.columns if re.fullmatch(r"theta_\d+", str(c)))
+
+
+def joint_label(i: int, n: int) -> str:
+    """Legend name of joint ``i`` (1-based) of ``n``: the tail and head ones say so."""
+    return f"joint {i}" + (" (tail)" if i == 1 else " (head)" if i == n else "")
+
+
+def plot_joint_angles(ax: Axes, frame: pd.DataFrame, lw: float) -> None:
     """φ_1 … φ_n over time in degrees, one colour per joint (tail light, head dark)."""
-    for i, col in enumerate(joint_colors(n_joints)):
+    n = n_joints(frame)
+    for i, col in enumerate(joint_colors(n)):
         ax.plot(
             frame["t"],
             np.degrees(frame[f"phi_{i + 1}"]),
             color=col,
             lw=lw,
-            label=JOINT_LABELS[i],
+            label=joint_label(i + 1, n),
         )
 
 

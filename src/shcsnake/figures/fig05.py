@@ -18,6 +18,7 @@ from shcsnake.figures._style import (
     controller_color,
     controller_label,
     controllers_present,
+    n_joints,
     new_figure,
     panel_label,
     plot_joint_angles,
@@ -27,8 +28,6 @@ from shcsnake.figures._style import (
 from shcsnake.metrics import COT_DISTANCES, average_velocity, cost_of_transport
 
 __all__ = ["cot_vs_t_start", "plot_fig05"]
-
-N_JOINTS = 5
 
 
 def cot_vs_t_start(
@@ -73,14 +72,17 @@ def cot_vs_t_start(
 
 def _joints_panel(ax, s: pd.DataFrame, t_max: float, title: str) -> None:
     s = s[s["t"] <= t_max + 1e-9]
-    plot_joint_angles(ax, s, lw=1.0, n_joints=N_JOINTS)
+    n = n_joints(s)
+    plot_joint_angles(ax, s, lw=1.0)
     ax.plot(
         s["t"],
-        np.degrees(s[f"phi_ref_{N_JOINTS}"]),
+        np.degrees(s[f"phi_ref_{n}"]),
         color="k",
         lw=0.8,
         ls=":",
-        label=r"$\phi_5^*$ (reference)",
+        label=rf"$\phi_{{{n}}}^*$ (reference)"
+        if n > 9
+        else rf"$\phi_{n}^*$ (reference)",
     )
     ax.axhline(0.0, color="0.6", lw=0.5, zorder=0)
     ax.set_xlim(0.0, t_max)
@@ -124,7 +126,8 @@ def plot_fig05(
         Four axes, panels A–D.
     """
     cols = ["controller", "t", "x_cm", "y_cm", "energy"]
-    cols += [f"phi_{i + 1}" for i in range(N_JOINTS)] + [f"phi_ref_{N_JOINTS}"]
+    n = n_joints(series)
+    cols += [f"phi_{i + 1}" for i in range(n)] + [f"phi_ref_{n}"]
     require_columns(series, cols, "series")
     if t_starts is None:
         t_starts = np.round(np.arange(0.0, 5.0 + 1e-9, 0.1), 6)

@@ -23,6 +23,7 @@ from shcsnake.figures._style import (
     controller_label,
     controller_marker,
     controllers_present,
+    n_joints,
     new_figure,
     panel_label,
     plot_kernels,
@@ -31,8 +32,6 @@ from shcsnake.figures._style import (
 )
 
 __all__ = ["plot_fig06"]
-
-N_JOINTS = 5
 
 
 def _joint_axis(ax, n: int, pairs: bool = False) -> None:
@@ -86,7 +85,7 @@ def plot_fig06(
     Figure
         Seven axes: A (kernels, forcing), B, C, D, E, F.
     """
-    jn = N_JOINTS
+    jn = n_joints(series)  # the anterior joint
     require_columns(series, ["controller", "t", f"phi_{jn}", f"f_{jn}"], "series")
     require_columns(
         runs,

@@ -23,6 +23,7 @@ from shcsnake.figures._style import (
     controllers_present,
     draw_robot,
     draw_walls,
+    n_joints,
     new_figure,
     panel_label,
     plot_joint_angles,
@@ -34,9 +35,6 @@ from shcsnake.figures._style import (
 from shcsnake.metrics import average_velocity
 
 __all__ = ["plot_fig08"]
-
-N_LINKS = 6
-N_JOINTS = 5
 
 
 def _nearest_rows(s: pd.DataFrame, times: Sequence[float]) -> list[pd.Series]:
@@ -93,8 +91,9 @@ def plot_fig08(
         Five axes: A, B, C (kernels), C (forcing), D.
     """
     cols = ["controller", "t", "x_cm", "y_cm", "z_T"]
-    cols += [f"theta_{i + 1}" for i in range(N_LINKS)]
-    cols += [f"phi_{i + 1}" for i in range(N_JOINTS)]
+    jn = n_joints(series)
+    cols += [f"theta_{i + 1}" for i in range(jn + 1)]
+    cols += [f"phi_{i + 1}" for i in range(jn)]
     require_columns(series, cols, "series")
     ctrl = series["controller"].astype(str)
     present = controllers_present(ctrl)
@@ -147,7 +146,7 @@ def plot_fig08(
                     y_offset=off,
                     depth=depth,
                 )
-                theta = [float(r[f"theta_{i + 1}"]) for i in range(N_LINKS)]
+                theta = [float(r[f"theta_{i + 1}"]) for i in range(jn + 1)]
                 contact = float(r["z_T"]) > 0.5
                 draw_robot(
                     ax_a,
@@ -213,7 +212,6 @@ def plot_fig08(
         ax_ck.legend(loc="upper center", ncol=2, fontsize=6)
         ax_ck.tick_params(labelbottom=False)
 
-        jn = N_JOINTS
         fcol = f"f_{jn}"
         if fcol in win.columns:
             ax_cf.plot(
@@ -239,7 +237,7 @@ def plot_fig08(
         ax_cf.tick_params(labelbottom=False)
 
         # --- D: joint trajectories
-        plot_joint_angles(ax_d, win, lw=0.9, n_joints=N_JOINTS)
+        plot_joint_angles(ax_d, win, lw=0.9)
         if not ref.empty:
             ax_d.plot(
                 ref["t"],

@@ -24,6 +24,7 @@ from shcsnake.figures._style import (
     controllers_present,
     draw_robot,
     draw_walls,
+    n_links,
     new_figure,
     panel_label,
     require_columns,
@@ -32,8 +33,6 @@ from shcsnake.figures._style import (
 from shcsnake.progress import progress_percentages, valid_uneven_runs
 
 __all__ = ["example_channel", "plot_fig10", "progress_table"]
-
-N_LINKS = 6
 
 
 def progress_table(runs: pd.DataFrame) -> pd.DataFrame:
@@ -189,9 +188,9 @@ def plot_fig10(
     """
     require_columns(runs, ["controller", "progress", "v_avg", "cot"], "runs")
     require_columns(channels, ["channel", "x", "y_lower", "y_upper"], "channels")
-    cols = ["controller", "t", "x_cm", "y_cm"] + [
-        f"theta_{i + 1}" for i in range(N_LINKS)
-    ]
+    links = n_links(series)
+    cols = ["controller", "t", "x_cm", "y_cm", "theta_1"]
+    cols += [f"theta_{i + 1}" for i in range(1, links)]
     require_columns(series, cols, "series")
     if "channel" not in series.columns:
         require_columns(series, ["environment"], "series")
@@ -235,7 +234,7 @@ def plot_fig10(
             for j, tk in enumerate(snaps):
                 i = int(np.argmin(np.abs(t - tk)))
                 r = s.iloc[i]
-                theta = [float(r[f"theta_{m + 1}"]) for m in range(N_LINKS)]
+                theta = [float(r[f"theta_{m + 1}"]) for m in range(links)]
                 alpha = 0.25 + 0.6 * (j + 1) / len(snaps)
                 draw_robot(
                     ax,
