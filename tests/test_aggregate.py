@@ -261,3 +261,34 @@ class TestCli:
             + ["--out", str(tmp_path / "o.parquet")]
         )
         assert code == 2
+
+
+class TestConfigControllers:
+    def test_controller_categories_are_the_configs_in_its_order(self, cfg):
+        from shcsnake import controllers
+
+        cfg = {**cfg, "controllers": {"sinusoid": {}, **cfg["controllers"]}}
+        order = controllers(cfg)
+        df = aggregate_runs([_open_water(("serpenoid", "sinusoid"))], order)
+        assert list(df["controller"].cat.categories) == list(order)
+        assert df["controller"].tolist() == ["sinusoid", "serpenoid"]  # config order
+        with pytest.raises(ValueError, match="sinusoid"):  # not a default controller
+            aggregate_runs([_open_water(("serpenoid", "sinusoid"))])
+
+    def test_amplitude_and_phase_columns_follow_the_joints_present(self):
+        df = _open_water(("serpenoid",))
+        for j in (3, 1, 2):
+            df[f"amp_{j}"] = float(j)
+        df["phase_2"], df["phase_1"] = 2.0, 1.0
+        df["config_hash"] = "abc"
+        cols = list(aggregate_runs([df]).columns)
+        # in RUN_COLUMNS' place: after the metrics, before the provenance
+        i = cols.index("cot") + 1
+        assert cols[i:] == [
+            "amp_1",
+            "amp_2",
+            "amp_3",
+            "phase_1",
+            "phase_2",
+            "config_hash",
+        ]

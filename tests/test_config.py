@@ -146,3 +146,57 @@ class TestYaml11Floats:
             "shc": {"eta": 1e-9, "x0": [2000.0, "x"]},
             "tree": {"results": "1e-9"},  # a path: the schema says string
         }
+
+
+class TestControllers:
+    """One controller list (``controllers``), one shared schema entry, families checked
+    against the registry of shcsnake.control (issue 21)."""
+
+    def test_a_new_controller_of_a_registered_family_needs_no_schema_change(
+        self, tmp_path
+    ):
+        text = (
+            "controllers:\n  shc_lu_fast: {family: shc, weights: lateral_undulation,"
+            " tactile: false}\nopen_water:\n  controllers: [serpenoid, shc_lu_fast]\n"
+        )
+        cfg = load_config(_overlay(tmp_path, text))
+        assert list(cfg["controllers"])[-1] == "shc_lu_fast"
+
+    @pytest.mark.parametrize(
+        ("text", "needles"),
+        [
+            (
+                "controllers:\n  shc_lu: {family: cpg, tactile: false}\n",
+                ("controllers.shc_lu.family", "unknown family 'cpg'", "serpenoid, shc"),
+            ),
+            (
+                "uneven:\n  controllers: [serpenoid, nope]\n",
+                ("uneven.controllers", "nope"),
+            ),
+            ("learning:\n  controller: nope\n", ("learning.controller", "nope")),
+            ("controllers:\n  x: {family: shc, tactile: true, gain: 2}\n", ("gain",)),
+            ("controllers:\n  x: {family: shc}\n", ("controllers.x", "tactile")),
+            ("controllers:\n  2x: {family: shc, tactile: true}\n", ("controllers",)),
+        ],
+    )
+    def test_bad_controllers_are_rejected_by_name(self, tmp_path, text, needles):
+        _rejects(tmp_path, text, *needles)
+
+    def test_the_schema_has_one_controller_definition(self):
+        from shcsnake.config import load_schema
+
+        schema = load_schema()
+        ctrl = schema["properties"]["controllers"]
+        assert ctrl["additionalProperties"] == {"$ref": "#/$defs/controller"}
+        assert "properties" not in ctrl and "required" not in ctrl
+        assert "enum" not in schema["$defs"]["controller"]["properties"]["family"]
+        for section in ("open_water", "straight", "uneven"):
+            items = schema["properties"][section]["properties"]["controllers"]["items"]
+            assert "enum" not in items  # checked against `controllers` instead
+
+    def test_string_booleans_of_a_controller_are_coerced(self):
+        from shcsnake.config import coerce_to_schema, load_schema
+
+        node = {"controllers": {"x": {"family": "shc", "tactile": "true"}}}
+        out = coerce_to_schema(node, load_schema())
+        assert out["controllers"]["x"]["tactile"] is True

@@ -531,3 +531,15 @@ def test_learn_one_real_iteration(tmp_path):
     )
     # the same evaluation, in-process, reproduces the recorded cost (CRN seeding)
     assert L.SimulatorCost(cfg)(LU)[0] == w["cost"]
+
+
+def test_iterations_table_of_a_three_joint_robot_round_trips():
+    rec = L.IterationRecord(
+        iteration=0, lam=np.arange(12.0).reshape(3, 4), cost=1.0, v_avg=0.1, cot=0.2,
+        grad=np.ones((3, 4)), grad_norm=2.0, max_step=0.1, n_penalized=0,
+    )  # fmt: skip
+    df = L.records_to_frame([rec])
+    assert [c for c in df.columns if c.startswith("lambda")] == L.lambda_columns(3)
+    back = L.frame_to_records(df)[0]
+    np.testing.assert_array_equal(back.lam, rec.lam)
+    assert back.lam.shape == (3, 4)

@@ -54,3 +54,16 @@ def test_amplitude_and_phase_of_travelling_wave():
 
 def test_wrap_deg():
     assert np.allclose(wrap_deg([190, -190, 180, 360]), [-170, 170, 180, 0])
+
+
+def test_summary_of_a_diverged_run_has_one_nan_per_joint_of_the_robot():
+    from shcsnake.metrics import summarise
+
+    n = 3  # a four-link robot
+    series = {"t": np.linspace(0, 1, 11), "x_cm": np.zeros(11), "energy": np.zeros(11)}
+    series |= {f"phi_{i}": np.zeros(11) for i in range(1, n + 1)}
+    series |= {f"phi_ref_{n}": np.zeros(11)}  # a reference is not a joint
+    s = summarise(series, status="diverged", m_total=1.0, gravity=9.81, cot_late_start=0.5,
+                  steady_fraction=0.5, contact_fraction=0.0)  # fmt: skip
+    assert len(s["joint_amplitude_deg"]) == n
+    assert len(s["joint_phase_offset_deg"]) == n - 1

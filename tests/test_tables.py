@@ -65,3 +65,15 @@ def test_write_table_markdown_shows_the_display(tmp_path):
     csv = pd.read_csv(tmp_path / "table5.csv")
     assert csv.loc[0, "cot_upper"] == 370 and csv.loc[0, "cot_upper_mcse"] == 23
     assert "370 ± 20" in (tmp_path / "table5.tex").read_text()
+
+
+def test_a_controller_without_paper_values_is_left_out_of_the_tables():
+    from shcsnake.tables import PAPER_TABLE4, table4
+
+    rows = [
+        {"experiment": "open_water", "controller": c, "v_avg": 0.2, "cot": 0.1,
+         "cot_after_1s": 0.1, "status": "ok"}
+        for c in ["sinusoid", *PAPER_TABLE4]
+    ]  # fmt: skip
+    tab = table4(pd.DataFrame(rows))
+    assert list(tab["controller"]) == list(PAPER_TABLE4)
