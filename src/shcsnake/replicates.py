@@ -41,11 +41,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+import shcsnake
 from shcsnake import STUDY_CONTROLLERS, VALID_UNEVEN_QUERY
 
 __all__ = [
     "CLAIM_COLUMNS",
-    "SAMPLING_VERDICTS",
     "collect",
     "draw_config",
     "draw_seed",
@@ -70,8 +70,6 @@ CLAIM_COLUMNS = (
     "verdict",
     "reads_draw",
 )
-#: The verdicts over draws, in the order of the scorecard's summary line.
-SAMPLING_VERDICTS = ("holds", "consistent", "inconsistent", "n/a")
 #: Level of the Fisher tests and of the prediction intervals (95 %).
 ALPHA = 0.05
 #: Metrics whose value is a share or count of runs (judged by Fisher's exact test).
@@ -108,9 +106,10 @@ def draw_runs(
     from shcsnake.aggregate import aggregate_runs
     from shcsnake.metrics import apply_readings
 
+    order = shcsnake.controllers(dict(cfg))
     rest = runs[runs["experiment"].astype(str) != "uneven"]
-    drawn = apply_readings(aggregate_runs(list(uneven)), dict(cfg))
-    return aggregate_runs([rest, drawn])
+    drawn = apply_readings(aggregate_runs(list(uneven), order), dict(cfg))
+    return aggregate_runs([rest, drawn], order)
 
 
 def draw_stats(cfg: Mapping[str, Any], runs: pd.DataFrame) -> dict[str, pd.DataFrame]:
@@ -213,10 +212,10 @@ def table5_spread(table5_draws: pd.DataFrame) -> pd.DataFrame:
     n_draws`` and ``pi_lower, pi_upper`` (the 95 % prediction interval of one more
     draw, :func:`prediction_interval`).
     """
-    from shcsnake.tables import TABLE5_COLUMNS
+    from shcsnake.tables import TABLE5_COLUMNS, TABLE5_ORDER
 
     rows = []
-    for c in STUDY_CONTROLLERS:
+    for c in TABLE5_ORDER:
         sub = table5_draws[table5_draws["controller"].astype(str) == c]
         if sub.empty:
             continue
@@ -404,9 +403,3 @@ def judge(
             out.append(_judge_one(by_id[r.id], mine, valid_paper, n_paper, n_groups))
     verdicts, notes = zip(*out, strict=True) if out else ((), ())
     return card.assign(sampling_verdict=list(verdicts), sampling_note=list(notes))
-
-
-def sampling_counts(card: pd.DataFrame) -> dict[str, int]:
-    """How many claims have each verdict over draws (:data:`SAMPLING_VERDICTS`)."""
-    v = card["sampling_verdict"].value_counts()
-    return {k: int(v.get(k, 0)) for k in SAMPLING_VERDICTS}
