@@ -29,6 +29,17 @@ from _timing import verdict
 REPO = Path(__file__).resolve().parent.parent
 
 
+def _timed(cmd: list[str], work: str) -> float:
+    """Wall seconds of ``cmd`` run in ``work``; its output, and exit, if it fails."""
+    t0 = time.perf_counter()
+    res = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+    seconds = time.perf_counter() - t0
+    if res.returncode != 0:
+        print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
+        raise SystemExit(res.returncode)
+    return seconds
+
+
 def _cpu_seconds(tsv: Path) -> float:
     """The ``cpu_time`` column of a Snakemake benchmark record."""
     head, row = tsv.read_text().splitlines()[:2]
@@ -58,23 +69,13 @@ def main() -> None:
             cmd += ["--", "all", "sensitivity"]
         # the rules read the schema and captions relative to the Snakefile; the effective
         # config and every result go to the temporary directory
-        t0 = time.perf_counter()
-        res = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
-        seconds = time.perf_counter() - t0
-        if res.returncode != 0:
-            print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
-            raise SystemExit(res.returncode)
+        seconds = _timed(cmd, work)
         n_jobs = sum(1 for _ in Path(work, "logs").rglob("*.log"))
         draw_seconds = None
         draws = sorted(Path(work, "results", "replicates").glob("[1-9]*"))
         if draws and not args.sensitivity:
             shutil.rmtree(draws[-1])
-            t0 = time.perf_counter()
-            res = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
-            draw_seconds = time.perf_counter() - t0
-            if res.returncode != 0:
-                print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
-                raise SystemExit(res.returncode)
+            draw_seconds = _timed(cmd, work)
             # Snakemake's own records of the draw's jobs (benchmark: directives): their
             # CPU seconds, which a busy host inflates far less than the wall time
             records = Path(work, "logs", "benchmarks", "replicates", draws[-1].name)

@@ -326,6 +326,16 @@ def _fmt(x: float) -> str:
     return f"{x:.4g}"
 
 
+def _within_interval(ours: np.ndarray, target: float, what: str) -> tuple[str, str]:
+    """Whether ``target`` (the paper's) lies in the prediction interval of ``ours``."""
+    lo, hi = prediction_interval(ours)
+    note = (
+        f"{what}{_fmt(target)}; ours {_fmt(np.nanmean(ours))}, 95 % PI "
+        f"[{_fmt(lo)}, {_fmt(hi)}] over {len(ours)} draws"
+    )
+    return ("consistent" if lo <= target <= hi else "inconsistent"), note
+
+
 def _judge_one(
     claim: Any,
     draws: pd.DataFrame,
@@ -355,23 +365,11 @@ def _judge_one(
         name = "H" if claim.metric == "kruskal_p" else "z"
         if claim.metric == "dunn_p" and not claim.args.get("direction"):
             stat, name = np.abs(stat), "|z|"
-        lo, hi = prediction_interval(stat)
-        ok = lo <= target <= hi
-        note = (
-            f"paper {name} = {_fmt(target)}; ours {_fmt(np.nanmean(stat))}, 95 % PI "
-            f"[{_fmt(lo)}, {_fmt(hi)}] over {n_draws} draws"
-        )
-        return ("consistent" if ok else "inconsistent"), note
+        return _within_interval(stat, target, f"paper {name} = ")
     value = draws["value"].to_numpy(dtype=float)
     p_num = _number(paper)
     if math.isfinite(p_num) and np.isfinite(value).any():
-        lo, hi = prediction_interval(value)
-        ok = lo <= p_num <= hi
-        note = (
-            f"paper {_fmt(p_num)}; ours {_fmt(np.nanmean(value))}, 95 % PI "
-            f"[{_fmt(lo)}, {_fmt(hi)}] over {n_draws} draws"
-        )
-        return ("consistent" if ok else "inconsistent"), note
+        return _within_interval(value, p_num, "paper ")
     held = int((draws["verdict"] == "holds").sum())
     note = f"holds in {held} of {n_draws} draws"
     return ("consistent" if held else "inconsistent"), note
