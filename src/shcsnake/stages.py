@@ -1,0 +1,175 @@
+"""What each stage's outputs depend on: the config fields its code reads, and one key.
+
+:data:`READS` declares, for every stage, the config fields its code reads (a section
+name stands for every field under it; ``{controller}`` is the stage's controller and
+``{family}`` that controller's family section). :func:`stage_key` hashes their values,
+with the keys of the stages it reads the outputs of (:func:`upstream`): the uneven
+runs read the channels, a learned controller reads the learning. Two configs with the
+same key for a stage give it byte-identical outputs. The same key decides
+
+- when Snakemake reruns a stage's jobs (each rule's ``stage=`` param, common.smk),
+- which results tree makes a stage's outputs for a reading of the sensitivity study
+  (:func:`shcsnake.readings.tree_configs`).
+
+The declarations are derived from the code: tests/test_stages.py runs each stage's
+code on a config that records every field read and checks that a change of any field
+of config/config.yaml changes exactly the keys of the stages that read it.
+
+Two sets of fields are left out on purpose. The metric readings of Eqs. (19)-(20)
+(:data:`METRIC_READING_KEYS`) are evaluated again from the integrals the run rows keep
+(``shcsnake aggregate``), so the simulations do not depend on them; the learning's cost
+does, and reads them. ``learning.weights_file`` is the learned weights' path for a
+standalone command; the workflow passes the learned weights as a rule input.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping
+from typing import Any
+
+from shcsnake.channels import CHANNEL_PARAM_KEYS
+from shcsnake.config import config_hash
+
+__all__ = [
+    "METRIC_READING_KEYS",
+    "READS",
+    "SIMULATED",
+    "STAGES",
+    "reads",
+    "stage_key",
+    "upstream",
+]
+
+#: ``metrics`` keys applied to finished runs (``metrics.apply_readings``).
+METRIC_READING_KEYS = ("v_avg_divisor", "cot_distance")
+
+#: What every simulation reads: the seed, the plant (robot, fluid, motor), the
+#: integrator (``sim``, ``contact.substeps`` of every step, walls or not) and the
+#: summary of a run (Eqs. 19-20 before the readings, amplitudes and phases).
+_SIMULATION = (
+    "seed",
+    "robot",
+    "fluid",
+    "motor",
+    "sim",
+    "contact.substeps",
+    "metrics.cot_late_start",
+    "metrics.steady_fraction",
+    "controllers.{controller}",
+    "{family}",
+)
+#: The walls' contact model (Eq. 23), for the runs in channels.
+_WALLS = ("contact",)
+_UNEVEN = (
+    "uneven.duration",
+    "uneven.n_channels",
+    "uneven.tail_start",
+    "uneven.lead_in_length",
+    "uneven.stall_distance",
+    "uneven.stall_time",
+    "uneven.series_every",
+)
+
+#: The config fields each stage's code reads.
+READS: dict[str, tuple[str, ...]] = {
+    "channels": (
+        "seed",
+        "uneven.n_channels",
+        *(f"uneven.{k}" for k in CHANNEL_PARAM_KEYS),
+    ),
+    "learning": (
+        *_SIMULATION,
+        *(f"metrics.{k}" for k in METRIC_READING_KEYS),
+        "learning.duration",
+        "learning.learning_rate",
+        "learning.fd_step",
+        "learning.tolerance",
+        "learning.max_iterations",
+        "learning.cost_cot_weight",
+        "learning.cost_velocity_weight",
+        "learning.cot_norm",
+        "learning.controller",
+    ),
+    "open_water": (*_SIMULATION, "open_water.duration"),
+    "straight": (
+        *_SIMULATION,
+        *_WALLS,
+        "straight.duration",
+        "straight.width_min",
+        "straight.width_max",
+        "straight.width_step",
+        "straight.series_width",
+    ),
+    # one job per shard of the channels: uneven.shards decides which are in a shard
+    "uneven": (*_SIMULATION, *_WALLS, *_UNEVEN, "uneven.shards"),
+    # a channel draw's uneven runs, one job per controller (its seed: the draw's)
+    "replicate": (*_SIMULATION, *_WALLS, *_UNEVEN),
+}
+#: The stages, in the order of the workflow.
+STAGES = tuple(READS)
+#: The stages that simulate each controller (one key per controller).
+SIMULATED = ("open_water", "straight", "uneven", "replicate")
+
+
+def upstream(cfg: Mapping[str, Any], stage: str, controller: str | None) -> list[str]:
+    """The stages whose outputs ``stage``'s jobs (of ``controller``) read."""
+    out = ["channels"] if stage in ("uneven", "replicate") else []
+    if stage in SIMULATED and cfg["controllers"][controller].get("weights") == (
+        "learned"
+    ):
+        out.append("learning")
+    return out
+
+
+def _controller(cfg: Mapping[str, Any], stage: str, controller: str | None) -> str:
+    if stage == "learning":
+        return str(cfg["learning"]["controller"])
+    if stage in SIMULATED and controller is None:
+        raise ValueError(f"stage {stage!r} needs a controller")
+    return str(controller)
+
+
+def _value(cfg: Mapping[str, Any], path: str) -> Any:
+    node: Any = cfg
+    for part in path.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            return None  # an optional field left out reads as its default
+        node = node[part]
+    return node
+
+
+def reads(
+    cfg: Mapping[str, Any], stage: str, controller: str | None = None
+) -> dict[str, Any]:
+    """The fields ``stage`` (of ``controller``) reads and their values in ``cfg``."""
+    if stage not in READS:
+        raise ValueError(f"unknown stage {stage!r} (one of {', '.join(STAGES)})")
+    fields = {}
+    if "{controller}" in "".join(READS[stage]):
+        c = _controller(cfg, stage, controller)
+        fields = {"controller": c, "family": cfg["controllers"][c]["family"]}
+    paths = [p.format(**fields) for p in READS[stage]]
+    out = {p: _value(cfg, p) for p in paths}
+    if fields:
+        spec = cfg["controllers"][fields["controller"]]
+        family = out[fields["family"]] = copy.deepcopy(out[fields["family"]])
+        if not spec.get("tactile"):
+            family.get("tactile", {}).pop("k_T", None)  # no sensing: k_T = 0
+        if spec.get("weights") == "learned":
+            family.pop("lambda", None)  # λ are the learning's (its key has them)
+    return out
+
+
+def stage_key(
+    cfg: Mapping[str, Any], stage: str, controller: str | None = None
+) -> str:
+    """Hash of every config field the outputs of ``stage`` (of ``controller``) depend
+    on: those it reads and, through their keys, those of the stages it reads from.
+
+    Two configs with the same key give byte-identical outputs for that stage.
+    """
+    deps: dict[str, Any] = {"reads": reads(cfg, stage, controller)}
+    for s in upstream(cfg, stage, controller):
+        deps[s] = stage_key(cfg, s)
+    return config_hash(deps)

@@ -1,0 +1,314 @@
+"""The field-level stage key (shcsnake.stages): each stage's declared reads are what
+its code reads, and a change of any config field changes exactly the keys of the
+stages that read it (issue 21).
+
+What a stage reads is measured, not restated: each stage's code runs (at a tiny scale)
+on a config that records every field it is asked for.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+from shcsnake import stages
+from shcsnake.channels import generate_uneven_channels
+from shcsnake.config import load_config, validate_config
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+
+#: Fields a stage's rule passes on its command line rather than through --config.
+RULE_ARGUMENTS = {"uneven": ("uneven.shards",)}
+#: The contact fields a run without walls packs (``sim._pack_many`` validates every
+#: run's contact record) but never uses: no wall, no contact force.
+#: TestWithoutWalls checks that open-water outputs do not change with them.
+WALL_ONLY = tuple(
+    f"contact.{k}"
+    for k in ("k_wall", "c_wall", "mu_s", "mu_k", "v0", "v1", "dx_segment",
+              "force_factor")
+)  # fmt: skip
+
+_READ: set[str] = set()
+
+
+class _Recording(dict):
+    """A config section that records the path of every field read from it."""
+
+    def __init__(self, path: str, items: dict[str, Any]):
+        super().__init__(items)
+        self.path = path
+
+    def _note(self, key: Any) -> None:
+        _READ.add(f"{self.path}{key}")
+
+    def __getitem__(self, key: Any) -> Any:
+        self._note(key)
+        return super().__getitem__(key)
+
+    def get(self, key: Any, default: Any = None) -> Any:
+        if key in self:
+            self._note(key)
+        return super().get(key, default)
+
+
+def _recording(node: Any, path: str = "") -> Any:
+    if isinstance(node, dict):
+        return _Recording(path, {k: _recording(v, f"{path}{k}.") for k, v in node.items()})
+    return node
+
+
+def _leaves(node: Any, prefix: str = "") -> list[str]:
+    if isinstance(node, dict):
+        return [p for k, v in node.items() for p in _leaves(v, f"{prefix}{k}.")]
+    return [prefix[:-1]]
+
+
+LEAVES = _leaves(CONFIG)
+
+
+def _tiny() -> dict[str, Any]:
+    """The paper's config at a scale where every stage runs in a fraction of a second
+    and takes its every branch (the robot starts inside the uneven section)."""
+    cfg = load_config()
+    for exp in ("open_water", "straight", "uneven"):
+        cfg[exp]["duration"] = 0.05
+    cfg["straight"].update(width_min=0.30, width_max=0.30)
+    cfg["uneven"].update(n_channels=1, lead_in_length=0.05, length=2.0)
+    cfg["learning"].update(duration=0.02, max_iterations=1)
+    return cfg
+
+
+def _run(stage: str, controller: str | None, tmp: Path) -> set[str]:
+    """The config fields the code of ``stage`` (for ``controller``) reads."""
+    from shcsnake.control.shc import lu_lambda
+    from shcsnake.experiments import run_experiment
+    from shcsnake.learn import learn
+
+    cfg = _tiny()
+    weights = None
+    if controller and cfg["controllers"][controller].get("weights") == "learned":
+        weights = lu_lambda(cfg)  # the learned weights come in as a rule input
+    table = generate_uneven_channels(1, cfg["seed"], cfg["uneven"])
+    rec = _recording(cfg)
+    _READ.clear()
+    if stage == "channels":
+        generate_uneven_channels(rec["uneven"]["n_channels"], rec["seed"], rec["uneven"])
+    elif stage == "learning":
+        # SimulatorCost keeps a deep copy of dict(cfg): record the copy's reads too
+        import shcsnake.learn as L
+
+        def deepcopy(x: Any) -> Any:
+            return _recording(copy.deepcopy(x)) if type(x) is dict else copy.deepcopy(x)
+
+        with pytest.MonkeyPatch.context() as m:
+            m.setattr(L, "copy", SimpleNamespace(deepcopy=deepcopy))
+            learn(rec, out_dir=tmp / "learning", progress=False)
+    else:
+        experiment = "uneven" if stage == "replicate" else stage
+        channels = table if experiment == "uneven" else None
+        run_experiment(rec, experiment, controller, channels=channels,
+                       weights=weights, progress=False)  # fmt: skip
+    read = set(_READ) | set(RULE_ARGUMENTS.get(stage, ()))
+    if stage in ("open_water", "learning"):
+        read -= set(WALL_ONLY)
+    if stage in stages.SIMULATED:
+        # each run row's v_avg and COTs are evaluated again under the config's metric
+        # readings from the integrals the row keeps (shcsnake aggregate)
+        read -= {f"metrics.{k}" for k in stages.METRIC_READING_KEYS}
+    return read & set(LEAVES)
+
+
+def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
+    sim = [(s, c) for s in stages.SIMULATED for c in cfg["controllers"]]
+    return [("channels", None), ("learning", None), *sim]
+
+
+@pytest.fixture(scope="module")
+def measured(tmp_path_factory) -> dict[tuple[str, str | None], set[str]]:
+    """What each (stage, controller) reads, measured by running its code."""
+    tmp = tmp_path_factory.mktemp("stages")
+    return {u: _run(*u, tmp) for u in _units(CONFIG)}
+
+
+def _declared(stage: str, controller: str | None) -> set[str]:
+    """The leaves of config/config.yaml under the fields ``stage`` declares."""
+    fields = stages.reads(CONFIG, stage, controller)
+    return {leaf for f, v in fields.items() for leaf in _leaves(v, f"{f}.")}
+
+
+def _depends(measured, unit) -> set[str]:
+    """What a unit's outputs depend on: its reads and those of the units it reads."""
+    out = set(measured[unit])
+    for s in stages.upstream(CONFIG, *unit):
+        out |= _depends(measured, (s, None))
+    return out
+
+
+def _other(leaf: str, value: Any) -> Any:
+    """Another valid value of ``leaf`` (``value`` in config/config.yaml)."""
+    choices = {
+        "contact.force_factor": 0.01,
+        "metrics.v_avg_divisor": "t_max",
+        "metrics.cot_distance": "displacement",
+        "learning.cot_norm": "scalar",
+        "uneven.width_min_rule": "euclidean",
+        "learning.controller": "shc_lu",
+        "straight.width_step": 0.05,  # series_width stays on the grid of widths
+        "stats.confidence": 0.9,
+        "stats.power_target": 0.9,
+    }
+    if leaf in choices:
+        return choices[leaf]
+    if leaf.endswith(".family"):
+        return "shc" if value == "serpenoid" else "serpenoid"
+    if leaf.endswith(".weights"):
+        return "anguilliform" if value != "anguilliform" else "lateral_undulation"
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, int | float):
+        return value + 1 if isinstance(value, int) else (value * 1.1 or 0.1)
+    if isinstance(value, list) and leaf.endswith(".controllers"):
+        return value[1:]  # one controller fewer
+    if isinstance(value, list):
+        return [_other(leaf, value[0]), *value[1:]]
+    return f"{value}_other"
+
+
+def _perturbed(leaf: str) -> dict[str, Any]:
+    cfg = copy.deepcopy(CONFIG)
+    *parents, last = leaf.split(".")
+    node = cfg
+    for p in parents:
+        node = node[p]
+    node[last] = _other(leaf, node[last])
+    return cfg
+
+
+#: The one field with no other valid value: learning.controller must be an SHC one.
+NO_OTHER_VALUE = {"controllers.shc_lu_T.family"}
+
+
+def test_every_perturbation_is_a_valid_config():
+    for leaf in set(LEAVES) - NO_OTHER_VALUE:
+        validate_config(_perturbed(leaf))
+
+
+def _key_mismatches(measured) -> list[str]:
+    """Every (field, stage, controller) whose key change disagrees with the reads."""
+    base = {u: stages.stage_key(CONFIG, *u) for u in measured}
+    out = []
+    for leaf in LEAVES:
+        cfg = _perturbed(leaf)
+        for unit in measured:
+            changed = stages.stage_key(cfg, *unit) != base[unit]
+            if changed != (leaf in _depends(measured, unit)):
+                out.append(f"{leaf} {'changes' if changed else 'keeps'} {unit}")
+    return out
+
+
+class TestDeclaredReads:
+    def test_every_stage_declares_exactly_what_its_code_reads(self, measured):
+        for unit, read in measured.items():
+            declared = _declared(*unit)
+            assert declared == read, (
+                unit,
+                f"read, not declared: {sorted(read - declared)}",
+                f"declared, not read: {sorted(declared - read)}",
+            )
+
+    def test_the_measurement_sees_the_reads(self, measured):
+        # the recording config does see the fields of each part of the model
+        ow = measured[("open_water", "shc_lu")]
+        assert {"robot.e1", "fluid.C_f", "shc.x0", "contact.substeps"} <= ow
+        assert not any(leaf.startswith("serpenoid.") for leaf in ow)
+        assert "contact.k_wall" in measured[("straight", "serpenoid")]
+
+
+class TestStageKey:
+    def test_every_field_changes_exactly_the_stages_that_read_it(self, measured):
+        assert _key_mismatches(measured) == []
+
+    def test_substeps_reruns_open_water_and_learning(self):
+        cfg = _perturbed("contact.substeps")
+        for unit in (("open_water", "serpenoid"), ("learning", None)):
+            assert stages.stage_key(cfg, *unit) != stages.stage_key(CONFIG, *unit)
+
+    def test_dx_segment_reruns_neither_open_water_nor_learning(self):
+        cfg = _perturbed("contact.dx_segment")
+        for c in CONFIG["open_water"]["controllers"]:
+            key = stages.stage_key(cfg, "open_water", c)
+            assert key == stages.stage_key(CONFIG, "open_water", c)
+        assert stages.stage_key(cfg, "learning") == stages.stage_key(CONFIG, "learning")
+        assert stages.stage_key(cfg, "straight", "serpenoid") != stages.stage_key(
+            CONFIG, "straight", "serpenoid"
+        )
+
+    def test_too_narrow_reads_are_caught(self, measured, monkeypatch):
+        # mutation: open water forgets contact.substeps (the sensitivity study's bug)
+        narrow = tuple(f for f in stages.READS["open_water"] if f != "contact.substeps")
+        monkeypatch.setitem(stages.READS, "open_water", narrow)
+        assert "contact.substeps keeps ('open_water', 'serpenoid')" in _key_mismatches(
+            measured
+        )
+
+    def test_too_wide_reads_are_caught(self, measured, monkeypatch):
+        # mutation: the old PHYSICS_HASH, every contact field for open water
+        wide = (*stages.READS["open_water"], "contact")
+        monkeypatch.setitem(stages.READS, "open_water", wide)
+        assert "contact.dx_segment changes ('open_water', 'serpenoid')" in (
+            _key_mismatches(measured)
+        )
+
+    def test_learned_controllers_follow_the_learning(self):
+        cfg = _perturbed("learning.fd_step")
+        for c, spec in CONFIG["controllers"].items():
+            changed = stages.stage_key(cfg, "uneven", c) != stages.stage_key(
+                CONFIG, "uneven", c
+            )
+            assert changed == (spec.get("weights") == "learned"), c
+
+    def test_unknown_stage_and_missing_controller_are_errors(self):
+        with pytest.raises(ValueError, match="unknown stage"):
+            stages.stage_key(CONFIG, "tables")
+        with pytest.raises(ValueError, match="needs a controller"):
+            stages.stage_key(CONFIG, "straight")
+
+    def test_keys_differ_between_controllers(self):
+        keys = {stages.stage_key(CONFIG, "straight", c) for c in CONFIG["controllers"]}
+        assert len(keys) == len(CONFIG["controllers"])
+        assert np.unique(list(keys)).size == len(keys)
+
+
+class TestWithoutWalls:
+    def test_open_water_outputs_do_not_depend_on_the_wall_only_fields(self):
+        from shcsnake.experiments import run_experiment
+
+        def outputs(cfg):
+            runs, series = run_experiment(cfg, "open_water", "serpenoid_T", progress=False)
+            return runs.drop(columns="config_hash"), series
+
+        base = _tiny()
+        runs0, series0 = outputs(base)
+        for leaf in WALL_ONLY:
+            cfg = copy.deepcopy(base)
+            key = leaf.split(".")[1]
+            cfg["contact"][key] = _other(leaf, cfg["contact"][key])
+            runs, series = outputs(cfg)
+            assert runs.equals(runs0) and series.equals(series0), leaf
+
+    def test_but_substeps_changes_them(self):
+        from shcsnake.experiments import run_experiment
+
+        base = _tiny()
+        cfg = copy.deepcopy(base)
+        cfg["contact"]["substeps"] = 2
+        a = run_experiment(base, "open_water", "serpenoid", progress=False)[1]
+        b = run_experiment(cfg, "open_water", "serpenoid", progress=False)[1]
+        assert not a.equals(b)
