@@ -60,7 +60,9 @@ class _Recording(dict):
 
 def _recording(node: Any, path: str = "") -> Any:
     if isinstance(node, dict):
-        return _Recording(path, {k: _recording(v, f"{path}{k}.") for k, v in node.items()})
+        return _Recording(
+            path, {k: _recording(v, f"{path}{k}.") for k, v in node.items()}
+        )
     return node
 
 
@@ -99,7 +101,9 @@ def _run(stage: str, controller: str | None, tmp: Path) -> set[str]:
     rec = _recording(cfg)
     _READ.clear()
     if stage == "channels":
-        generate_uneven_channels(rec["uneven"]["n_channels"], rec["seed"], rec["uneven"])
+        generate_uneven_channels(
+            rec["uneven"]["n_channels"], rec["seed"], rec["uneven"]
+        )
     elif stage == "learning":
         # SimulatorCost keeps a deep copy of dict(cfg): record the copy's reads too
         import shcsnake.learn as L
@@ -118,10 +122,10 @@ def _run(stage: str, controller: str | None, tmp: Path) -> set[str]:
     read = set(_READ) | set(RULE_ARGUMENTS.get(stage, ()))
     if stage in ("open_water", "learning"):
         read -= set(WALL_ONLY)
-    if stage in stages.SIMULATED:
-        # each run row's v_avg and COTs are evaluated again under the config's metric
-        # readings from the integrals the row keeps (shcsnake aggregate)
-        read -= {f"metrics.{k}" for k in stages.METRIC_READING_KEYS}
+    # each run row's v_avg and COTs are evaluated again under the config's metric
+    # readings from the integrals the row keeps (shcsnake aggregate); the learning's
+    # costs do not change with them (TestMetricReadings)
+    read -= {f"metrics.{k}" for k in stages.METRIC_READING_KEYS}
     return read & set(LEAVES)
 
 
@@ -291,7 +295,9 @@ class TestWithoutWalls:
         from shcsnake.experiments import run_experiment
 
         def outputs(cfg):
-            runs, series = run_experiment(cfg, "open_water", "serpenoid_T", progress=False)
+            runs, series = run_experiment(
+                cfg, "open_water", "serpenoid_T", progress=False
+            )
             return runs.drop(columns="config_hash"), series
 
         base = _tiny()
@@ -312,3 +318,30 @@ class TestWithoutWalls:
         a = run_experiment(base, "open_water", "serpenoid", progress=False)[1]
         b = run_experiment(cfg, "open_water", "serpenoid", progress=False)[1]
         assert not a.equals(b)
+
+
+class TestMetricReadings:
+    def test_the_learnings_costs_do_not_depend_on_the_metric_readings(self):
+        from shcsnake.control.shc import lu_lambda
+        from shcsnake.learn import SimulatorCost
+
+        base = _tiny()
+        base["learning"]["duration"] = 4.0  # long enough for a defined COT
+        lam = lu_lambda(base)
+        for norm in ("joint_l2", "scalar"):
+            base["learning"]["cot_norm"] = norm
+            costs = set()
+            for divisor in ("elapsed", "t_max"):
+                for distance in ("position", "displacement"):
+                    cfg = copy.deepcopy(base)
+                    cfg["metrics"].update(v_avg_divisor=divisor, cot_distance=distance)
+                    costs.add(SimulatorCost(cfg)(lam))
+            assert len(costs) == 1, (norm, costs)
+            assert all(np.isfinite(c) for c in costs.pop())
+
+    def test_but_they_do_depend_on_the_run_start(self):
+        # the same readings do differ where t_start > 0 (the uneven channels)
+        from shcsnake.metrics import Integrals, eq19
+
+        ig = Integrals(*[1.0] * 7)._replace(t_first=1.0, t_end=3.0, x_end=2.0)
+        assert eq19(ig, "elapsed") != eq19(ig, "t_max")

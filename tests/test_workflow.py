@@ -415,7 +415,12 @@ if cmd in ("channels", "aggregate"):
     write(out)
 elif cmd == "experiment":
     write(out)
-    write(opt.get("--series", args[args.index("--series") + 1]))
+    if "--series" in args:
+        write(args[args.index("--series") + 1])
+elif cmd == "replicates":
+    names = ("claims", "table5") + (("table5_spread",) if args[0] == "collect" else ())
+    for name in names:
+        write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
 elif cmd == "learn":
     write(out / "iterations.parquet")
     write(out / "weights.json", "{{}}")
@@ -447,6 +452,10 @@ RUNS_DEPENDANTS = {
     *(f"plot_{f}" for f in ("fig06", "fig09", "fig10")),
     "plot_figS2",
     "plot_figS3",
+    # draw 0's claims are the study's own uneven runs (replicates.smk)
+    "summarise_replicate",
+    "collect_replicates",
+    "plot_figR1",
 }
 
 
@@ -470,9 +479,11 @@ def stub_run(tmp_path_factory, stub_bin) -> Path:
     return work
 
 
-def _planned(work: Path, bin_dir: Path, configfiles=(QUICK,)) -> set[str]:
+def _planned(
+    work: Path, bin_dir: Path, configfiles=(QUICK,), extra: tuple[str, ...] = ()
+) -> set[str]:
     res = snakemake(
-        work, "-n", "--cores", "2", configfiles=configfiles, bin_dir=bin_dir
+        work, "-n", "--cores", "2", *extra, configfiles=configfiles, bin_dir=bin_dir
     )
     assert res.returncode == 0, res.stderr
     return set(job_counts(res.stdout)) - {"total", "all"}
@@ -517,6 +528,24 @@ class TestMechanics:
         assert planned.isdisjoint({"merge_uneven_shards", "aggregate_runs"})
         assert "plot_fig09" not in planned
         # the results of the original config are still up to date
+        assert _planned(work, stub_bin) == set()
+
+    def test_stub_contact_fields_rerun_exactly_the_stages_reading_them(
+        self, stub_run, stub_bin, tmp_path
+    ):
+        """Each rule reruns by its stage key (shcsnake.stages, issue 21): the outline
+        sampling is read in channels only, the contact sub-steps by every run."""
+        work = _copy_run(stub_run, tmp_path / "w")
+        override = ("--config", "contact={dx_segment: 0.005}")
+        planned = _planned(work, stub_bin, extra=override)
+        assert planned.isdisjoint(
+            {"simulate_open_water", "learn_weights", "generate_channels"}
+        )
+        walls = {"simulate_straight", "simulate_uneven_shard", "simulate_replicate"}
+        assert walls <= planned
+        planned = _planned(work, stub_bin, extra=("--config", "contact={substeps: 2}"))
+        assert {"simulate_open_water", "learn_weights"} | walls <= planned
+        assert "generate_channels" not in planned
         assert _planned(work, stub_bin) == set()
 
     def test_stub_report_is_built(self, stub_run, stub_bin):

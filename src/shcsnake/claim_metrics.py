@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shcsnake import STUDY_CONTROLLERS
+from shcsnake import STUDY_CONTROLLERS, layout
 from shcsnake._fixed import line_slope
 from shcsnake.progress import (
     PROGRESS_CATEGORIES,
@@ -105,14 +105,10 @@ class Inputs:
 
     def __post_init__(self) -> None:
         r = Path(self.results)
-        self.runs_path = Path(self.runs) if self.runs else r / "runs.parquet"
-        self.stats_dir = Path(self.stats) if self.stats else r / "stats"
-        self.weights_path = (
-            Path(self.weights) if self.weights else r / "learning" / "weights.json"
-        )
-        self.channels_path = (
-            Path(self.channels) if self.channels else r / "channels" / "uneven.parquet"
-        )
+        self.runs_path = Path(self.runs or r / layout.RUNS)
+        self.stats_dir = Path(self.stats or r / layout.STATS)
+        self.weights_path = Path(self.weights or r / layout.WEIGHTS)
+        self.channels_path = Path(self.channels or r / layout.CHANNELS)
         self._cache: dict[str, Any] = {}
         #: the inputs read so far: experiment names of the run rows, "stats",
         #: "channels", "weights" (:meth:`reading` resets it for one claim)
@@ -144,7 +140,7 @@ class Inputs:
 
     def stat(self, value: str, name: str) -> pd.DataFrame:
         """``stats/{value}/{name}.csv`` (``name``: kruskal, dunn or bca)."""
-        path = self.stats_dir / value / f"{name}.csv"
+        path = Path(layout.stats_file(value, name, self.stats_dir))
         self.reads.add("stats")
         return self._load(f"stats/{value}/{name}", path, pd.read_csv)
 

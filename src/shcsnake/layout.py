@@ -18,6 +18,7 @@ inputs (``shcsnake.claim_metrics.Inputs``) and the sensitivity study's tree shar
 from __future__ import annotations
 
 import re
+from os import PathLike
 
 __all__ = [
     "CHANNELS",
@@ -76,9 +77,10 @@ def shard(controller: str, shard: int | str, series: bool = False) -> str:
     return f"uneven/{controller}/shard{shard}{'_series' if series else ''}.parquet"
 
 
-def stats_file(metric: str, name: str) -> str:
-    """One statistics table (``kruskal``, ``dunn``, ``bca``) of ``metric``."""
-    return f"{STATS}/{metric}/{name}.csv"
+def stats_file(metric: str, name: str, stats: str | PathLike[str] = STATS) -> str:
+    """One statistics table (``kruskal``, ``dunn``, ``bca``) of ``metric``, in the
+    statistics directory ``stats`` (default: the tree's)."""
+    return f"{stats}/{metric}/{name}.csv"
 
 
 def table(name: str, ext: str) -> str:

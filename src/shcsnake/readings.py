@@ -5,14 +5,14 @@ model. Each is an overlay ``config/readings/<name>.yaml`` (keys that differ from
 default config, opening with the quoted words as comments); ``snakemake sensitivity``
 runs the pipeline under each into ``results/readings/<name>/``.
 
-A reading shares every result it cannot change: :func:`stage_key` condenses what a
-stage's outputs depend on, and :func:`tree_configs` gives each reading's config a
+A reading shares every result it cannot change: :func:`shcsnake.stages.stage_key`
+condenses the config fields a stage's outputs depend on, and :func:`tree_configs` gives each reading's config a
 ``tree`` section that names, for each stage (and, for the simulations, each
 controller), the results tree its outputs come from: the first tree with the same key
 (the default tree, then the readings in name order), the reading's own tree otherwise.
 So a metrics reading reruns no simulation (the run rows keep the integrals Eqs. 19-20
-are evaluated from), a contact reading regenerates no channel, and learning reruns only
-for readings that change open-water physics or the learning itself.
+are evaluated from), a contact reading regenerates no channel and, unless it changes
+``contact.substeps``, reruns neither open water nor the learning.
 """
 
 from __future__ import annotations
@@ -23,8 +23,9 @@ from typing import Any
 
 import yaml
 
-from shcsnake.channels import CHANNEL_PARAM_KEYS
-from shcsnake.config import SIMULATION_SECTIONS, config_hash, merge_config
+from shcsnake import layout
+from shcsnake.config import merge_config
+from shcsnake.stages import METRIC_READING_KEYS, stage_key
 
 __all__ = [
     "METRIC_READING_KEYS",
@@ -42,10 +43,6 @@ __all__ = [
 STAGES = ("channels", "learning", "open_water", "straight", "uneven")
 #: The stages that simulate each controller (their outputs are per controller).
 SIMULATED = ("open_water", "straight", "uneven")
-#: metrics keys that are applied to finished runs (``metrics.apply_readings``).
-METRIC_READING_KEYS = ("v_avg_divisor", "cot_distance")
-#: ``learning`` keys that do not change the weights it learns.
-_LEARNING_OUTPUT_KEYS = ("weights_file",)
 
 
 #: The name of the default config's tree in the sensitivity study.
@@ -67,50 +64,6 @@ def load_readings(directory: str | Path) -> dict[str, dict[str, Any]]:
     return out
 
 
-def _physics(cfg: dict[str, Any], walls: bool) -> dict[str, Any]:
-    """The model sections a simulation reads (contact only where there are walls)."""
-    out = {s: cfg[s] for s in SIMULATION_SECTIONS if walls or s != "contact"}
-    out["metrics"] = {
-        k: v for k, v in cfg["metrics"].items() if k not in METRIC_READING_KEYS
-    }
-    return out
-
-
-def stage_key(cfg: dict[str, Any], stage: str, controller: str | None = None) -> str:
-    """Hash of everything the outputs of ``stage`` (for ``controller``) depend on.
-
-    Two configs with the same key give byte-identical outputs for that stage.
-    """
-    if stage == "channels":
-        u = cfg["uneven"]
-        deps: dict[str, Any] = {
-            "seed": cfg["seed"],
-            "n": u["n_channels"],
-            "geometry": {k: u[k] for k in CHANNEL_PARAM_KEYS if k in u},
-        }
-    elif stage == "learning":
-        learning = {
-            k: v for k, v in cfg["learning"].items() if k not in _LEARNING_OUTPUT_KEYS
-        }
-        deps = {"physics": _physics(cfg, walls=False), "seed": cfg["seed"]}
-        deps["learning"] = learning
-    elif stage in SIMULATED:
-        if controller is None:
-            raise ValueError(f"stage {stage!r} needs a controller")
-        deps = {
-            "physics": _physics(cfg, walls=stage != "open_water"),
-            "seed": cfg["seed"],
-            "experiment": cfg[stage],
-        }
-        if cfg["controllers"][controller].get("weights") == "learned":
-            deps["learning"] = stage_key(cfg, "learning")
-        if stage == "uneven":
-            deps["channels"] = stage_key(cfg, "channels")
-    else:
-        raise ValueError(f"unknown stage {stage!r} (one of {', '.join(STAGES)})")
-    return config_hash(deps)
-
-
 def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
     """The shareable units of a config: the channels, the learning and every
     (simulated stage, controller)."""
@@ -129,7 +82,8 @@ def tree_configs(
     channels, the learning, each simulated ``stage/controller``) whose :func:`stage_key`
     an earlier tree already has to the tree that makes it: the default tree ``root``
     first, then the readings in the order given. The learned controllers read the
-    weights of the tree their learning comes from (``learning.weights_file``).
+    weights of the tree their learning comes from (the workflow's rule input; the
+    reading's ``learning.weights_file`` names the same file, for standalone commands).
     """
     makers = {(s, c, stage_key(base, s, c)): root for s, c in _units(base)}
     out = {}
@@ -174,27 +128,19 @@ def tree_path(cfg: dict[str, Any], rel: str, root: str | None = None) -> str:
     the reading makes itself.
 
     >>> cfg = {"tree": {"results": "r/x", "from": {"channels": "r", "uneven/a": "r"}}}
-    >>> [tree_path(cfg, p) for p in ("channels/u.parquet", "uneven/a/shard0.parquet",
+    >>> [tree_path(cfg, p) for p in ("channels/uneven.parquet", "uneven/a/shard0.parquet",
     ...                              "uneven/b.parquet", "runs.parquet")]
-    ['r/channels/u.parquet', 'r/uneven/a/shard0.parquet', 'r/x/uneven/b.parquet', 'r/x/runs.parquet']
+    ['r/channels/uneven.parquet', 'r/uneven/a/shard0.parquet', 'r/x/uneven/b.parquet', 'r/x/runs.parquet']
     >>> [tree_path(cfg, p) for p in ("replicates/2/uneven/a.parquet",
     ...                              "replicates/2/uneven/b.parquet", "replicates/2/claims.csv")]
     ['r/replicates/2/uneven/a.parquet', 'r/x/replicates/2/uneven/b.parquet', 'r/x/replicates/2/claims.csv']
     """
     tree = cfg.get("tree") or {}
     own = root if root is not None else tree.get("results", "results")
-    stage, _, rest = rel.partition("/")
-    if stage == "replicates" and rest.count("/") >= 2:
-        # replicates/<draw>/<stage>/...: a channel draw's outputs of <stage> are made
-        # by the tree that makes the stage itself
-        draw, _, inner = rest.partition("/")
-        src = tree_path(cfg, inner, root).removesuffix(inner).rstrip("/")
-        return f"{src}/replicates/{draw}/{inner}"
-    if stage in SIMULATED and rest:
-        name = rest.split("/")[0].split(".")[0].removesuffix("_series")
-        src = tree_source(cfg, stage, name)
-    elif stage in ("channels", "learning"):
-        src = tree_source(cfg, stage)
-    else:
-        return f"{own}/{rel}"
-    return f"{own}/{rel}" if src == tree.get("results", "results") else f"{src}/{rel}"
+    made_by = layout.owner(rel)
+    src = tree_source(cfg, *made_by) if made_by else None
+    return (
+        f"{own}/{rel}"
+        if src in (None, tree.get("results", "results"))
+        else f"{src}/{rel}"
+    )

@@ -15,11 +15,20 @@ The declarations are derived from the code: tests/test_stages.py runs each stage
 code on a config that records every field read and checks that a change of any field
 of config/config.yaml changes exactly the keys of the stages that read it.
 
-Two sets of fields are left out on purpose. The metric readings of Eqs. (19)-(20)
-(:data:`METRIC_READING_KEYS`) are evaluated again from the integrals the run rows keep
-(``shcsnake aggregate``), so the simulations do not depend on them; the learning's cost
-does, and reads them. ``learning.weights_file`` is the learned weights' path for a
-standalone command; the workflow passes the learned weights as a rule input.
+Fields the code reads but the outputs cannot depend on are left out, each checked by a
+test of tests/test_stages.py:
+
+- the metric readings of Eqs. (19)-(20) (:data:`METRIC_READING_KEYS`): the simulations'
+  v_avg and COTs are evaluated again from the integrals the run rows keep (``shcsnake
+  aggregate``); the learning's runs are in open water from t = 0, where t_start = 0 and
+  every reading gives the same numbers (t_max - t_start = t_max, X_CM(t_start) =
+  X_CM(0));
+- the contact model's fields other than ``contact.substeps`` in open water (and so in
+  the learning): every run packs them, no wall uses them;
+- a controller's tactile gain ``k_T`` without tactile sensing, and its own λ when its
+  weights are learned (they are the learning's output);
+- ``learning.weights_file``, the learned weights' path for a standalone command: the
+  workflow passes the learned weights as a rule input.
 """
 
 from __future__ import annotations
@@ -80,7 +89,6 @@ READS: dict[str, tuple[str, ...]] = {
     ),
     "learning": (
         *_SIMULATION,
-        *(f"metrics.{k}" for k in METRIC_READING_KEYS),
         "learning.duration",
         "learning.learning_rate",
         "learning.fd_step",
@@ -161,9 +169,7 @@ def reads(
     return out
 
 
-def stage_key(
-    cfg: Mapping[str, Any], stage: str, controller: str | None = None
-) -> str:
+def stage_key(cfg: Mapping[str, Any], stage: str, controller: str | None = None) -> str:
     """Hash of every config field the outputs of ``stage`` (of ``controller``) depend
     on: those it reads and, through their keys, those of the stages it reads from.
 

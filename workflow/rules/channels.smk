@@ -18,7 +18,7 @@ rule generate_channels:
         config=get_effective_config,
         n=lookup(dpath="uneven/n_channels", within=config),
         seed=lookup(dpath="seed", within=config),
-        geometry=channel_geometry(),
+        stage=stage_param("channels"),
         version=VERSION,
     shell:
         "shcsnake channels --n {params.n} --seed {params.seed}"

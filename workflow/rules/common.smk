@@ -16,8 +16,8 @@ import yaml
 from snakemake.exceptions import WorkflowError
 
 import shcsnake
+from shcsnake import layout
 from shcsnake.animate import VIDEOS
-from shcsnake.channels import CHANNEL_PARAM_KEYS
 from shcsnake.cli.figures import figure_inputs
 from shcsnake.config import (
     SIMULATION_SECTIONS,
@@ -31,12 +31,12 @@ from shcsnake.io import write_text_atomic
 from shcsnake.replicates import draw_seed
 from shcsnake.readings import (
     DEFAULT_TREE,
-    METRIC_READING_KEYS,
     load_readings,
     tree_configs,
     tree_path,
     tree_source,
 )
+from shcsnake.stages import METRIC_READING_KEYS, stage_key
 
 # The schema was checked by validate() in the Snakefile; this adds the cross-field
 # checks of shcsnake.config (equal list lengths, v1 > v0, ...), still before any job.
@@ -93,16 +93,19 @@ EFFECTIVE_CONFIG = effective_config_path(config)
 EFFECTIVE_CONFIGS = {EFFECTIVE_CONFIG: config}
 ENV = "../envs/shcsnake.yaml"
 
-RUNS = f"{RESULTS}/runs.parquet"
-REPLICATE_CLAIMS = f"{RESULTS}/replicates/claims.csv"
-CHANNELS = f"{RESULTS}/channels/uneven.parquet"  # what generate_channels writes
-CHANNELS_IN = result("channels/uneven.parquet")  # what the simulations read
-ITERATIONS = f"{RESULTS}/learning/iterations.parquet"
-WEIGHTS = f"{RESULTS}/learning/weights.json"  # what learn_weights writes
-WEIGHTS_FILE = config["learning"]["weights_file"]  # what the learned controllers read
+# Output paths (shcsnake.layout): what this tree's rules write, and what its jobs read
+# from the tree that makes it (result()).
+RUNS = f"{RESULTS}/{layout.RUNS}"
+REPLICATE_CLAIMS = f"{RESULTS}/{layout.REPLICATE_CLAIMS}"
+CHANNELS = f"{RESULTS}/{layout.CHANNELS}"  # what generate_channels writes
+CHANNELS_IN = result(layout.CHANNELS)  # what the simulations read
+ITERATIONS = f"{RESULTS}/{layout.ITERATIONS}"
+WEIGHTS = f"{RESULTS}/{layout.WEIGHTS}"  # what learn_weights writes
+WEIGHTS_IN = result(layout.WEIGHTS)  # what the learned controllers read
 
-# A hash of the config sections that change any simulation (shcsnake.config); the
-# metric readings are applied to finished runs (aggregate), so they are left out.
+# A hash of the model sections, for the rules that read the model besides their input
+# files (figures, scorecard, a draw's claims, videos). The simulations and the learning
+# rerun by their stage key instead (stage_param).
 PHYSICS_HASH = config_hash(
     {
         name: {k: v for k, v in config[name].items() if k not in METRIC_READING_KEYS}
@@ -180,10 +183,17 @@ def section_json(name, drop=("controllers",)):
     return json.dumps(items, sort_keys=True)
 
 
-def channel_geometry():
-    """The uneven-channel generator's parameters as canonical JSON."""
-    keys = CHANNEL_PARAM_KEYS
-    return json.dumps({k: config["uneven"][k] for k in keys}, sort_keys=True)
+def stage_param(stage):
+    """params: the stage key of ``stage`` (of the job's controller), shcsnake.stages.
+
+    The one config-dependent param of a stage's jobs: a job reruns when a config
+    field its stage reads (or a stage it reads from) changes, and for no other.
+    """
+
+    def get(wildcards):
+        return stage_key(config, stage, wildcards.get("controller"))
+
+    return get
 
 
 def directory_of(name, kind="output", up=1):
@@ -215,8 +225,9 @@ def is_learned(controller):
 
 
 def get_weights(wildcards):
-    """The learned-weights file, for learned controllers only."""
-    return [WEIGHTS_FILE] if is_learned(wildcards.controller) else []
+    """The learned-weights file (of the tree that makes the learning), for learned
+    controllers only."""
+    return [WEIGHTS_IN] if is_learned(wildcards.controller) else []
 
 
 def get_weights_arg(wildcards, input):
@@ -226,19 +237,16 @@ def get_weights_arg(wildcards, input):
 
 def get_uneven_shards(wildcards):
     """The shard tables of one controller in the uneven channels."""
-    return expand(
-        f"{RESULTS}/uneven/{{controller}}/shard{{shard}}.parquet",
-        controller=wildcards.controller,
-        shard=UNEVEN_SHARDS,
-    )
+    c = wildcards.controller
+    return [f"{RESULTS}/{layout.shard(c, s)}" for s in UNEVEN_SHARDS]
 
 
 def get_run_tables():
     """Every per-controller run table that goes into results/runs.parquet."""
     return (
-        [result(f"open_water/{c}.parquet") for c in OPEN_WATER_CONTROLLERS]
-        + [result(f"straight/{c}.parquet") for c in STRAIGHT_CONTROLLERS]
-        + [result(f"uneven/{c}.parquet") for c in UNEVEN_CONTROLLERS]
+        [result(layout.runs("open_water", c)) for c in OPEN_WATER_CONTROLLERS]
+        + [result(layout.runs("straight", c)) for c in STRAIGHT_CONTROLLERS]
+        + [result(layout.runs("uneven", c)) for c in UNEVEN_CONTROLLERS]
     )
 
 
@@ -253,18 +261,18 @@ def get_draw_inputs(wildcards):
     Draw 0 is the study's own (the uneven stage's merged tables); the others are
     made by the replicate rules.
     """
-    draw = int(wildcards.draw)
-    base = "" if draw == 0 else f"replicates/{draw}/"
+    d = int(wildcards.draw)
     return {
-        "channels": result(f"{base}channels/uneven.parquet"),
-        "uneven": [result(f"{base}uneven/{c}.parquet") for c in UNEVEN_CONTROLLERS],
+        "channels": result(layout.draw(d, layout.CHANNELS)),
+        "uneven": [
+            result(layout.draw(d, layout.runs("uneven", c)))
+            for c in UNEVEN_CONTROLLERS
+        ],
     }
 
 
 def stats_files(metrics=STATS_METRICS, names=STATS_FILES):
-    return expand(
-        f"{RESULTS}/stats/{{metric}}/{{name}}.csv", metric=metrics, name=names
-    )
+    return [f"{RESULTS}/{layout.stats_file(m, n)}" for m in metrics for n in names]
 
 
 def get_video_experiment(wildcards):

@@ -21,9 +21,7 @@ rule learn_weights:
         config=get_effective_config,
         out=directory_of("weights"),
         iterations=lookup(dpath="learning/max_iterations", within=config),
-        seed=lookup(dpath="seed", within=config),
-        physics=PHYSICS_HASH,
-        learning=section_json("learning", drop=("weights_file",)),
+        stage=stage_param("learning"),
         version=VERSION,
     shell:
         "shcsnake learn --config {params.config} --out {params.out}"

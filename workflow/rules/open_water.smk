@@ -20,9 +20,7 @@ rule simulate_open_water:
     params:
         config=get_effective_config,
         weights=get_weights_arg,
-        seed=lookup(dpath="seed", within=config),
-        physics=PHYSICS_HASH,
-        experiment=section_json("open_water"),
+        stage=stage_param("open_water"),
         version=VERSION,
     shell:
         "shcsnake experiment open_water --controller {wildcards.controller}"

@@ -7,7 +7,7 @@
 
 rule generate_replicate_channels:
     output:
-        channels=f"{RESULTS}/replicates/{{draw}}/channels/uneven.parquet",
+        channels=f"{RESULTS}/{layout.draw('{draw}', layout.CHANNELS)}",
     log:
         f"{LOGS}/replicates/{{draw}}/channels.log",
     wildcard_constraints:
@@ -22,7 +22,7 @@ rule generate_replicate_channels:
         config=get_effective_config,
         n=lookup(dpath="uneven/n_channels", within=config),
         seed=get_draw_seed,
-        geometry=channel_geometry(),
+        stage=stage_param("channels"),
         version=VERSION,
     shell:
         "shcsnake channels --n {params.n} --seed {params.seed}"
@@ -31,10 +31,10 @@ rule generate_replicate_channels:
 
 rule simulate_replicate:
     input:
-        channels=result("replicates/{draw}/channels/uneven.parquet"),
+        channels=result(layout.draw("{draw}", layout.CHANNELS)),
         weights=get_weights,
     output:
-        runs=f"{RESULTS}/replicates/{{draw}}/uneven/{{controller}}.parquet",
+        runs=f"{RESULTS}/{layout.draw('{draw}', layout.runs('uneven', '{controller}'))}",
     log:
         f"{LOGS}/replicates/{{draw}}/{{controller}}.log",
     wildcard_constraints:
@@ -49,8 +49,7 @@ rule simulate_replicate:
         config=get_effective_config,
         weights=get_weights_arg,
         seed=get_draw_seed,
-        physics=PHYSICS_HASH,
-        experiment=section_json("uneven", drop=("controllers", "shards")),
+        stage=stage_param("replicate"),
         version=VERSION,
     shell:
         "shcsnake experiment uneven --controller {wildcards.controller}"
@@ -63,7 +62,7 @@ rule summarise_replicate:
     input:
         unpack(get_draw_inputs),
         runs=RUNS,
-        weights=WEIGHTS_FILE,
+        weights=WEIGHTS_IN,
     output:
         claims=f"{RESULTS}/replicates/{{draw}}/claims.csv",
         table5=f"{RESULTS}/replicates/{{draw}}/table5.csv",

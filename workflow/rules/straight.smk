@@ -20,9 +20,7 @@ rule simulate_straight:
     params:
         config=get_effective_config,
         weights=get_weights_arg,
-        seed=lookup(dpath="seed", within=config),
-        physics=PHYSICS_HASH,
-        experiment=section_json("straight"),
+        stage=stage_param("straight"),
         version=VERSION,
     shell:
         "shcsnake experiment straight --controller {wildcards.controller}"

@@ -46,7 +46,7 @@ rule make_scorecard:
     input:
         runs=RUNS,
         stats=stats_files(),
-        weights=WEIGHTS_FILE,
+        weights=WEIGHTS_IN,
         channels=CHANNELS_IN,
         replicates=REPLICATE_CLAIMS,
     output:

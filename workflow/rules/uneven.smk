@@ -23,9 +23,7 @@ rule simulate_uneven_shard:
         config=get_effective_config,
         weights=get_weights_arg,
         n_shards=lookup(dpath="uneven/shards", within=config),
-        seed=lookup(dpath="seed", within=config),
-        physics=PHYSICS_HASH,
-        experiment=section_json("uneven"),
+        stage=stage_param("uneven"),
         version=VERSION,
     shell:
         "shcsnake experiment uneven --controller {wildcards.controller}"

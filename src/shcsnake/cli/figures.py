@@ -27,7 +27,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from shcsnake import VALID_UNEVEN_QUERY
+from shcsnake import VALID_UNEVEN_QUERY, layout
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -42,10 +42,10 @@ if TYPE_CHECKING:  # loaded where used: start-up
 
 __all__ = ["FIGURES", "FIGURE_INPUTS", "figure_inputs", "register", "run"]
 
-_RUNS = ("runs.parquet",)
-_CHANNELS = ("channels/uneven.parquet",)
-_WEIGHTS = ("learning/weights.json",)
-_OPEN_WATER_SERIES = ("open_water/{open_water}_series.parquet",)
+_RUNS = (layout.RUNS,)
+_CHANNELS = (layout.CHANNELS,)
+_WEIGHTS = (layout.WEIGHTS,)
+_OPEN_WATER_SERIES = (layout.series("open_water", "{open_water}"),)
 
 #: The files each figure reads, by role, relative to the results directory. A field
 #: ``{open_water}``, ``{straight}`` or ``{uneven}`` stands for each controller of that
@@ -57,21 +57,21 @@ FIGURE_INPUTS: dict[str, dict[str, tuple[str, ...]]] = {
     "fig05": {"series": _OPEN_WATER_SERIES},
     "fig06": {"series": _OPEN_WATER_SERIES, "runs": _RUNS, "weights": _WEIGHTS},
     "fig07": {"weights": _WEIGHTS},
-    "fig08": {"series": ("straight/{straight}_series.parquet",)},
+    "fig08": {"series": (layout.series("straight", "{straight}"),)},
     "fig09": {"runs": _RUNS},
     "fig10": {
         "runs": _RUNS,
         "channels": _CHANNELS,
-        "series": ("uneven/{uneven}/shard{shard}_series.parquet",),
-        "bca_v": ("stats/v_avg/bca.csv",),
-        "bca_cot": ("stats/cot/bca.csv",),
+        "series": (layout.shard("{uneven}", "{shard}", series=True),),
+        "bca_v": (layout.stats_file("v_avg", "bca"),),
+        "bca_cot": (layout.stats_file("cot", "bca"),),
     },
-    "figS1": {"iterations": ("learning/iterations.parquet",)},
-    "figS2": {"runs": _RUNS, "bca": ("stats/cot/bca.csv",)},
-    "figS3": {"runs": _RUNS, "bca": ("stats/v_avg/bca.csv",)},
+    "figS1": {"iterations": (layout.ITERATIONS,)},
+    "figS2": {"runs": _RUNS, "bca": (layout.stats_file("cot", "bca"),)},
+    "figS3": {"runs": _RUNS, "bca": (layout.stats_file("v_avg", "bca"),)},
     "figR1": {
-        "table5": ("replicates/table5.csv",),
-        "spread": ("replicates/table5_spread.csv",),
+        "table5": (layout.REPLICATE_TABLE5,),
+        "spread": (layout.REPLICATE_SPREAD,),
     },
 }
 FIGURES = tuple(FIGURE_INPUTS)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from shcsnake import layout
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -50,7 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     q.add_argument(
         "--out",
-        default="results/tables",
+        default=f"results/{layout.TABLES}",
         metavar="DIR",
         help="directory of table4.csv/.md/.tex",
     )
@@ -118,7 +119,9 @@ def run_tables(args: argparse.Namespace) -> int:
     if "table5" in names:
         stats = Path(args.stats)
         bca = {
-            m: read_csv_table(stats / m / "bca.csv", "--stats", BCA_COLUMNS)
+            m: read_csv_table(
+                Path(layout.stats_file(m, "bca", stats)), "--stats", BCA_COLUMNS
+            )
             for m in ("cot", "v_avg")
         }
         tables["table5"] = table5(runs, bca["cot"], bca["v_avg"])
