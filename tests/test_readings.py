@@ -247,6 +247,27 @@ class TestSharing:
         )
         assert not any(k.startswith(("straight/", "uneven/")) for k in shared)
 
+    def test_substeps_reading_reruns_open_water_and_the_learning(self, cfg):
+        # contact.substeps drives every run's loop, walls or not (issue 21)
+        shared = self._tree(cfg, {"contact": {"substeps": 2}})
+        assert set(shared) == {"channels"}
+
+    def test_outline_reading_keeps_open_water_and_the_learning(self, cfg):
+        shared = self._tree(cfg, {"contact": {"dx_segment": 0.005}})
+        assert "learning" in shared and "channels" in shared
+        assert all(
+            f"open_water/{c}" in shared for c in cfg["open_water"]["controllers"]
+        )
+
+    def test_shc_reading_shares_the_serpenoid_runs(self, cfg):
+        # a serpenoid run reads no shc field (shcsnake.stages)
+        shared = self._tree(cfg, {"shc": {"x_min": 0.0005}})
+        family = {c: s["family"] for c, s in cfg["controllers"].items()}
+        for s in SIMULATED:
+            for c in cfg[s]["controllers"]:
+                assert (f"{s}/{c}" in shared) == (family[c] == "serpenoid"), (s, c)
+        assert "learning" not in shared
+
     def test_channel_reading_reruns_only_the_uneven_channels(self, cfg):
         shared = self._tree(cfg, {"uneven": {"width_min_rule": "euclidean"}})
         assert "channels" not in shared and "learning" in shared

@@ -345,3 +345,15 @@ class TestMetricReadings:
 
         ig = Integrals(*[1.0] * 7)._replace(t_first=1.0, t_end=3.0, x_end=2.0)
         assert eq19(ig, "elapsed") != eq19(ig, "t_max")
+
+
+def test_the_resume_check_covers_every_field_the_learning_reads():
+    from shcsnake.learn import learning_hash
+
+    lam = np.ones((5, 4))
+    stop = {"learning.max_iterations", "learning.tolerance"}
+    base = learning_hash(CONFIG, lam)
+    for leaf in _declared("learning", None) - stop:
+        assert learning_hash(_perturbed(leaf), lam) != base, leaf
+    for leaf in stop:
+        assert learning_hash(_perturbed(leaf), lam) == base, leaf

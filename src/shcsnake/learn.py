@@ -573,6 +573,13 @@ def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
     SIMULATION_SECTIONS``), the ``seed`` and the ``learning`` section without
     ``learning.max_iterations``, ``learning.tolerance`` and ``learning.weights_file``
     (they decide where the trajectory stops, not its course), plus ``lam0``.
+
+    The resume check of a checkpoint, stored in ``iterations.parquet`` and
+    ``weights.json``. It covers every field the learning reads
+    (``shcsnake.stages.READS["learning"]``, whose key decides when the workflow reruns
+    the learning) but the stop rule's, and more (the contact model, the metric
+    readings, the other families): a checkpoint is never resumed for another descent,
+    at worst started over. Its formula is kept so the stored values stay the same.
     """
     from shcsnake.config import SIMULATION_SECTIONS, config_hash
 
