@@ -262,12 +262,10 @@ def get_draw_inputs(wildcards):
     made by the replicate rules.
     """
     d = int(wildcards.draw)
+    uneven = [layout.draw(d, layout.runs("uneven", c)) for c in UNEVEN_CONTROLLERS]
     return {
         "channels": result(layout.draw(d, layout.CHANNELS)),
-        "uneven": [
-            result(layout.draw(d, layout.runs("uneven", c)))
-            for c in UNEVEN_CONTROLLERS
-        ],
+        "uneven": [result(p) for p in uneven],
     }
 
 
