@@ -401,7 +401,6 @@ import sys
 from pathlib import Path
 
 cmd, args = sys.argv[1], sys.argv[2:]
-opt = dict(zip(args[::2], args[1::2]))
 line = " ".join(sys.argv[1:]) + "\\n"
 
 
@@ -417,9 +416,11 @@ elif cmd == "experiment":
     write(out)
     if "--series" in args:
         write(args[args.index("--series") + 1])
-elif cmd == "replicates":
-    names = ("claims", "table5") + (("table5_spread",) if args[0] == "collect" else ())
-    for name in names:
+elif cmd == "replicates" and args[0] == "draw":
+    for name in ("claims", "table5"):
+        write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
+elif cmd == "replicates" and args[0] == "collect":
+    for name in ("claims", "table5", "table5_spread"):
         write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
 elif cmd == "learn":
     write(out / "iterations.parquet")
@@ -452,7 +453,6 @@ RUNS_DEPENDANTS = {
     *(f"plot_{f}" for f in ("fig06", "fig09", "fig10")),
     "plot_figS2",
     "plot_figS3",
-    # draw 0's claims are the study's own uneven runs (replicates.smk)
     "summarise_replicate",
     "collect_replicates",
     "plot_figR1",
@@ -534,7 +534,7 @@ class TestMechanics:
         self, stub_run, stub_bin, tmp_path
     ):
         """Each rule reruns by its stage key (shcsnake.stages, issue 21): the outline
-        sampling is read in channels only, the contact sub-steps by every run."""
+        sampling is read by the runs between walls only, the sub-steps by every run."""
         work = _copy_run(stub_run, tmp_path / "w")
         override = ("--config", "contact={dx_segment: 0.005}")
         planned = _planned(work, stub_bin, extra=override)
