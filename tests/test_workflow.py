@@ -483,9 +483,11 @@ def stub_run(tmp_path_factory, stub_bin) -> Path:
     return work
 
 
-def _planned(work: Path, bin_dir: Path, configfiles=(QUICK,)) -> set[str]:
+def _planned(
+    work: Path, bin_dir: Path, configfiles=(QUICK,), extra: tuple[str, ...] = ()
+) -> set[str]:
     res = snakemake(
-        work, "-n", "--cores", "2", configfiles=configfiles, bin_dir=bin_dir
+        work, "-n", "--cores", "2", *extra, configfiles=configfiles, bin_dir=bin_dir
     )
     assert res.returncode == 0, res.stderr
     return set(job_counts(res.stdout)) - {"total", "all"}
@@ -530,6 +532,24 @@ class TestMechanics:
         assert planned.isdisjoint({"merge_uneven_shards", "aggregate_runs"})
         assert "plot_fig09" not in planned
         # the results of the original config are still up to date
+        assert _planned(work, stub_bin) == set()
+
+    def test_stub_contact_fields_rerun_exactly_the_stages_reading_them(
+        self, stub_run, stub_bin, tmp_path
+    ):
+        """Each rule reruns by its stage key (shcsnake.stages, issue 21): the outline
+        sampling is read by the runs between walls only, the sub-steps by every run."""
+        work = _copy_run(stub_run, tmp_path / "w")
+        override = ("--config", "contact={dx_segment: 0.005}")
+        planned = _planned(work, stub_bin, extra=override)
+        assert planned.isdisjoint(
+            {"simulate_open_water", "learn_weights", "generate_channels"}
+        )
+        walls = {"simulate_straight", "simulate_uneven_shard", "simulate_replicate"}
+        assert walls <= planned
+        planned = _planned(work, stub_bin, extra=("--config", "contact={substeps: 2}"))
+        assert {"simulate_open_water", "learn_weights"} | walls <= planned
+        assert "generate_channels" not in planned
         assert _planned(work, stub_bin) == set()
 
     def test_stub_report_is_built(self, stub_run, stub_bin):
