@@ -155,13 +155,15 @@ def reads(
         raise ValueError(f"unknown stage {stage!r} (one of {', '.join(STAGES)})")
     fields = {}
     if "{controller}" in "".join(READS[stage]):
+        from shcsnake.control import section
+
         c = _controller(cfg, stage, controller)
-        fields = {"controller": c, "family": cfg["controllers"][c]["family"]}
+        fields = {"controller": c, "family": section(cfg["controllers"][c]["family"])}
     paths = [p.format(**fields) for p in READS[stage]]
     out = {p: _value(cfg, p) for p in paths}
     if fields:
         spec = cfg["controllers"][fields["controller"]]
-        family = out[fields["family"]] = copy.deepcopy(out[fields["family"]])
+        family = out[fields["family"]] = copy.deepcopy(out[fields["family"]]) or {}
         if not spec.get("tactile"):
             family.get("tactile", {}).pop("k_T", None)  # no sensing: k_T = 0
         if spec.get("weights") == "learned":
