@@ -22,6 +22,7 @@ fluid:                      # Table 3, Kelasidi et al. (2017)
   C_f: 0.03                 # drag coefficient along the link axis
   C_D: 2.0                  # drag coefficient perpendicular to the link
   added_mass: true          # SPEC §2 configurable: normal added mass on/off
+  added_mass_form: kelasidi # reading of §2.3.1 "irrotational": kelasidi | kirchhoff (SPEC §10)
 
 motor:                      # Eq. (5)
   k_p: 50.0

@@ -17,7 +17,10 @@ def rng():
     return np.random.default_rng(20250101)
 
 
-def make_body(kl, mass, mu_n, j_total, *, half_length=None, coefficients=None, e1=0.09):
+def make_body(
+    kl, mass, mu_n, j_total, *, half_length=None, coefficients=None, e1=0.09,
+    kirchhoff=False,
+):  # fmt: skip
     """A :class:`shcsnake.dynamics.Body` from chosen arrays (tests of the dynamics)."""
     from shcsnake.dynamics import Body
 
@@ -37,5 +40,6 @@ def make_body(kl, mass, mu_n, j_total, *, half_length=None, coefficients=None, e
         v=np.ascontiguousarray(np.asarray(kl).T @ np.diag(mass) @ np.asarray(kl)),
         half_width=float(e1),
         total_mass=float(np.sum(mass)),
+        kirchhoff=bool(kirchhoff),
         links=tuple(range(n)),
     )

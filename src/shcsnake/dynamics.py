@@ -7,6 +7,20 @@ r̈ = G q̈ + γ(θ, θ̇), virtual work gives
 
 where 𝕄_i = m_i I + μ_n,i n_i n_iᵀ (mass plus normal added mass), f the drag and contact
 forces on each link, τ the fluid and contact torques and u the joint torques.
+
+The added-mass form (``fluid.added_mass_form``, a reading of §2.3.1's "incompressible,
+and irrotational in the reference frame of the robot", SPEC §10). ``kelasidi``: the
+force −μ_n n nᵀ r̈ above and the torque −λ1 θ̈, which is not energy-consistent (a
+passive robot in ideal fluid gains ~12 % of its kinetic energy in 1 s,
+tests/test_added_mass.py). ``kirchhoff``: the potential-flow force and moment of each
+link, F = −d/dt(μ_n v n) and M = −λ1 ω̇ − μ_n u v (Lamb, *Hydrodynamics*, ch. VI; Newman,
+*Marine Hydrodynamics*, ch. 4), which conserve body plus fluid kinetic energy
+½ Σ (m |ṙ|² + J θ̇² + μ_n v² + λ1 θ̇²). The two differ by velocity terms only,
+f_K = μ_n θ̇ (u n + v t) and τ_K = −μ_n u v (u = t·ṙ, v = n·ṙ; derived in
+:mod:`shcsnake.fluid`), so 𝕄 and γ are the same for both and the equation reads
+f → f + f_K, τ → τ + τ_K: :func:`shcsnake.fluid.drag_forces` adds them when
+:attr:`Body.kirchhoff` is set, since it holds the link velocities this kernel is not
+given.
 (SPEC writes −Dᵀu for Kelasidi's D, whose rows are (1, −1); here D has rows (−1, 1) so
 that φ = Dθ, and the generalised torque is +Dᵀu, the same force.)
 
@@ -61,6 +75,9 @@ class Body(NamedTuple):
     v: NDArray[np.float64]  # (n, n) KLᵀ diag(m) KL
     half_width: float  # e1 (m): each link is a 2 l_i × 2 e1 rectangle in plan view
     total_mass: float  # m_total (kg)
+    #: fluid.added_mass_form == "kirchhoff": add the added mass's rotational terms
+    #: (:func:`shcsnake.fluid.added_mass_rotation`) to the fluid loads.
+    kirchhoff: bool
     #: (0, 1, …, n−1). A tuple's length is a compile-time constant, so the kernels that
     #: take n from it get loops of fixed trip count, which LLVM unrolls and schedules
     #: across iterations (the same operations in the same order: the bits do not
@@ -87,6 +104,7 @@ def pack_body(cfg: dict[str, Any]) -> Body:
         v=np.ascontiguousarray(fixed_matmul(kl.T * robot.mass[None, :], kl)),
         half_width=robot.e1,
         total_mass=robot.total_mass,
+        kirchhoff=cfg["fluid"]["added_mass_form"] == "kirchhoff",
         links=tuple(range(kl.shape[0])),
     )
 

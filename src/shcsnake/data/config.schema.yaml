@@ -110,6 +110,21 @@ properties:
         type: boolean
         description: "Include the normal added mass (SPEC \xA72)"
         default: true
+      added_mass_form:
+        type: string
+        enum:
+        - kelasidi
+        - kirchhoff
+        description: >-
+          Reading (SPEC §10) of §2.3.1: "Fluid is viscous, incompressible, and irrotational
+          in the reference frame of the robot". 'kelasidi' (the default, SPEC §2):
+          Kelasidi's normal added-mass force -mu_n n n^T r'' per link with the added
+          inertia -lambda1 theta'', which does not conserve energy. 'kirchhoff': the
+          potential-flow (Kirchhoff) form that irrotational flow implies, adding per link
+          the rotational force terms mu_n omega (u n + v t) and the Munk moment
+          -mu_n u v (u, v: the link's velocity along and across its axis), which
+          conserves the kinetic energy of body plus fluid.
+        default: kelasidi
     required:
     - density
     - C_A
@@ -117,6 +132,7 @@ properties:
     - C_f
     - C_D
     - added_mass
+    - added_mass_form
   motor:
     type: object
     description: Joint PD motor, Eq. (5)
