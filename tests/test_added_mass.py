@@ -185,7 +185,9 @@ class TestImpulse:
 
 
 class TestSingleLink:
-    @pytest.mark.parametrize("state", [(0.4, 0.15, 0.8), (-0.3, 0.2, -1.5), (0.5, 0.0, 2.0)])
+    @pytest.mark.parametrize(
+        "state", [(0.4, 0.15, 0.8), (-0.3, 0.2, -1.5), (0.5, 0.0, 2.0)]
+    )
     def test_one_link_obeys_kirchhoffs_equations(self, state):
         """One free link (n = 1), velocity u along its axis, v across, rate ω, with
         added masses m_t = 0, m_n = μ and added inertia λ1. Kirchhoff's equations in the
@@ -199,7 +201,11 @@ class TestSingleLink:
         nrm = np.array([-t[1], t[0]])
         vel = u * t + v * nrm
         textbook = {
-            "kirchhoff": ((m + mu) * v * w / m, -m * u * w / (m + mu), -mu * u * v / jt),
+            "kirchhoff": (
+                (m + mu) * v * w / m,
+                -m * u * w / (m + mu),
+                -mu * u * v / jt,
+            ),
             "kelasidi": (v * w, -u * w, 0.0),
         }
         for form in FORMS:
@@ -226,7 +232,11 @@ class TestTwins:
         n = body.mass.size
         for _ in range(5):
             theta = rng.normal(0, 0.6, n)
-            vx, vy, w = rng.normal(0, 0.5, n), rng.normal(0, 0.5, n), rng.normal(0, 2, n)
+            vx, vy, w = (
+                rng.normal(0, 0.5, n),
+                rng.normal(0, 0.5, n),
+                rng.normal(0, 2, n),
+            )
             u = rng.normal(size=n - 1)
             cs = np.ascontiguousarray(np.vstack([np.cos(theta), np.sin(theta)]))
             fx, fy, tau = np.zeros(n), np.zeros(n), np.zeros(n)
