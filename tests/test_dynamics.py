@@ -175,7 +175,8 @@ class TestDragDecay:
         n = robot.n
         fc = coefficients_from_config(cfg)
         kl = robot.kl
-        body = make_body(kl, robot.mass, fc.mu_n, robot.inertia + fc.lambda1)
+        jt = robot.inertia + fc.lambda1
+        body = make_body(kl, robot.mass, fc.mu_n, jt, coefficients=fc)
         q = np.zeros(n + 2)
         qd = np.zeros(n + 2)
         qd[n + direction] = v0
@@ -186,7 +187,7 @@ class TestDragDecay:
             link_states(
                 cs, qd[:n], q[n], q[n + 1], qd[n], qd[n + 1], kl, xc, yc, vx, vy
             )
-            drag_forces(cs, vx, vy, qd[:n], fc, fx, fy, tau)
+            drag_forces(cs, vx, vy, qd[:n], body, fx, fy, tau)
             qdd = accelerations(body, q[:n], qd[:n], fx, fy, tau, np.zeros(n - 1))
             qd += dt * qdd
             q += dt * qd
