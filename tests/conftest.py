@@ -40,6 +40,6 @@ def make_body(
         v=np.ascontiguousarray(np.asarray(kl).T @ np.diag(mass) @ np.asarray(kl)),
         half_width=float(e1),
         total_mass=float(np.sum(mass)),
-        kirchhoff=bool(kirchhoff),
         links=tuple(range(n)),
+        kirchhoff_links=tuple(range(n)) if kirchhoff else (),
     )

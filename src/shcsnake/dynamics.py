@@ -18,8 +18,8 @@ link, F = −d/dt(μ_n v n) and M = −λ1 ω̇ − μ_n u v (Lamb, *Hydrodynami
 ½ Σ (m |ṙ|² + J θ̇² + μ_n v² + λ1 θ̇²). The two differ by velocity terms only,
 f_K = μ_n θ̇ (u n + v t) and τ_K = −μ_n u v (u = t·ṙ, v = n·ṙ; derived in
 :mod:`shcsnake.fluid`), so 𝕄 and γ are the same for both and the equation reads
-f → f + f_K, τ → τ + τ_K: :func:`shcsnake.fluid.drag_forces` adds them when
-:attr:`Body.kirchhoff` is set, since it holds the link velocities this kernel is not
+f → f + f_K, τ → τ + τ_K: :func:`shcsnake.fluid.drag_forces` adds them for
+:attr:`Body.kirchhoff_links`, since it holds the link velocities this kernel is not
 given.
 (SPEC writes −Dᵀu for Kelasidi's D, whose rows are (1, −1); here D has rows (−1, 1) so
 that φ = Dθ, and the generalised torque is +Dᵀu, the same force.)
@@ -75,14 +75,22 @@ class Body(NamedTuple):
     v: NDArray[np.float64]  # (n, n) KLᵀ diag(m) KL
     half_width: float  # e1 (m): each link is a 2 l_i × 2 e1 rectangle in plan view
     total_mass: float  # m_total (kg)
-    #: fluid.added_mass_form == "kirchhoff": add the added mass's rotational terms
-    #: (:func:`shcsnake.fluid.added_mass_rotation`) to the fluid loads.
-    kirchhoff: bool
     #: (0, 1, …, n−1). A tuple's length is a compile-time constant, so the kernels that
     #: take n from it get loops of fixed trip count, which LLVM unrolls and schedules
     #: across iterations (the same operations in the same order: the bits do not
     #: change; q̈ costs 390 ns instead of 530 ns with n read from an array's shape).
     links: tuple[int, ...]
+    #: The links whose added mass takes Kirchhoff's rotational terms
+    #: (:func:`shcsnake.fluid.added_mass_rotation`): :attr:`links` under
+    #: ``fluid.added_mass_form: kirchhoff``, () under ``kelasidi``. Its length is a
+    #: compile-time constant, so the kelasidi build carries no trace of them (a bool
+    #: field and a run-time branch cost 6 % of the open-water step).
+    kirchhoff_links: tuple[int, ...]
+
+    @property
+    def kirchhoff(self) -> bool:
+        """Whether the fluid loads include Kirchhoff's terms (not for compiled code)."""
+        return len(self.kirchhoff_links) > 0
 
 
 def pack_body(cfg: dict[str, Any]) -> Body:
@@ -90,6 +98,7 @@ def pack_body(cfg: dict[str, Any]) -> Body:
     robot = Robot.from_config(cfg)
     fc = coefficients_from_config(cfg)
     kl = robot.kl
+    links = tuple(range(kl.shape[0]))
     return Body(
         half_length=robot.half_length,
         mass=robot.mass,
@@ -104,8 +113,8 @@ def pack_body(cfg: dict[str, Any]) -> Body:
         v=np.ascontiguousarray(fixed_matmul(kl.T * robot.mass[None, :], kl)),
         half_width=robot.e1,
         total_mass=robot.total_mass,
-        kirchhoff=cfg["fluid"]["added_mass_form"] == "kirchhoff",
-        links=tuple(range(kl.shape[0])),
+        links=links,
+        kirchhoff_links=links if cfg["fluid"]["added_mass_form"] == "kirchhoff" else (),
     )
 
 

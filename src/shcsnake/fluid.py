@@ -114,10 +114,11 @@ def coefficients_from_config(cfg: dict[str, Any]) -> FluidCoefficients:
 def drag_forces(cs, vx, vy, thetad, coef, fx, fy, tau):
     """The velocity-dependent fluid loads on each link; writes fx, fy (world frame), tau.
 
-    Drag and rotational drag, plus, when ``coef.kirchhoff``, the added mass's rotational
-    terms (:func:`added_mass_rotation`). cs : (2, n) cos θ, sin θ; vx, vy, thetad : (n,)
+    Drag and rotational drag, plus, when ``coef.kirchhoff_links`` is not empty
+    (``fluid.added_mass_form: kirchhoff``), the added mass's rotational terms
+    (:func:`added_mass_rotation`). cs : (2, n) cos θ, sin θ; vx, vy, thetad : (n,)
     CM velocity (m/s), angular rate (rad/s). coef : a :class:`shcsnake.dynamics.Body`
-    (fields c_t, c_n, lambda2, lambda3, mu_n, kirchhoff).
+    (fields c_t, c_n, lambda2, lambda3, mu_n, kirchhoff_links).
     """
     c_t = coef.c_t
     c_n = coef.c_n
@@ -134,7 +135,7 @@ def drag_forces(cs, vx, vy, thetad, coef, fx, fy, tau):
         fy[i] = ft * s + fn * c
         w = thetad[i]
         tau[i] = -lambda2[i] * w - lambda3[i] * w * np.abs(w)
-    if coef.kirchhoff:
+    if len(coef.kirchhoff_links) > 0:  # a compile-time constant (Body.kirchhoff_links)
         added_mass_rotation(cs, vx, vy, thetad, coef.mu_n, fx, fy, tau)
 
 
@@ -174,7 +175,7 @@ def drag_forces_numpy(
     fn = -c.c_n * (vn + np.sign(vn) * vn**2)
     f = ft * t + fn * nrm
     tau = -c.lambda2 * thetad - c.lambda3 * thetad * np.abs(thetad)
-    if c.kirchhoff:
+    if len(c.kirchhoff_links) > 0:
         dfx, dfy, dtau = added_mass_rotation_numpy(theta, vx, vy, thetad, c.mu_n)
         return f[0] + dfx, f[1] + dfy, tau + dtau
     return f[0], f[1], tau
