@@ -63,8 +63,8 @@ def test_contact_reading_reuses_channels_learning_and_open_water(jobs):
 def test_learning_runs_once_per_distinct_learning(jobs):
     learns = {r: n for r, n in jobs.items() if r.endswith("learn_weights")}
     # the default, the scalar ||COT|| (cot_scalar, shared by spec), Table 2's lambda,
-    # the 60 s window, no added mass and the text's x_min
-    assert sum(learns.values()) == 6
+    # the 60 s window, no added mass, Kirchhoff's added mass and the text's x_min
+    assert sum(learns.values()) == 7
     assert "spec__learn_weights" not in learns
     assert "as_printed__learn_weights" not in learns  # the default's
     rules = _rules(jobs, "cot_scalar")
