@@ -191,7 +191,7 @@ class TestSingleLink:
     def test_one_link_obeys_kirchhoffs_equations(self, state):
         """One free link (n = 1), velocity u along its axis, v across, rate ω, with
         added masses m_t = 0, m_n = μ and added inertia λ1. Kirchhoff's equations in the
-        body frame (Lamb §124; Newman eq. 4.13 in the plane):
+        body frame (Lamb ch. VI; Newman ch. 4, in the plane):
             (m + m_t) u̇ − (m + m_n) v ω = 0,   (m + m_n) v̇ + (m + m_t) u ω = 0,
             (J + λ1) ω̇ + (m_n − m_t) u v = 0   (the Munk moment).
         Kelasidi's form instead gives u̇ = v ω, v̇ = −u ω, ω̇ = 0."""

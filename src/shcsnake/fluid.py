@@ -14,7 +14,7 @@ The added-mass forms. Per link, with CM velocity ṙ = u t + v n and ω = θ̇ (
 ṅ = −ω t), added masses m_t = 0 along the axis (Kelasidi has none), m_n = μ_n across
 it and added inertia λ1, the fluid's impulse is P = m_n v n and its angular impulse
 λ1 ω. Kirchhoff's equations of a body in potential flow (Lamb, *Hydrodynamics*, 6th ed.,
-ch. VI §§117–124; Newman, *Marine Hydrodynamics*, ch. 4.13) give the fluid's force and
+ch. VI; Newman, *Marine Hydrodynamics*, ch. 4) give the fluid's force and
 moment about the link's centre
 
     F = −dP/dt = −m_n v̇ n + m_n v ω t,       M = −λ1 ω̇ − ṙ × P = −λ1 ω̇ − (m_n − m_t) u v.
