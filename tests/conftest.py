@@ -17,7 +17,10 @@ def rng():
     return np.random.default_rng(20250101)
 
 
-def make_body(kl, mass, mu_n, j_total, *, half_length=None, coefficients=None, e1=0.09):
+def make_body(
+    kl, mass, mu_n, j_total, *, half_length=None, coefficients=None, e1=0.09,
+    kirchhoff=False,
+):  # fmt: skip
     """A :class:`shcsnake.dynamics.Body` from chosen arrays (tests of the dynamics)."""
     from shcsnake.dynamics import Body
 
@@ -38,4 +41,5 @@ def make_body(kl, mass, mu_n, j_total, *, half_length=None, coefficients=None, e
         half_width=float(e1),
         total_mass=float(np.sum(mass)),
         links=tuple(range(n)),
+        kirchhoff_links=tuple(range(n)) if kirchhoff else (),
     )

@@ -7,6 +7,20 @@ r̈ = G q̈ + γ(θ, θ̇), virtual work gives
 
 where 𝕄_i = m_i I + μ_n,i n_i n_iᵀ (mass plus normal added mass), f the drag and contact
 forces on each link, τ the fluid and contact torques and u the joint torques.
+
+The added-mass form (``fluid.added_mass_form``, a reading of §2.3.1's "incompressible,
+and irrotational in the reference frame of the robot", SPEC §10). ``kelasidi``: the
+force −μ_n n nᵀ r̈ above and the torque −λ1 θ̈, which is not energy-consistent (a
+passive robot in ideal fluid gains ~12 % of its kinetic energy in 1 s,
+tests/test_added_mass.py). ``kirchhoff``: the potential-flow force and moment of each
+link, F = −d/dt(μ_n v n) and M = −λ1 ω̇ − μ_n u v (Lamb, *Hydrodynamics*, ch. VI; Newman,
+*Marine Hydrodynamics*, ch. 4), which conserve body plus fluid kinetic energy
+½ Σ (m |ṙ|² + J θ̇² + μ_n v² + λ1 θ̇²). The two differ by velocity terms only,
+f_K = μ_n θ̇ (u n + v t) and τ_K = −μ_n u v (u = t·ṙ, v = n·ṙ; derived in
+:mod:`shcsnake.fluid`), so 𝕄 and γ are the same for both and the equation reads
+f → f + f_K, τ → τ + τ_K: :func:`shcsnake.fluid.drag_forces` adds them for
+:attr:`Body.kirchhoff_links`, since it holds the link velocities this kernel is not
+given.
 (SPEC writes −Dᵀu for Kelasidi's D, whose rows are (1, −1); here D has rows (−1, 1) so
 that φ = Dθ, and the generalised torque is +Dᵀu, the same force.)
 
@@ -66,6 +80,17 @@ class Body(NamedTuple):
     #: across iterations (the same operations in the same order: the bits do not
     #: change; q̈ costs 390 ns instead of 530 ns with n read from an array's shape).
     links: tuple[int, ...]
+    #: The links whose added mass takes Kirchhoff's rotational terms
+    #: (:func:`shcsnake.fluid.added_mass_rotation`): :attr:`links` under
+    #: ``fluid.added_mass_form: kirchhoff``, () under ``kelasidi``. Its length is a
+    #: compile-time constant, so the kelasidi build carries no trace of them (a bool
+    #: field and a run-time branch cost 6 % of the open-water step).
+    kirchhoff_links: tuple[int, ...]
+
+    @property
+    def kirchhoff(self) -> bool:
+        """Whether the fluid loads include Kirchhoff's terms (not for compiled code)."""
+        return len(self.kirchhoff_links) > 0
 
 
 def pack_body(cfg: dict[str, Any]) -> Body:
@@ -73,6 +98,7 @@ def pack_body(cfg: dict[str, Any]) -> Body:
     robot = Robot.from_config(cfg)
     fc = coefficients_from_config(cfg)
     kl = robot.kl
+    links = tuple(range(kl.shape[0]))
     return Body(
         half_length=robot.half_length,
         mass=robot.mass,
@@ -87,7 +113,8 @@ def pack_body(cfg: dict[str, Any]) -> Body:
         v=np.ascontiguousarray(fixed_matmul(kl.T * robot.mass[None, :], kl)),
         half_width=robot.e1,
         total_mass=robot.total_mass,
-        links=tuple(range(kl.shape[0])),
+        links=links,
+        kirchhoff_links=links if cfg["fluid"]["added_mass_form"] == "kirchhoff" else (),
     )
 
 
