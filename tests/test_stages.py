@@ -159,6 +159,7 @@ def _other(leaf: str, value: Any) -> Any:
     """Another valid value of ``leaf`` (``value`` in config/config.yaml)."""
     choices = {
         "contact.force_factor": 0.01,
+        "fluid.added_mass_form": "kirchhoff",
         "metrics.v_avg_divisor": "t_max",
         "metrics.cot_distance": "displacement",
         "learning.cot_norm": "scalar",
