@@ -9,7 +9,9 @@ cd "$(dirname "$0")/.."
 repo=$(pwd)
 t0=$(date +%s)
 work=$(mktemp -d "${TMPDIR:-/tmp}/full.XXXXXX")
-trap 'rm -rf "$work"' EXIT
+# KEEP_SCRATCH=1 keeps the run (its path printed), e.g. to compare it file by file with
+# another run: python tools/compare_results.py A/results B/results
+trap '[ "${KEEP_SCRATCH:-0}" = 1 ] && echo "full run kept: $work" || rm -rf "$work"' EXIT
 snakemake -s "$repo/Snakefile" --directory "$work" --cores 2 \
   --profile workflow/profiles/default --quiet rules > "$work.log" 2>&1 \
   || { tail -n 60 "$work.log"; exit 2; }
