@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from shcsnake import ALL_CONTROLLERS
+from shcsnake import environments as registry
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -18,11 +19,12 @@ from shcsnake.cli._common import (
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "experiment",
-        help="run one controller through an experiment (open_water, straight, uneven)",
+        help="run one controller through an experiment "
+        f"({', '.join(registry.names())})",
         description="Run every environment of an experiment with one controller and "
         "write the tidy run rows (and the kept time series) as parquet.",
     )
-    p.add_argument("experiment", choices=["open_water", "straight", "uneven"])
+    p.add_argument("experiment", choices=registry.names())
     p.add_argument(
         "--controller", required=True, help=f"one of {', '.join(ALL_CONTROLLERS)}"
     )
@@ -71,10 +73,11 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.threads < 1:
         raise UsageError(f"--threads must be >= 1, got {args.threads}")
-    if args.experiment == "uneven" and not args.channels:
-        raise UsageError("the uneven experiment needs --channels FILE")
-    duration = cfg[args.experiment]["duration"]
-    check_duration(f"{args.experiment}.duration", duration, cfg)
+    exp = registry.experiment(args.experiment)
+    if exp.needs_channels and not args.channels:
+        raise UsageError(f"the {exp.name} experiment needs --channels FILE")
+    duration = exp.duration(cfg)
+    check_duration(f"{exp.config_section}.duration", duration, cfg)
     outputs = [p for p in (args.out, args.series) if p]
     if args.out == args.series:
         raise UsageError("--out and --series must name different files")
@@ -82,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
         check_output(path)
     weights = weights_for(cfg, args.controller, args.weights)
     channels = None
-    if args.experiment == "uneven":
+    if exp.needs_channels:
         channels = read_channels_table(args.channels, "--channels")
     runs, series = run_experiment(
         cfg,
@@ -95,6 +98,8 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.quiet,
         threads=args.threads,
     )
+    if runs.empty and not exp.needs_channels:
+        raise UsageError(f"the {exp.name} experiment has no environments")
     if runs.empty:
         raise UsageError(
             f"shard {args.shard} of {args.n_shards} has no channels: {args.channels} "

@@ -104,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
         "joint_phase_offset_deg": s["joint_phase_offset_deg"],
         "contact_fraction": s["contact_fraction"],
     }
-    if env.experiment == "uneven":
+    if "t_start" in s:  # added by the experiment's finish (the uneven channels')
         out["progress"] = s.get("progress")
         out["t_start"] = s.get("t_start")
     if s.get("reason"):
