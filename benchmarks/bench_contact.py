@@ -23,11 +23,11 @@ from shcsnake.contact import contact_forces, contact_forces_numpy, pack
 
 
 @numba.njit
-def _loop(reps, xc, yc, th, vx, vy, om, hl, e1, wx, wl, wh, p, fx, fy, tau):
+def _loop(reps, xc, yc, th, vx, vy, om, hl, e1, wx, wl, wh, p, fx, fy, tau, nc):
     count = 0
     for _ in range(reps):
         count += contact_forces(
-            xc, yc, th, vx, vy, om, hl, e1, wx, wl, wh, p, fx, fy, tau
+            xc, yc, th, vx, vy, om, hl, e1, wx, wl, wh, p, fx, fy, tau, nc
         )
     return count
 
@@ -92,7 +92,7 @@ def main(argv=None) -> None:
             yc[:] = 0.0
             th[:] = 0.0
         vx, vy, om = rng.normal(0.0, 0.01, (3, n))
-        out = [np.empty(n) for _ in range(3)]
+        out = [np.empty(n) for _ in range(4)]
         a = (xc, yc, th, vx, vy, om, hl, e1, walls.x, walls.y_lower, walls.y_upper, p)
         count = contact_forces(*a, *out)
         ref = contact_forces_numpy(*a)

@@ -36,7 +36,7 @@ def _call(walls, xc, yc, theta=0.0, vx=0.0, vy=0.0, om=0.0, hl=L, e1=E1, params=
     def arr(v):
         return np.ascontiguousarray(np.broadcast_to(np.asarray(v, float), (n,)))
 
-    out = [np.full(n, np.nan) for _ in range(3)]
+    out = [np.full(n, np.nan) for _ in range(4)]
     w = walls if walls is not None else Walls(np.empty(0), np.empty(0), np.empty(0))
     count = contact_forces(
         xc, arr(yc), arr(theta), arr(vx), arr(vy), arr(om), arr(hl), float(e1),
@@ -297,11 +297,13 @@ class TestContactForcesAgainstNumpy:
         for _ in range(25):
             pose = _random_poses(rng, walls, n_links)
             args = (*pose[:6], pose[6], e1, walls.x, walls.y_lower, walls.y_upper, p)
-            out = [np.full(n_links, np.nan) for _ in range(3)]
+            out = [np.full(n_links, np.nan) for _ in range(4)]
             count = contact_forces(*args, *out)
-            ref = contact_forces_numpy(*args)
-            assert count == ref[3]
-            for got, exp in zip(out, ref[:3], strict=True):
+            counts = np.full(n_links, np.nan)
+            ref = contact_forces_numpy(*args, counts=counts)
+            assert count == ref[3] == out[3].sum()
+            np.testing.assert_array_equal(out[3], counts)  # each link's share
+            for got, exp in zip(out[:3], ref[:3], strict=True):
                 np.testing.assert_allclose(got, exp, rtol=1e-10, atol=1e-12)
             total += count
         assert total > 0  # the poses do touch the walls

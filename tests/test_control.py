@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from shcsnake import control
+from shcsnake.contact import Sensors
 from shcsnake.control import motor, shc, steering
 from shcsnake.control import serpenoid as serp
 
@@ -137,6 +138,12 @@ class TestShcDynamics:
         assert f[0] == pytest.approx((4 + 2) / 4 + 0.25)
 
 
+def _sensors(z_t, n_links=6):
+    """The Sensors record of a step with z_T = ``z_t`` (every link touching or none)."""
+    touch = np.full(n_links, z_t)
+    return Sensors(np.array([z_t]), touch, 0.1 * touch, -0.2 * touch)
+
+
 def _serpenoid(cfg, tactile=False):
     return serp.pack(cfg, {"tactile": tactile})
 
@@ -177,10 +184,10 @@ class TestSerpenoid:
         rng = np.random.default_rng(0)
         z = np.zeros(5)
         for _ in range(20000):
-            serp.advance(p, s, 1.0, 1e-3, z, z, rng)
+            serp.advance(p, s, _sensors(1.0), 1e-3, z, z, rng)
         assert s.alpha[0] == pytest.approx(p.alpha_ref - p.k_T / p.k_alpha, rel=1e-6)
         for _ in range(20000):
-            serp.advance(p, s, 0.0, 1e-3, z, z, rng)
+            serp.advance(p, s, _sensors(0.0), 1e-3, z, z, rng)
         assert s.alpha[0] == pytest.approx(p.alpha_ref, rel=1e-6)
 
 
@@ -264,9 +271,11 @@ class TestFamilyKernelsMatchTwins:
         module = control.family_of(p)
         module.reference(p, s1, st, err, 0.7, ref1, refd1)
         control.twin(p, "reference")(p, s2, st, err, 0.7, ref2, refd2)
-        module.advance(p, s1, 1.0, 1e-3, ref1, refd1, np.random.default_rng(3))
+        module.advance(
+            p, s1, _sensors(1.0), 1e-3, ref1, refd1, np.random.default_rng(3)
+        )
         control.twin(p, "advance")(
-            p, s2, 1.0, 1e-3, ref2, refd2, np.random.default_rng(3)
+            p, s2, _sensors(1.0), 1e-3, ref2, refd2, np.random.default_rng(3)
         )
         names = list(s1._fields) + ["ref", "ref_d"]
         got, expected = list(s1) + [ref1, refd1], list(s2) + [ref2, refd2]
@@ -280,6 +289,7 @@ import copy, json, sys
 import numpy as np
 import toy_family
 from shcsnake import control
+from shcsnake.contact import Sensors
 from shcsnake.config import load_config
 from shcsnake.sim import simulate
 

@@ -40,7 +40,7 @@ def _drop_onto_wall(cfg, vy0, t_end=0.6, dt=1e-3, added_mass=True):
         )
         count = contact_forces(
             xc, yc, q[:n], vx, vy, qd[:n], robot.half_length, robot.e1,
-            walls.x, walls.y_lower, walls.y_upper, cpar, fx, fy, tau,
+            walls.x, walls.y_lower, walls.y_upper, cpar, fx, fy, tau, np.zeros(n),
         )  # fmt: skip
         touched.append(count > 0)
         min_y.append(yc.min())

@@ -42,8 +42,8 @@ def reference(p, s, steer, err, t, ref, ref_d):
 
 
 @kernel
-def advance(p, s, z_t, dt, ref, ref_d, rng):
-    s.gain[0] = 1.0 + z_t
+def advance(p, s, sensors, dt, ref, ref_d, rng):
+    s.gain[0] = 1.0 + sensors.z_t[0]
 
 
 @kernel

@@ -44,7 +44,12 @@ Nearest segment
     no force. Each wall is tested on its own.
 Contact count
     The kernel returns the number of points with d_N > 0, whether or not the damping
-    clips F_N to zero. The caller sets z_T = 1 when it is positive.
+    clips F_N to zero, and writes each link's share. The caller sets z_T = 1 when it
+    is positive.
+Sensors
+    What a controller senses of the walls is one :class:`Sensors` record, written by
+    :func:`sense` after each step and read by the family's ``advance`` on the next:
+    z_T, and per link whether it touched and the contact force on it.
 Fast bound
     Each link's axis-aligned bounding box is tested against the highest lower-wall
     point and the lowest upper-wall point over its x-interval (found by bisection plus
@@ -68,20 +73,28 @@ import math
 from collections.abc import Mapping
 from typing import Any, NamedTuple
 
+import numba
 import numpy as np
+from numpy.typing import NDArray
 
 from shcsnake._jit import kernel
 
 __all__ = [
     "ContactForces",
     "ContactParams",
+    "Sensors",
     "contact_forces",
     "contact_forces_numpy",
+    "feel",
     "friction_eq23",
     "friction_eq23_numpy",
+    "init_sensors",
+    "init_sensors_numpy",
     "link_contact_forces",
     "link_outline",
     "pack",
+    "sense",
+    "sense_numpy",
 ]
 
 _PAD = 1e-9  # m, widens the bounding box against rounding
@@ -94,6 +107,19 @@ class ContactForces(NamedTuple):
     fy: np.ndarray
     tau: np.ndarray
     n_contact: int
+
+
+class Sensors(NamedTuple):
+    """What the controller senses of the walls, from the last finished step.
+
+    Every field is a float64 array, written in place by :func:`sense`
+    (:func:`init_sensors` makes a blank record: nothing touched).
+    """
+
+    z_t: NDArray[np.float64]  # (1,) z_T: 1 if any link touched a wall, else 0
+    touch: NDArray[np.float64]  # (n,) 1 if link i touched a wall, else 0
+    fx: NDArray[np.float64]  # (n,) contact force on link i, last sub-step (N)
+    fy: NDArray[np.float64]
 
 
 class ContactParams(NamedTuple):
@@ -361,6 +387,7 @@ def contact_forces(
     fx,
     fy,
     tau,
+    counts,
 ):
     """Wall contact force and moment on every link (§2.3.2, Eq. (23), SPEC §4).
 
@@ -387,6 +414,8 @@ def contact_forces(
     fx, fy, tau : (n,) float64, out
         Overwritten with the total contact force (N) and its moment about the link
         CM (N m, z-component of r × F).
+    counts : (n,) float64, out
+        Overwritten with each link's number of outline points in contact.
 
     Returns
     -------
@@ -398,6 +427,7 @@ def contact_forces(
         fx[i] = 0.0
         fy[i] = 0.0
         tau[i] = 0.0
+        counts[i] = 0.0
     if wall_x.size == 0:
         return 0
     inv_v0 = 1.0 / params.v0
@@ -414,24 +444,56 @@ def contact_forces(
         f_x = 0.0
         f_y = 0.0
         t_z = 0.0
+        n_i = 0
         if yc[i] - ey < lo_max:  # the lower wall is within reach
             f_x, f_y, t_z, cnt = _wall_contact(
                 xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
                 wall_x, wall_lo, 1.0, lo_max, k0, k1, params, inv_v0, inv_dv,
                 f_x, f_y, t_z,
             )  # fmt: skip
-            count += cnt
+            n_i += cnt
         if yc[i] + ey > hi_min:  # the upper wall
             f_x, f_y, t_z, cnt = _wall_contact(
                 xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
                 wall_x, wall_hi, -1.0, hi_min, k0, k1, params, inv_v0, inv_dv,
                 f_x, f_y, t_z,
             )  # fmt: skip
-            count += cnt
+            n_i += cnt
         fx[i] = f_x
         fy[i] = f_y
         tau[i] = t_z
+        counts[i] = n_i
+        count += n_i
     return count
+
+
+@numba.njit(cache=True)
+def init_sensors(n):
+    """A blank :class:`Sensors` record for ``n`` links (nothing touched yet)."""
+    return Sensors(np.zeros(1), np.zeros(n), np.zeros(n), np.zeros(n))
+
+
+@kernel
+def feel(counts, touch):
+    """Mark the links with points in contact (``counts``, one sub-step) in ``touch``."""
+    for i in range(counts.size):
+        if counts[i] > 0.0:
+            touch[i] = 1.0
+
+
+@kernel
+def sense(sensors, touch, fx, fy):
+    """Write the step's :class:`Sensors` (z_T, per-link touch and contact force from
+    ``touch``, ``fx``, ``fy``) and clear ``touch`` for the next step."""
+    z_t = 0.0
+    for i in range(touch.size):
+        sensors.touch[i] = touch[i]
+        sensors.fx[i] = fx[i]
+        sensors.fy[i] = fy[i]
+        if touch[i] > 0.0:
+            z_t = 1.0
+        touch[i] = 0.0
+    sensors.z_t[0] = z_t
 
 
 @kernel
@@ -586,7 +648,7 @@ def link_contact_forces(
 
         wx, wl, wh = validate_walls(walls)
     out = [np.empty(n) for _ in range(3)]
-    count = contact_forces(*arrs, float(half_width), wx, wl, wh, p, *out)
+    count = contact_forces(*arrs, float(half_width), wx, wl, wh, p, *out, np.empty(n))
     return ContactForces(out[0], out[1], out[2], int(count))
 
 
@@ -693,10 +755,12 @@ def contact_forces_numpy(
     fx=None,
     fy=None,
     tau=None,
+    counts=None,
 ):
     """Plain NumPy reference of :func:`contact_forces` (no bounds, no early exits).
 
-    Same arguments; ``fx``, ``fy``, ``tau`` are optional and filled when given.
+    Same arguments; ``fx``, ``fy``, ``tau``, ``counts`` are optional and filled when
+    given.
     Returns ``(fx, fy, tau, count)``. §2.3.2, Eq. (23).
     """
     xc, yc, theta, vxc, vyc, thetad, half_length = (
@@ -707,7 +771,7 @@ def contact_forces_numpy(
         np.asarray(a, dtype=np.float64) for a in (wall_x, wall_lo, wall_hi)
     )
     n = xc.size
-    out_x, out_y, out_t = np.zeros(n), np.zeros(n), np.zeros(n)
+    out_x, out_y, out_t, out_n = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
     count = 0
     if wall_x.size > 0:
         m = wall_x.size
@@ -741,11 +805,25 @@ def contact_forces_numpy(
                     wall_x, wy, side, params,
                 )  # fmt: skip
                 f_px[mask], f_py[mask] = gx, gy
+                out_n[i] += int(hit.sum())
                 count += int(hit.sum())
             out_x[i] = f_px.sum()
             out_y[i] = f_py.sum()
             out_t[i] = (rx * f_py - ry * f_px).sum()
-    for dst, src in ((fx, out_x), (fy, out_y), (tau, out_t)):
+    for dst, src in ((fx, out_x), (fy, out_y), (tau, out_t), (counts, out_n)):
         if dst is not None:
             dst[:] = src
     return out_x, out_y, out_t, count
+
+
+def init_sensors_numpy(n: int) -> Sensors:
+    """Reference of :func:`init_sensors`."""
+    return Sensors(np.zeros(1), np.zeros(n), np.zeros(n), np.zeros(n))
+
+
+def sense_numpy(sensors: Sensors, touch, fx, fy) -> None:
+    """Reference of :func:`sense` (``touch``: 1 for the links that touched)."""
+    sensors.touch[:] = touch
+    sensors.fx[:] = fx
+    sensors.fy[:] = fy
+    sensors.z_t[0] = 1.0 if np.any(touch > 0) else 0.0

@@ -7,12 +7,14 @@ SteeringParams`, :class:`shcsnake.contact.ContactParams`) and calls the compiled
 :func:`_run`, which allocates nothing per step. Each step (dt = 1 ms, SPEC §2):
 
 1. heading error e, ė, ë (Eqs. 2–3), then the controller's reference φ*, φ̇* (serpenoid
-   Eq. 1 with Eq. 4; SHC Eqs. 11–12), reading z_T sensed on the previous step;
+   Eq. 1 with Eq. 4; SHC Eqs. 11–12);
 2. ``substeps`` times: kinematics, contact (§2.3.2, Eq. 23), drag, PD torques (Eq. 5),
    recording, q̈ (``dynamics``) and semi-implicit Euler;
 3. the steering memory and the controller's own state advance (serpenoid Eq. 7; SHC
    Eq. 11 by explicit Euler and Eq. 18 by Euler–Maruyama, drawing its noise from the
-   run's seeded ``numpy.random.Generator``).
+   run's seeded ``numpy.random.Generator``), reading the
+   :class:`shcsnake.contact.Sensors` of the previous step (z_T, per-link contact);
+   then the sensors take this step's contact.
 
 A non-finite state or a speed above ``sim.max_speed`` ends the run as ``diverged``.
 :func:`run_numpy` is the same loop built from the kernels' plain-NumPy twins (the test
@@ -112,6 +114,8 @@ class Workspace(NamedTuple):
     obs_f: NDArray[np.float64]
     joint_energy: NDArray[np.float64]  # (n−1,) Σ |u_i φ̇_i| dt so far
     joint_energy_rec: NDArray[np.float64]  # (n−1,) the same at the last record
+    counts: NDArray[np.float64]  # (n,) outline points in contact per link (sub-step)
+    touch: NDArray[np.float64]  # (n,) 1 for the links that touched during the step
 
 
 def series_columns(n_links: int = 6) -> list[str]:
@@ -134,7 +138,7 @@ def _workspace(n):
     return Workspace(
         z((2, n)), z(n), z(n), z(n), z(n), z(n), z(n), z(n), z(n), z(n), z(n),
         z((n + 2, n + 2)), z(n + 2), z((n, n)), z(n - 1), z(n - 1), z(n - 1),
-        z(n - 1), z(N_KERNELS), z(n - 1), z(n - 1), z(n - 1),
+        z(n - 1), z(N_KERNELS), z(n - 1), z(n - 1), z(n - 1), z(n), z(n),
     )  # fmt: skip
 
 
@@ -199,6 +203,7 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     cs, xc, yc, vx, vy = ws.cs, ws.xc, ws.yc, ws.vx, ws.vy
     fx, fy, tau, fcx, fcy, tauc = ws.fx, ws.fy, ws.tau, ws.fcx, ws.fcy, ws.tauc
     phi, phid, u, power, joint_energy = ws.phi, ws.phid, ws.u, ws.power, ws.joint_energy
+    counts, touch = ws.counts, ws.touch
     l, kl, e1 = body.half_length, body.kl, body.half_width
     wall_x, wall_lo, wall_hi = walls.x, walls.y_lower, walls.y_upper
     cst = control.init_state(ctrl, nj)
@@ -206,8 +211,9 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     ref = np.zeros(nj)
     ref_d = np.zeros(nj)
     err = np.zeros(3)
+    sensors = wall_contact.init_sensors(n)
+    z_t = sensors.z_t  # (1,) z_T sensed on the previous step
     energy = 0.0
-    z_t = 0.0
     contact_steps = 0
     status = STATUS_OK
     r = 0
@@ -218,14 +224,13 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
         steering.heading_error(steer, sst, theta, thetad, q[n + 1], dt, err)
         control.reference(ctrl, cst, sst, err, t, ref, ref_d)
         # 2. plant: kinematics, contact (Eq. 23), drag, PD torques (Eq. 5), q̈, Euler
-        touched = False
         for sub in range(sp.substeps):
             kinematics(kl, q, qd, cs, xc, yc, vx, vy)
-            cnt = wall_contact.contact_forces(
+            wall_contact.contact_forces(
                 xc, yc, theta, vx, vy, thetad, l, e1, wall_x, wall_lo, wall_hi,
-                contact, fcx, fcy, tauc,
+                contact, fcx, fcy, tauc, counts,
             )  # fmt: skip
-            touched = touched or cnt > 0
+            wall_contact.feel(counts, touch)
             drag_forces(cs, vx, vy, thetad, body, fx, fy, tau)
             for i in range(n):
                 fx[i] += fcx[i]
@@ -237,7 +242,7 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
             energy += p_sub * h
             if step % sp.decimation == 0 and sub == 0:
                 control.observe(ctrl, cst, ws.obs_x, ws.obs_f)
-                _record(rec, r, t, q, ref, ws, z_t, p_sub, energy - p_sub * h, l)
+                _record(rec, r, t, q, ref, ws, z_t[0], p_sub, energy - p_sub * h, l)
                 r += 1
             if step == sp.n_steps:
                 break
@@ -249,12 +254,12 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
                 break
         if status != STATUS_OK or step == sp.n_steps:
             break
-        if touched:
-            contact_steps += 1
-        # 3. controller state: steering memory, then the family's own state
+        # 3. controller state: steering memory, the family's own state, the sensors
         steering.advance(sst, err, qdd, n, dt)
-        control.advance(ctrl, cst, z_t, dt, ref, ref_d, rng)
-        z_t = 1.0 if touched else 0.0
+        control.advance(ctrl, cst, sensors, dt, ref, ref_d, rng)
+        wall_contact.sense(sensors, touch, fcx, fcy)
+        if z_t[0] > 0.0:
+            contact_steps += 1
     return status, step, contact_steps, r, ws.joint_energy_rec
 
 
@@ -524,19 +529,20 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
     sst = steering.init_state.py_func()
     ref, ref_d = np.zeros(nj), np.zeros(nj)
     obs_x, obs_f = np.zeros(N_KERNELS), np.zeros(nj)
-    rows, energy, z_t = [], 0.0, 0.0
+    sensors = wall_contact.init_sensors_numpy(n)
+    counts, touch = np.zeros(n), np.zeros(n)
+    rows, energy = [], 0.0
     for step in range(sp.n_steps + 1):
         t = step * sp.dt
         err = steering.heading_error_numpy(steer, sst, q[:n], qd[:n], q[n + 1], sp.dt)
         control.twin(ctrl, "reference")(ctrl, cst, sst, err, t, ref, ref_d)
-        touched = False
         for sub in range(sp.substeps):
             xc, yc, vx, vy = link_states_numpy(q[:n], qd, q[n:], body.kl)
-            fcx, fcy, tauc, cnt = wall_contact.contact_forces_numpy(
+            fcx, fcy, tauc, _ = wall_contact.contact_forces_numpy(
                 xc, yc, q[:n], vx, vy, qd[:n], body.half_length, body.half_width,
-                walls.x, walls.y_lower, walls.y_upper, contact,
+                walls.x, walls.y_lower, walls.y_upper, contact, counts=counts,
             )  # fmt: skip
-            touched = touched or cnt > 0
+            touch[counts > 0] = 1.0
             fx, fy, tau = drag_forces_numpy(q[:n], vx, vy, qd[:n], body)
             phi, _, u = motor.pd_torques_numpy(mot, q[:n], qd[:n], ref, ref_d)
             power = float(np.sum(np.abs(u * np.diff(qd[:n]))))
@@ -545,7 +551,7 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
                 half = body.half_length * np.abs(np.cos(q[:n]))
                 rows.append(np.concatenate([
                     [t, q[n], q[n + 1]], q[:n], phi, ref, u, obs_x, obs_f,
-                    [z_t, power, energy, np.min(xc - half), np.max(xc + half)],
+                    [sensors.z_t[0], power, energy, np.min(xc - half), np.max(xc + half)],
                 ]))  # fmt: skip
             energy += power * h
             if step == sp.n_steps:
@@ -559,6 +565,7 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
         if step == sp.n_steps:
             break
         steering.advance_numpy(sst, err, qdd, n, sp.dt)
-        control.twin(ctrl, "advance")(ctrl, cst, z_t, sp.dt, ref, ref_d, rng)
-        z_t = 1.0 if touched else 0.0
+        control.twin(ctrl, "advance")(ctrl, cst, sensors, sp.dt, ref, ref_d, rng)
+        wall_contact.sense_numpy(sensors, touch, fcx, fcy)
+        touch[:] = 0.0
     return np.array(rows)

@@ -9,7 +9,9 @@ A controller *family* is one module that defines
 * the compiled kernels the time loop (:mod:`shcsnake.sim`) calls every step:
   ``reference(p, s, steer, err, t, ref, ref_d)`` before the plant step (writes the
   joint reference φ*, φ̇* or advances its own internal signals),
-  ``advance(p, s, z_t, dt, ref, ref_d, rng)`` after it, and
+  ``advance(p, s, sensors, dt, ref, ref_d, rng)`` after it (``sensors``: the
+  :class:`shcsnake.contact.Sensors` of the previous step, z_T and per-link contact),
+  and
   ``observe(p, s, x_out, f_out)`` for the recorder (kernel activity, forcing term);
 * optionally NumPy twins ``reference_numpy`` / ``advance_numpy`` (otherwise the
   interpreter runs the kernel's own ``.py_func``).
@@ -87,8 +89,8 @@ def reference(p, s, steer, err, t, ref, ref_d):  # pragma: no cover
     family_of(p).reference(p, s, steer, err, t, ref, ref_d)
 
 
-def advance(p, s, z_t, dt, ref, ref_d, rng):  # pragma: no cover
-    family_of(p).advance(p, s, z_t, dt, ref, ref_d, rng)
+def advance(p, s, sensors, dt, ref, ref_d, rng):  # pragma: no cover
+    family_of(p).advance(p, s, sensors, dt, ref, ref_d, rng)
 
 
 def observe(p, s, x_out, f_out):  # pragma: no cover
@@ -112,10 +114,12 @@ def _reference(p, s, steer, err, t, ref, ref_d):
 
 
 @overload(advance, jit_options={"cache": True, "_nrt": False})
-def _advance(p, s, z_t, dt, ref, ref_d, rng):
+def _advance(p, s, sensors, dt, ref, ref_d, rng):
     fn = _kernel(p, "advance")
     if fn is not None:
-        return lambda p, s, z_t, dt, ref, ref_d, rng: fn(p, s, z_t, dt, ref, ref_d, rng)
+        return lambda p, s, sensors, dt, ref, ref_d, rng: fn(
+            p, s, sensors, dt, ref, ref_d, rng
+        )
 
 
 @overload(observe, jit_options={"cache": True, "_nrt": False})

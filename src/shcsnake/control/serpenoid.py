@@ -80,8 +80,9 @@ def reference(p, s, steer, err, t, ref, ref_d):
 
 
 @kernel
-def advance(p, s, z_t, dt, ref, ref_d, rng):
+def advance(p, s, sensors, dt, ref, ref_d, rng):
     """One semi-implicit Euler step of the amplitude admittance, Eq. (7)."""
+    z_t = sensors.z_t[0]
     acc = (
         -p.c_alpha * s.alpha_d[0] - p.k_alpha * (s.alpha[0] - p.alpha_ref) - p.k_T * z_t
     )

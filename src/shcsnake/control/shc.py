@@ -264,12 +264,13 @@ def reference(p, s, steer, err, t, ref, ref_d):
 
 
 @kernel
-def advance(p, s, z_t, dt, ref, ref_d, rng):
-    """Explicit Euler on the movement primitive (Eq. 11), then the kernels (Eq. 18)."""
+def advance(p, s, sensors, dt, ref, ref_d, rng):
+    """Explicit Euler on the movement primitive (Eq. 11), then the kernels (Eq. 18);
+    the tactile rate reads z_T of ``sensors`` (:class:`shcsnake.contact.Sensors`)."""
     for i in range(ref.size):
         ref[i] += dt * ref_d[i]
         ref_d[i] += dt * s.ref_dd[i]
-    rate = 1.0 + p.k_T * z_t
+    rate = 1.0 + p.k_T * sensors.z_t[0]
     shc_step(
         s.x, p.rho, p.alpha, rate, p.dt_over_tau, p.noise_scale, rng, p.x_min,
         p.x_max, s.tmp,
@@ -307,11 +308,18 @@ def reference_numpy(p, s, steer, err, t, ref, ref_d) -> None:
     s.ref_dd[:] = p.alpha_phi * (p.beta_phi * (p.phi_goal - ref) - ref_d) + s.f
 
 
-def advance_numpy(p, s, z_t, dt, ref, ref_d, rng) -> None:
+def advance_numpy(p, s, sensors, dt, ref, ref_d, rng) -> None:
     """Reference of :func:`advance`; draws the K noise values with one call."""
     ref += dt * ref_d
     ref_d += dt * s.ref_dd
     noise = p.noise_scale * rng.standard_normal(s.x.size)
     s.x[:] = shc_step_numpy(
-        s.x, p.rho, p.alpha, 1.0 + p.k_T * z_t, p.dt_over_tau, noise, p.x_min, p.x_max
+        s.x,
+        p.rho,
+        p.alpha,
+        1.0 + p.k_T * sensors.z_t[0],
+        p.dt_over_tau,
+        noise,
+        p.x_min,
+        p.x_max,
     )
