@@ -3,12 +3,12 @@ shares the work it cannot change (a dry run of the quick configuration)."""
 
 from __future__ import annotations
 
-import re
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from test_workflow import job_counts
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -23,8 +23,7 @@ def jobs(tmp_path_factory) -> dict[str, int]:
         capture_output=True, text=True, check=False,
     )  # fmt: skip
     assert res.returncode == 0, res.stderr[-3000:]
-    counts = re.findall(r"^(\w+)\s+(\d+)$", res.stdout, flags=re.M)
-    return {name: int(n) for name, n in counts if name != "total"}
+    return {name: n for name, n in job_counts(res.stdout).items() if name != "total"}
 
 
 def _rules(jobs, reading):
@@ -52,11 +51,11 @@ def test_metric_readings_rerun_no_simulation(jobs):
 def test_contact_reading_reuses_channels_learning_and_open_water(jobs):
     rules = _rules(jobs, "contact_literal")
     assert "generate_channels" not in rules and "learn_weights" not in rules
-    assert "simulate_open_water" not in rules
+    assert "simulate:open_water" not in rules
     # as_printed (earlier by name: literal contact, the default learning) made the
     # straight runs; its Euclidean channels differ, so the uneven runs are new
-    assert "simulate_straight" not in rules
-    assert _rules(jobs, "as_printed")["simulate_straight"] == 5
+    assert "simulate:straight" not in rules
+    assert _rules(jobs, "as_printed")["simulate:straight"] == 5
     assert rules["simulate_uneven_shard"] == 10
 
 
@@ -68,8 +67,8 @@ def test_learning_runs_once_per_distinct_learning(jobs):
     assert "spec__learn_weights" not in learns
     assert "as_printed__learn_weights" not in learns  # the default's
     rules = _rules(jobs, "cot_scalar")
-    assert rules["simulate_straight"] == 1  # shc_learned_T, default contact
-    assert rules["simulate_open_water"] == 1  # shc_learned
+    assert rules["simulate:straight"] == 1  # shc_learned_T, default contact
+    assert rules["simulate:open_water"] == 1  # shc_learned
 
 
 def test_channel_reading_regenerates_channels_and_reruns_uneven_only(jobs):
@@ -77,7 +76,7 @@ def test_channel_reading_regenerates_channels_and_reruns_uneven_only(jobs):
     assert _rules(jobs, "as_printed")["generate_channels"] == 1
     rules = _rules(jobs, "wmin_euclidean")
     assert "generate_channels" not in rules
-    assert "simulate_straight" not in rules and "learn_weights" not in rules
+    assert "simulate:straight" not in rules and "learn_weights" not in rules
     # spec's scalar learning differs, so only the learned gait's shards are new here
     # and spec's other uneven runs (Euclidean channels, default contact) are shared
     assert rules["simulate_uneven_shard"] == 2

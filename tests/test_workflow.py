@@ -29,9 +29,9 @@ BIN = Path(sys.executable).parent
 
 SIMULATION_RULES = {
     "generate_channels",
-    "simulate_open_water",
+    "simulate:open_water",
     "learn_weights",
-    "simulate_straight",
+    "simulate:straight",
     "simulate_uneven_shard",
 }
 FIGURES = [f"fig{n:02d}" for n in range(4, 11)] + ["figS1", "figS2", "figS3", "figR1"]
@@ -68,7 +68,9 @@ def snakemake(
 
 
 def job_counts(output: str) -> dict[str, int]:
-    """The 'Job stats' table of a snakemake run (first occurrence)."""
+    """The 'Job stats' table of a snakemake run (first occurrence), with the generic
+    rule's jobs counted per experiment (``simulate:open_water``: n, see
+    :func:`experiment_jobs`)."""
     lines = output.splitlines()
     try:
         start = lines.index("Job stats:")
@@ -80,6 +82,29 @@ def job_counts(output: str) -> dict[str, int]:
         if not m:
             break
         counts[m.group(1)] = int(m.group(2))
+    per_experiment = experiment_jobs(output)
+    for rule in [r for r in counts if r.endswith("simulate")]:
+        mine = {k: n for k, n in per_experiment.items() if k.split(":")[0] == rule}
+        assert sum(mine.values()) == counts.pop(rule), "jobs listed per experiment"
+        counts.update(mine)
+    return counts
+
+
+def experiment_jobs(output: str) -> dict[str, int]:
+    """Jobs of the generic rule ``simulate`` (of any module) per experiment, from the
+    job listing of a run: ``{"simulate:straight": 5, ...}``."""
+    counts: dict[str, int] = {}
+    rule = None
+    for line in output.splitlines():
+        m = re.match(r"^(?:local)?rule (\S+):$", line)
+        if m:
+            rule = m.group(1)
+            continue
+        m = re.match(r"^\s+wildcards: experiment=(\w+)", line)
+        if m and rule is not None and rule.endswith("simulate"):
+            key = f"{rule}:{m.group(1)}"
+            counts[key] = counts.get(key, 0) + 1
+            rule = None
     return counts
 
 
@@ -113,8 +138,8 @@ class TestDag:
         n_uneven = len(cfg["uneven"]["controllers"]) * cfg["uneven"]["shards"]
         assert counts["simulate_uneven_shard"] == n_uneven
         assert counts["merge_uneven_shards"] == len(cfg["uneven"]["controllers"])
-        assert counts["simulate_open_water"] == len(cfg["open_water"]["controllers"])
-        assert counts["simulate_straight"] == len(cfg["straight"]["controllers"])
+        assert counts["simulate:open_water"] == len(cfg["open_water"]["controllers"])
+        assert counts["simulate:straight"] == len(cfg["straight"]["controllers"])
         for rule in ("generate_channels", "learn_weights", "aggregate_runs"):
             assert counts[rule] == 1
         assert counts["compute_stats"] == 2
@@ -507,8 +532,8 @@ class TestMechanics:
         overlay = tmp_path / "ow.yaml"
         overlay.write_text("open_water:\n  duration: 12.0\n")
         planned = _planned(work, stub_bin, configfiles=(QUICK, overlay))
-        assert "simulate_open_water" in planned
-        assert planned.isdisjoint(SIMULATION_RULES - {"simulate_open_water"})
+        assert "simulate:open_water" in planned
+        assert planned.isdisjoint(SIMULATION_RULES - {"simulate:open_water"})
         overlay.write_text("stats:\n  n_resamples: 500\n")
         planned = _planned(work, stub_bin, configfiles=(QUICK, overlay))
         assert "compute_stats" in planned and "plot_figS2" in planned

@@ -16,6 +16,7 @@ import yaml
 from snakemake.exceptions import WorkflowError
 
 import shcsnake
+import shcsnake.environments
 from shcsnake.animate import VIDEOS
 from shcsnake.channels import CHANNEL_PARAM_KEYS
 from shcsnake.cli.figures import figure_inputs
@@ -346,6 +347,24 @@ def reading_inputs(readings):
     """What the claims matrix reads from each tree: the scorecard and Tables 4-5."""
     files = ("fidelity.csv", "tables/table4.csv", "tables/table5.csv")
     return [f"{t}/{f}" for t in reading_trees(readings).values() for f in files]
+
+
+##### the experiments (shcsnake.environments) #####
+
+# The registered experiments: the generic rule `simulate` (simulate.smk) runs those run
+# as one job per controller, the uneven channels have their own sharded rule.
+EXPERIMENTS = shcsnake.environments.EXPERIMENTS
+UNSHARDED_EXPERIMENTS = [name for name, e in EXPERIMENTS.items() if not e.sharded]
+
+
+def get_experiment_section(wildcards):
+    """params: the config section of ``wildcards.experiment`` as canonical JSON."""
+    return section_json(EXPERIMENTS[wildcards.experiment].config_section)
+
+
+def get_experiment_runtime(wildcards):
+    """resources: the run-time limit (minutes) of one job of ``wildcards.experiment``."""
+    return EXPERIMENTS[wildcards.experiment].runtime
 
 
 ##### targets #####

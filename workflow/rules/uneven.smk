@@ -17,7 +17,7 @@ rule simulate_uneven_shard:
         ENV
     threads: 1
     resources:
-        runtime=120,
+        runtime=EXPERIMENTS["uneven"].runtime,
         mem_mb=2000,
     params:
         config=get_effective_config,
@@ -25,7 +25,7 @@ rule simulate_uneven_shard:
         n_shards=lookup(dpath="uneven/shards", within=config),
         seed=lookup(dpath="seed", within=config),
         physics=PHYSICS_HASH,
-        experiment=section_json("uneven"),
+        experiment=section_json(EXPERIMENTS["uneven"].config_section),
         version=VERSION,
     shell:
         "shcsnake experiment uneven --controller {wildcards.controller}"

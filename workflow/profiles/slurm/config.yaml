@@ -32,8 +32,8 @@ __definitions__:
     STATUS_COMMAND = cluster.status_command()  # "squeue" without accounting, else None
     STAGES = {  # the rules of each group (see groups: below)
         "simulate": [
-            "generate_channels", "learn_weights", "simulate_open_water",
-            "simulate_straight", "simulate_uneven_shard",
+            "generate_channels", "learn_weights", "simulate",
+            "simulate_uneven_shard",
             "plot_fig04", "plot_fig05", "plot_fig07", "plot_fig08", "plot_figS1",
             "power_analysis",
         ],
