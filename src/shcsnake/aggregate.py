@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shcsnake import ALL_CONTROLLERS
+from shcsnake import ALL_CONTROLLERS, environments
 from shcsnake.io import read_parquet_metadata, write_parquet_atomic
 
 __all__ = [
@@ -60,7 +60,7 @@ RUN_COLUMNS = (
 
 # Label columns stored as ordered categoricals, with their order.
 CATEGORIES: dict[str, tuple[str, ...]] = {
-    "experiment": ("open_water", "straight", "uneven"),
+    "experiment": tuple(environments.names()),  # the registered experiments
     "controller": tuple(ALL_CONTROLLERS),
     "status": ("ok", "diverged", "excluded"),
     "progress": ("continual", "intermittent", "ceased"),
