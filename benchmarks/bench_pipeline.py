@@ -29,6 +29,23 @@ from _timing import verdict
 REPO = Path(__file__).resolve().parent.parent
 
 
+def _timed(cmd: list[str], work: str) -> float:
+    """Wall seconds of ``cmd`` run in ``work``; its output, and exit, if it fails."""
+    t0 = time.perf_counter()
+    res = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+    seconds = time.perf_counter() - t0
+    if res.returncode != 0:
+        print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
+        raise SystemExit(res.returncode)
+    return seconds
+
+
+def _cpu_seconds(tsv: Path) -> float:
+    """The ``cpu_time`` column of a Snakemake benchmark record."""
+    head, row = tsv.read_text().splitlines()[:2]
+    return float(dict(zip(head.split("\t"), row.split("\t"), strict=True))["cpu_time"])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -52,23 +69,18 @@ def main() -> None:
             cmd += ["--", "all", "sensitivity"]
         # the rules read the schema and captions relative to the Snakefile; the effective
         # config and every result go to the temporary directory
-        t0 = time.perf_counter()
-        res = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
-        seconds = time.perf_counter() - t0
-        if res.returncode != 0:
-            print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
-            raise SystemExit(res.returncode)
+        seconds = _timed(cmd, work)
         n_jobs = sum(1 for _ in Path(work, "logs").rglob("*.log"))
         draw_seconds = None
         draws = sorted(Path(work, "results", "replicates").glob("[1-9]*"))
         if draws and not args.sensitivity:
             shutil.rmtree(draws[-1])
-            t0 = time.perf_counter()
-            res = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
-            draw_seconds = time.perf_counter() - t0
-            if res.returncode != 0:
-                print(res.stdout[-2000:], res.stderr[-4000:], sep="\n")
-                raise SystemExit(res.returncode)
+            draw_seconds = _timed(cmd, work)
+            # Snakemake's own records of the draw's jobs (benchmark: directives): their
+            # CPU seconds, which a busy host inflates far less than the wall time
+            records = Path(work, "logs", "benchmarks", "replicates", draws[-1].name)
+            draw_cpu = sum(_cpu_seconds(p) for p in records.glob("*.tsv"))
+            draw_jobs = len(list(records.glob("*.tsv")))
     scale = "full (config.yaml)" if args.full else "quick (quick.yaml)"
     what = "pipeline + sensitivity study" if args.sensitivity else "pipeline"
     target = ""  # issue 19's targets at full scale (2 cores, a warm numba cache)
@@ -83,7 +95,9 @@ def main() -> None:
         target = " " + verdict(draw_seconds, 40.0) if args.full else ""
         print(
             f"one more channel draw ({scale}): {draw_seconds:.1f} s (its channels, "
-            f"simulations and claims, and what reads them){target}"
+            f"simulations and claims, and what reads them){target}; its {draw_jobs} "
+            f"jobs used {draw_cpu:.1f} CPU s ({draw_cpu / args.cores:.1f} s on "
+            f"{args.cores} cores)"
         )
 
 

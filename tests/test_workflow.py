@@ -329,6 +329,9 @@ class TestConfig:
         overlay = yaml.safe_load(QUICK.read_text())
         assert _keys(overlay) <= _keys(full)
         for section, values in overlay.items():
+            if not isinstance(values, dict):  # a top-level value (replicates)
+                assert values != full[section], f"{section} is the paper's"
+                continue
             for key, value in values.items():
                 assert value != full[section][key], f"{section}.{key} is the paper's"
         quick = load_config(QUICK)
@@ -343,6 +346,7 @@ class TestConfig:
         assert quick["straight"]["width_max"] == 0.70
         assert quick["learning"]["max_iterations"] == 5
         assert quick["stats"]["n_resamples"] == 1000
+        assert quick["replicates"] == 2 and full["replicates"] == 5
         # everything else is the paper's
         for section in ("robot", "fluid", "motor", "sim", "shc", "contact"):
             assert quick[section] == full[section]
@@ -426,7 +430,6 @@ import sys
 from pathlib import Path
 
 cmd, args = sys.argv[1], sys.argv[2:]
-opt = dict(zip(args[::2], args[1::2]))
 line = " ".join(sys.argv[1:]) + "\\n"
 
 
@@ -440,7 +443,14 @@ if cmd in ("channels", "aggregate"):
     write(out)
 elif cmd == "experiment":
     write(out)
-    write(opt.get("--series", args[args.index("--series") + 1]))
+    if "--series" in args:
+        write(args[args.index("--series") + 1])
+elif cmd == "replicates" and args[0] == "draw":
+    for name in ("claims", "table5"):
+        write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
+elif cmd == "replicates" and args[0] == "collect":
+    for name in ("claims", "table5", "table5_spread"):
+        write(out / f"{{name}}.csv", "a,b\\n1,2\\n")
 elif cmd == "learn":
     write(out / "iterations.parquet")
     write(out / "weights.json", "{{}}")
@@ -472,6 +482,9 @@ RUNS_DEPENDANTS = {
     *(f"plot_{f}" for f in ("fig06", "fig09", "fig10")),
     "plot_figS2",
     "plot_figS3",
+    "summarise_replicate",
+    "collect_replicates",
+    "plot_figR1",
 }
 
 
@@ -495,9 +508,11 @@ def stub_run(tmp_path_factory, stub_bin) -> Path:
     return work
 
 
-def _planned(work: Path, bin_dir: Path, configfiles=(QUICK,)) -> set[str]:
+def _planned(
+    work: Path, bin_dir: Path, configfiles=(QUICK,), extra: tuple[str, ...] = ()
+) -> set[str]:
     res = snakemake(
-        work, "-n", "--cores", "2", configfiles=configfiles, bin_dir=bin_dir
+        work, "-n", "--cores", "2", *extra, configfiles=configfiles, bin_dir=bin_dir
     )
     assert res.returncode == 0, res.stderr
     return set(job_counts(res.stdout)) - {"total", "all"}
@@ -542,6 +557,24 @@ class TestMechanics:
         assert planned.isdisjoint({"merge_uneven_shards", "aggregate_runs"})
         assert "plot_fig09" not in planned
         # the results of the original config are still up to date
+        assert _planned(work, stub_bin) == set()
+
+    def test_stub_contact_fields_rerun_exactly_the_stages_reading_them(
+        self, stub_run, stub_bin, tmp_path
+    ):
+        """Each rule reruns by its stage key (shcsnake.stages, issue 21): the outline
+        sampling is read by the runs between walls only, the sub-steps by every run."""
+        work = _copy_run(stub_run, tmp_path / "w")
+        override = ("--config", "contact={dx_segment: 0.005}")
+        planned = _planned(work, stub_bin, extra=override)
+        assert planned.isdisjoint(
+            {"simulate:open_water", "learn_weights", "generate_channels"}
+        )
+        walls = {"simulate:straight", "simulate_uneven_shard", "simulate_replicate"}
+        assert walls <= planned
+        planned = _planned(work, stub_bin, extra=("--config", "contact={substeps: 2}"))
+        assert {"simulate:open_water", "learn_weights"} | walls <= planned
+        assert "generate_channels" not in planned
         assert _planned(work, stub_bin) == set()
 
     def test_stub_report_is_built(self, stub_run, stub_bin):

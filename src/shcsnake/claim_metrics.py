@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shcsnake import STUDY_CONTROLLERS
+from shcsnake import STUDY_CONTROLLERS, layout
 from shcsnake._fixed import line_slope
 from shcsnake.progress import (
     PROGRESS_CATEGORIES,
@@ -105,14 +105,10 @@ class Inputs:
 
     def __post_init__(self) -> None:
         r = Path(self.results)
-        self.runs_path = Path(self.runs) if self.runs else r / "runs.parquet"
-        self.stats_dir = Path(self.stats) if self.stats else r / "stats"
-        self.weights_path = (
-            Path(self.weights) if self.weights else r / "learning" / "weights.json"
-        )
-        self.channels_path = (
-            Path(self.channels) if self.channels else r / "channels" / "uneven.parquet"
-        )
+        self.runs_path = Path(self.runs or r / layout.RUNS)
+        self.stats_dir = Path(self.stats or r / layout.STATS)
+        self.weights_path = Path(self.weights or r / layout.WEIGHTS)
+        self.channels_path = Path(self.channels or r / layout.CHANNELS)
         self._cache: dict[str, Any] = {}
         #: the inputs read so far: experiment names of the run rows, "stats",
         #: "channels", "weights" (:meth:`reading` resets it for one claim)
@@ -144,13 +140,13 @@ class Inputs:
 
     def stat(self, value: str, name: str) -> pd.DataFrame:
         """``stats/{value}/{name}.csv`` (``name``: kruskal, dunn or bca)."""
-        path = self.stats_dir / value / f"{name}.csv"
+        path = Path(layout.stats_file(value, name, self.stats_dir))
         self.reads.add("stats")
         return self._load(f"stats/{value}/{name}", path, pd.read_csv)
 
     def learned_lambda(self) -> np.ndarray:
         """The learned λ (5 × 4) of ``learning/weights.json``."""
-        from shcsnake.learn import load_weights
+        from shcsnake.weights import read_weights as load_weights
 
         self.reads.add("weights")
         if "weights" in self.frames:
@@ -404,7 +400,7 @@ def weight_phase_offsets(
     inp: Inputs, weights: str, target: float, tolerance: float
 ) -> Ours:
     """Mean weight phase offset Δδ^w (deg); ok when every offset is within tolerance."""
-    from shcsnake.learn import weight_phase_offsets_deg
+    from shcsnake.control.weight_phases import weight_phase_offsets_deg
 
     offs = weight_phase_offsets_deg(_weights(inp, weights))
     ok = bool(np.all(np.abs(offs - target) <= tolerance))
@@ -414,7 +410,7 @@ def weight_phase_offsets(
 @metric
 def median_weight_phase_offset(inp: Inputs, weights: str) -> Ours:
     """Median weight phase offset Δδ^w (deg)."""
-    from shcsnake.learn import weight_phase_offsets_deg
+    from shcsnake.control.weight_phases import weight_phase_offsets_deg
 
     offs = weight_phase_offsets_deg(_weights(inp, weights))
     return Ours(float(np.median(offs)), None, f"median of {_fmt_list(offs)}°")
@@ -423,7 +419,7 @@ def median_weight_phase_offset(inp: Inputs, weights: str) -> Ours:
 @metric
 def phase_prediction(inp: Inputs, controller: str, weights: str) -> Ours:
     """Mean |joint phase offset − weight phase offset| in open water (deg)."""
-    from shcsnake.learn import weight_phase_offsets_deg
+    from shcsnake.control.weight_phases import weight_phase_offsets_deg
     from shcsnake.metrics import wrap_deg
 
     wo = weight_phase_offsets_deg(_weights(inp, weights))
@@ -437,7 +433,7 @@ def phase_prediction(inp: Inputs, controller: str, weights: str) -> Ours:
 @metric
 def learned_weight_amplitudes(inp: Inputs) -> Ours:
     """Learned minus LU weight amplitude at the posterior (1–2) and anterior (4–5) joints."""
-    from shcsnake.learn import weight_amplitude
+    from shcsnake.control.weight_phases import weight_amplitude
 
     wl = weight_amplitude(_weights(inp, "learned"))
     wu = weight_amplitude(_weights(inp, "lu"))

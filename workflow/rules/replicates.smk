@@ -7,9 +7,11 @@
 
 rule generate_replicate_channels:
     output:
-        channels=f"{RESULTS}/replicates/{{draw}}/channels/uneven.parquet",
+        channels=f"{RESULTS}/{layout.draw('{draw}', layout.CHANNELS)}",
     log:
         f"{LOGS}/replicates/{{draw}}/channels.log",
+    benchmark:
+        f"{LOGS}/benchmarks/replicates/{{draw}}/channels.tsv"
     wildcard_constraints:
         draw=r"[1-9]\d*",
     conda:
@@ -22,7 +24,7 @@ rule generate_replicate_channels:
         config=get_effective_config,
         n=lookup(dpath="uneven/n_channels", within=config),
         seed=get_draw_seed,
-        geometry=channel_geometry(),
+        stage=stage_param("channels"),
         version=VERSION,
     shell:
         "shcsnake channels --n {params.n} --seed {params.seed}"
@@ -31,12 +33,14 @@ rule generate_replicate_channels:
 
 rule simulate_replicate:
     input:
-        channels=result("replicates/{draw}/channels/uneven.parquet"),
+        channels=result(layout.draw("{draw}", layout.CHANNELS)),
         weights=get_weights,
     output:
-        runs=f"{RESULTS}/replicates/{{draw}}/uneven/{{controller}}.parquet",
+        runs=f"{RESULTS}/{layout.draw('{draw}', layout.runs('uneven', '{controller}'))}",
     log:
         f"{LOGS}/replicates/{{draw}}/{{controller}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/replicates/{{draw}}/{{controller}}.tsv"
     wildcard_constraints:
         draw=r"[1-9]\d*",
     conda:
@@ -49,8 +53,7 @@ rule simulate_replicate:
         config=get_effective_config,
         weights=get_weights_arg,
         seed=get_draw_seed,
-        physics=PHYSICS_HASH,
-        experiment=section_json("uneven", drop=("controllers", "shards")),
+        stage=stage_param("replicate"),
         version=VERSION,
     shell:
         "shcsnake experiment uneven --controller {wildcards.controller}"
@@ -63,12 +66,14 @@ rule summarise_replicate:
     input:
         unpack(get_draw_inputs),
         runs=RUNS,
-        weights=WEIGHTS_FILE,
+        weights=WEIGHTS_IN,
     output:
         claims=f"{RESULTS}/replicates/{{draw}}/claims.csv",
         table5=f"{RESULTS}/replicates/{{draw}}/table5.csv",
     log:
         f"{LOGS}/replicates/{{draw}}/summary.log",
+    benchmark:
+        f"{LOGS}/benchmarks/replicates/{{draw}}/summary.tsv"
     conda:
         ENV
     threads: 1
@@ -104,7 +109,6 @@ rule collect_replicates:
         spread=f"{RESULTS}/replicates/table5_spread.csv",
     log:
         f"{LOGS}/replicates/collect.log",
-    localrule: True
     conda:
         ENV
     threads: 1

@@ -24,9 +24,7 @@ rule simulate:
     params:
         config=get_effective_config,
         weights=get_weights_arg,
-        seed=lookup(dpath="seed", within=config),
-        physics=PHYSICS_HASH,
-        experiment=get_experiment_section,
+        stage=get_experiment_stage,
         version=VERSION,
     shell:
         "shcsnake experiment {wildcards.experiment} --controller {wildcards.controller}"
