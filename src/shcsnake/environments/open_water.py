@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from shcsnake.environments import Environment, Experiment
+from shcsnake.environments.base import Environment, Experiment
 
 __all__ = ["OPEN_WATER", "OpenWater", "open_environment"]
 

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from shcsnake.environments import Environment, Experiment
+from shcsnake.environments.base import Environment, Experiment
 
 if TYPE_CHECKING:
     import pandas as pd
