@@ -17,7 +17,7 @@ rule simulate_uneven_shard:
         ENV
     threads: 1
     resources:
-        runtime=120,
+        runtime=EXPERIMENTS["uneven"].runtime,
         mem_mb=2000,
     params:
         config=get_effective_config,

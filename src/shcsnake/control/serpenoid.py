@@ -90,8 +90,9 @@ def reference(p, s, steer, err, t, ref, ref_d):
 
 
 @kernel
-def advance(p, s, z_t, dt, ref, ref_d, rng):
+def advance(p, s, sensors, dt, ref, ref_d, rng):
     """One semi-implicit Euler step of the amplitude admittance, Eq. (7)."""
+    z_t = sensors.z_t[0]
     acc = (
         -p.c_alpha * s.alpha_d[0] - p.k_alpha * (s.alpha[0] - p.alpha_ref) - p.k_T * z_t
     )
@@ -122,11 +123,11 @@ def reference_numpy(p, s, steer, err, t, ref, ref_d) -> None:
     )
 
 
-def advance_numpy(p, s, z_t, dt, ref, ref_d, rng) -> None:
+def advance_numpy(p, s, sensors, dt, ref, ref_d, rng) -> None:
     """Reference of :func:`advance`: Eq. (7) as the first-order system
     (α, α̇)' = (α̇, −c_α α̇ − k_α (α − α_ref) − k_T z_T), one semi-implicit Euler step
     (the new α̇ moves α)."""
-    alpha, alpha_d = s.alpha[0], s.alpha_d[0]
+    alpha, alpha_d, z_t = s.alpha[0], s.alpha_d[0], sensors.z_t[0]
     alpha_dd = -p.c_alpha * alpha_d - p.k_alpha * (alpha - p.alpha_ref) - p.k_T * z_t
     alpha_d = alpha_d + dt * alpha_dd
     s.alpha_d[0] = alpha_d
