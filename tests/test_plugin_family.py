@@ -70,12 +70,6 @@ class TestPluginFamilyInTheWorkflow:
         assert "controllers.sinusoid.family: unknown family 'sinusoid'" in out
 
     @pytest.mark.slow
-    @pytest.mark.xfail(
-        strict=True,
-        raises=AssertionError,
-        reason="experiments.seed_key numbers a controller by the default config's list "
-        "(ALL_CONTROLLERS.index); shcsnake.controllers(cfg).index makes this pass",
-    )
     def test_real_run_of_the_new_controller(self, tmp_path):
         target = "results/open_water/sinusoid.parquet"
         res = _snakemake(tmp_path, OVERLAY, target)

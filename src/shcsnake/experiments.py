@@ -10,11 +10,12 @@ produces it.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from shcsnake import ALL_CONTROLLERS, __version__
+from shcsnake import ALL_CONTROLLERS, __version__, controllers
 from shcsnake import environments as registry
 from shcsnake.config import config_hash
 from shcsnake.environments import Environment
@@ -63,9 +64,16 @@ def learned_weights(
     return read_weights(path or cfg["learning"]["weights_file"])
 
 
-def seed_key(env: Environment, controller: str) -> tuple[int, ...]:
-    """Spawn key of a run: ``(experiment id, controller id, env id)``."""
-    return spawn_key(env.seed_stage, ALL_CONTROLLERS.index(controller), env.env_id)
+def seed_key(
+    env: Environment, controller: str, order: Sequence[str] = ALL_CONTROLLERS
+) -> tuple[int, ...]:
+    """Spawn key of a run: ``(experiment id, controller id, env id)``.
+
+    The controller id is its position in ``order``, the config's controllers
+    (:func:`shcsnake.controllers`; the paper config's order by default), so a
+    controller an overlay adds gets the next id and the paper's keep theirs.
+    """
+    return spawn_key(env.seed_stage, list(order).index(controller), env.env_id)
 
 
 def run_environment(
@@ -87,13 +95,18 @@ def run_environment(
     )[0]
 
 
-def _spec(env: Environment, controller: str, weights: np.ndarray | None) -> RunSpec:
+def _spec(
+    env: Environment,
+    controller: str,
+    weights: np.ndarray | None,
+    order: Sequence[str] = ALL_CONTROLLERS,
+) -> RunSpec:
     return RunSpec(
         walls=env.walls,
         environment=env.label,
         start=env.start,
         steering=env.steering,
-        seed_key=seed_key(env, controller),
+        seed_key=seed_key(env, controller, order),
         weights=weights,
     )
 
@@ -109,7 +122,7 @@ def run_environments(
     threads: int = 1,
 ) -> list[Run]:
     """:func:`run_environment` for each of ``envs``, ``threads`` runs at a time."""
-    specs = [_spec(env, controller, weights) for env in envs]
+    specs = [_spec(env, controller, weights, controllers(cfg)) for env in envs]
     exps = [registry.EXPERIMENTS.get(env.experiment) for env in envs]
     series = record or any(e is not None and e.needs_series for e in exps)
     runs = simulate_many(
