@@ -7,6 +7,11 @@
 # outputs. Lists the files that differ and exits 1 if any do.
 #
 #   bash .ci/host_independence.sh [VAR=VALUE ...]   # extra environment for run 2
+#   bash .ci/host_independence.sh --plain DIR [VAR=VALUE ...]
+#
+# With --plain DIR, DIR (a directory holding results/ of a plain quick run of this
+# checkout, as .ci/workflow.sh leaves it) stands for run 1, and only the switched run
+# happens (CI: one quick run fewer).
 #
 # The scratch directory is removed on success and kept (its path printed) when files
 # differ or with KEEP_SCRATCH=1, so the two result trees can be compared.
@@ -41,8 +46,16 @@ run() {  # run DIR [VAR=VALUE ...]: the quick pipeline with results under DIR
     --quiet rules > "$dir.log" 2>&1 || { tail -n 40 "$dir.log"; exit 2; }
 }
 
-run "$scratch/plain"
-echo "plain run: $(( $(date +%s) - t0 )) s"
+if [ "${1:-}" = --plain ]; then
+  plain=$(cd "${2:?--plain needs a directory}" && pwd)
+  shift 2
+  [ -d "$plain/results" ] || { echo "host_independence: no $plain/results"; exit 2; }
+  echo "plain run: the results of $plain"
+else
+  plain="$scratch/plain"
+  run "$plain"
+  echo "plain run: $(( $(date +%s) - t0 )) s"
+fi
 switched=(NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR="$scratch/numba-generic")
 if [ -n "$features" ]; then
   switched+=(NPY_DISABLE_CPU_FEATURES="$features")
@@ -58,11 +71,11 @@ differ=0
 n=0
 while read -r f; do
   n=$((n + 1))
-  if ! cmp -s "$scratch/plain/$f" "$scratch/switched/$f"; then
+  if ! cmp -s "$plain/$f" "$scratch/switched/$f"; then
     echo "DIFFERS: $f"
     differ=$((differ + 1))
   fi
-done < <(list "$scratch/plain" | LC_ALL=C sort -u - <(list "$scratch/switched"))
+done < <(list "$plain" | LC_ALL=C sort -u - <(list "$scratch/switched"))
 if [ "$differ" -gt 0 ]; then
   echo "host independence: $differ of $n output files differ"
   keep=1
