@@ -191,7 +191,10 @@ def _table5(s: Path) -> str:
         "| paper |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    valid_paper = _valid_paper()
+    from shcsnake.replicates import paper_counts
+    from shcsnake.scorecard import CLAIMS
+
+    valid_paper, _ = paper_counts(CLAIMS)
     for r in t.itertuples(index=False):
         c = r.controller
         draws = " / ".join(
@@ -214,12 +217,6 @@ def _table5(s: Path) -> str:
         "the draws in brackets; *over draws* the range of each class over the draws.",
     ]
     return "\n".join(lines)
-
-
-def _valid_paper() -> dict[str, int]:
-    from shcsnake.scorecard import CLAIMS
-
-    return {c.args["controller"]: int(c.paper) for c in CLAIMS if c.metric == "n_valid"}
 
 
 def _stats(s: Path) -> str:

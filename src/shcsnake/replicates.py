@@ -51,6 +51,7 @@ __all__ = [
     "draw_seed",
     "fisher_consistent",
     "judge",
+    "paper_counts",
     "paper_statistic",
     "prediction_interval",
     "summarise_draw",
@@ -135,10 +136,10 @@ def draw_stats(cfg: Mapping[str, Any], runs: pd.DataFrame) -> dict[str, pd.DataF
 
 
 def _number(v: Any) -> float:
-    ok = isinstance(v, int | float | np.integer | np.floating) and not isinstance(
-        v, bool
-    )
-    return float(v) if ok else math.nan
+    """``v`` as a float where the scorecard takes it for a number, else NaN."""
+    from shcsnake.scorecard import _is_num
+
+    return float(v) if _is_num(v) else math.nan
 
 
 def summarise_draw(
@@ -313,7 +314,7 @@ def paper_statistic(
     return z * direction if direction else z
 
 
-def _paper_counts(claims: Sequence[Any]) -> tuple[dict[str, int], int | None]:
+def paper_counts(claims: Sequence[Any]) -> tuple[dict[str, int], int | None]:
     """The paper's valid runs per controller and its channel count, from the claims."""
     valid = {
         c.args["controller"]: int(c.paper) for c in claims if c.metric == "n_valid"
@@ -388,7 +389,7 @@ def judge(
 
     claims = CLAIMS if claims is None else claims
     by_id = {c.id: c for c in claims}
-    valid_paper, n_paper = _paper_counts(claims)
+    valid_paper, n_paper = paper_counts(claims)
     n_groups = len(STUDY_CONTROLLERS)
     out = []
     for r in card.itertuples(index=False):

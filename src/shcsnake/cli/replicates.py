@@ -96,7 +96,9 @@ def run_draw(args: argparse.Namespace) -> int:
     cfg = draw_config(config_from_args(args), args.draw)
     runs = read_parquet_table(args.runs, "--runs", ("experiment", "controller"))
     uneven = [
-        read_parquet_table(p, "--uneven", ("experiment", "controller", "status"))
+        read_parquet_table(
+            p, "--uneven", ("experiment", "controller", "status", "seed")
+        )
         for p in args.uneven
     ]
     for path, frame in zip(args.uneven, uneven, strict=True):
