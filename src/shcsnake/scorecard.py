@@ -417,7 +417,6 @@ def sampling_counts(card: pd.DataFrame) -> dict[str, int]:
 
 def sampling_summary(card: pd.DataFrame, draws: int) -> str:
     """``Summary: N holds, M consistent, K inconsistent (of C claims; R draws)``."""
-
     n = sampling_counts(card)
     na = f", {n['n/a']} n/a" if n["n/a"] else ""
     return (
