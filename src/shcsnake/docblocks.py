@@ -13,12 +13,20 @@ the straight-channel summary and the channel draws of one full reproduction).
 rewrites every block; ``shcsnake docs --check`` (CI) fails when a block is not what the
 committed summary gives, so the docs cannot drift from it, and CI's full-scale check
 (``report-diff reports/full``) fails when the code moves the summary's numbers.
+
+The summary also records the *code fingerprint* of the checkout that made it
+(:data:`FINGERPRINT`, :func:`code_fingerprint`: a hash of every tracked file that can
+change a full-scale output). CI reruns the full reproduction (``.ci/full.sh``, ~8 min)
+only when the checkout's fingerprint differs from the committed one, that is, when the
+code changed since the summary was made.
 """
 
 from __future__ import annotations
 
+import hashlib
 import re
 import shutil
+import subprocess
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -30,12 +38,17 @@ from shcsnake import CONTROLLER_LABELS, STUDY_CONTROLLERS
 __all__ = [
     "BLOCKS",
     "DOCS",
+    "FINGERPRINT",
+    "FINGERPRINTED",
     "SUMMARY_FILES",
+    "code_fingerprint",
+    "fingerprint_matches",
     "render",
     "stale_blocks",
     "straight_summary",
     "update_summary",
     "write_blocks",
+    "write_fingerprint",
 ]
 
 #: The files of a full run that the blocks read, relative to its results directory.
@@ -52,6 +65,19 @@ SUMMARY_FILES = (
 )
 #: Derived from the run rows (``runs.parquet`` is too large to commit).
 STRAIGHT = "straight.csv"
+#: The summary's record of the code that made it (not compared by the byte check).
+FINGERPRINT = "FINGERPRINT"
+#: What can change a full-scale output: the package, the workflow, the default config
+#: and the pinned environment (not the tests, docs, reports or CI scripts).
+FINGERPRINTED = (
+    "src",
+    "workflow",
+    "Snakefile",
+    "config/config.yaml",
+    "pyproject.toml",
+    "requirements.lock",
+    "tools/bootstrap.sh",
+)
 #: The files that hold generated blocks, relative to the repository.
 DOCS = ("README.md", "docs/fidelity.md")
 
@@ -113,6 +139,40 @@ def update_summary(results: str | Path, summary: str | Path) -> list[Path]:
     text = straight.to_csv(index=False, float_format="%.6g", lineterminator="\n")
     write_text_atomic(summary / STRAIGHT, text)
     return [*out, summary / STRAIGHT]
+
+
+def code_fingerprint(repo: str | Path) -> str:
+    """SHA-256 over the path and bytes of every git-tracked file of
+    :data:`FINGERPRINTED` in the checkout ``repo`` (its working tree's contents)."""
+    repo = Path(repo)
+    listed = subprocess.run(
+        ["git", "ls-files", "-z", "--", *FINGERPRINTED],
+        cwd=repo,
+        capture_output=True,
+        check=True,
+    ).stdout.split(b"\0")
+    h = hashlib.sha256()
+    for rel in sorted(f.decode() for f in listed if f):
+        path = repo / rel
+        if not path.is_file():  # deleted in the working tree
+            continue
+        h.update(rel.encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
+def write_fingerprint(repo: str | Path, summary: str | Path) -> str:
+    """Record ``repo``'s :func:`code_fingerprint` in ``summary``; return it."""
+    from shcsnake.io import write_text_atomic
+
+    fp = code_fingerprint(repo)
+    write_text_atomic(Path(summary) / FINGERPRINT, fp + "\n")
+    return fp
+
+
+def fingerprint_matches(repo: str | Path, summary: str | Path) -> bool:
+    """Whether ``summary`` was recorded from code identical to ``repo``'s."""
+    path = Path(summary) / FINGERPRINT
+    return path.is_file() and path.read_text().strip() == code_fingerprint(repo)
 
 
 # ---------------------------------------------------------------------- the blocks

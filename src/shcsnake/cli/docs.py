@@ -40,15 +40,38 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="the summary directory (default: reports/full of the repository)",
     )
     p.add_argument("--check", action="store_true", help="exit 1 if any block is stale")
+    p.add_argument(
+        "--fingerprint",
+        action="store_true",
+        help="only compare the checkout's code fingerprint with the summary's "
+        "(exit 0: the summary was made by this code, 1: the code changed since)",
+    )
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.docblocks import DOCS, stale_blocks, update_summary, write_blocks
+    from shcsnake.docblocks import (
+        DOCS,
+        code_fingerprint,
+        fingerprint_matches,
+        stale_blocks,
+        update_summary,
+        write_blocks,
+        write_fingerprint,
+    )
 
-    if args.check and args.update:
-        raise UsageError("--check and --update exclude each other")
+    if sum(map(bool, (args.check, args.update, args.fingerprint))) > 1:
+        raise UsageError("--check, --update and --fingerprint exclude each other")
     summary = Path(args.summary)
+    if args.fingerprint:
+        if fingerprint_matches(REPO, summary):
+            print(f"docs: {summary} was made by this checkout's code")
+            return 0
+        print(
+            f"docs: the code changed since {summary} was made "
+            f"(checkout {code_fingerprint(REPO)[:12]})"
+        )
+        return 1
     files = [REPO / f for f in DOCS]
     if args.update:
         results = Path(args.update)
@@ -58,6 +81,8 @@ def run(args: argparse.Namespace) -> int:
             update_summary(results, summary)
         except FileNotFoundError as exc:
             raise UsageError(f"--update: {exc}") from None
+        # the results are taken to be this checkout's (.ci/full.sh --update makes sure)
+        write_fingerprint(REPO, summary)
     if not summary.is_dir():
         raise UsageError(f"--summary: no such directory: {summary}")
     if args.check:
