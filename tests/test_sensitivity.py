@@ -271,3 +271,25 @@ def _write_tree_with_draws(root: Path) -> Path:
     draws = pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
     write_scorecard(judge(card, draws), root / "fidelity.md", draws=2)
     return root
+
+
+def test_velocity_z_of_the_committed_full_run():
+    """The z column of the summary, worked by hand from reports/full's draws for one
+    controller, and present for every uneven controller."""
+    from pathlib import Path
+
+    from shcsnake.sensitivity import Reading, velocity_z
+
+    full = Path(__file__).resolve().parents[1] / "reports" / "full"
+    spread = pd.read_csv(full / "replicates" / "table5_spread.csv")
+    z = velocity_z(spread)
+    s = spread.set_index(["controller", "column"])
+    lo, hi = s.loc[("shc_lu", "v_lower")], s.loc[("shc_lu", "v_upper")]
+    se = (hi["paper"] - lo["paper"]) / 2 / 1.96
+    by_hand = ((lo["mean"] + hi["mean"]) / 2 - (lo["paper"] + hi["paper"]) / 2) / se
+    assert z["shc_lu"] == pytest.approx(by_hand, rel=1e-12)
+    assert z["shc_lu"] < 0  # our channels are slower than the paper's (docs/fidelity.md)
+    row = summary([Reading("full", full)]).iloc[0]
+    assert {f"v_z.{c}" for c in spread["controller"].unique()} <= set(row.index)
+    assert row["v_z.shc_lu"] == pytest.approx(by_hand)
+    assert velocity_z(None) == {}

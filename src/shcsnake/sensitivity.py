@@ -49,6 +49,7 @@ __all__ = [
     "summary",
     "table4_errors",
     "table5_category_mae",
+    "velocity_z",
 ]
 
 CLAIM_COLUMNS = (
@@ -283,6 +284,34 @@ def ci_overlaps(table5: pd.DataFrame | None) -> tuple[int, int]:
     return hit, compared
 
 
+def velocity_z(spread: pd.DataFrame | None) -> dict[str, float]:
+    """Per controller, how far our mean uneven-channel velocity lies from the paper's,
+    in the paper's own standard errors: ``z = (m̄ − m_p) / (h_p / 1.96)``, with m̄ the
+    mean over the channel draws of our BCa interval's midpoint, m_p the midpoint of the
+    paper's interval and h_p its half-width (a 95 % interval is ±1.96 standard errors
+    of the mean). ``replicates/table5_spread.csv`` holds both.
+
+    Examples
+    --------
+    >>> spread = pd.DataFrame({"controller": ["a", "a"],
+    ...                        "column": ["v_lower", "v_upper"],
+    ...                        "paper": [0.10, 0.14], "mean": [0.05, 0.07]})
+    >>> round(velocity_z(spread)["a"], 2)
+    -5.88
+    """
+    if spread is None:
+        return {}
+    v = spread[spread["column"].isin(["v_lower", "v_upper"])]
+    wide = v.pivot(index="controller", columns="column", values=["paper", "mean"])
+    out = {}
+    for c, row in wide.iterrows():
+        lo_p, hi_p = float(row[("paper", "v_lower")]), float(row[("paper", "v_upper")])
+        ours = (float(row[("mean", "v_lower")]) + float(row[("mean", "v_upper")])) / 2
+        se = (hi_p - lo_p) / 2 / 1.96
+        out[str(c)] = (ours - (lo_p + hi_p) / 2) / se if se > 0 else math.nan
+    return out
+
+
 def summary(
     readings: Sequence[Reading],
     claims: pd.DataFrame | None = None,
@@ -304,6 +333,11 @@ def summary(
     over = verdict_table(claims, "sampling_verdict")
     over_counts = {n: over[n].value_counts() for n in names}
     rows = []
+    zs = {
+        r.name: velocity_z(_optional_csv(r.path("replicates", "table5_spread.csv")))
+        for r in readings
+    }
+    z_cols = [f"v_z.{c}" for c in dict.fromkeys(c for z in zs.values() for c in z)]
     for r in readings:
         t4 = _optional_csv(r.path("tables", "table4.csv"))
         t5 = _optional_csv(r.path("tables", "table5.csv"))
@@ -333,9 +367,11 @@ def summary(
                 "table5_category_cells": n5,
                 "ci_overlaps": overlap,
                 "ci_compared": compared,
+                **{f"v_z.{c}": z for c, z in zs[r.name].items()},
             }
         )
-    return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+    # then one column v_z.<controller> per uneven controller (velocity_z)
+    return pd.DataFrame(rows, columns=[*SUMMARY_COLUMNS, *z_cols])
 
 
 # -------------------------------------------------------------------- the report
@@ -404,9 +440,32 @@ def format_markdown(
             f"{_num(s.table4_mean_abs_error_pct)} ({_num(s.table4_max_abs_error_pct)}) "
             f"| {_num(s.table5_category_mae_pp)} | {s.ci_overlaps} of {s.ci_compared} |"
         )
+    lines += _z_section(summ)
     lines += _flip_section(verdicts, ours, info, names)
     lines += _never_section(verdicts, ours, info, names)
     return "\n".join(lines) + "\n"
+
+
+def _z_section(summ: pd.DataFrame) -> list[str]:
+    z_cols = [c for c in summ.columns if c.startswith("v_z.")]
+    if not z_cols:
+        return []
+    head = " | ".join(f"`{c[4:]}`" for c in z_cols)
+    lines = [
+        "",
+        "## Mean uneven-channel velocity against the paper",
+        "",
+        "z per controller: our BCa interval's midpoint (mean over the channel draws) "
+        "minus the paper's, in the paper's standard errors (its half-width / 1.96; "
+        "`shcsnake.sensitivity.velocity_z`).",
+        "",
+        f"| reading | {head} |",
+        "|---|" + "---|" * len(z_cols),
+    ]
+    for _, s in summ.iterrows():
+        cells = " | ".join(_num(s[c], "+.1f") for c in z_cols)
+        lines.append(f"| `{s['reading']}` | {cells} |")
+    return lines
 
 
 def _paper(text: str) -> str:
