@@ -288,7 +288,9 @@ def test_velocity_z_of_the_committed_full_run():
     se = (hi["paper"] - lo["paper"]) / 2 / 1.96
     by_hand = ((lo["mean"] + hi["mean"]) / 2 - (lo["paper"] + hi["paper"]) / 2) / se
     assert z["shc_lu"] == pytest.approx(by_hand, rel=1e-12)
-    assert z["shc_lu"] < 0  # our channels are slower than the paper's (docs/fidelity.md)
+    assert (
+        z["shc_lu"] < 0
+    )  # our channels are slower than the paper's (docs/fidelity.md)
     row = summary([Reading("full", full)]).iloc[0]
     assert {f"v_z.{c}" for c in spread["controller"].unique()} <= set(row.index)
     assert row["v_z.shc_lu"] == pytest.approx(by_hand)
