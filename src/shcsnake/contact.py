@@ -75,6 +75,8 @@ from typing import Any, NamedTuple
 
 import numba
 import numpy as np
+from numba import types
+from numba.extending import overload
 from numpy.typing import NDArray
 
 from shcsnake._jit import kernel
@@ -92,7 +94,10 @@ __all__ = [
     "init_sensors_numpy",
     "link_contact_forces",
     "link_outline",
+    "wall_forces",
+    "wall_forces_numpy",
     "pack",
+    "register_walls",
     "sense",
     "sense_numpy",
 ]
@@ -602,6 +607,67 @@ def _wall_contact(  # noqa: PLR0913
             f_y += fpy
             t_z += rx * fpy - ry * fpx
     return f_x, f_y, t_z, count
+
+
+# ------------------------------------------------- dispatch on the walls' kind
+
+#: Contact kernels (and their NumPy twins) of wall kinds other than the x-monotone
+#: :class:`shcsnake.channels.Walls`, by record type (:func:`register_walls`).
+_WALL_KINDS: dict[type, Any] = {}
+
+
+def register_walls(walls_type: type, kernel_fn: Any, twin: Any) -> None:
+    """Make ``kernel_fn(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
+    walls, params, fx, fy, tau, counts)`` the contact kernel of walls of
+    ``walls_type`` (a NamedTuple; ``twin`` its NumPy reference, same arguments):
+    :func:`wall_forces` dispatches on the type at compile time
+    (:mod:`shcsnake.polyline` registers its :class:`~shcsnake.polyline.PolyWalls`)."""
+    _WALL_KINDS[walls_type] = (kernel_fn, twin)
+
+
+def wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
+                params, fx, fy, tau, counts):  # fmt: skip
+    """Contact forces on every link from walls of any registered kind (the overload
+    below dispatches on the walls' type in compiled code; the x-monotone
+    :class:`shcsnake.channels.Walls` go to :func:`contact_forces`)."""
+    kind = _WALL_KINDS.get(type(walls))
+    if kind is not None:
+        return kind[0](xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
+                       walls, params, fx, fy, tau, counts)  # fmt: skip
+    return contact_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
+                          walls.x, walls.y_lower, walls.y_upper, params, fx, fy, tau,
+                          counts)  # fmt: skip
+
+
+def wall_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
+                      walls, params, fx=None, fy=None, tau=None, counts=None):  # fmt: skip
+    """NumPy twin of :func:`wall_forces`: the reference of the walls' kind."""
+    kind = _WALL_KINDS.get(type(walls))
+    if kind is not None:
+        return kind[1](xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
+                       walls, params, fx, fy, tau, counts)  # fmt: skip
+    return contact_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length,
+                                half_width, walls.x, walls.y_lower, walls.y_upper,
+                                params, fx, fy, tau, counts)  # fmt: skip
+
+
+@overload(wall_forces, jit_options={"cache": True, "_nrt": False})
+def _wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
+                 params, fx, fy, tau, counts):  # fmt: skip
+    kind = None
+    if isinstance(walls, types.BaseNamedTuple):
+        kind = _WALL_KINDS.get(walls.instance_class)
+    if kind is not None:
+        fn = kind[0]
+        return lambda xc, yc, theta, vxc, vyc, thetad, half_length, half_width, \
+            walls, params, fx, fy, tau, counts: fn(
+                xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
+                params, fx, fy, tau, counts)  # fmt: skip
+    # the x-monotone Walls (x, y_lower, y_upper): today's kernel, bit for bit
+    return lambda xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, \
+        params, fx, fy, tau, counts: contact_forces(
+            xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls.x,
+            walls.y_lower, walls.y_upper, params, fx, fy, tau, counts)  # fmt: skip
 
 
 # --------------------------------------------------------------------------- wrapper

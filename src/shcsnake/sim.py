@@ -49,6 +49,7 @@ from shcsnake.dynamics import (
 )
 from shcsnake.fluid import drag_forces, drag_forces_numpy
 from shcsnake.metrics import Readings, summarise
+from shcsnake.polyline import PolyWalls
 from shcsnake.seeds import key_rng
 
 if TYPE_CHECKING:
@@ -205,7 +206,6 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     phi, phid, u, power, joint_energy = ws.phi, ws.phid, ws.u, ws.power, ws.joint_energy
     counts, touch = ws.counts, ws.touch
     l, kl, e1 = body.half_length, body.kl, body.half_width
-    wall_x, wall_lo, wall_hi = walls.x, walls.y_lower, walls.y_upper
     cst = control.init_state(ctrl, nj)
     sst = steering.init_state()
     ref = np.zeros(nj)
@@ -226,9 +226,9 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
         # 2. plant: kinematics, contact (Eq. 23), drag, PD torques (Eq. 5), q̈, Euler
         for sub in range(sp.substeps):
             kinematics(kl, q, qd, cs, xc, yc, vx, vy)
-            wall_contact.contact_forces(
-                xc, yc, theta, vx, vy, thetad, l, e1, wall_x, wall_lo, wall_hi,
-                contact, fcx, fcy, tauc, counts,
+            wall_contact.wall_forces(
+                xc, yc, theta, vx, vy, thetad, l, e1, walls, contact, fcx, fcy, tauc,
+                counts,
             )  # fmt: skip
             wall_contact.feel(counts, touch)
             drag_forces(cs, vx, vy, thetad, body, fx, fy, tau)
@@ -289,7 +289,7 @@ class Packed(NamedTuple):
     controller: Any  # the family's Params
     steering: steering.SteeringParams
     contact: wall_contact.ContactParams
-    walls: Walls
+    walls: Walls | PolyWalls
 
 
 _OPEN_WATER = Walls(np.zeros(0), np.zeros(0), np.zeros(0))
@@ -299,7 +299,7 @@ _OPEN_WATER = Walls(np.zeros(0), np.zeros(0), np.zeros(0))
 class RunSpec:
     """Where one run takes place and with what (the arguments of :func:`simulate`)."""
 
-    walls: Walls | None = None
+    walls: Walls | PolyWalls | None = None
     environment: str = "open"
     start: tuple[float, float] = (0.0, 0.0)
     steering: bool = True
@@ -356,6 +356,8 @@ def _pack_spec(
     walls = spec.walls
     if walls is None:
         walls = _OPEN_WATER
+    elif isinstance(walls, PolyWalls):
+        pass  # built once per channel, already contiguous (shcsnake.polyline.build)
     else:
         walls = Walls(*(np.ascontiguousarray(a, dtype=float) for a in walls))
     return base._replace(
@@ -538,9 +540,9 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
         control.twin(ctrl, "reference")(ctrl, cst, sst, err, t, ref, ref_d)
         for sub in range(sp.substeps):
             xc, yc, vx, vy = link_states_numpy(q[:n], qd, q[n:], body.kl)
-            fcx, fcy, tauc, _ = wall_contact.contact_forces_numpy(
+            fcx, fcy, tauc, _ = wall_contact.wall_forces_numpy(
                 xc, yc, q[:n], vx, vy, qd[:n], body.half_length, body.half_width,
-                walls.x, walls.y_lower, walls.y_upper, contact, counts=counts,
+                walls, contact, counts=counts,
             )  # fmt: skip
             touch[counts > 0] = 1.0
             fx, fy, tau = drag_forces_numpy(q[:n], vx, vy, qd[:n], body)
