@@ -19,6 +19,12 @@ uneven:
   n_channels: 6
   shards: 2
 
+future:
+  duration: 30.0
+  n_s: 3
+  n_t: 3
+  shards: 2
+
 learning:
   max_iterations: 5
 

@@ -17,6 +17,9 @@ single         5     (5, controller id, env id)  (``shcsnake simulate``)   SHC n
 bootstrap      6     (6, k), (6, k, r)  (group k; Monte-Carlo replicate r)  BCa
 channels       7     (7, c)  (uneven channel c)                            wall steps
 replicate      8     (8, r)  (root seed of replicated draw r)              seeds
+channels_s     9     (9, c)  (S channel c, issue 22)                       bends, walls
+channels_t     10    (10, c)  (T channel c, issue 22)                      walls
+future         11    (11, controller id, env id)  (S: c, T: 10000 + c)     SHC noise
 =============  ====  ====================================================  ============
 
 Why no two stages share a stream: every id is a 32-bit word (0 <= id < 2**32) and every
@@ -64,6 +67,9 @@ NAMESPACES: dict[str, int] = {
     "bootstrap": 6,
     "channels": 7,
     "replicate": 8,
+    "channels_s": 9,
+    "channels_t": 10,
+    "future": 11,
 }
 
 #: Largest id of a spawn key: one 32-bit word of the SeedSequence's entropy.

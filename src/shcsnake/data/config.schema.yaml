@@ -629,6 +629,154 @@ properties:
     - width_step
     - controllers
     - series_width
+  future:
+    type: object
+    description: "S and T channels (issue 22; the paper, section 4: environments with abrupt directional changes or multiple paths, such as S or T-shaped channels)"
+    additionalProperties: false
+    properties:
+      duration:
+        type: number
+        description: "Run length (s)"
+        default: 60.0
+        exclusiveMinimum: 0
+      n_s:
+        type: integer
+        description: "Number of seeded S channels"
+        default: 30
+        minimum: 0
+      n_t:
+        type: integer
+        description: "Number of seeded T channels"
+        default: 30
+        minimum: 0
+      shards:
+        type: integer
+        description: "Jobs per controller (the channels are split over them)"
+        default: 5
+        minimum: 1
+      dx:
+        type: number
+        description: "Vertex spacing along the centre line (m), as uneven.dx"
+        default: 0.025
+        exclusiveMinimum: 0
+      sigma:
+        type: number
+        description: "Standard deviation of a wall step (m), the uneven generator rule"
+        default: 0.03
+        minimum: 0
+      width_min:
+        type: number
+        description: "Narrowest channel width along the centre line normal (m), the uneven rule"
+        default: 0.3
+        exclusiveMinimum: 0
+      width_max:
+        type: number
+        description: "Widest channel width (m), the uneven rule"
+        default: 0.5
+        exclusiveMinimum: 0
+      lead_in_length:
+        type: number
+        description: "Straight lead-in along +x from x = 0 (m)"
+        default: 1.5
+        exclusiveMinimum: 0
+      lead_in_width:
+        type: number
+        description: "Lead-in width (m); also the T junction width across the stem"
+        default: 0.5
+        exclusiveMinimum: 0
+      max_drift:
+        type: number
+        description: "Largest offset of the walls midline from the centre line (m), a rule of ours keeping the path meaningful"
+        default: 0.1
+        minimum: 0
+      n_bends:
+        type: array
+        description: "S channels: number of bends [lo, hi], alternating sign (the paper, section 4: S-shaped channels; issue 22: two or more opposite bends)"
+        default: [2, 3]
+        items:
+          type: integer
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+      bend_angle:
+        type: array
+        description: "S channels: bend angle range (deg), drawn uniformly"
+        default: [45.0, 90.0]
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+      bend_radius:
+        type: array
+        description: "S channels: centre-line bend radius range (m)"
+        default: [0.6, 1.2]
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+      straight_length:
+        type: array
+        description: "S channels: straight before each bend, range (m)"
+        default: [0.3, 0.8]
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+      exit_length:
+        type: number
+        description: "S: straight after the last bend; T: length of each exit (m)"
+        default: 4.0
+        exclusiveMinimum: 0
+      stem_length:
+        type: number
+        description: "T channels: rough stem after the lead-in (m)"
+        default: 0.5
+        minimum: 0
+      junction_margin:
+        type: number
+        description: "T channels: straight walls before the junction and into each exit (m)"
+        default: 0.3
+        minimum: 0
+      exit_depth:
+        type: number
+        description: "T channels: an exit is taken when the CM is this far along it past the junction centre (m)"
+        default: 0.5
+        exclusiveMinimum: 0
+      steering:
+        type: boolean
+        description: "Heading control along the centre line (Eq. 3 on the offset from the path); off as in the uneven channels (SPEC section 3)"
+        default: false
+      tail_start:
+        type: number
+        description: "x of the tail tip at t = 0 (m)"
+        default: 0.1
+        minimum: 0
+      stall_distance:
+        type: number
+        description: "Progress categories: stall distance (m), as uneven"
+        default: 0.1
+        exclusiveMinimum: 0
+      stall_time:
+        type: number
+        description: "Progress categories: stall time (s), as uneven"
+        default: 7.2
+        exclusiveMinimum: 0
+      series_every:
+        type: integer
+        description: "Keep every n-th row of the series"
+        default: 10
+        minimum: 1
+      controllers:
+        type: array
+        description: "Controllers run in the S and T channels (the (+T) controllers and the per-joint variants when configured)"
+        default: [serpenoid_T, shc_lu_T, shc_learned_T]
+        items:
+          type: string
+        minItems: 1
+    required: [duration, n_s, n_t, shards, dx, sigma, width_min, width_max, lead_in_length, lead_in_width, max_drift, n_bends, bend_angle, bend_radius, straight_length, exit_length, stem_length, junction_margin, exit_depth, steering, tail_start, stall_distance, stall_time, series_every, controllers]
   uneven:
     type: object
     description: "Uneven channels, \xA72.3.3"
