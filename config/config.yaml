@@ -85,6 +85,10 @@ controllers:                # parameter sets, in the paper's order
   shc_learned_T:    {family: shc, weights: learned, tactile: true}
   shc_anguilliform: {family: shc, weights: anguilliform, tactile: false}
   shc_learned:      {family: shc, weights: learned, tactile: false}
+  # beyond the paper (docs/future.md): tactile adaptation per joint, not in the paper's
+  # experiments; appended so the paper's controllers keep their seed ids
+  serpenoid_joint_T: {family: serpenoid, tactile: joint}
+  shc_joint_T:       {family: shc, weights: lateral_undulation, tactile: joint}
 
 metrics:
   cot_late_start: 1.0       # s; Table 4's "COT after t = 1 s"

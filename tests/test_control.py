@@ -71,11 +71,12 @@ def _shc_period(rate, cfg, t_end=30.0, dt=1e-3):
     rho = shc.inhibition_matrix(9, h["alpha"], h["beta"], h["nu"])
     x = np.clip(np.array(h["x0"], float), h["x_min"], 1.0)
     tmp = np.zeros(18)
+    rates = np.array([rate])  # one rate for every kernel (z_T)
     rng = np.random.default_rng(0)
     n = int(t_end / dt)
     win = np.empty(n, int)
     for k in range(n):
-        shc.shc_step(x, rho, h["alpha"], rate, dt, 0.0, rng, h["x_min"], 1.0, tmp)
+        shc.shc_step(x, rho, h["alpha"], rates, dt, 0.0, rng, h["x_min"], 1.0, tmp)
         win[k] = np.argmax(x[:9])
     change = np.flatnonzero(np.diff(win) != 0) + 1
     order = win[change]
@@ -100,7 +101,7 @@ class TestShcDynamics:
         x = np.array([0.5, 1e-6, 2.0, 0.3])
         rng = np.random.default_rng(0)
         shc.shc_step(
-            x, np.zeros((4, 4)), 0.0, 1.0, 1e-3, 0.0, rng, 4e-4, 1.0, np.zeros(4)
+            x, np.zeros((4, 4)), 0.0, np.ones(1), 1e-3, 0.0, rng, 4e-4, 1.0, np.zeros(4)
         )
         assert np.allclose(x, [0.5, 4e-4, 1.0, 0.3])
 
@@ -111,8 +112,8 @@ class TestShcDynamics:
         noise = 1e-6 * np.random.default_rng(7).standard_normal(18)
         expected = shc.shc_step_numpy(x, rho, h["alpha"], 1.3, 1e-3, noise, 4e-4, 1.0)
         shc.shc_step(
-            x, rho, h["alpha"], 1.3, 1e-3, 1e-6, np.random.default_rng(7), 4e-4, 1.0,
-            np.zeros(18),
+            x, rho, h["alpha"], np.array([1.3]), 1e-3, 1e-6, np.random.default_rng(7),
+            4e-4, 1.0, np.zeros(18),
         )  # fmt: skip
         assert np.allclose(x, expected, rtol=1e-14, atol=1e-15)
 
@@ -125,7 +126,7 @@ class TestShcDynamics:
         got = []
         for _ in range(3):
             before = x.copy()
-            shc.shc_step(x, rho, 0.0, 1.0, 1e-3, 1e-3, rng, -10.0, 10.0, tmp)
+            shc.shc_step(x, rho, 0.0, np.ones(1), 1e-3, 1e-3, rng, -10.0, 10.0, tmp)
             got.append((x - before) / 1e-3)
         expected = np.random.default_rng(11).standard_normal((3, 18))
         assert np.allclose(got, expected, rtol=1e-9)

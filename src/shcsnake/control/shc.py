@@ -7,6 +7,11 @@ Eq. (12)      f(x) = x (wᵀ + P(z_ref − z)) / Σx
 Eq. (13)–(14) w = [w^s, −w^s], w^s circulant in λ_1…λ_4
 Eq. (15),(17) anguilliform: w^a_ij = w_ij g(i, n), g(i, n) = (n − i)/(n + 1)
 
+Eq. (18) per kernel (``tactile: joint``, beyond the paper, §2.2.5's future work): kernel
+k progresses at rate 1 + k_T z_k, z_k = 1 when a link next to a joint whose forcing row
+reads kernel k touched a wall (:mod:`shcsnake.control.tactile`, which gives the design
+and the alternatives considered). With every link or no link in contact it is Eq. (18).
+
 Read literally (SPEC §3), ρ^s_ij = 0 for i = j ⊕ 1 so kernel j+1 does not inhibit kernel j:
 kernels fire in descending index order, joint i+1 leads joint i by 360°/(K/2) = 40°.
 
@@ -26,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shcsnake._jit import kernel
+from shcsnake.control import tactile
 
 __all__ = [
     "N_KERNELS",
@@ -36,6 +42,7 @@ __all__ = [
     "controller_lambda",
     "inhibition_matrix",
     "init_state",
+    "kernel_reach",
     "lu_lambda",
     "observe",
     "pack",
@@ -128,11 +135,21 @@ def controller_lambda(
     return lam
 
 
+def kernel_reach(n_joints: int, k_half: int = N_KERNELS // 2) -> NDArray[np.bool_]:
+    """K × n_joints: kernel k serves joint j when row j of w reads it (Eq. 13's pattern,
+    columns j−1 … j+2 of each cycle, whatever the λ)."""
+    return (weight_matrix(np.ones((n_joints, 4)), k_half) != 0).T
+
+
 # ------------------------------------------------------------------- the family
 
 
 class Params(NamedTuple):
-    """Eqs. (8)–(14), (18) and the steering PID of Eq. (12); k_T = 0 without sensing."""
+    """Eqs. (8)–(14), (18) and the steering PID of Eq. (12); k_T = 0 without sensing.
+
+    ``reach`` (R × n_links, :mod:`shcsnake.control.tactile`): which links' contact
+    speeds up which kernels; R = 1 (every kernel, z_T: the paper) or R = K (per kernel).
+    """
 
     alpha: float  # growth rate α (uniform)
     dt_over_tau: float  # dt / τ
@@ -147,15 +164,18 @@ class Params(NamedTuple):
     w: NDArray[np.float64]  # (n_joints, K) weight matrix, Eq. (14)
     rho: NDArray[np.float64]  # (K, K) block-diagonal inhibition matrix, Eq. (10)
     x0: NDArray[np.float64]  # (K,) initial kernel activity, clipped to the bounds
+    reach: NDArray[np.float64]  # (R, n_links) tactile reach, R = 1 or K
 
 
 class State(NamedTuple):
-    """Kernel activity, its scratch, the forcing term and the reference acceleration."""
+    """Kernel activity, its scratch, the forcing term, the reference acceleration and
+    the kernels' rates of the step (1 + k_T z, Eq. 18; one for all kernels or one each)."""
 
     x: NDArray[np.float64]  # (K,) kernel activity
     tmp: NDArray[np.float64]  # (K,) scratch for xρ
     f: NDArray[np.float64]  # (n_joints,) forcing term f(x), Eq. (12)
     ref_dd: NDArray[np.float64]  # (n_joints,) φ̈*, Eq. (11)
+    rate: NDArray[np.float64]  # (R,) 1 + k_T z_r, Eq. (18)
 
 
 def pack(
@@ -173,7 +193,8 @@ def pack(
     """
     h = cfg["shc"]
     dt = cfg["sim"]["dt"]
-    w = weight_matrix(controller_lambda(cfg, spec, weights))
+    lam = controller_lambda(cfg, spec, weights)
+    w = weight_matrix(lam)
     if rho is None:
         rho = inhibition_matrix(N_KERNELS // 2, h["alpha"], h["beta"], h["nu"])
     rho = np.ascontiguousarray(rho, dtype=float)
@@ -197,6 +218,7 @@ def pack(
         w=np.ascontiguousarray(w),
         rho=rho,
         x0=np.clip(np.asarray(h["x0"], dtype=float), h["x_min"], h["x_max"]),
+        reach=tactile.reach(spec, lam.shape[0] + 1, kernel_reach(lam.shape[0])),
     )
 
 
@@ -204,7 +226,10 @@ def pack(
 def init_state(p, n_joints):
     """x(0) from Table 2 (clipped); the movement primitive starts at rest."""
     k = p.x0.size
-    return State(p.x0.copy(), np.zeros(k), np.zeros(n_joints), np.zeros(n_joints))
+    return State(
+        p.x0.copy(), np.zeros(k), np.zeros(n_joints), np.zeros(n_joints),
+        np.ones(p.reach.shape[0]),
+    )  # fmt: skip
 
 
 @kernel
@@ -222,7 +247,8 @@ def shc_forcing(x, w, steer, f):
 
 @kernel
 def shc_step(x, rho, alpha, rate, dt_over_tau, noise_scale, rng, x_min, x_max, tmp):
-    """One Euler–Maruyama step of Eq. (18), in place; rate = 1 + k_T z_T.
+    """One Euler–Maruyama step of Eq. (18), in place; ``rate`` (R,) = 1 + k_T z, one
+    value for every kernel (R = 1, the paper's z_T) or one per kernel (R = K).
 
     The noise η√dt 𝒩(0, 1) is ``noise_scale * rng.standard_normal()``, drawn kernel by
     kernel. ``tmp`` (K,) is scratch for xρ. ρ is block-diagonal (Eq. 10): only its two
@@ -237,9 +263,11 @@ def shc_step(x, rho, alpha, rate, dt_over_tau, noise_scale, rng, x_min, x_max, t
             for i in range(lo, lo + half):
                 acc += x[i] * rho[i, j]
             tmp[j] = acc
+    per_kernel = rate.size > 1
     for j in range(k):
         noise = noise_scale * rng.standard_normal()
-        xn = x[j] + x[j] * rate * (alpha - tmp[j]) * dt_over_tau + noise
+        r = rate[j] if per_kernel else rate[0]
+        xn = x[j] + x[j] * r * (alpha - tmp[j]) * dt_over_tau + noise
         if xn < x_min:
             xn = x_min
         elif xn > x_max:
@@ -266,13 +294,15 @@ def reference(p, s, steer, err, t, ref, ref_d):
 @kernel
 def advance(p, s, sensors, dt, ref, ref_d, rng):
     """Explicit Euler on the movement primitive (Eq. 11), then the kernels (Eq. 18);
-    the tactile rate reads z_T of ``sensors`` (:class:`shcsnake.contact.Sensors`)."""
+    the tactile rates read the per-link ``touch`` of ``sensors``
+    (:class:`shcsnake.contact.Sensors`) through ``p.reach`` (one row of ones: z_T)."""
     for i in range(ref.size):
         ref[i] += dt * ref_d[i]
         ref_d[i] += dt * s.ref_dd[i]
-    rate = 1.0 + p.k_T * sensors.z_t[0]
+    for r in range(s.rate.size):
+        s.rate[r] = 1.0 + p.k_T * tactile.touched(p.reach, r, sensors.touch)
     shc_step(
-        s.x, p.rho, p.alpha, rate, p.dt_over_tau, p.noise_scale, rng, p.x_min,
+        s.x, p.rho, p.alpha, s.rate, p.dt_over_tau, p.noise_scale, rng, p.x_min,
         p.x_max, s.tmp,
     )  # fmt: skip
 
@@ -296,7 +326,8 @@ def shc_forcing_numpy(x, w, steer) -> NDArray[np.float64]:
 
 
 def shc_step_numpy(x, rho, alpha, rate, dt_over_tau, noise, x_min, x_max):
-    """Reference of :func:`shc_step` with the full ρ: x + x⊙rate(α − xρ)dt/τ + noise."""
+    """Reference of :func:`shc_step` with the full ρ: x + x⊙rate(α − xρ)dt/τ + noise
+    (``rate`` a scalar, (1,) or (K,))."""
     x = np.asarray(x, dtype=float)
     return np.clip(x + x * rate * (alpha - x @ rho) * dt_over_tau + noise, x_min, x_max)
 
@@ -313,11 +344,12 @@ def advance_numpy(p, s, sensors, dt, ref, ref_d, rng) -> None:
     ref += dt * ref_d
     ref_d += dt * s.ref_dd
     noise = p.noise_scale * rng.standard_normal(s.x.size)
+    s.rate[:] = 1.0 + p.k_T * tactile.touched_numpy(p.reach, sensors.touch)
     s.x[:] = shc_step_numpy(
         s.x,
         p.rho,
         p.alpha,
-        1.0 + p.k_T * sensors.z_t[0],
+        s.rate,
         p.dt_over_tau,
         noise,
         p.x_min,

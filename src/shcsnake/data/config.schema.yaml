@@ -23,8 +23,20 @@ $defs:
         - learned
         description: SHC weight set
       tactile:
-        type: boolean
-        description: Tactile adaptation (+T)
+        anyOf:
+        - type: boolean
+        - type: string
+          enum:
+          - joint
+        description: >-
+          Tactile adaptation (+T): true is the paper's, one signal z_T = 1 "if any
+          linkage contacts an obstacle" driving every joint (Eq. 7) or every kernel
+          (Eq. 18); joint is per joint (beyond the paper, its "alternative SHC
+          formulations that allow tactile sensors to impact joints independently",
+          §2.2.5): joint i reads the links it joins, i and i+1, the serpenoid keeps one
+          amplitude per joint (Eq. 7 per joint, after Travers et al.'s Eq. 6) and the
+          SHC one rate per kernel (Eq. 18, kernel k from the joints whose Eq. 12 row
+          reads it); false is none
     required:
     - family
     - tactile
