@@ -175,6 +175,8 @@ def _other(leaf: str, value: Any) -> Any:
         return "shc" if value == "serpenoid" else "serpenoid"
     if leaf.endswith(".weights"):
         return "anguilliform" if value != "anguilliform" else "lateral_undulation"
+    if leaf.endswith(".tactile") and value == "joint":
+        return True  # per joint -> the paper's global z_T
     if isinstance(value, bool):
         return not value
     if isinstance(value, int | float):

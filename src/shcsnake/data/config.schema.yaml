@@ -25,9 +25,7 @@ $defs:
       tactile:
         anyOf:
         - type: boolean
-        - type: string
-          enum:
-          - joint
+        - const: joint
         description: >-
           Tactile adaptation (+T): true is the paper's, one signal z_T = 1 "if any
           linkage contacts an obstacle" driving every joint (Eq. 7) or every kernel
