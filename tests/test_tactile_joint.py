@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from shcsnake import control
+from shcsnake.channels import straight_channel
 from shcsnake.contact import Sensors
 from shcsnake.control import shc, steering, tactile
-from shcsnake.channels import straight_channel
 from shcsnake.sim import pack_run, simulate
 
 N_LINKS = 6
@@ -52,7 +52,11 @@ def _drive(p, touches, *, seed=3, twin=False):
     module = control.family_of(p)
     ref_fn = control.twin(p, "reference") if twin else module.reference
     adv_fn = control.twin(p, "advance") if twin else module.advance
-    s = module.init_state.py_func(p, N_JOINTS) if twin else module.init_state(p, N_JOINTS)
+    s = (
+        module.init_state.py_func(p, N_JOINTS)
+        if twin
+        else module.init_state(p, N_JOINTS)
+    )
     st = steering.init_state()
     ref, ref_d = np.zeros(N_JOINTS), np.zeros(N_JOINTS)
     err_rng = np.random.default_rng(99)  # a scripted heading error, the same each run
@@ -144,14 +148,18 @@ class TestEquivalences:
         none = _drive(_params(cfg, PAIRS[controller][1]), touches)
         assert not np.allclose(joint[0], none[0], atol=1e-6)
 
-    def test_no_link_in_contact_is_the_controller_without_sensing(self, cfg, controller):
+    def test_no_link_in_contact_is_the_controller_without_sensing(
+        self, cfg, controller
+    ):
         touches = _blocks([NONE], 2000)
         joint = _drive(_params(cfg, controller), touches)
         none = _drive(_params(cfg, PAIRS[controller][1]), touches)
         for a, b in zip(joint[:3], none[:3], strict=True):
             assert np.array_equal(a, b)
 
-    def test_kernels_match_numpy_twins_under_partial_contact(self, cfg, rng, controller):
+    def test_kernels_match_numpy_twins_under_partial_contact(
+        self, cfg, rng, controller
+    ):
         p = _params(cfg, controller)
         touches = (rng.random((1500, N_LINKS)) < 0.3).astype(float)
         touches[:300] = 0.0  # a run in the open first
@@ -169,7 +177,12 @@ class TestPartialContact:
     def test_serpenoid_only_joints_next_to_touching_links_change(self, cfg):
         p = _params(cfg, "serpenoid_joint_T")
         free = _drive(p, _blocks([NONE], 1500))
-        for links, joints in (([0], [0]), ([2], [1, 2]), ([5], [4]), ([1, 4], [0, 1, 3, 4])):
+        for links, joints in (
+            ([0], [0]),
+            ([2], [1, 2]),
+            ([5], [4]),
+            ([1, 4], [0, 1, 3, 4]),
+        ):
             touch = NONE.copy()
             touch[links] = 1.0
             run = _drive(p, _blocks([touch, NONE], 1500, block=500))
@@ -211,7 +224,9 @@ class TestPartialContact:
 
 class TestRuns:
     @pytest.mark.parametrize("controller", list(PAIRS))
-    def test_compiled_loop_matches_numpy_twin_in_a_narrow_channel(self, cfg, controller):
+    def test_compiled_loop_matches_numpy_twin_in_a_narrow_channel(
+        self, cfg, controller
+    ):
         from shcsnake.config import load_config
         from shcsnake.sim import _run, run_numpy, series_columns
 
@@ -231,7 +246,9 @@ class TestRuns:
 
     @pytest.mark.slow
     @pytest.mark.parametrize("controller", list(PAIRS))
-    def test_per_joint_controller_swims_through_a_straight_channel(self, cfg, controller):
+    def test_per_joint_controller_swims_through_a_straight_channel(
+        self, cfg, controller
+    ):
         run = simulate(
             cfg, controller, 20.0, walls=straight_channel(0.30),
             environment="straight:0.30",

@@ -114,7 +114,9 @@ def advance(p, s, sensors, dt, ref, ref_d, rng):
     for a in range(s.alpha.size):
         z = tactile.touched(p.reach, a, sensors.touch)
         acc = (
-            -p.c_alpha * s.alpha_d[a] - p.k_alpha * (s.alpha[a] - p.alpha_ref) - p.k_T * z
+            -p.c_alpha * s.alpha_d[a]
+            - p.k_alpha * (s.alpha[a] - p.alpha_ref)
+            - p.k_T * z
         )
         s.alpha_d[a] += dt * acc
         s.alpha[a] += dt * s.alpha_d[a]
