@@ -227,7 +227,7 @@ def _texts(fig: Figure) -> set[str]:
 
 class TestStyle:
     def test_controllers_follow_spec_order(self):
-        assert CONTROLLERS == (
+        assert CONTROLLERS[:7] == (
             "serpenoid",
             "serpenoid_T",
             "shc_lu",
@@ -236,6 +236,8 @@ class TestStyle:
             "shc_anguilliform",
             "shc_learned",
         )
+        # beyond the paper (docs/future.md), appended after the paper's
+        assert CONTROLLERS[7:] == ("serpenoid_joint_T", "shc_joint_T")
         assert controllers_present(["shc_lu", "serpenoid", "x", "shc_lu"]) == [
             "serpenoid",
             "shc_lu",

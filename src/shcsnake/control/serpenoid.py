@@ -146,8 +146,9 @@ def reference_numpy(p, s, steer, err, t, ref, ref_d) -> None:
 
 def advance_numpy(p, s, sensors, dt, ref, ref_d, rng) -> None:
     """Reference of :func:`advance`: Eq. (7) as the first-order system
-    (α, α̇)' = (α̇, −c_α α̇ − k_α (α − α_ref) − k_T z_T), one semi-implicit Euler step
-    (the new α̇ moves α), every amplitude at once."""
+    (α, α̇)' = (α̇, −c_α α̇ − k_α (α − α_ref) − k_T z), one semi-implicit Euler step
+    (the new α̇ moves α), every amplitude at once (z: its tactile signal, z_T for the
+    paper's one amplitude)."""
     alpha, alpha_d = s.alpha.copy(), s.alpha_d.copy()
     z = tactile.touched_numpy(p.reach, sensors.touch)
     alpha_dd = -p.c_alpha * alpha_d - p.k_alpha * (alpha - p.alpha_ref) - p.k_T * z
