@@ -1,10 +1,11 @@
 """A test-only experiment: the straight channel of ``straight.series_width`` with its
 lower wall only (the upper one is moved 10 m away), steering on.
 
-One module and one registration are all it needs: in-process
-``shcsnake.environments.register(ONE_WALL)``, or, for the workflow, the entry point
-``one_wall = one_wall_environment:ONE_WALL`` of the group ``shcsnake.environments``
-(tests/test_environments.py installs it in a temporary site directory). It reads the
+One module and one registration are all it needs: the module ends with
+``environments.register(ONE_WALL)``, and a config that names it in its ``plugins``
+(``plugins: [one_wall_environment]``, the module on ``PYTHONPATH``) has it in every
+process that loads that config, the workflow's and its jobs' (tests/test_environments.py).
+It reads the
 ``straight`` config section (duration, controllers) and draws its noise from the
 ``single`` seed namespace, (5, controller id, width in mm).
 """
@@ -15,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from shcsnake import environments
 from shcsnake.channels import Walls
 from shcsnake.environments import Environment, Experiment
 from shcsnake.environments.straight import parse_width
@@ -46,3 +48,4 @@ class OneWall(Experiment):
 
 
 ONE_WALL = OneWall()
+environments.register(ONE_WALL)  # the one registration

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import copy
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -26,10 +27,12 @@ BUILT_IN = ["open_water", "straight", "uneven"]
 
 @pytest.fixture
 def one_wall():
-    """The test-only experiment, registered for one test."""
+    """The test-only experiment, registered for one test (its module registers it
+    when first imported)."""
     from one_wall_environment import ONE_WALL
 
-    environments.register(ONE_WALL)
+    if ONE_WALL.name not in environments.EXPERIMENTS:
+        environments.register(ONE_WALL)
     yield ONE_WALL
     del environments.EXPERIMENTS[ONE_WALL.name]
 
@@ -76,6 +79,49 @@ class TestRegistry:
         args = parser.parse_args(["experiment", "one_wall", "--controller", "x",
                                   "--out", "o.parquet"])  # fmt: skip
         assert args.experiment == "one_wall"
+
+
+class TestRegisteredExperimentIsEverywhere:
+    """A registered experiment needs no edit of the stage keys, the layout or the
+    readings' tree sharing: they iterate the registry."""
+
+    def test_it_has_a_stage_key_from_its_reads(self, cfg, one_wall):
+        from shcsnake import stages
+
+        key = stages.stage_key(cfg, "one_wall", "serpenoid")
+        assert "one_wall" in stages.simulated() and "one_wall" in stages.stage_names()
+        # the default declaration: its whole section and the contact model
+        assert {"straight", "contact", "seed"} <= set(stages.reads(cfg, "one_wall",
+                                                                    "serpenoid"))  # fmt: skip
+        for field, value, changes in (
+            (("straight", "duration"), 0.3, True),
+            (("contact", "dx_segment"), 0.004, True),
+            (("open_water", "duration"), 3.0, False),
+        ):
+            c = copy.deepcopy(cfg)
+            c[field[0]][field[1]] = value
+            assert (stages.stage_key(c, "one_wall", "serpenoid") != key) == changes
+
+    def test_its_outputs_are_owned_and_shared_by_the_readings(self, cfg, one_wall):
+        from shcsnake import layout
+        from shcsnake.readings import tree_config
+
+        assert layout.owner("one_wall/serpenoid.parquet") == ("one_wall", "serpenoid")
+        assert layout.owner("one_wall/shc_lu_series.parquet") == ("one_wall", "shc_lu")
+        tree = tree_config(cfg, {"metrics": {"v_avg_divisor": "t_max"}}, "x")["tree"]
+        shared = [k for k in tree["from"] if k.startswith("one_wall/")]
+        assert sorted(shared) == sorted(f"one_wall/{c}" for c in
+                                        cfg["straight"]["controllers"])  # fmt: skip
+        tree = tree_config(cfg, {"straight": {"duration": 0.3}}, "x")["tree"]
+        assert not any(k.startswith("one_wall/") for k in tree["from"])
+
+    def test_unknown_experiment_is_a_usage_error_of_the_command(self, tmp_path):
+        from shcsnake.cli import main
+
+        out = tmp_path / "o.parquet"
+        code = main(["experiment", "wavy", "--controller", "serpenoid", "--out",
+                     str(out)])  # fmt: skip
+        assert code != 0 and not out.exists()
 
 
 class TestSeedIdentity:
@@ -154,32 +200,21 @@ class TestSensors:
 # ------------------------------------------------------------ through the workflow
 
 
-def _plugin_site(tmp_path: Path) -> Path:
-    """A site directory installing the test experiment by one entry point."""
-    site = tmp_path / "site"
-    info = site / "shcsnake_one_wall-0.dist-info"
-    info.mkdir(parents=True)
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: shcsnake-one-wall\n"
-                                   "Version: 0\n")  # fmt: skip
-    (info / "entry_points.txt").write_text(
-        f"[{environments.ENTRY_POINTS}]\none_wall = one_wall_environment:ONE_WALL\n"
-    )
-    return site
+PLUGIN = {"plugins": ["one_wall_environment"]}
 
 
-def _snakemake(work: Path, site: Path | None, *args: str):
-    overlay = work / "short.yaml"
-    overlay.write_text(yaml.safe_dump({"straight": {"duration": 0.2}}))
+def _snakemake(work: Path, overlay: dict, *args: str):
+    """Snakemake on the quick config with ``overlay``; tests/ is on PYTHONPATH."""
+    path = work / "short.yaml"
+    path.write_text(yaml.safe_dump({"straight": {"duration": 0.2}, **overlay}))
     env = dict(os.environ)
     env.pop("SNAKEMAKE_PROFILE", None)
-    path = [str(TESTS), os.environ.get("PYTHONPATH", "")]
-    if site is not None:
-        path.insert(0, str(site))
-    env["PYTHONPATH"] = os.pathsep.join(p for p in path if p)
+    path_dirs = [str(TESTS), os.environ.get("PYTHONPATH", "")]
+    env["PYTHONPATH"] = os.pathsep.join(p for p in path_dirs if p)
     env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env['PATH']}"
     cmd = [sys.executable, "-m", "snakemake", "-s", str(REPO / "Snakefile"),
            "--directory", str(work), "--cores", "1", *args,
-           "--configfile", str(REPO / "config" / "quick.yaml"), str(overlay)]  # fmt: skip
+           "--configfile", str(REPO / "config" / "quick.yaml"), str(path)]  # fmt: skip
     return subprocess.run(cmd, cwd=REPO, env=env, capture_output=True, text=True,
                           timeout=600, check=False)  # fmt: skip
 
@@ -188,13 +223,13 @@ TARGET = "results/one_wall/serpenoid.parquet"
 
 
 def test_a_new_experiment_needs_its_registration_to_be_planned(tmp_path):
-    res = _snakemake(tmp_path, None, "-n", TARGET)
+    res = _snakemake(tmp_path, {}, "-n", TARGET)
     assert res.returncode != 0
     assert "MissingRuleException" in res.stdout + res.stderr
 
 
 def test_a_new_experiment_is_planned_by_the_generic_rule(tmp_path):
-    dry = _snakemake(tmp_path, _plugin_site(tmp_path), "-n", "-p", TARGET)
+    dry = _snakemake(tmp_path, PLUGIN, "-n", "-p", TARGET)
     assert dry.returncode == 0, dry.stderr[-3000:]
     assert "rule simulate:" in dry.stdout
     assert "wildcards: experiment=one_wall, controller=serpenoid" in dry.stdout
@@ -202,9 +237,22 @@ def test_a_new_experiment_is_planned_by_the_generic_rule(tmp_path):
     assert "logs/benchmarks/one_wall/serpenoid.tsv" in dry.stdout
 
 
+def test_a_new_experiment_is_in_the_final_targets(tmp_path):
+    """Without a target the whole study is planned, the registered experiment's runs
+    among them (one per controller of its section) and its run tables aggregated."""
+    dry = _snakemake(tmp_path, PLUGIN, "-n", "-p")
+    assert dry.returncode == 0, dry.stderr[-3000:]
+    planned = re.findall(r"shcsnake experiment one_wall --controller (\S+)", dry.stdout)
+    quick = yaml.safe_load((REPO / "config" / "quick.yaml").read_text())
+    controllers = (quick.get("straight") or {}).get("controllers") or ALL_CONTROLLERS
+    assert sorted(planned) == sorted(controllers)
+    aggregate = re.search(r"shcsnake aggregate (.*)", dry.stdout).group(1)
+    assert "results/one_wall/serpenoid.parquet" in aggregate
+
+
 @pytest.mark.slow
 def test_a_new_experiment_is_run_by_the_generic_rule(tmp_path):
-    real = _snakemake(tmp_path, _plugin_site(tmp_path), TARGET)
+    real = _snakemake(tmp_path, PLUGIN, TARGET)
     assert real.returncode == 0, real.stderr[-3000:]
     runs = pd.read_parquet(tmp_path / TARGET)
     assert list(runs["experiment"].astype(str)) == ["one_wall"]

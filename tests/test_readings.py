@@ -22,7 +22,7 @@ from shcsnake.metrics import (
     integrals,
     joint_cot,
 )
-from shcsnake.readings import SIMULATED
+from shcsnake.environments import names as experiment_names
 from shcsnake.sim import simulate
 
 # X_CM = 0.6 at t = 0; from t_start = 2 s (x = 1.0) to t_max = 10 s (x = 2.6)
@@ -236,7 +236,7 @@ class TestSharing:
 
     def test_metrics_reading_shares_every_simulation_and_the_learning(self, cfg):
         shared = self._tree(cfg, {"metrics": {"v_avg_divisor": "t_max"}})
-        sims = [f"{s}/{c}" for s in SIMULATED for c in cfg[s]["controllers"]]
+        sims = [f"{s}/{c}" for s in experiment_names() for c in cfg[s]["controllers"]]
         assert set(shared) == {"channels", "learning", *sims}
 
     def test_contact_reading_keeps_channels_learning_and_open_water(self, cfg):
@@ -263,7 +263,7 @@ class TestSharing:
         # a serpenoid run reads no shc field (shcsnake.stages)
         shared = self._tree(cfg, {"shc": {"x_min": 0.0005}})
         family = {c: s["family"] for c, s in cfg["controllers"].items()}
-        for s in SIMULATED:
+        for s in experiment_names():
             for c in cfg[s]["controllers"]:
                 assert (f"{s}/{c}" in shared) == (family[c] == "serpenoid"), (s, c)
         assert "learning" not in shared
@@ -277,7 +277,7 @@ class TestSharing:
     def test_learning_reading_reruns_only_the_learned_controllers(self, cfg):
         shared = self._tree(cfg, {"learning": {"cot_norm": "scalar"}})
         assert "learning" not in shared
-        for s in SIMULATED:
+        for s in experiment_names():
             for c in cfg[s]["controllers"]:
                 assert (f"{s}/{c}" in shared) == ("learned" not in c), (s, c)
 

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import yaml
 
-from shcsnake import stages
+from shcsnake import environments, stages
 from shcsnake.channels import generate_uneven_channels
 from shcsnake.config import load_config, validate_config
 
@@ -130,7 +130,7 @@ def _run(stage: str, controller: str | None, tmp: Path) -> set[str]:
 
 
 def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
-    sim = [(s, c) for s in stages.SIMULATED for c in cfg["controllers"]]
+    sim = [(s, c) for s in stages.simulated() for c in cfg["controllers"]]
     return [("channels", None), ("learning", None), *sim]
 
 
@@ -259,16 +259,16 @@ class TestStageKey:
 
     def test_too_narrow_reads_are_caught(self, measured, monkeypatch):
         # mutation: open water forgets contact.substeps (the sensitivity study's bug)
-        narrow = tuple(f for f in stages.READS["open_water"] if f != "contact.substeps")
-        monkeypatch.setitem(stages.READS, "open_water", narrow)
+        narrow = tuple(f for f in stages._SIMULATION if f != "contact.substeps")
+        monkeypatch.setattr(stages, "_SIMULATION", narrow)
         assert "contact.substeps keeps ('open_water', 'serpenoid')" in _key_mismatches(
             measured
         )
 
     def test_too_wide_reads_are_caught(self, measured, monkeypatch):
         # mutation: the old PHYSICS_HASH, every contact field for open water
-        wide = (*stages.READS["open_water"], "contact")
-        monkeypatch.setitem(stages.READS, "open_water", wide)
+        open_water = environments.experiment("open_water")
+        monkeypatch.setattr(open_water, "reads", (*open_water.reads, "contact"))
         assert "contact.dx_segment changes ('open_water', 'serpenoid')" in (
             _key_mismatches(measured)
         )

@@ -11,14 +11,17 @@ inputs (``shcsnake.claim_metrics.Inputs``) and the sensitivity study's tree shar
 ('uneven/shc_lu/shard3.parquet', 'replicates/2/channels/uneven.parquet', 'channels/uneven.parquet')
 >>> owner("uneven/shc_lu/shard3_series.parquet"), owner("replicates/2/uneven/a.parquet")
 (('uneven', 'shc_lu'), ('uneven', 'a'))
->>> owner(WEIGHTS), owner(RUNS)
-(('learning', None), None)
+>>> owner(series("open_water", "shc_lu")), owner(WEIGHTS), owner(RUNS)
+(('open_water', 'shc_lu'), ('learning', None), None)
 """
 
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 from os import PathLike
+
+from shcsnake import environments
 
 __all__ = [
     "CHANNELS",
@@ -72,9 +75,12 @@ def series(stage: str, controller: str) -> str:
     return f"{stage}/{controller}_series.parquet"
 
 
-def shard(controller: str, shard: int | str, series: bool = False) -> str:
-    """The run table (or kept series) of one shard of the uneven channels."""
-    return f"uneven/{controller}/shard{shard}{'_series' if series else ''}.parquet"
+def shard(
+    controller: str, shard: int | str, series: bool = False, stage: str = "uneven"
+) -> str:
+    """The run table (or kept series) of one shard of a sharded experiment's
+    environments (the uneven channels')."""
+    return f"{stage}/{controller}/shard{shard}{'_series' if series else ''}.parquet"
 
 
 def stats_file(metric: str, name: str, stats: str | PathLike[str] = STATS) -> str:
@@ -93,15 +99,17 @@ def draw(number: int | str, rel: str) -> str:
     return rel if str(number) == "0" else f"replicates/{number}/{rel}"
 
 
-# The files a stage makes (per controller where there is a {controller} field), the
-# templates :func:`owner` matches: what the sensitivity study can share between trees.
-_OWNED = {
-    "channels": (CHANNELS,),
-    "learning": (ITERATIONS, WEIGHTS),
-    "open_water": (runs("open_water", "{c}"), series("open_water", "{c}")),
-    "straight": (runs("straight", "{c}"), series("straight", "{c}")),
-    "uneven": (runs("uneven", "{c}"), shard("{c}", "{s}"), shard("{c}", "{s}", True)),
-}
+def _owned(name: str, sharded: bool) -> tuple[str, ...]:
+    """The files experiment ``name``'s jobs make, as templates (``{c}``, ``{s}``);
+    the series first: the run table's template also matches ``<c>_series.parquet``."""
+    if sharded:
+        return (
+            runs(name, "{c}"),
+            *(shard("{c}", "{s}", k, name) for k in (False, True)),
+        )
+    return series(name, "{c}"), runs(name, "{c}")
+
+
 _FIELDS = {"{c}": r"(?P<c>[^/]+?)", "{s}": r"\d+"}
 
 
@@ -112,16 +120,27 @@ def _pattern(template: str) -> re.Pattern[str]:
     return re.compile(rf"(?:replicates/\d+/)?{regex}")
 
 
-_PATTERNS = [(s, _pattern(t)) for s, ts in _OWNED.items() for t in ts]
+@lru_cache(maxsize=8)
+def _patterns(
+    experiments: tuple[tuple[str, bool], ...],
+) -> list[tuple[str, re.Pattern[str]]]:
+    """The templates :func:`owner` matches: the files a stage makes (per controller
+    where there is a ``{c}`` field), what the sensitivity study can share."""
+    owned = {"channels": (CHANNELS,), "learning": (ITERATIONS, WEIGHTS)}
+    owned |= {name: _owned(name, sharded) for name, sharded in experiments}
+    return [(s, _pattern(t)) for s, ts in owned.items() for t in ts]
 
 
 def owner(rel: str) -> tuple[str, str | None] | None:
     """(stage, controller) whose job makes ``rel``; None for the tree's own files.
 
-    A channel draw's channels and uneven runs (``replicates/<draw>/...``) belong to the
-    stage that makes the study's own (the tree sharing sends both to one tree).
+    The stages are the channels, the learning and every registered experiment
+    (:data:`shcsnake.environments.EXPERIMENTS`). A channel draw's channels and uneven
+    runs (``replicates/<draw>/...``) belong to the stage that makes the study's own
+    (the tree sharing sends both to one tree).
     """
-    for stage, pattern in _PATTERNS:
+    registered = tuple((e.name, e.sharded) for e in environments.EXPERIMENTS.values())
+    for stage, pattern in _patterns(registered):
         m = pattern.fullmatch(rel)
         if m:
             return stage, m.groupdict().get("c")

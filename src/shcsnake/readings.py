@@ -23,14 +23,12 @@ from typing import Any
 
 import yaml
 
-from shcsnake import layout
+from shcsnake import environments, layout
 from shcsnake.config import merge_config
 from shcsnake.stages import METRIC_READING_KEYS, stage_key
 
 __all__ = [
     "METRIC_READING_KEYS",
-    "SIMULATED",
-    "STAGES",
     "load_readings",
     "stage_key",
     "tree_config",
@@ -38,12 +36,6 @@ __all__ = [
     "tree_path",
     "tree_source",
 ]
-
-#: Stages whose outputs a reading can share with the default tree.
-STAGES = ("channels", "learning", "open_water", "straight", "uneven")
-#: The stages that simulate each controller (their outputs are per controller).
-SIMULATED = ("open_water", "straight", "uneven")
-
 
 #: The name of the default config's tree in the sensitivity study.
 DEFAULT_TREE = "default"
@@ -66,9 +58,10 @@ def load_readings(directory: str | Path) -> dict[str, dict[str, Any]]:
 
 def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
     """The shareable units of a config: the channels, the learning and every
-    (simulated stage, controller)."""
+    (registered experiment, controller it runs)."""
     units: list[tuple[str, str | None]] = [("channels", None), ("learning", None)]
-    return units + [(s, c) for s in SIMULATED for c in cfg[s]["controllers"]]
+    exps = environments.EXPERIMENTS.values()
+    return units + [(e.name, c) for e in exps for c in e.controllers(cfg)]
 
 
 def tree_configs(

@@ -1,6 +1,6 @@
 """What each stage's outputs depend on: the config fields its code reads, and one key.
 
-:data:`READS` declares, for every stage, the config fields its code reads (a section
+:func:`declared` gives, for every stage, the config fields its code reads (a section
 name stands for every field under it; ``{controller}`` is the stage's controller and
 ``{family}`` that controller's family section). :func:`stage_key` hashes their values,
 with the keys of the stages it reads the outputs of (:func:`upstream`): the uneven
@@ -37,16 +37,19 @@ import copy
 from collections.abc import Mapping
 from typing import Any
 
+from shcsnake import environments
 from shcsnake.channels import CHANNEL_PARAM_KEYS
 from shcsnake.config import config_hash
 
 __all__ = [
     "METRIC_READING_KEYS",
     "READS",
-    "SIMULATED",
-    "STAGES",
+    "REPLICATED",
+    "declared",
     "reads",
+    "simulated",
     "stage_key",
+    "stage_names",
     "upstream",
 ]
 
@@ -68,19 +71,9 @@ _SIMULATION = (
     "controllers.{controller}",
     "{family}",
 )
-#: The walls' contact model (Eq. 23), for the runs in channels.
-_WALLS = ("contact",)
-_UNEVEN = (
-    "uneven.duration",
-    "uneven.n_channels",
-    "uneven.tail_start",
-    "uneven.lead_in_length",
-    "uneven.stall_distance",
-    "uneven.stall_time",
-    "uneven.series_every",
-)
-
-#: The config fields each stage's code reads.
+#: The config fields of the stages that are not experiments; an experiment's are
+#: every simulation's (``_SIMULATION``) and its own (``Experiment.reads``,
+#: shcsnake.environments), so a new environment needs no entry here.
 READS: dict[str, tuple[str, ...]] = {
     "channels": (
         "seed",
@@ -99,31 +92,43 @@ READS: dict[str, tuple[str, ...]] = {
         "learning.cot_norm",
         "learning.controller",
     ),
-    "open_water": (*_SIMULATION, "open_water.duration"),
-    "straight": (
-        *_SIMULATION,
-        *_WALLS,
-        "straight.duration",
-        "straight.width_min",
-        "straight.width_max",
-        "straight.width_step",
-        "straight.series_width",
-    ),
-    # one job per shard of the channels: uneven.shards decides which are in a shard
-    "uneven": (*_SIMULATION, *_WALLS, *_UNEVEN, "uneven.shards"),
-    # a channel draw's uneven runs, one job per controller (its seed: the draw's)
-    "replicate": (*_SIMULATION, *_WALLS, *_UNEVEN),
 }
-#: The stages, in the order of the workflow.
-STAGES = tuple(READS)
-#: The stages that simulate each controller (one key per controller).
-SIMULATED = ("open_water", "straight", "uneven", "replicate")
+#: The experiment whose runs a channel draw repeats (the ``replicate`` stage: one job
+#: per controller and draw, so without the experiment's ``shards``).
+REPLICATED = "uneven"
+
+
+def declared(stage: str) -> tuple[str, ...]:
+    """The config fields ``stage``'s code reads (``{controller}``, ``{family}`` not yet
+    filled in): :data:`READS`, or a registered experiment's."""
+    if stage in READS:
+        return READS[stage]
+    if stage == "replicate":
+        shards = f"{REPLICATED}.shards"
+        return tuple(f for f in declared(REPLICATED) if f != shards)
+    exp = environments.EXPERIMENTS.get(stage)
+    if exp is None:
+        raise ValueError(f"unknown stage {stage!r} (one of {', '.join(stage_names())})")
+    own = exp.reads if exp.reads is not None else (exp.config_section, "contact")
+    return (*_SIMULATION, *own)
+
+
+def simulated() -> tuple[str, ...]:
+    """The stages that simulate each controller (one key per controller): every
+    registered experiment and the channel draws."""
+    return (*environments.names(), "replicate")
+
+
+def stage_names() -> tuple[str, ...]:
+    """Every stage, in the order of the workflow."""
+    return (*READS, *simulated())
 
 
 def upstream(cfg: Mapping[str, Any], stage: str, controller: str | None) -> list[str]:
     """The stages whose outputs ``stage``'s jobs (of ``controller``) read."""
-    out = ["channels"] if stage in ("uneven", "replicate") else []
-    if stage in SIMULATED and cfg["controllers"][controller].get("weights") == (
+    exp = environments.EXPERIMENTS.get(REPLICATED if stage == "replicate" else stage)
+    out = ["channels"] if exp is not None and exp.needs_channels else []
+    if stage in simulated() and cfg["controllers"][controller].get("weights") == (
         "learned"
     ):
         out.append("learning")
@@ -133,7 +138,7 @@ def upstream(cfg: Mapping[str, Any], stage: str, controller: str | None) -> list
 def _controller(cfg: Mapping[str, Any], stage: str, controller: str | None) -> str:
     if stage == "learning":
         return str(cfg["learning"]["controller"])
-    if stage in SIMULATED and controller is None:
+    if stage in simulated() and controller is None:
         raise ValueError(f"stage {stage!r} needs a controller")
     return str(controller)
 
@@ -151,15 +156,14 @@ def reads(
     cfg: Mapping[str, Any], stage: str, controller: str | None = None
 ) -> dict[str, Any]:
     """The fields ``stage`` (of ``controller``) reads and their values in ``cfg``."""
-    if stage not in READS:
-        raise ValueError(f"unknown stage {stage!r} (one of {', '.join(STAGES)})")
+    declaration = declared(stage)
     fields = {}
-    if "{controller}" in "".join(READS[stage]):
+    if "{controller}" in "".join(declaration):
         from shcsnake.control import section
 
         c = _controller(cfg, stage, controller)
         fields = {"controller": c, "family": section(cfg["controllers"][c]["family"])}
-    paths = [p.format(**fields) for p in READS[stage]]
+    paths = [p.format(**fields) for p in declaration]
     out = {p: _value(cfg, p) for p in paths}
     if fields:
         spec = cfg["controllers"][fields["controller"]]

@@ -120,8 +120,6 @@ STATS_QUERY = shcsnake.VALID_UNEVEN_QUERY
 TABLES = ("table4", "table5")
 TABLE_FORMATS = ("csv", "md", "tex")
 
-OPEN_WATER_CONTROLLERS = config["open_water"]["controllers"]
-STRAIGHT_CONTROLLERS = config["straight"]["controllers"]
 UNEVEN_CONTROLLERS = config["uneven"]["controllers"]
 UNEVEN_SHARDS = list(range(config["uneven"]["shards"]))
 # Channel draws (SPEC §11): 0 is the study's own, 1 ... replicates - 1 redraw them.
@@ -243,12 +241,13 @@ def get_uneven_shards(wildcards):
 
 
 def get_run_tables():
-    """Every per-controller run table that goes into results/runs.parquet."""
-    return (
-        [result(layout.runs("open_water", c)) for c in OPEN_WATER_CONTROLLERS]
-        + [result(layout.runs("straight", c)) for c in STRAIGHT_CONTROLLERS]
-        + [result(layout.runs("uneven", c)) for c in UNEVEN_CONTROLLERS]
-    )
+    """Every per-controller run table that goes into results/runs.parquet: each
+    registered experiment's (shcsnake.environments), in registration order."""
+    return [
+        result(layout.runs(name, c))
+        for name, exp in EXPERIMENTS.items()
+        for c in exp.controllers(config)
+    ]
 
 
 def get_draw_seed(wildcards):
@@ -364,10 +363,8 @@ UNSHARDED_EXPERIMENTS = [name for name, e in EXPERIMENTS.items() if not e.sharde
 
 
 def get_experiment_stage(wildcards):
-    """params: the stage key of the job's experiment and controller (stage_param); an
-    experiment that reads another's config section has that stage's key."""
-    section = EXPERIMENTS[wildcards.experiment].config_section
-    return stage_key(config, section, wildcards.controller)
+    """params: the stage key of the job's experiment and controller (stage_param)."""
+    return stage_key(config, wildcards.experiment, wildcards.controller)
 
 
 def get_experiment_runtime(wildcards):
@@ -376,6 +373,30 @@ def get_experiment_runtime(wildcards):
 
 
 ##### targets #####
+
+
+def experiment_outputs():
+    """What every registered experiment makes: per controller its run table and
+    series, for a sharded one each shard's and the merged run table."""
+    out = []
+    for name, exp in EXPERIMENTS.items():
+        for c in exp.controllers(config):
+            if exp.sharded:
+                shards = range(config[exp.config_section]["shards"])
+                out += [
+                    f"{RESULTS}/{layout.shard(c, k, s, name)}"
+                    for k in shards
+                    for s in (False, True)
+                ]
+            else:
+                out += [
+                    f"{RESULTS}/{layout.runs(name, c)}",
+                    f"{RESULTS}/{layout.series(name, c)}",
+                ]
+    for name, exp in EXPERIMENTS.items():
+        if exp.sharded:
+            out += [f"{RESULTS}/{layout.runs(name, c)}" for c in exp.controllers(config)]
+    return out
 
 
 def get_final_output():
@@ -387,25 +408,7 @@ def get_final_output():
     """
     return (
         [CHANNELS, ITERATIONS, WEIGHTS]
-        + expand(
-            f"{RESULTS}/{{stage}}/{{controller}}{{suffix}}.parquet",
-            stage="open_water",
-            controller=OPEN_WATER_CONTROLLERS,
-            suffix=("", "_series"),
-        )
-        + expand(
-            f"{RESULTS}/{{stage}}/{{controller}}{{suffix}}.parquet",
-            stage="straight",
-            controller=STRAIGHT_CONTROLLERS,
-            suffix=("", "_series"),
-        )
-        + expand(
-            f"{RESULTS}/uneven/{{controller}}/shard{{shard}}{{suffix}}.parquet",
-            controller=UNEVEN_CONTROLLERS,
-            shard=UNEVEN_SHARDS,
-            suffix=("", "_series"),
-        )
-        + expand(f"{RESULTS}/uneven/{{c}}.parquet", c=UNEVEN_CONTROLLERS)
+        + experiment_outputs()
         + [RUNS]
         + stats_files()
         + [f"{RESULTS}/stats/power.csv"]

@@ -24,7 +24,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Run every environment of an experiment with one controller and "
         "write the tidy run rows (and the kept time series) as parquet.",
     )
-    p.add_argument("experiment", choices=registry.names())
+    # no argparse choices: a plugin experiment is registered when the config is
+    # loaded (its `plugins` key), after the arguments are parsed
+    p.add_argument(
+        "experiment",
+        help=f"a registered experiment ({', '.join(registry.names())} and any a "
+        "module of the config's plugins registers)",
+    )
     p.add_argument(
         "--controller",
         required=True,
@@ -66,6 +72,10 @@ def run(args: argparse.Namespace) -> int:
     from shcsnake.io import check_output, output_set, write_parquet
 
     cfg = config_from_args(args)
+    try:
+        exp = registry.experiment(args.experiment)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
     if args.controller not in controllers(cfg):
         raise UsageError(
             f"unknown controller '{args.controller}' "
@@ -77,7 +87,6 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.threads < 1:
         raise UsageError(f"--threads must be >= 1, got {args.threads}")
-    exp = registry.experiment(args.experiment)
     if exp.needs_channels and not args.channels:
         raise UsageError(f"the {exp.name} experiment needs --channels FILE")
     duration = exp.duration(cfg)

@@ -2,11 +2,12 @@
 
 An *experiment* (§2.3: open water, straight channels, uneven channels) is an object of
 a subclass of :class:`Experiment`, defined in one module of this package (or of any
-installed package) and registered once, with :func:`register` or, for a plugin, an
-entry point of the group ``shcsnake.environments`` naming the object::
+installed package) and registered once, with :func:`register` at the end of its module. A plugin's module
+is named by the config's ``plugins`` key, the one plugin mechanism of the package
+(controller families use it too): :func:`shcsnake.config.load_plugins` imports it
+when the config is loaded, in every process the workflow starts::
 
-    [project.entry-points."shcsnake.environments"]
-    one_wall = "my_package.one_wall:ONE_WALL"
+    plugins: [one_wall]            # one_wall.py ends with register(ONE_WALL)
 
 It owns everything that differs between experiments:
 
@@ -29,14 +30,12 @@ workflow's generic ``simulate`` rule, the run tables' categories) iterates
 
 from __future__ import annotations
 
-from importlib.metadata import entry_points
 from typing import Any
 
 from shcsnake.environments import open_water, straight, uneven
 from shcsnake.environments.base import Environment, Experiment, Line
 
 __all__ = [
-    "ENTRY_POINTS",
     "EXPERIMENTS",
     "Environment",
     "Experiment",
@@ -46,10 +45,6 @@ __all__ = [
     "parse",
     "register",
 ]
-
-#: The entry-point group through which installed packages add experiments.
-ENTRY_POINTS = "shcsnake.environments"
-
 
 #: Registered experiments by name, in registration order.
 EXPERIMENTS: dict[str, Experiment] = {}
@@ -99,11 +94,5 @@ def parse(cfg: dict[str, Any], text: str) -> Environment:
     raise ValueError(f"unknown environment '{text}' ({syntaxes})")
 
 
-def _load_builtins_and_plugins() -> None:
-    for exp in (open_water.OPEN_WATER, straight.STRAIGHT, uneven.UNEVEN):
-        register(exp)
-    for ep in sorted(entry_points(group=ENTRY_POINTS), key=lambda e: e.name):
-        register(ep.load())
-
-
-_load_builtins_and_plugins()
+for _exp in (open_water.OPEN_WATER, straight.STRAIGHT, uneven.UNEVEN):
+    register(_exp)

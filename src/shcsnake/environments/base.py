@@ -195,7 +195,9 @@ class Experiment:
     ``controllers``; default ``name``), ``stage`` (seed namespace; default ``name``),
     ``sharded`` (one workflow job per shard of environments), ``needs_channels`` (the
     environments come from a channels table), ``needs_series`` (:meth:`finish` reads the
-    time series) and ``runtime`` (minutes, a workflow job's limit).
+    time series), ``runtime`` (minutes, a workflow job's limit) and ``reads`` (the
+    config fields its runs read beyond every simulation's, for its stage key,
+    :mod:`shcsnake.stages`; default: its whole config section and ``contact``).
     """
 
     name: ClassVar[str]
@@ -207,6 +209,7 @@ class Experiment:
     needs_channels: ClassVar[bool] = False
     needs_series: ClassVar[bool] = False
     runtime: ClassVar[int] = 30
+    reads: ClassVar[tuple[str, ...] | None] = None
 
     @property
     def config_section(self) -> str:

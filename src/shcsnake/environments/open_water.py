@@ -19,6 +19,7 @@ class OpenWater(Experiment):
     token = "open"
     syntax = "open"
     runtime = 30
+    reads = ("open_water.duration",)  # no walls: of contact only the substeps
 
     def environments(self, cfg: dict[str, Any], **_: Any) -> list[Environment]:
         return [open_environment()]

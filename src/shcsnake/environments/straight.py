@@ -58,6 +58,14 @@ class Straight(Experiment):
     token = "straight"
     syntax = "straight:WIDTH"
     runtime = 60
+    reads = (
+        "contact",
+        "straight.duration",
+        "straight.width_min",
+        "straight.width_max",
+        "straight.width_step",
+        "straight.series_width",
+    )
 
     def environments(self, cfg: dict[str, Any], **_: Any) -> list[Environment]:
         return [straight_environment(w) for w in straight_widths(cfg)]

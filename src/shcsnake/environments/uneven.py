@@ -93,6 +93,18 @@ class Uneven(Experiment):
     needs_channels = True
     needs_series = True
     runtime = 120
+    # one job per shard of the channels: uneven.shards decides which are in a shard
+    reads = (
+        "contact",
+        "uneven.duration",
+        "uneven.n_channels",
+        "uneven.tail_start",
+        "uneven.lead_in_length",
+        "uneven.stall_distance",
+        "uneven.stall_time",
+        "uneven.series_every",
+        "uneven.shards",
+    )
 
     def environments(
         self, cfg: dict[str, Any], *, channels: Any = None, shard: int = 0,
