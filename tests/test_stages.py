@@ -360,3 +360,100 @@ def test_the_resume_check_covers_every_field_the_learning_reads():
         assert learning_hash(_perturbed(leaf), lam) != base, leaf
     for leaf in stop:
         assert learning_hash(_perturbed(leaf), lam) == base, leaf
+
+
+# ------------------------------------------- figures and claims: their own reads
+
+
+def _covers(declared: tuple[str, ...], leaf: str) -> bool:
+    return any(leaf == f or leaf.startswith(f"{f}.") for f in declared)
+
+
+def _mismatch(declared: tuple[str, ...], read: set[str]) -> list[str]:
+    """Reads no declared field covers, and declared fields nothing read is under."""
+    missing = sorted(r for r in read if not _covers(declared, r))
+    unused = [f for f in declared if not any(_covers((f,), r) for r in read)]
+    return [f"reads {r}, undeclared" for r in missing] + [
+        f"declares {f}, never read" for f in unused
+    ]
+
+
+def _figure_reads(fig: str, monkeypatch) -> set[str]:
+    """The config fields ``shcsnake figures FIG``'s code reads: its files and its plot
+    function stubbed, what is left reading the config is the figure's own code."""
+    import importlib
+
+    import pandas as pd
+
+    import shcsnake.cli.figures as F
+    from shcsnake.control.shc import lu_lambda
+
+    cfg = _tiny()
+    frame = pd.DataFrame({"experiment": ["uneven"], "status": ["ok"]})
+    for name in ("_parquet", "_concat", "_csv", "_optional_csv"):
+        monkeypatch.setattr(F, name, lambda *a, **k: frame)
+    monkeypatch.setattr(F, "_learned_lambda", lambda path: lu_lambda(cfg))
+    for mod in ("fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
+                "figS1", "figS2", "figS3", "figR1"):  # fmt: skip
+        module = importlib.import_module(f"shcsnake.figures.{mod}")
+        for attr in dir(module):
+            if attr.startswith("plot_") or attr == "convergence_by_group":
+                monkeypatch.setattr(module, attr, lambda *a, **k: None)
+    rec = _recording(cfg)
+    files = {role: [Path("x")] for role in F.FIGURE_INPUTS[fig]}
+    _READ.clear()
+    F._DRAW[fig](rec, files)
+    return set(_READ) & set(LEAVES)
+
+
+class TestFigureAndClaimReads:
+    """A figure, the scorecard and a draw's claims rerun for their inputs' bytes and
+    the config fields they read (their declared reads, stages.fields_key), not for
+    every model edit (the PHYSICS_HASH they had, issue 21)."""
+
+    @pytest.mark.parametrize("fig", ["fig05", "fig06", "fig07", "fig08", "fig10",
+                                     "figS2", "fig04", "fig09", "figS1", "figR1"])  # fmt: skip
+    def test_each_figure_declares_exactly_what_it_reads(self, fig, monkeypatch):
+        from shcsnake.cli.figures import FIGURE_READS
+
+        assert _mismatch(FIGURE_READS[fig], _figure_reads(fig, monkeypatch)) == []
+
+    def test_a_figure_reading_less_is_caught(self, monkeypatch):
+        from shcsnake.cli.figures import FIGURE_READS
+
+        narrow = tuple(f for f in FIGURE_READS["fig08"] if f != "robot")
+        assert "reads robot.e1, undeclared" in _mismatch(
+            narrow, _figure_reads("fig08", monkeypatch)
+        )
+
+    def test_the_claims_declare_what_they_read(self, tmp_path):
+        from test_scorecard import _write_all
+
+        from shcsnake.claim_metrics import CONFIG_READS, Inputs
+        from shcsnake.scorecard import scorecard
+
+        _write_all(tmp_path)
+        rec = _recording(load_config())
+        _READ.clear()
+        card = scorecard(Inputs(tmp_path, cfg=rec))
+        assert not card["note"].str.startswith("error").any()
+        read = set(_READ) & set(LEAVES)
+        assert [m for m in _mismatch(CONFIG_READS, read) if "undeclared" in m] == []
+        assert {"robot.half_length", "shc.lambda"} <= read
+
+    def test_a_model_edit_no_figure_reads_keeps_their_keys(self):
+        from shcsnake.claim_metrics import CONFIG_READS
+        from shcsnake.cli.figures import FIGURE_READS
+
+        for leaf in ("contact.dx_segment", "fluid.c_t", "motor.kp", "learning.fd_step"):
+            if leaf not in LEAVES:
+                continue
+            cfg = _perturbed(leaf)
+            for fields in (*FIGURE_READS.values(), CONFIG_READS):
+                assert stages.fields_key(cfg, fields) == stages.fields_key(
+                    CONFIG, fields
+                ), (leaf, fields)
+        cfg = _perturbed("straight.series_width")
+        assert stages.fields_key(cfg, FIGURE_READS["fig08"]) != stages.fields_key(
+            CONFIG, FIGURE_READS["fig08"]
+        )

@@ -42,7 +42,13 @@ from shcsnake.progress import (
     valid_uneven_runs,
 )
 
-__all__ = ["ALPHA", "METRICS", "Inputs", "Missing", "Ours", "metric"]
+__all__ = ["ALPHA", "CONFIG_READS", "METRICS", "Inputs", "Missing", "Ours", "metric"]
+
+#: The config fields the claims' metrics read (``Inputs.config``; a section stands for
+#: every field under it), beyond their files: the workflow's rerun param of the
+#: scorecard and of a draw's claims (:func:`shcsnake.stages.fields_key`).
+#: tests/test_stages.py evaluates every claim on a config that records its reads.
+CONFIG_READS = ("robot", "shc.lambda", "uneven.lead_in_length")
 
 ALPHA = 0.05  # significance level of the p-value claims
 

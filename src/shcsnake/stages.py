@@ -46,6 +46,7 @@ __all__ = [
     "READS",
     "REPLICATED",
     "declared",
+    "fields_key",
     "reads",
     "simulated",
     "stage_key",
@@ -185,3 +186,11 @@ def stage_key(cfg: Mapping[str, Any], stage: str, controller: str | None = None)
     for s in upstream(cfg, stage, controller):
         deps[s] = stage_key(cfg, s)
     return config_hash(deps)
+
+
+def fields_key(cfg: Mapping[str, Any], fields: tuple[str, ...]) -> str:
+    """Hash of the values of ``fields`` (dotted paths; a section stands for every
+    field under it) in ``cfg``: the rerun param of a job that reads the config beyond
+    its input files (a figure, the scorecard, a draw's claims), so it reruns when
+    those fields or its inputs change and for no other config edit."""
+    return config_hash({p: _value(cfg, p) for p in fields})

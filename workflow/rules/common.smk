@@ -19,9 +19,9 @@ import shcsnake
 import shcsnake.environments
 from shcsnake import layout
 from shcsnake.animate import VIDEOS
-from shcsnake.cli.figures import figure_inputs
+from shcsnake.claim_metrics import CONFIG_READS as CLAIM_CONFIG_READS
+from shcsnake.cli.figures import FIGURE_READS, figure_inputs
 from shcsnake.config import (
-    SIMULATION_SECTIONS,
     ConfigError,
     config_hash,
     default_config_path,
@@ -37,7 +37,7 @@ from shcsnake.readings import (
     tree_path,
     tree_source,
 )
-from shcsnake.stages import METRIC_READING_KEYS, stage_key
+from shcsnake.stages import METRIC_READING_KEYS, fields_key, stage_key
 
 # The schema was checked by validate() in the Snakefile; this adds the cross-field
 # checks of shcsnake.config (equal list lengths, v1 > v0, ...), still before any job.
@@ -104,15 +104,10 @@ ITERATIONS = f"{RESULTS}/{layout.ITERATIONS}"
 WEIGHTS = f"{RESULTS}/{layout.WEIGHTS}"  # what learn_weights writes
 WEIGHTS_IN = result(layout.WEIGHTS)  # what the learned controllers read
 
-# A hash of the model sections, for the rules that read the model besides their input
-# files (figures, scorecard, a draw's claims, videos). The simulations and the learning
-# rerun by their stage key instead (stage_param).
-PHYSICS_HASH = config_hash(
-    {
-        name: {k: v for k, v in config[name].items() if k not in METRIC_READING_KEYS}
-        for name in SIMULATION_SECTIONS
-    }
-)
+# The config fields the claims read beyond their files (shcsnake.claim_metrics): the
+# rerun param of the scorecard and of a draw's claims, as FIGURE_READS is a figure's.
+# The simulations and the learning rerun by their stage key (stage_param).
+CLAIM_READS = fields_key(config, CLAIM_CONFIG_READS)
 
 STATS_METRICS = ("v_avg", "cot")
 STATS_FILES = ("kruskal", "dunn", "bca")
@@ -273,20 +268,29 @@ def stats_files(metrics=STATS_METRICS, names=STATS_FILES):
     return [f"{RESULTS}/{layout.stats_file(m, n)}" for m in metrics for n in names]
 
 
-def get_video_experiment(wildcards):
-    """The config section (open_water, straight, uneven) a video simulates."""
-    return section_json(VIDEOS[wildcards.video].experiment)
+def get_video_stage(wildcards):
+    """params: the stage keys of the runs a video simulates (its experiment, each of
+    its controllers): a video reruns when its runs would."""
+    spec = VIDEOS[wildcards.video]
+    keys = [stage_key(config, spec.experiment, c) for c in spec.controllers]
+    return json.dumps(keys)
 
 
 ##### figures #####
 
 
-def figure(subcategory, label, **params):
-    """One figure: its report grouping and the config values it reads (params).
+def figure(subcategory, label):
+    """One figure: its report grouping.
 
-    The files it reads come from shcsnake.cli.figures.FIGURE_INPUTS (figure_files).
+    The files it reads come from shcsnake.cli.figures.FIGURE_INPUTS (figure_files), the
+    config fields it reads from FIGURE_READS (its rerun param, figure_reads).
     """
-    return {"subcategory": subcategory, "label": label, "params": params}
+    return {"subcategory": subcategory, "label": label}
+
+
+def figure_reads(fig):
+    """params: the key of the config fields figure ``fig`` reads (FIGURE_READS)."""
+    return fields_key(config, FIGURE_READS[fig])
 
 
 def figure_files(fig):
@@ -307,32 +311,17 @@ def figure_results(fig):
     return get
 
 
-STATS_PARAMS = {
-    "seed": config["seed"],
-    "n_resamples": config["stats"]["n_resamples"],
-    "confidence": config["stats"]["confidence"],
-}
-
-# The config values a figure reads beyond its files: the model (robot, weights, ...)
-# for the figures that draw it, the kept series' width, the bootstrap settings.
 FIGURES = {
     "fig04": figure("Uneven channels", "Figure 4"),
-    "fig05": figure(
-        "Open water", "Figure 5", physics=PHYSICS_HASH, readings=metric_readings()
-    ),
-    "fig06": figure("Open water", "Figure 6", physics=PHYSICS_HASH),
-    "fig07": figure("Open water", "Figure 7", physics=PHYSICS_HASH),
-    "fig08": figure(
-        "Straight channels",
-        "Figure 8",
-        physics=PHYSICS_HASH,
-        width=config["straight"]["series_width"],
-    ),
+    "fig05": figure("Open water", "Figure 5"),
+    "fig06": figure("Open water", "Figure 6"),
+    "fig07": figure("Open water", "Figure 7"),
+    "fig08": figure("Straight channels", "Figure 8"),
     "fig09": figure("Straight channels", "Figure 9"),
-    "fig10": figure("Uneven channels", "Figure 10", physics=PHYSICS_HASH),
+    "fig10": figure("Uneven channels", "Figure 10"),
     "figS1": figure("Supplementary", "Figure S1"),
-    "figS2": figure("Supplementary", "Figure S2", **STATS_PARAMS),
-    "figS3": figure("Supplementary", "Figure S3", **STATS_PARAMS),
+    "figS2": figure("Supplementary", "Figure S2"),
+    "figS3": figure("Supplementary", "Figure S3"),
     "figR1": figure("Uneven channels", "Figure R1"),
 }
 

@@ -1,6 +1,6 @@
 # Stage 9: Figures 4-10 and S1-S3, one job per figure. The files each reads come from
 # shcsnake.cli.figures.FIGURE_INPUTS, the table the command itself reads them by; the
-# config values each depends on are its params in FIGURES (common.smk). shcsnake
+# config fields each reads come from FIGURE_READS, its rerun param (figure_reads). shcsnake
 # figures writes the PDF beside the PNG.
 
 for fig, spec in FIGURES.items():
@@ -28,7 +28,7 @@ for fig, spec in FIGURES.items():
             runtime=15,
             mem_mb=4000,
         params:
-            **spec["params"],
+            reads=figure_reads(fig),
             config=get_effective_config,
             figure=fig,
             results=figure_results(fig),

@@ -83,7 +83,7 @@ rule summarise_replicate:
     params:
         config=get_effective_config,
         out=directory_of("claims"),
-        physics=PHYSICS_HASH,
+        claims=CLAIM_READS,
         readings=metric_readings(),
         stats=section_json("stats", drop=()),
         version=VERSION,

@@ -68,7 +68,7 @@ rule make_scorecard:
     params:
         config=get_effective_config,
         stats=directory_of("stats", kind="input", up=2),
-        physics=PHYSICS_HASH,
+        claims=CLAIM_READS,
         uneven=section_json("uneven"),
         version=VERSION,
     shell:

@@ -20,8 +20,7 @@ rule animate_video:
         config=get_effective_config,
         version=VERSION,
         seed=lookup(dpath="seed", within=config),
-        physics=PHYSICS_HASH,
-        experiment=get_video_experiment,
+        stage=get_video_stage,
         channels=lambda wildcards, input: (
             f"--channels {input.channels} --channel 0"
             if wildcards.video == "uneven"

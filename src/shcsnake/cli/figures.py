@@ -40,7 +40,14 @@ if TYPE_CHECKING:  # loaded where used: start-up
     import numpy as np
     import pandas as pd
 
-__all__ = ["FIGURES", "FIGURE_INPUTS", "figure_inputs", "register", "run"]
+__all__ = [
+    "FIGURES",
+    "FIGURE_INPUTS",
+    "FIGURE_READS",
+    "figure_inputs",
+    "register",
+    "run",
+]
 
 _RUNS = (layout.RUNS,)
 _CHANNELS = (layout.CHANNELS,)
@@ -75,6 +82,31 @@ FIGURE_INPUTS: dict[str, dict[str, tuple[str, ...]]] = {
     },
 }
 FIGURES = tuple(FIGURE_INPUTS)
+
+#: The config fields each figure's code reads beyond its files (a section stands for
+#: every field under it): the workflow's rerun param of the figure
+#: (:func:`shcsnake.stages.fields_key`), so a figure reruns when its inputs' bytes or
+#: these fields change, not for every edit of the model. tests/test_stages.py runs
+#: each figure on a config that records what it reads and checks this table.
+FIGURE_READS: dict[str, tuple[str, ...]] = {
+    "fig04": (),
+    "fig05": ("robot", "sim.gravity", "metrics.v_avg_divisor", "metrics.cot_distance"),
+    "fig06": (
+        "open_water.controllers",
+        "controllers",
+        "robot.half_length",
+        "serpenoid.alpha_h",
+        "shc.lambda",
+    ),
+    "fig07": ("controllers", "robot.half_length", "shc.lambda"),
+    "fig08": ("robot", "straight.series_width"),
+    "fig09": (),
+    "fig10": ("robot",),
+    "figS1": (),
+    "figS2": ("seed", "stats.n_resamples", "stats.confidence"),
+    "figS3": ("seed", "stats.n_resamples", "stats.confidence"),
+    "figR1": (),
+}
 
 
 def figure_inputs(figure: str, cfg: dict[str, Any]) -> dict[str, list[str]]:
