@@ -11,6 +11,7 @@ import pytest
 
 from shcsnake.channels import _point_segment_d2, generate_uneven_channels, read_channel
 from shcsnake.config import ConfigError, load_config, validate_config
+from shcsnake.environments import names as experiment_names
 from shcsnake.learn import SimulatorCost
 from shcsnake.metrics import (
     INTEGRAL_COLUMNS,
@@ -22,7 +23,6 @@ from shcsnake.metrics import (
     integrals,
     joint_cot,
 )
-from shcsnake.environments import names as experiment_names
 from shcsnake.sim import simulate
 
 # X_CM = 0.6 at t = 0; from t_start = 2 s (x = 1.0) to t_max = 10 s (x = 2.6)

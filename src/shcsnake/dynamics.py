@@ -93,9 +93,10 @@ class Body(NamedTuple):
         return len(self.kirchhoff_links) > 0
 
 
-def pack_body(cfg: dict[str, Any]) -> Body:
-    """:class:`Body` of the config's robot in the config's fluid."""
-    robot = Robot.from_config(cfg)
+def pack_body(cfg: dict[str, Any], robot: Robot | None = None) -> Body:
+    """:class:`Body` of the config's robot (``robot``, when the caller has built it)
+    in the config's fluid."""
+    robot = Robot.from_config(cfg) if robot is None else robot
     fc = coefficients_from_config(cfg)
     kl = robot.kl
     links = tuple(range(kl.shape[0]))

@@ -24,7 +24,7 @@ from shcsnake.environments.straight import straight_environment, straight_widths
 from shcsnake.environments.uneven import uneven_environment
 from shcsnake.metrics import INTEGRAL_COLUMNS
 from shcsnake.seeds import spawn_key
-from shcsnake.sim import Run, RunSpec, simulate_many
+from shcsnake.sim import Run, RunSetup, RunSpec, run_setup, simulate_many
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -120,13 +120,15 @@ def run_environments(
     weights: np.ndarray | None = None,
     record: bool = True,
     threads: int = 1,
+    setup: RunSetup | None = None,
 ) -> list[Run]:
-    """:func:`run_environment` for each of ``envs``, ``threads`` runs at a time."""
+    """:func:`run_environment` for each of ``envs``, ``threads`` runs at a time
+    (``setup``: the config's :class:`~shcsnake.sim.RunSetup`, when the caller has it)."""
     specs = [_spec(env, controller, weights, controllers(cfg)) for env in envs]
     exps = [registry.EXPERIMENTS.get(env.experiment) for env in envs]
     series = record or any(e is not None and e.needs_series for e in exps)
     runs = simulate_many(
-        cfg, controller, duration, specs, threads=threads, record=series
+        cfg, controller, duration, specs, threads=threads, record=series, setup=setup
     )
     for env, exp, run in zip(envs, exps, runs, strict=True):
         if exp is not None:
@@ -163,7 +165,8 @@ def run_row(cfg: dict[str, Any], env: Environment, run: Run) -> dict[str, Any]:
         row[f"phase_{i + 1}"] = a
     for c in INTEGRAL_COLUMNS:
         row[c] = s["integrals"][c]
-    row["config_hash"] = config_hash(cfg)
+    # the run's setup hashed the config once for every run of its batch
+    row["config_hash"] = run.setup.config_hash if run.setup else config_hash(cfg)
     row["version"] = __version__
     return row
 
@@ -218,6 +221,7 @@ def run_experiment(
     exp = registry.experiment(experiment)
     envs = exp.environments(cfg, channels=channels, shard=shard, n_shards=n_shards)
     duration = exp.duration(cfg)
+    setup = run_setup(cfg)  # once for every run of the experiment
     rows, series = [], []
     bar = tqdm(
         total=len(envs), desc=f"{experiment} {controller}", disable=not progress,
@@ -226,8 +230,9 @@ def run_experiment(
     for i in range(0, len(envs), threads):
         chunk = envs[i : i + threads]
         runs = run_environments(
-            cfg, controller, chunk, duration, weights=weights, threads=threads
-        )
+            cfg, controller, chunk, duration, weights=weights, threads=threads,
+            setup=setup,
+        )  # fmt: skip
         for env, run in zip(chunk, runs, strict=True):
             rows.append(run_row(cfg, env, run))
             kept = _keep_series(cfg, env, run)

@@ -489,6 +489,9 @@ class SimulatorCost:
         self.cot_weight = float(lc["cost_cot_weight"])
         self.velocity_weight = float(lc["cost_velocity_weight"])
         self.cot_norm = str(lc.get("cot_norm", COT_NORMS[0]))
+        from shcsnake.sim import run_setup
+
+        self.setup = run_setup(self.cfg)  # robot, readings, hash: once per learning
 
     def cot_term(self, summary: Mapping[str, Any]) -> float:
         """‖COT‖ of Eq. (21) under ``learning.cot_norm`` (SPEC §10).
@@ -499,16 +502,15 @@ class SimulatorCost:
         cot = float(summary["cot"])
         if self.cot_norm == "scalar" or not math.isfinite(cot):
             return cot
-        from shcsnake.metrics import INTEGRAL_COLUMNS, Integrals, Readings, joint_cot
-        from shcsnake.robot import Robot
+        from shcsnake.metrics import INTEGRAL_COLUMNS, Integrals, joint_cot
 
         ig = Integrals(*(summary["integrals"][c] for c in INTEGRAL_COLUMNS[:7]))
         per_joint = joint_cot(
             ig,
             summary["joint_energy"],
-            Robot.from_config(self.cfg).total_mass,
+            self.setup.robot.total_mass,
             self.cfg["sim"]["gravity"],
-            Readings.from_config(self.cfg).cot_distance,
+            self.setup.readings.cot_distance,
         )
         return fixed_norm(per_joint)  # Eq. (21): ‖COT‖, joint L2, fixed order (_fixed)
 
@@ -531,7 +533,7 @@ class SimulatorCost:
         ]
         runs = simulate_many(
             self.cfg, self.controller, self.duration, specs, threads=threads,
-            record=False,
+            record=False, setup=self.setup,
         )  # fmt: skip
         return [self._score(run.summary) for run in runs]
 

@@ -50,6 +50,7 @@ from shcsnake.dynamics import (
 from shcsnake.fluid import drag_forces, drag_forces_numpy
 from shcsnake.metrics import Readings, summarise
 from shcsnake.polyline import PolyWalls
+from shcsnake.robot import Robot
 from shcsnake.seeds import key_rng
 
 if TYPE_CHECKING:
@@ -266,9 +267,25 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
 # ---- Python side ---------------------------------------------------------------------
 
 
+class RunSetup(NamedTuple):
+    """The records every run of a config shares, built once per batch of runs
+    (:func:`run_setup`) and passed down: to the packing, each run's summary and
+    its experiment's ``finish`` (through :attr:`Run.setup`)."""
+
+    robot: Robot
+    readings: Readings
+    config_hash: str
+
+
+def run_setup(cfg: dict[str, Any]) -> RunSetup:
+    """The :class:`RunSetup` of ``cfg``: its robot, metric readings and hash."""
+    return RunSetup(Robot.from_config(cfg), Readings.from_config(cfg), config_hash(cfg))
+
+
 @dataclass
 class Run:
-    """One simulation: identity, status, SPEC §5 summary and (optionally) the time series."""
+    """One simulation: identity, status, SPEC §5 summary and (optionally) the time
+    series; ``setup``, the records of the config it ran under."""
 
     controller: str
     environment: str
@@ -278,6 +295,7 @@ class Run:
     series: pd.DataFrame | None = None
     seed_key: tuple[int, ...] = ()
     meta: dict[str, Any] = field(default_factory=dict)
+    setup: RunSetup | None = None
 
 
 class Packed(NamedTuple):
@@ -381,12 +399,16 @@ def pack_run(
 
 
 def _pack_many(
-    cfg: dict[str, Any], controller: str, duration: float, specs: list[RunSpec]
+    cfg: dict[str, Any],
+    controller: str,
+    duration: float,
+    specs: list[RunSpec],
+    robot: Robot | None = None,
 ) -> list[Packed]:
     sp = _check_run(cfg, controller, duration)
     base = Packed(
         sim=sp,
-        body=pack_body(cfg),
+        body=pack_body(cfg, robot),
         motor=motor.pack(cfg),
         controller=None,
         steering=None,
@@ -439,8 +461,12 @@ def simulate_many(
     *,
     threads: int = 1,
     record: bool = True,
+    setup: RunSetup | None = None,
 ) -> list[Run]:
     """Independent runs of one controller, each exactly as :func:`simulate` makes it.
+
+    ``setup``: the config's :class:`RunSetup` when the caller has it (built here
+    otherwise, once for the batch).
 
     The compiled loops release the GIL, so ``threads`` > 1 runs them concurrently in
     one process (a thread pool over the runs: the same arithmetic per run, whatever
@@ -448,7 +474,8 @@ def simulate_many(
     """
     if int(threads) != threads or threads < 1:
         raise SimulationError(f"threads must be an integer >= 1, got {threads!r}")
-    packs = _pack_many(cfg, controller, duration, list(specs))
+    setup = run_setup(cfg) if setup is None else setup
+    packs = _pack_many(cfg, controller, duration, list(specs), setup.robot)
     cols = series_columns(packs[0].body.kl.shape[0]) if packs else []
     recs = [np.full((p.sim.n_steps // p.sim.decimation + 1, len(cols)), np.nan)
             for p in packs]  # fmt: skip
@@ -465,12 +492,14 @@ def simulate_many(
         with ThreadPoolExecutor(max_workers=int(threads)) as pool:
             outs = list(pool.map(one, range(len(packs))))
     return [
-        _finish(cfg, controller, duration, s, p, rec, out, cols, record)
+        _finish(cfg, setup, controller, duration, s, p, rec, out, cols, record)
         for s, p, rec, out in zip(specs, packs, recs, outs, strict=True)
     ]
 
 
-def _finish(cfg, controller, duration, spec, packed, rec, out, cols, record) -> Run:
+def _finish(
+    cfg, setup, controller, duration, spec, packed, rec, out, cols, record
+) -> Run:
     """The :class:`Run` of one finished loop: status, SPEC §5 summary, series."""
     status, last, contact_steps, r, joint_energy = out
     rows = rec[:r]
@@ -488,7 +517,7 @@ def _finish(cfg, controller, duration, spec, packed, rec, out, cols, record) -> 
         cot_late_start=cfg["metrics"]["cot_late_start"],
         steady_fraction=cfg["metrics"]["steady_fraction"],
         contact_fraction=contact_steps / max(last, 1),
-        readings=Readings.from_config(cfg),
+        readings=setup.readings,
     )
     summary["joint_energy"] = [float(e) for e in joint_energy]
     if status_s == "diverged":
@@ -496,7 +525,7 @@ def _finish(cfg, controller, duration, spec, packed, rec, out, cols, record) -> 
             f"diverged at t = {last * packed.sim.dt:.3f} s (controller {controller}, "
             f"environment {spec.environment}, seed_key {tuple(spec.seed_key)})"
         )
-    meta = {"config_hash": config_hash(cfg), "version": __version__}
+    meta = {"config_hash": setup.config_hash, "version": __version__}
     cspec = cfg["controllers"][controller]
     if cspec["family"] == "shc":
         meta["lambda"] = controller_lambda(cfg, cspec, spec.weights).tolist()
@@ -509,6 +538,7 @@ def _finish(cfg, controller, duration, spec, packed, rec, out, cols, record) -> 
         series=series,
         seed_key=tuple(spec.seed_key),
         meta=meta,
+        setup=setup,
     )
 
 

@@ -14,6 +14,7 @@ from shcsnake.environments.base import Environment, Experiment
 if TYPE_CHECKING:
     import pandas as pd
 
+    from shcsnake.robot import Robot
     from shcsnake.sim import Run
 
 __all__ = ["SERIES_COLUMNS", "UNEVEN", "Uneven", "uneven_environment", "uneven_summary"]
@@ -23,13 +24,16 @@ SERIES_COLUMNS = ["t", "x_cm", "y_cm", "theta_1", "theta_2", "theta_3", "theta_4
                   "theta_5", "theta_6", "z_T", "x_tail", "x_head", "energy"]  # fmt: skip
 
 
-def uneven_environment(cfg: dict[str, Any], channels: Any, channel: int) -> Environment:
-    """Channel ``channel`` of a channels table; the robot starts straight in the lead-in."""
+def uneven_environment(
+    cfg: dict[str, Any], channels: Any, channel: int, robot: Robot | None = None
+) -> Environment:
+    """Channel ``channel`` of a channels table; the robot (``robot``, when the caller
+    has built it) starts straight in the lead-in."""
     from shcsnake.channels import read_channel
     from shcsnake.robot import Robot
 
     walls = read_channel(channels, channel)
-    robot = Robot.from_config(cfg)
+    robot = Robot.from_config(cfg) if robot is None else robot
     tail = robot.straight_offsets()[0] - robot.half_length[0]  # tail tip relative to CM
     start = (cfg["uneven"]["tail_start"] - tail, 0.0)
     return Environment(
@@ -42,11 +46,11 @@ def uneven_summary(cfg: dict[str, Any], env: Environment, run: Run) -> dict[str,
     """t_start, exclusion and progress for an uneven-channel run (SPEC §5).
 
     Progress is measured along the environment's reference path (X_CM for the
-    channels' straight path); the channel ends at its walls' last x.
+    channels' straight path); the channel ends at its walls' last x. The robot and
+    the readings are the run's (:attr:`shcsnake.sim.Run.setup`).
     """
-    from shcsnake.metrics import Readings, integral_columns, integrals, performance
+    from shcsnake.metrics import integral_columns, integrals, performance
     from shcsnake.progress import progress_category
-    from shcsnake.robot import Robot
 
     s = run.series
     u = cfg["uneven"]
@@ -69,13 +73,13 @@ def uneven_summary(cfg: dict[str, Any], env: Environment, run: Run) -> dict[str,
         out.update(status="excluded", reason="reached the end of the channel")
     t0 = float(t[i0])
     e = s["energy"].to_numpy()
-    robot = Robot.from_config(cfg)
+    robot, readings = run.setup.robot, run.setup.readings
     out["t_start"] = t0
     # COT and "COT after 1 s" both from t_start (> 1 s: the robot starts in the lead-in)
     first = integrals(t, x, e, t0)
     late = integrals(t, x, e, max(t0, cfg["metrics"]["cot_late_start"]))
     out.update(
-        performance(first, late, Readings.from_config(cfg), robot.total_mass,
+        performance(first, late, readings, robot.total_mass,
                     cfg["sim"]["gravity"])
     )  # fmt: skip
     out["integrals"] = integral_columns(first, late)
@@ -123,7 +127,10 @@ class Uneven(Experiment):
         )
         ids = sorted(int(c) for c in table["channel"].unique())
         ids = [c for c in ids if c < cfg["uneven"]["n_channels"]]
-        return [uneven_environment(cfg, table, c) for c in ids[shard::n_shards]]
+        from shcsnake.robot import Robot
+
+        robot = Robot.from_config(cfg)  # once for every channel
+        return [uneven_environment(cfg, table, c, robot) for c in ids[shard::n_shards]]
 
     def parse(self, cfg: dict[str, Any], arg: str) -> Environment:
         text = f"uneven:{arg}"
