@@ -49,7 +49,10 @@ properties:
     type: array
     description: >-
       Modules imported before the config is checked, each registering what it adds
-      (a controller family: shcsnake.control.register); optional, none by default
+      (a controller family: shcsnake.control.register; an experiment:
+      shcsnake.environments.register), in every process that loads the config (the
+      workflow and each of its jobs); the one plugin mechanism; optional, none by
+      default
     items:
       type: string
       pattern: ^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$
