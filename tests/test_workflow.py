@@ -572,6 +572,10 @@ class TestMechanics:
         )
         walls = {"simulate:straight", "simulate_uneven_shard", "simulate_replicate"}
         assert walls <= planned
+        # a figure reruns for its inputs and the fields it reads (FIGURE_READS), not
+        # for every model edit: Figs. 5 and 7 read open water and the weights only
+        assert planned.isdisjoint({"plot_fig05", "plot_fig07"})
+        assert {"plot_fig08", "plot_fig10", "make_scorecard"} & planned
         planned = _planned(work, stub_bin, extra=("--config", "contact={substeps: 2}"))
         assert {"simulate:open_water", "learn_weights"} | walls <= planned
         assert "generate_channels" not in planned
