@@ -5,6 +5,11 @@ import pytest
 
 from shcsnake.config import load_config
 
+# Plugin modules register what they define when imported; --doctest-modules would
+# import them while collecting and leave a test-only experiment registered for every
+# test of the worker. The tests that use them import them (and clean up) themselves.
+collect_ignore = ["one_wall_environment.py", "plugins"]
+
 
 @pytest.fixture(scope="session")
 def cfg():

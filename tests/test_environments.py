@@ -18,6 +18,7 @@ import yaml
 
 from shcsnake import ALL_CONTROLLERS, contact, environments
 from shcsnake.channels import generate_uneven_channels
+from shcsnake.config import load_config
 from shcsnake.experiments import run_environment, run_experiment, seed_key
 
 TESTS = Path(__file__).resolve().parent
@@ -243,10 +244,10 @@ def test_a_new_experiment_is_in_the_final_targets(tmp_path):
     dry = _snakemake(tmp_path, PLUGIN, "-n", "-p")
     assert dry.returncode == 0, dry.stderr[-3000:]
     planned = re.findall(r"shcsnake experiment one_wall --controller (\S+)", dry.stdout)
-    quick = yaml.safe_load((REPO / "config" / "quick.yaml").read_text())
-    controllers = (quick.get("straight") or {}).get("controllers") or ALL_CONTROLLERS
-    assert sorted(planned) == sorted(controllers)
-    aggregate = re.search(r"shcsnake aggregate (.*)", dry.stdout).group(1)
+    quick = load_config(REPO / "config" / "quick.yaml")
+    assert sorted(planned) == sorted(quick["straight"]["controllers"])
+    aggregate = re.search(r"shcsnake aggregate (.*--out results/runs\.parquet)",
+                          dry.stdout).group(1)  # fmt: skip
     assert "results/one_wall/serpenoid.parquet" in aggregate
 
 

@@ -384,7 +384,9 @@ def experiment_outputs():
                 ]
     for name, exp in EXPERIMENTS.items():
         if exp.sharded:
-            out += [f"{RESULTS}/{layout.runs(name, c)}" for c in exp.controllers(config)]
+            out += [
+                f"{RESULTS}/{layout.runs(name, c)}" for c in exp.controllers(config)
+            ]
     return out
 
 
