@@ -33,6 +33,11 @@ LOOKS: dict[str, Look] = {
     "shc_learned_T": Look("Learned SHC (+T)", "Learned\nSHC\n(+T)", "#009E73", "D"),
     "shc_anguilliform": Look("Anguilliform SHC", "Angu.\nSHC", "#CC79A7", "^"),
     "shc_learned": Look("Learned SHC", "Learned\nSHC", "#009E73", "D"),
+    # the paper's future work (§4, docs/future.md): tactile adaptation per joint
+    "serpenoid_joint_T": Look(
+        "Serpenoid (+T per joint)", "Serp.\n(+T/j)", "#8C510A", "v"
+    ),
+    "shc_joint_T": Look("LU SHC (+T per joint)", "LU\nSHC\n(+T/j)", "#332288", "P"),
 }
 
 #: Display names, as in the paper's tables (a controller without a look shows its name).
