@@ -32,7 +32,7 @@ RULE_ARGUMENTS = {"uneven": ("uneven.shards",)}
 WALL_ONLY = tuple(
     f"contact.{k}"
     for k in ("k_wall", "c_wall", "mu_s", "mu_k", "v0", "v1", "dx_segment",
-              "force_factor")
+              "force_factor", "stiction")
 )  # fmt: skip
 
 _READ: set[str] = set()
@@ -159,6 +159,7 @@ def _other(leaf: str, value: Any) -> Any:
     """Another valid value of ``leaf`` (``value`` in config/config.yaml)."""
     choices = {
         "contact.force_factor": 0.01,
+        "contact.stiction": "implicit",
         "fluid.added_mass_form": "kirchhoff",
         "metrics.v_avg_divisor": "t_max",
         "metrics.cot_distance": "displacement",

@@ -58,6 +58,28 @@ Fast bound
     affine along a side, the run of such points at either end of a side is not
     visited at all (:func:`_side_span`, with a margin far above rounding).
 
+Stiction update (``contact.stiction``, a reading of §3.2)
+    Eq. (23)'s ramp |F_t| = (|v_T|/v0) F_S has the slope c = μ_s F_N / v0 (800 F_N
+    N s/m with Table 3's values), a viscous damper far too stiff for an explicit
+    1 ms step: a stuck point's tangential force flips sign from step to step (the
+    paper's "frictional forces are overestimated such that the robot slows
+    abruptly", §3.2). ``explicit`` (default) evaluates Eq. (23) at the step's
+    velocity. ``implicit`` keeps that force and also returns, per link, the
+    damping matrix of the ramp points, C_i = Σ_p c_p a_p a_pᵀ with
+    a_p = (t_x, t_y, r_x t_y − r_y t_x) (so v_T = a_p · (v_x, v_y, ω) and the point's
+    force and moment are −c_p v_T a_p). :func:`add_stiction_damping` adds
+    h Σ_i A_iᵀ C_i A_i to the mass matrix (A_i: link i's (v_x, v_y, ω) per q̇), so the
+    step solves (M + h D) Δq̇ = h f(q̇): a linearised backward-Euler step of the
+    ramp (Eq. 23 is linear there, so it is the exact backward-Euler step of the
+    ramp with F_N and t frozen over the step). For one point the effective mass is
+    the inverse of w = a_pᵀ A M⁻¹ Aᵀ a_p, the tangential velocity change per unit
+    tangential impulse at the point; for a lone rigid link 1/w = 1 / (1/m + (r × t)²/J).
+    Its tangential velocity then relaxes by 1/(1 + h c w) per step instead of
+    (1 − h c w): no overshoot, no sign change, whatever c. A stuck point under a
+    steady push P creeps at P/c as with fine steps (the force is f at q̇, unchanged).
+    The blend and Coulomb parts (|v_T| > v0) stay explicit (the blend's slope is
+    negative). As h → 0 both forms converge to the same motion.
+
 Notes
 -----
 Benchmarks (``benchmarks/bench_contact.py``, one core, numba 0.68, called from jitted
@@ -79,17 +101,21 @@ from numba import types
 from numba.extending import overload
 from numpy.typing import NDArray
 
+from shcsnake._fixed import fixed_matmul
 from shcsnake._jit import kernel
 
 __all__ = [
     "ContactForces",
     "ContactParams",
     "Sensors",
+    "add_stiction_damping",
     "contact_forces",
     "contact_forces_numpy",
     "feel",
     "friction_eq23",
     "friction_eq23_numpy",
+    "friction_slope_eq23",
+    "friction_slope_eq23_numpy",
     "init_sensors",
     "init_sensors_numpy",
     "link_contact_forces",
@@ -100,7 +126,12 @@ __all__ = [
     "register_walls",
     "sense",
     "sense_numpy",
+    "stiction_damping_numpy",
+    "stiction_mode",
 ]
+
+#: ``contact.stiction``: how the Eq. (23) ramp enters the step (module docstring).
+STICTION_MODES = ("explicit", "implicit")
 
 _PAD = 1e-9  # m, widens the bounding box against rounding
 
@@ -192,6 +223,18 @@ def friction_eq23(vt_abs, f_s, f_c, v0, v1, inv_v0, inv_dv):
     if vt_abs < v1:
         return f_s - (vt_abs - v0) * inv_dv * (f_s - f_c)
     return f_c
+
+
+@kernel
+def friction_slope_eq23(vt_abs, f_s, v0, inv_v0):
+    """d|F_t|/d|v_T| of Eq. (23) on its stiction ramp, F_S / v0 (N s/m), else 0.
+
+    The slope the ``implicit`` stiction step treats implicitly (module docstring);
+    the blend's negative slope and the Coulomb part are left explicit.
+    """
+    if vt_abs <= v0:
+        return f_s * inv_v0
+    return 0.0
 
 
 @kernel
@@ -299,7 +342,15 @@ def _point_force(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv):
 
     F_N = max(0, k_wall d_N + c_wall v_N) · ds along n, and friction along t opposing
     v_T. The reciprocals 1/v0 and 1/(v1 − v0) are hoisted by the caller.
+    Returns (F_x, F_y); :func:`_point_load` also returns F_N and v_T.
     """
+    f_x, f_y, _, _ = _point_load(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv)
+    return f_x, f_y
+
+
+@kernel
+def _point_load(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv):
+    """:func:`_point_force` and the point's F_N (N) and v_T (m/s)."""
     nx = -side * ty
     ny = side * tx
     v_n = -(vx * nx + vy * ny)
@@ -314,7 +365,7 @@ def _point_force(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv):
         f_t = -f_t
     elif v_t == 0.0:
         f_t = 0.0
-    return f_n * nx + f_t * tx, f_n * ny + f_t * ty
+    return f_n * nx + f_t * tx, f_n * ny + f_t * ty, f_n, v_t
 
 
 @kernel
@@ -393,6 +444,7 @@ def contact_forces(
     fy,
     tau,
     counts,
+    damp=None,
 ):
     """Wall contact force and moment on every link (§2.3.2, Eq. (23), SPEC §4).
 
@@ -421,6 +473,11 @@ def contact_forces(
         CM (N m, z-component of r × F).
     counts : (n,) float64, out
         Overwritten with each link's number of outline points in contact.
+    damp : (n, 6) float64, out, optional
+        The ``implicit`` stiction step's damping matrix C_i of each link's ramp
+        points (module docstring), entries (xx, xy, xω, yy, yω, ωω) in N s/m, N s,
+        N m s. Omitted (None, the ``explicit`` step), this kernel is compiled
+        without it.
 
     Returns
     -------
@@ -433,6 +490,9 @@ def contact_forces(
         fy[i] = 0.0
         tau[i] = 0.0
         counts[i] = 0.0
+        if damp is not None:
+            for k in range(6):
+                damp[i, k] = 0.0
     if wall_x.size == 0:
         return 0
     inv_v0 = 1.0 / params.v0
@@ -454,14 +514,14 @@ def contact_forces(
             f_x, f_y, t_z, cnt = _wall_contact(
                 xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
                 wall_x, wall_lo, 1.0, lo_max, k0, k1, params, inv_v0, inv_dv,
-                f_x, f_y, t_z,
+                f_x, f_y, t_z, damp, i,
             )  # fmt: skip
             n_i += cnt
         if yc[i] + ey > hi_min:  # the upper wall
             f_x, f_y, t_z, cnt = _wall_contact(
                 xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
                 wall_x, wall_hi, -1.0, hi_min, k0, k1, params, inv_v0, inv_dv,
-                f_x, f_y, t_z,
+                f_x, f_y, t_z, damp, i,
             )  # fmt: skip
             n_i += cnt
         fx[i] = f_x
@@ -546,12 +606,13 @@ def _nearest(px, py, kc, m, xa, ya, xb, yb, tx, ty, s0, s1, sgn, wall_x, wy):
 @kernel
 def _wall_contact(  # noqa: PLR0913
     xc, yc, vxc, vyc, om, l, e1, c, s, wall_x, wy, sgn, bound, k0, k1, p,
-    inv_v0, inv_dv, f_x, f_y, t_z,
+    inv_v0, inv_dv, f_x, f_y, t_z, damp, i,
 ):  # fmt: skip
     """One link's outline points against one wall (sgn +1 lower, −1 upper).
 
     Adds each touching point's force and moment to (f_x, f_y, t_z) in outline order;
-    returns them and the number of points touching.
+    returns them and the number of points touching. With ``damp`` (not None), adds
+    each ramp point's c a aᵀ to row i (the ``implicit`` stiction step).
     """
     m = wall_x.size
     n_l = _n_intervals(2.0 * l, p.dx_segment)
@@ -601,12 +662,70 @@ def _wall_contact(  # noqa: PLR0913
                 ds = p.force_factor
             else:
                 ds = h_c if j == 0 else h
-            fpx, fpy = _point_force(d_n, ntx, nty, vx, vy, ds, sgn, p, inv_v0, inv_dv)
+            fpx, fpy, f_n, v_t = _point_load(
+                d_n, ntx, nty, vx, vy, ds, sgn, p, inv_v0, inv_dv
+            )
             count += 1
             f_x += fpx
             f_y += fpy
             t_z += rx * fpy - ry * fpx
+            if damp is not None:
+                cp = friction_slope_eq23(abs(v_t), p.mu_s * f_n, p.v0, inv_v0)
+                if cp > 0.0:
+                    _add_outer(damp, i, cp, ntx, nty, rx * nty - ry * ntx)
     return f_x, f_y, t_z, count
+
+
+@kernel
+def _add_outer(damp, i, cp, ax, ay, aw):
+    """damp[i] += cp a aᵀ for a = (ax, ay, aw), as (xx, xy, xω, yy, yω, ωω)."""
+    damp[i, 0] += cp * ax * ax
+    damp[i, 1] += cp * ax * ay
+    damp[i, 2] += cp * ax * aw
+    damp[i, 3] += cp * ay * ay
+    damp[i, 4] += cp * ay * aw
+    damp[i, 5] += cp * aw * aw
+
+
+@kernel
+def _link_jacobian(i, j, n, kl, cs):
+    """Column j of A_i: d(v_x, v_y, ω) of link i per q̇_j, q = [θ, p_x, p_y]."""
+    if j < n:
+        return -kl[i, j] * cs[1, j], kl[i, j] * cs[0, j], 1.0 if i == j else 0.0
+    if j == n:
+        return 1.0, 0.0, 0.0
+    return 0.0, 1.0, 0.0
+
+
+@kernel
+def add_stiction_damping(mm, cs, kl, damp, h):
+    """mm += h Σ_i A_iᵀ C_i A_i: the ``implicit`` stiction step (module docstring).
+
+    mm : (n+2, n+2) mass matrix (:func:`shcsnake.dynamics.mass_system`); cs : (2, n)
+    cos θ, sin θ; kl : (n, n) KL; damp : (n, 6) the C_i of :func:`contact_forces`;
+    h : the step (s). Links without ramp points add nothing.
+    """
+    n = kl.shape[0]
+    for i in range(n):
+        cxx = damp[i, 0]
+        cxy = damp[i, 1]
+        cxw = damp[i, 2]
+        cyy = damp[i, 3]
+        cyw = damp[i, 4]
+        cww = damp[i, 5]
+        if cxx == 0.0 and cyy == 0.0 and cww == 0.0:
+            continue
+        for j in range(n + 2):
+            ax, ay, aw = _link_jacobian(i, j, n, kl, cs)
+            bx = h * (cxx * ax + cxy * ay + cxw * aw)
+            by = h * (cxy * ax + cyy * ay + cyw * aw)
+            bw = h * (cxw * ax + cyw * ay + cww * aw)
+            for k in range(j + 1):  # symmetric: the lower triangle, mirrored
+                gx, gy, gw = _link_jacobian(i, k, n, kl, cs)
+                d = bx * gx + by * gy + bw * gw
+                mm[j, k] += d
+                if k != j:
+                    mm[k, j] += d
 
 
 # ------------------------------------------------- dispatch on the walls' kind
@@ -626,21 +745,24 @@ def register_walls(walls_type: type, kernel_fn: Any, twin: Any) -> None:
 
 
 def wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
-                params, fx, fy, tau, counts):  # fmt: skip
+                params, fx, fy, tau, counts, damp=None):  # fmt: skip
     """Contact forces on every link from walls of any registered kind (the overload
     below dispatches on the walls' type in compiled code; the x-monotone
-    :class:`shcsnake.channels.Walls` go to :func:`contact_forces`)."""
+    :class:`shcsnake.channels.Walls` go to :func:`contact_forces`). ``damp``: the
+    ``implicit`` stiction step's matrices (:func:`contact_forces`), x-monotone
+    walls only (:func:`shcsnake.sim.pack_run` refuses the others)."""
     kind = _WALL_KINDS.get(type(walls))
     if kind is not None:
         return kind[0](xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
                        walls, params, fx, fy, tau, counts)  # fmt: skip
     return contact_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
                           walls.x, walls.y_lower, walls.y_upper, params, fx, fy, tau,
-                          counts)  # fmt: skip
+                          counts, damp)  # fmt: skip
 
 
 def wall_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
-                      walls, params, fx=None, fy=None, tau=None, counts=None):  # fmt: skip
+                      walls, params, fx=None, fy=None, tau=None, counts=None,
+                      damp=None):  # fmt: skip
     """NumPy twin of :func:`wall_forces`: the reference of the walls' kind."""
     kind = _WALL_KINDS.get(type(walls))
     if kind is not None:
@@ -648,26 +770,26 @@ def wall_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
                        walls, params, fx, fy, tau, counts)  # fmt: skip
     return contact_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length,
                                 half_width, walls.x, walls.y_lower, walls.y_upper,
-                                params, fx, fy, tau, counts)  # fmt: skip
+                                params, fx, fy, tau, counts, damp)  # fmt: skip
 
 
 @overload(wall_forces, jit_options={"cache": True, "_nrt": False})
 def _wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
-                 params, fx, fy, tau, counts):  # fmt: skip
+                 params, fx, fy, tau, counts, damp=None):  # fmt: skip
     kind = None
     if isinstance(walls, types.BaseNamedTuple):
         kind = _WALL_KINDS.get(walls.instance_class)
     if kind is not None:
         fn = kind[0]
         return lambda xc, yc, theta, vxc, vyc, thetad, half_length, half_width, \
-            walls, params, fx, fy, tau, counts: fn(
+            walls, params, fx, fy, tau, counts, damp=None: fn(
                 xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
                 params, fx, fy, tau, counts)  # fmt: skip
     # the x-monotone Walls (x, y_lower, y_upper): today's kernel, bit for bit
     return lambda xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, \
-        params, fx, fy, tau, counts: contact_forces(
+        params, fx, fy, tau, counts, damp=None: contact_forces(
             xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls.x,
-            walls.y_lower, walls.y_upper, params, fx, fy, tau, counts)  # fmt: skip
+            walls.y_lower, walls.y_upper, params, fx, fy, tau, counts, damp)  # fmt: skip
 
 
 # --------------------------------------------------------------------------- wrapper
@@ -719,6 +841,39 @@ def link_contact_forces(
 
 
 # --------------------------------------------------------------------------- NumPy
+
+
+def stiction_mode(contact: Mapping[str, Any]) -> int:
+    """``config["contact"]["stiction"]`` as the loop's flag: 0 explicit, 1 implicit."""
+    mode = contact.get("stiction", "explicit")
+    if mode not in STICTION_MODES:
+        raise ValueError(
+            f"contact.stiction must be one of {STICTION_MODES}, got {mode!r}"
+        )
+    return STICTION_MODES.index(mode)
+
+
+def friction_slope_eq23_numpy(vt_abs, f_s, v0):
+    """Vectorised :func:`friction_slope_eq23`: F_S / v0 on the ramp, else 0."""
+    vt_abs, f_s = np.broadcast_arrays(np.asarray(vt_abs), np.asarray(f_s))
+    return np.where(vt_abs <= v0, f_s / v0, 0.0)
+
+
+def stiction_damping_numpy(theta, kl, damp, h):
+    """Reference of :func:`add_stiction_damping`: h Σ_i A_iᵀ C_i A_i, (n+2, n+2)."""
+    theta, kl, damp = (np.asarray(a, dtype=np.float64) for a in (theta, kl, damp))
+    n = theta.size
+    out = np.zeros((n + 2, n + 2))
+    for i in range(n):
+        a = np.zeros((3, n + 2))
+        a[0, :n] = -kl[i] * np.sin(theta)
+        a[1, :n] = kl[i] * np.cos(theta)
+        a[2, i] = 1.0
+        a[0, n] = a[1, n + 1] = 1.0
+        xx, xy, xw, yy, yw, ww = damp[i]
+        c = np.array([[xx, xy, xw], [xy, yy, yw], [xw, yw, ww]])
+        out += h * fixed_matmul(fixed_matmul(a.T, c), a)
+    return out
 
 
 def friction_eq23_numpy(vt_abs, f_s, f_c, v0, v1):
@@ -802,7 +957,8 @@ def _wall_forces_numpy(px, py, vx, vy, ds, wx, wy, side, params):
     f_t = -np.sign(v_t) * friction_eq23_numpy(
         np.abs(v_t), mu_s * f_n, mu_k * f_n, v0, v1
     )
-    return f_n * nx + f_t * tx, f_n * ny + f_t * ty, hit
+    slope = friction_slope_eq23_numpy(np.abs(v_t), mu_s * f_n, v0) * (f_n > 0)
+    return f_n * nx + f_t * tx, f_n * ny + f_t * ty, hit, tx, ty, slope
 
 
 def contact_forces_numpy(
@@ -822,11 +978,12 @@ def contact_forces_numpy(
     fy=None,
     tau=None,
     counts=None,
+    damp=None,
 ):
     """Plain NumPy reference of :func:`contact_forces` (no bounds, no early exits).
 
-    Same arguments; ``fx``, ``fy``, ``tau``, ``counts`` are optional and filled when
-    given.
+    Same arguments; ``fx``, ``fy``, ``tau``, ``counts``, ``damp`` are optional and
+    filled when given.
     Returns ``(fx, fy, tau, count)``. §2.3.2, Eq. (23).
     """
     xc, yc, theta, vxc, vyc, thetad, half_length = (
@@ -838,6 +995,7 @@ def contact_forces_numpy(
     )
     n = xc.size
     out_x, out_y, out_t, out_n = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+    out_d = np.zeros((n, 6))
     count = 0
     if wall_x.size > 0:
         m = wall_x.size
@@ -866,17 +1024,24 @@ def contact_forces_numpy(
             for mask, wy, side in ((in_lo, wall_lo, 1.0), (in_hi, wall_hi, -1.0)):
                 if not mask.any():
                     continue
-                gx, gy, hit = _wall_forces_numpy(
+                gx, gy, hit, tx, ty, cp = _wall_forces_numpy(
                     px[mask], py[mask], vx[mask], vy[mask], ds[mask],
                     wall_x, wy, side, params,
                 )  # fmt: skip
                 f_px[mask], f_py[mask] = gx, gy
+                cp = cp * hit
+                aw = rx[mask] * ty - ry[mask] * tx
+                for k, (u, w) in enumerate(
+                    ((tx, tx), (tx, ty), (tx, aw), (ty, ty), (ty, aw), (aw, aw))
+                ):
+                    out_d[i, k] += (cp * u * w).sum()
                 out_n[i] += int(hit.sum())
                 count += int(hit.sum())
             out_x[i] = f_px.sum()
             out_y[i] = f_py.sum()
             out_t[i] = (rx * f_py - ry * f_px).sum()
-    for dst, src in ((fx, out_x), (fy, out_y), (tau, out_t), (counts, out_n)):
+    pairs = ((fx, out_x), (fy, out_y), (tau, out_t), (counts, out_n), (damp, out_d))
+    for dst, src in pairs:
         if dst is not None:
             dst[:] = src
     return out_x, out_y, out_t, count

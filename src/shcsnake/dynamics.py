@@ -56,7 +56,9 @@ __all__ = [
     "kinematics",
     "link_states",
     "link_states_numpy",
+    "mass_system",
     "pack_body",
+    "solve_mass_system",
 ]
 
 
@@ -294,6 +296,25 @@ def generalised_acceleration(cs, thetad, body, fx, fy, tau, u, scratch, qdd):
     torque on each link (drag, rotational drag, contact). u : (n−1,) joint torques.
     scratch : a record with caller-owned arrays mm (n+2, n+2), rhs (n+2,), hh (n, n).
     """
+    mass_system(cs, thetad, body, fx, fy, tau, u, scratch)
+    _cholesky_solve(scratch.mm, scratch.rhs, qdd, body.links)
+
+
+@kernel
+def solve_mass_system(scratch, body, qdd):
+    """q̈ from the system :func:`mass_system` wrote into ``scratch`` (mm destroyed).
+
+    A caller may add to ``scratch.mm`` in between (the implicit stiction step,
+    :func:`shcsnake.contact.add_stiction_damping`).
+    """
+    _cholesky_solve(scratch.mm, scratch.rhs, qdd, body.links)
+
+
+@kernel
+def mass_system(cs, thetad, body, fx, fy, tau, u, scratch):
+    """The mass matrix and right-hand side of the module docstring's equation, into
+    ``scratch.mm`` and ``scratch.rhs`` (arguments as :func:`generalised_acceleration`).
+    """
     n = len(body.links)
     kl = body.kl
     v = body.v
@@ -362,7 +383,6 @@ def generalised_acceleration(cs, thetad, body, fx, fy, tau, u, scratch, qdd):
     mm[n, n + 1] = sxy
     mm[n + 1, n] = sxy
     mm[n + 1, n + 1] = m_t + syy
-    _cholesky_solve(mm, rhs, qdd, body.links)
 
 
 def generalised_acceleration_numpy(
@@ -376,8 +396,13 @@ def generalised_acceleration_numpy(
     fy: NDArray[np.float64],
     tau: NDArray[np.float64],
     u: NDArray[np.float64],
+    damping: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
-    """Reference: the matrix equation of the module docstring, built literally."""
+    """Reference: the matrix equation of the module docstring, built literally.
+
+    ``damping`` (n+2, n+2), if given, is added to the mass matrix (the implicit
+    stiction step, :func:`shcsnake.contact.stiction_damping_numpy`).
+    """
     n = theta.size
     c, s = np.cos(theta), np.sin(theta)
     # G: rows (x_1, y_1, x_2, y_2, ...), columns q = [θ, p_x, p_y]
@@ -405,4 +430,6 @@ def generalised_acceleration_numpy(
     lhs[:n, :n] += np.diag(j_total)
     rhs = g.T @ (f - big_m @ gamma)
     rhs[:n] += d.T @ u + tau
+    if damping is not None:
+        lhs = lhs + damping
     return np.linalg.solve(lhs, rhs)

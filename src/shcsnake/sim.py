@@ -9,7 +9,9 @@ SteeringParams`, :class:`shcsnake.contact.ContactParams`) and calls the compiled
 1. heading error e, ė, ë (Eqs. 2–3), then the controller's reference φ*, φ̇* (serpenoid
    Eq. 1 with Eq. 4; SHC Eqs. 11–12);
 2. ``substeps`` times: kinematics, contact (§2.3.2, Eq. 23), drag, PD torques (Eq. 5),
-   recording, q̈ (``dynamics``) and semi-implicit Euler;
+   recording, q̈ (``dynamics``; under ``contact.stiction: implicit`` from the mass
+   matrix plus h Σ A_iᵀ C_i A_i, :func:`shcsnake.contact.add_stiction_damping`) and
+   semi-implicit Euler;
 3. the steering memory and the controller's own state advance (serpenoid Eq. 7; SHC
    Eq. 11 by explicit Euler and Eq. 18 by Euler–Maruyama, drawing its noise from the
    run's seeded ``numpy.random.Generator``), reading the
@@ -45,7 +47,9 @@ from shcsnake.dynamics import (
     integrate_numpy,
     kinematics,
     link_states_numpy,
+    mass_system,
     pack_body,
+    solve_mass_system,
 )
 from shcsnake.fluid import drag_forces, drag_forces_numpy
 from shcsnake.metrics import Readings, summarise
@@ -85,6 +89,7 @@ class SimParams(NamedTuple):
     dt: float  # s
     n_steps: int
     substeps: int  # plant sub-steps per dt (contact.substeps)
+    stiction: int  # contact.stiction: 0 explicit, 1 implicit (shcsnake.contact)
     decimation: int  # record every ``decimation`` steps
     max_speed: float  # |q̇| above this is divergence
     x0: float  # initial CM (m)
@@ -118,6 +123,7 @@ class Workspace(NamedTuple):
     joint_energy_rec: NDArray[np.float64]  # (n−1,) the same at the last record
     counts: NDArray[np.float64]  # (n,) outline points in contact per link (sub-step)
     touch: NDArray[np.float64]  # (n,) 1 for the links that touched during the step
+    damp: NDArray[np.float64]  # (n, 6) the implicit stiction step's C_i per link
 
 
 def series_columns(n_links: int = 6) -> list[str]:
@@ -140,7 +146,7 @@ def _workspace(n):
     return Workspace(
         z((2, n)), z(n), z(n), z(n), z(n), z(n), z(n), z(n), z(n), z(n), z(n),
         z((n + 2, n + 2)), z(n + 2), z((n, n)), z(n - 1), z(n - 1), z(n - 1),
-        z(n - 1), z(N_KERNELS), z(n - 1), z(n - 1), z(n - 1), z(n), z(n),
+        z(n - 1), z(N_KERNELS), z(n - 1), z(n - 1), z(n - 1), z(n), z(n), z((n, 6)),
     )  # fmt: skip
 
 
@@ -205,7 +211,8 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     cs, xc, yc, vx, vy = ws.cs, ws.xc, ws.yc, ws.vx, ws.vy
     fx, fy, tau, fcx, fcy, tauc = ws.fx, ws.fy, ws.tau, ws.fcx, ws.fcy, ws.tauc
     phi, phid, u, power, joint_energy = ws.phi, ws.phid, ws.u, ws.power, ws.joint_energy
-    counts, touch = ws.counts, ws.touch
+    counts, touch, damp = ws.counts, ws.touch, ws.damp
+    implicit = sp.stiction == 1
     l, kl, e1 = body.half_length, body.kl, body.half_width
     cst = control.init_state(ctrl, nj)
     sst = steering.init_state()
@@ -227,10 +234,16 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
         # 2. plant: kinematics, contact (Eq. 23), drag, PD torques (Eq. 5), q̈, Euler
         for sub in range(sp.substeps):
             kinematics(kl, q, qd, cs, xc, yc, vx, vy)
-            wall_contact.wall_forces(
-                xc, yc, theta, vx, vy, thetad, l, e1, walls, contact, fcx, fcy, tauc,
-                counts,
-            )  # fmt: skip
+            if implicit:  # the ramp's damping matrices too (contact.stiction)
+                wall_contact.wall_forces(
+                    xc, yc, theta, vx, vy, thetad, l, e1, walls, contact, fcx, fcy,
+                    tauc, counts, damp,
+                )  # fmt: skip
+            else:
+                wall_contact.wall_forces(
+                    xc, yc, theta, vx, vy, thetad, l, e1, walls, contact, fcx, fcy,
+                    tauc, counts,
+                )  # fmt: skip
             wall_contact.feel(counts, touch)
             drag_forces(cs, vx, vy, thetad, body, fx, fy, tau)
             for i in range(n):
@@ -249,7 +262,12 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
                 break
             for i in range(nj):
                 joint_energy[i] += power[i] * h
-            generalised_acceleration(cs, thetad, body, fx, fy, tau, u, ws, qdd)
+            if implicit:  # (M + h D) q̈ = f: linearised backward Euler of the ramp
+                mass_system(cs, thetad, body, fx, fy, tau, u, ws)
+                wall_contact.add_stiction_damping(ws.mm, cs, kl, damp, h)
+                solve_mass_system(ws, body, qdd)
+            else:
+                generalised_acceleration(cs, thetad, body, fx, fy, tau, u, ws, qdd)
             if not integrate(q, qd, qdd, h, sp.max_speed):
                 status = STATUS_DIVERGED
                 break
@@ -343,6 +361,7 @@ def _check_run(cfg: dict[str, Any], controller: str, duration: float) -> SimPara
         dt=float(dt),
         n_steps=int(round(duration / dt)),
         substeps=int(cfg["contact"]["substeps"]),
+        stiction=wall_contact.stiction_mode(cfg["contact"]),
         decimation=int(cfg["sim"]["decimation"]),
         max_speed=float(cfg["sim"]["max_speed"]),
         x0=0.0,
@@ -375,7 +394,12 @@ def _pack_spec(
     if walls is None:
         walls = _OPEN_WATER
     elif isinstance(walls, PolyWalls):
-        pass  # built once per channel, already contiguous (shcsnake.polyline.build)
+        # built once per channel, already contiguous (shcsnake.polyline.build)
+        if base.sim.stiction != 0:
+            raise SimulationError(
+                "contact.stiction: implicit is implemented for x-monotone channels "
+                "(shcsnake.channels.Walls) only, not for polyline walls"
+            )
     else:
         walls = Walls(*(np.ascontiguousarray(a, dtype=float) for a in walls))
     return base._replace(
@@ -562,7 +586,7 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
     ref, ref_d = np.zeros(nj), np.zeros(nj)
     obs_x, obs_f = np.zeros(N_KERNELS), np.zeros(nj)
     sensors = wall_contact.init_sensors_numpy(n)
-    counts, touch = np.zeros(n), np.zeros(n)
+    counts, touch, damp = np.zeros(n), np.zeros(n), np.zeros((n, 6))
     rows, energy = [], 0.0
     for step in range(sp.n_steps + 1):
         t = step * sp.dt
@@ -572,7 +596,7 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
             xc, yc, vx, vy = link_states_numpy(q[:n], qd, q[n:], body.kl)
             fcx, fcy, tauc, _ = wall_contact.wall_forces_numpy(
                 xc, yc, q[:n], vx, vy, qd[:n], body.half_length, body.half_width,
-                walls, contact, counts=counts,
+                walls, contact, counts=counts, damp=damp,
             )  # fmt: skip
             touch[counts > 0] = 1.0
             fx, fy, tau = drag_forces_numpy(q[:n], vx, vy, qd[:n], body)
@@ -588,9 +612,12 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
             energy += power * h
             if step == sp.n_steps:
                 break
+            extra = None
+            if sp.stiction == 1:
+                extra = wall_contact.stiction_damping_numpy(q[:n], body.kl, damp, h)
             qdd = generalised_acceleration_numpy(
                 q[:n], qd[:n], body.kl, body.mass, body.mu_n, body.j_total,
-                fx + fcx, fy + fcy, tau + tauc, u,
+                fx + fcx, fy + fcy, tau + tauc, u, damping=extra,
             )  # fmt: skip
             if not integrate_numpy(q, qd, qdd, h, sp.max_speed):
                 return np.array(rows)

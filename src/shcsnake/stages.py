@@ -24,7 +24,8 @@ test of tests/test_stages.py:
   every reading gives the same numbers (t_max - t_start = t_max, X_CM(t_start) =
   X_CM(0));
 - the contact model's fields other than ``contact.substeps`` in open water (and so in
-  the learning): every run packs them, no wall uses them;
+  the learning): every run packs them, no wall uses them (``contact.stiction`` too:
+  without a wall point the implicit step adds nothing to the mass matrix);
 - a controller's tactile gain ``k_T`` without tactile sensing, and its own λ when its
   weights are learned (they are the learning's output);
 - ``learning.weights_file``, the learned weights' path for a standalone command: the

@@ -493,6 +493,22 @@ properties:
         default: 1
         minimum: 1
         maximum: 100
+      stiction:
+        type: string
+        enum:
+        - explicit
+        - implicit
+        description: >-
+          Reading (SPEC §10) of how the stiction ramp of Eq. (23) (slope mu_s F_N / v0)
+          is stepped; §3.2: "frictional forces are overestimated such that the robot
+          slows abruptly. In future work, this can be resolved with smaller time steps
+          during contact." 'explicit' (the default): Eq. (23) at the step's velocity,
+          which chatters (a stuck point's friction flips sign from step to step) unless
+          the contact step is small. 'implicit': the same force, with the ramp's
+          damping added to the mass matrix times the (sub-)step, a linearised
+          backward-Euler step that neither overshoots nor chatters and converges to
+          the explicit motion as the step shrinks (shcsnake.contact).
+        default: explicit
       force_factor:
         description: >-
           Reading (SPEC §10) of the factor in F_N. §2.3.2: "points spaced
@@ -517,6 +533,7 @@ properties:
     - v1
     - dx_segment
     - substeps
+    - stiction
   controllers:
     type: object
     description: >-
