@@ -76,7 +76,6 @@ contact:                    # §2.3.2, Eq. (23), Table 3
   dx_segment: 0.01          # outline sampling (m)
   substeps: 1               # contact sub-steps per dt
   stiction: explicit        # reading of §3.2: explicit (Eq. 23 as stepped) | implicit (no chatter)
-  stiction: explicit        # reading of §3.2: explicit (Eq. 23 as stepped) | implicit (no chatter)
   force_factor: spacing     # reading: F_N factor = each point's spacing (SPEC) | a length (m)
 
 controllers:                # parameter sets, in the paper's order
