@@ -260,3 +260,55 @@ def test_simulation_in_polyline_walls_equals_x_monotone_walls():
     assert a.summary["contact_fraction"] > 0.5
     num = [s.series.select_dtypes("number").to_numpy() for s in (a, b)]
     assert num[0].tobytes() == num[1].tobytes()
+
+
+class TestStictionDamping:
+    """The ``implicit`` stiction step in polyline walls (contact.stiction): the grid
+    kernel's damping matrices against the brute-force reference and against today's
+    x-monotone kernel, and a whole run equal to the x-monotone one."""
+
+    @staticmethod
+    def _slow(v):
+        # tangential speeds within the stiction ramp (|v_T| <= v0 = 1 mm/s)
+        return v * 0.02
+
+    @pytest.mark.parametrize("seed", range(6))
+    def test_damping_random_polylines_match_brute_force(self, seed):
+        rng = np.random.default_rng(200 + seed)
+        walls, xc, yc, th, v = _random_scene(rng)
+        v = self._slow(v)
+        out = [np.empty(6) for _ in range(4)]
+        damp = np.full((6, 6), np.nan)  # every row must be written
+        polyline.contact_forces(xc, yc, th, *v, HL, E1, walls, P, *out, damp)
+        ref = np.empty((6, 6))
+        polyline.contact_forces_numpy(xc, yc, th, *v, HL, E1, walls, P, damp=ref)
+        np.testing.assert_allclose(damp, ref, rtol=1e-12, atol=1e-9)
+
+    def test_damping_x_monotone_walls_equal_todays_kernel(self):
+        w = uneven_channel(2, CFG["seed"], CFG["uneven"])
+        pw = polyline.from_walls(w, extend=1.0)
+        xc, yc, th = _robot_on_wall(w, 2.0, 5e-3)
+        v = self._slow(np.random.default_rng(2).normal(0.0, 0.01, (3, 6)))
+        out = [np.empty(6) for _ in range(4)]
+        d_ref = np.empty((6, 6))
+        contact.contact_forces(
+            xc, yc, th, *v, HL, E1, w.x, w.y_lower, w.y_upper, P, *out, d_ref
+        )
+        assert np.abs(d_ref).max() > 0  # points on the ramp
+        got = [np.empty(6) for _ in range(4)]
+        d = np.empty((6, 6))
+        polyline.contact_forces(xc, yc, th, *v, HL, E1, pw, P, *got, d)
+        np.testing.assert_allclose(d, d_ref, rtol=1e-12, atol=1e-12)
+
+    def test_implicit_run_in_polyline_walls_equals_x_monotone_walls(self):
+        from shcsnake.config import merge_config
+        from shcsnake.sim import simulate
+
+        cfg = merge_config(CFG, {"contact": {"stiction": "implicit"}})
+        w = straight_channel(0.25)
+        a = simulate(cfg, "shc_lu_T", 1.0, walls=w, seed_key=(2, 3, 250))
+        b = simulate(cfg, "shc_lu_T", 1.0, walls=polyline.from_walls(w, extend=1.0),
+                     seed_key=(2, 3, 250))  # fmt: skip
+        assert a.summary["contact_fraction"] > 0.3
+        num = [s.series.select_dtypes("number").to_numpy() for s in (a, b)]
+        assert num[0].tobytes() == num[1].tobytes()

@@ -749,12 +749,12 @@ def wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
     """Contact forces on every link from walls of any registered kind (the overload
     below dispatches on the walls' type in compiled code; the x-monotone
     :class:`shcsnake.channels.Walls` go to :func:`contact_forces`). ``damp``: the
-    ``implicit`` stiction step's matrices (:func:`contact_forces`), x-monotone
-    walls only (:func:`shcsnake.sim.pack_run` refuses the others)."""
+    ``implicit`` stiction step's matrices (:func:`contact_forces`); a registered
+    kind's kernel takes it as its last argument."""
     kind = _WALL_KINDS.get(type(walls))
     if kind is not None:
         return kind[0](xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
-                       walls, params, fx, fy, tau, counts)  # fmt: skip
+                       walls, params, fx, fy, tau, counts, damp)  # fmt: skip
     return contact_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
                           walls.x, walls.y_lower, walls.y_upper, params, fx, fy, tau,
                           counts, damp)  # fmt: skip
@@ -767,7 +767,7 @@ def wall_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
     kind = _WALL_KINDS.get(type(walls))
     if kind is not None:
         return kind[1](xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
-                       walls, params, fx, fy, tau, counts)  # fmt: skip
+                       walls, params, fx, fy, tau, counts, damp)  # fmt: skip
     return contact_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length,
                                 half_width, walls.x, walls.y_lower, walls.y_upper,
                                 params, fx, fy, tau, counts, damp)  # fmt: skip
@@ -784,7 +784,7 @@ def _wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls
         return lambda xc, yc, theta, vxc, vyc, thetad, half_length, half_width, \
             walls, params, fx, fy, tau, counts, damp=None: fn(
                 xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
-                params, fx, fy, tau, counts)  # fmt: skip
+                params, fx, fy, tau, counts, damp)  # fmt: skip
     # the x-monotone Walls (x, y_lower, y_upper): today's kernel, bit for bit
     return lambda xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, \
         params, fx, fy, tau, counts, damp=None: contact_forces(

@@ -53,7 +53,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from shcsnake import contact
 from shcsnake._jit import kernel
-from shcsnake.contact import _n_intervals, _point_force, _seg_d2_dn, _side
+from shcsnake.contact import (
+    _add_outer,
+    _n_intervals,
+    _point_load,
+    _seg_d2_dn,
+    _side,
+    friction_slope_eq23,
+)
 
 __all__ = [
     "PolyWalls",
@@ -277,14 +284,17 @@ def _link_near(w, xc, yc, ex, ey):
 @kernel
 def contact_forces(
     xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params,
-    fx, fy, tau, counts,
+    fx, fy, tau, counts, damp=None,
 ):  # fmt: skip
     """Wall contact force and moment on every link against polyline walls.
 
     The arguments are those of :func:`shcsnake.contact.contact_forces` with
     ``walls`` (a :class:`PolyWalls`) in place of the three wall arrays; the force on
-    each outline point is ``contact._point_force`` (§2.3.2, Eq. (23)) along the
-    nearest segment (module docstring). Returns the number of points in contact.
+    each outline point is ``contact._point_load`` (§2.3.2, Eq. (23)) along the
+    nearest segment (module docstring). With ``damp`` (not None), each stiction-ramp
+    point's c a aᵀ is added to its link's row, as in the x-monotone kernel (the
+    ``implicit`` stiction step, :mod:`shcsnake.contact`). Returns the number of
+    points in contact.
     """
     n = xc.size
     for i in range(n):
@@ -292,6 +302,9 @@ def contact_forces(
         fy[i] = 0.0
         tau[i] = 0.0
         counts[i] = 0.0
+        if damp is not None:
+            for k in range(6):
+                damp[i, k] = 0.0
     if walls.ax.size == 0:
         return 0
     p = params
@@ -335,13 +348,19 @@ def contact_forces(
                     ds = p.force_factor
                 else:
                     ds = h_c if j == 0 else h
-                fpx, fpy = _point_force(
-                    d_n, walls.tx[k], walls.ty[k], vx, vy, ds, 1.0, p, inv_v0, inv_dv
+                tx = walls.tx[k]
+                ty = walls.ty[k]
+                fpx, fpy, f_n, v_t = _point_load(
+                    d_n, tx, ty, vx, vy, ds, 1.0, p, inv_v0, inv_dv
                 )
                 n_i += 1
                 f_x += fpx
                 f_y += fpy
                 t_z += rx * fpy - ry * fpx
+                if damp is not None:
+                    cp = friction_slope_eq23(abs(v_t), p.mu_s * f_n, p.v0, inv_v0)
+                    if cp > 0.0:
+                        _add_outer(damp, i, cp, tx, ty, rx * ty - ry * tx)
         fx[i] = f_x
         fy[i] = f_y
         tau[i] = t_z
@@ -385,16 +404,18 @@ def nearest_segment_numpy(w: PolyWalls, px, py):
 
 def contact_forces_numpy(
     xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params,
-    fx=None, fy=None, tau=None, counts=None,
+    fx=None, fy=None, tau=None, counts=None, damp=None,
 ):  # fmt: skip
     """Plain NumPy reference of :func:`contact_forces`: every outline point against
-    every segment (no grid, no bound). Returns ``(fx, fy, tau, count)``."""
+    every segment (no grid, no bound). Returns ``(fx, fy, tau, count)``; fills
+    ``damp`` (n, 6) when given."""
     xc, yc, theta, vxc, vyc, thetad, half_length = (
         np.asarray(a, dtype=np.float64)
         for a in (xc, yc, theta, vxc, vyc, thetad, half_length)
     )
     n = xc.size
     out = np.zeros((4, n))
+    out_d = np.zeros((n, 6))
     k_wall, c_wall, mu_s, mu_k, v0, v1 = params[:6]
     for i in range(n):
         a, b, ds = contact.link_outline(
@@ -417,9 +438,17 @@ def contact_forces_numpy(
         )
         gx, gy = f_n * nx + f_t * tx, f_n * ny + f_t * ty
         out[:, i] = gx.sum(), gy.sum(), (rx * gy - ry * gx).sum(), hit.sum()
+        cp = contact.friction_slope_eq23_numpy(np.abs(v_t), mu_s * f_n, v0) * hit
+        aw = rx * ty - ry * tx
+        for k, (u, w) in enumerate(
+            ((tx, tx), (tx, ty), (tx, aw), (ty, ty), (ty, aw), (aw, aw))
+        ):
+            out_d[i, k] = (cp * u * w).sum()
     for dst, src in zip((fx, fy, tau, counts), out, strict=True):
         if dst is not None:
             dst[:] = src
+    if damp is not None:
+        damp[:] = out_d
     return out[0], out[1], out[2], int(out[3].sum())
 
 

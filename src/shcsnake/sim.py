@@ -393,14 +393,9 @@ def _pack_spec(
     walls = spec.walls
     if walls is None:
         walls = _OPEN_WATER
-    elif isinstance(walls, PolyWalls):
-        # built once per channel, already contiguous (shcsnake.polyline.build)
-        if base.sim.stiction != 0:
-            raise SimulationError(
-                "contact.stiction: implicit is implemented for x-monotone channels "
-                "(shcsnake.channels.Walls) only, not for polyline walls"
-            )
-    else:
+    elif not isinstance(
+        walls, PolyWalls
+    ):  # those are built contiguous, once per channel
         walls = Walls(*(np.ascontiguousarray(a, dtype=float) for a in walls))
     return base._replace(
         sim=base.sim._replace(x0=float(spec.start[0]), y0=float(spec.start[1])),
