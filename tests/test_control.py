@@ -201,7 +201,7 @@ class TestSteering:
         ys = [0.01, 0.02, 0.04]
         psi_ref = [-np.arctan(y / 0.36) for y in ys]
         for y in ys:
-            steering.heading_error(p, s, theta, thetad, y, 1e-3, err)
+            steering.heading_error(p, s, theta, thetad, 0.0, y, 1e-3, err)
         assert err[0] == pytest.approx(psi_ref[2] - 0.1)  # Eq. (3) minus Eq. (2)
         d1 = (psi_ref[2] - psi_ref[1]) / 1e-3
         d0 = (psi_ref[1] - psi_ref[0]) / 1e-3
@@ -216,14 +216,14 @@ class TestSteering:
         steering.advance(s, np.zeros(3), qdd, 6, 1e-3)
         assert s.psi_dd[0] == pytest.approx(3.5)  # mean θ̈, not the CM rows
         err = np.zeros(3)
-        steering.heading_error(p, s, np.zeros(6), np.zeros(6), 0.0, 1e-3, err)
+        steering.heading_error(p, s, np.zeros(6), np.zeros(6), 0.0, 0.0, 1e-3, err)
         assert err[2] == pytest.approx(-3.5)
 
     def test_steering_off_gives_zero_error_and_keeps_state(self):
         p = steering.SteeringParams(False, 0.36)
         s = steering.init_state()
         err = np.ones(3)
-        steering.heading_error(p, s, np.ones(6), np.ones(6), 0.3, 1e-3, err)
+        steering.heading_error(p, s, np.ones(6), np.ones(6), 0.0, 0.3, 1e-3, err)
         assert np.all(err == 0) and s.steps[0] == 0
 
     def test_integral_accumulates_error(self):

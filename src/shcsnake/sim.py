@@ -229,7 +229,7 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     for step in range(sp.n_steps + 1):
         t = step * dt
         # 1. controller output: heading error (Eqs. 2-3), joint reference
-        steering.heading_error(steer, sst, theta, thetad, q[n + 1], dt, err)
+        steering.heading_error(steer, sst, theta, thetad, q[n], q[n + 1], dt, err)
         control.reference(ctrl, cst, sst, err, t, ref, ref_d)
         # 2. plant: kinematics, contact (Eq. 23), drag, PD torques (Eq. 5), q̈, Euler
         for sub in range(sp.substeps):
@@ -342,6 +342,7 @@ class RunSpec:
     seed_key: tuple[int, ...] = ()
     weights: NDArray[np.float64] | None = None
     rho: NDArray[np.float64] | None = None
+    path: NDArray[np.float64] | None = None  # (m, 2) centre line to steer along
 
 
 def _check_run(cfg: dict[str, Any], controller: str, duration: float) -> SimParams:
@@ -400,7 +401,7 @@ def _pack_spec(
     return base._replace(
         sim=base.sim._replace(x0=float(spec.start[0]), y0=float(spec.start[1])),
         controller=ctrl,
-        steering=steering.pack(cfg, family, spec.steering),
+        steering=steering.pack(cfg, family, spec.steering, spec.path),
         walls=walls,
     )
 
@@ -585,7 +586,9 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
     rows, energy = [], 0.0
     for step in range(sp.n_steps + 1):
         t = step * sp.dt
-        err = steering.heading_error_numpy(steer, sst, q[:n], qd[:n], q[n + 1], sp.dt)
+        err = steering.heading_error_numpy(
+            steer, sst, q[:n], qd[:n], q[n], q[n + 1], sp.dt
+        )
         control.twin(ctrl, "reference")(ctrl, cst, sst, err, t, ref, ref_d)
         for sub in range(sp.substeps):
             xc, yc, vx, vy = link_states_numpy(q[:n], qd, q[n:], body.kl)

@@ -76,6 +76,13 @@ _SIMULATION = (
 #: The config fields of the stages that are not experiments; an experiment's are
 #: every simulation's (``_SIMULATION``) and its own (``Experiment.reads``,
 #: shcsnake.environments), so a new environment needs no entry here.
+#: The S and T channels' generator (shcsnake.channels_future), issue 22.
+_FUTURE_CHANNELS = tuple(
+    f"future.{k}"
+    for k in ("dx", "sigma", "width_min", "width_max", "lead_in_length",
+              "lead_in_width", "max_drift", "n_bends", "bend_angle", "bend_radius",
+              "straight_length", "exit_length", "stem_length", "junction_margin")
+)  # fmt: skip
 READS: dict[str, tuple[str, ...]] = {
     "channels": (
         "seed",
@@ -94,6 +101,8 @@ READS: dict[str, tuple[str, ...]] = {
         "learning.cot_norm",
         "learning.controller",
     ),
+    # issue 22: the S and T channels (the future experiment reads them)
+    "future_channels": ("seed", "future.n_s", "future.n_t", *_FUTURE_CHANNELS),
 }
 #: The experiment whose runs a channel draw repeats (the ``replicate`` stage: one job
 #: per controller and draw, so without the experiment's ``shards``).
@@ -129,7 +138,7 @@ def stage_names() -> tuple[str, ...]:
 def upstream(cfg: Mapping[str, Any], stage: str, controller: str | None) -> list[str]:
     """The stages whose outputs ``stage``'s jobs (of ``controller``) read."""
     exp = environments.EXPERIMENTS.get(REPLICATED if stage == "replicate" else stage)
-    out = ["channels"] if exp is not None and exp.needs_channels else []
+    out = [exp.channels_stage] if exp is not None and exp.needs_channels else []
     if stage in simulated() and cfg["controllers"][controller].get("weights") == (
         "learned"
     ):

@@ -98,7 +98,12 @@ def run(args: argparse.Namespace) -> int:
         check_output(path)
     weights = weights_for(cfg, args.controller, args.weights)
     channels = None
-    if exp.needs_channels:
+    if exp.needs_channels and hasattr(exp, "read_channels"):
+        try:
+            channels = exp.read_channels(args.channels)
+        except (OSError, ValueError) as exc:
+            raise UsageError(f"--channels {args.channels}: {exc}") from None
+    elif exp.needs_channels:
         channels = read_channels_table(args.channels, "--channels")
     runs, series = run_experiment(
         cfg,
@@ -116,8 +121,8 @@ def run(args: argparse.Namespace) -> int:
     if runs.empty:
         raise UsageError(
             f"shard {args.shard} of {args.n_shards} has no channels: {args.channels} "
-            f"has {channels['channel'].nunique()} below uneven.n_channels "
-            f"({cfg['uneven']['n_channels']})"
+            f"has {channels['channel'].nunique()} below {exp.config_section}'s "
+            "number of channels"
         )
     meta = {"config_hash": config_hash(cfg), "experiment": args.experiment}
     with output_set(*outputs) as temps:

@@ -1,6 +1,7 @@
 """The study's environments as plugins: one module per experiment, registered once.
 
-An *experiment* (§2.3: open water, straight channels, uneven channels) is an object of
+An *experiment* (§2.3: open water, straight channels, uneven channels; and, beyond the
+paper, issue 22's S and T channels, ``future``) is an object of
 a subclass of :class:`Experiment`, defined in one module of this package (or of any
 installed package) and registered once, with :func:`register` at the end of its module. A plugin's module
 is named by the config's ``plugins`` key, the one plugin mechanism of the package
@@ -32,7 +33,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from shcsnake.environments import open_water, straight, uneven
+from shcsnake.environments import future, open_water, straight, uneven
 from shcsnake.environments.base import Environment, Experiment, Line
 
 __all__ = [
@@ -94,5 +95,5 @@ def parse(cfg: dict[str, Any], text: str) -> Environment:
     raise ValueError(f"unknown environment '{text}' ({syntaxes})")
 
 
-for _exp in (open_water.OPEN_WATER, straight.STRAIGHT, uneven.UNEVEN):
+for _exp in (open_water.OPEN_WATER, straight.STRAIGHT, uneven.UNEVEN, future.FUTURE):
     register(_exp)

@@ -40,6 +40,12 @@ class Line:
         """The path's direction: +x everywhere."""
         return np.zeros(np.shape(x))
 
+    def steering_vertices(self) -> None:
+        """The vertices the heading control steers along: None, the line y = 0 itself
+        (the steering kernel's Eq. (3) on Y_CM, SPEC §3)."""
+        if self.y0 != 0.0:
+            raise ValueError("steering along a line needs y0 = 0 (Eq. 3 reads Y_CM)")
+
 
 class Path(Protocol):
     """A run's reference path: progress along it and the CM's offset from it.
@@ -55,6 +61,8 @@ class Path(Protocol):
     def offset(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]: ...
 
     def heading(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]: ...
+
+    def steering_vertices(self) -> NDArray[np.float64] | None: ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,6 +126,10 @@ class PolylinePath:
         j = self.project(x, y)[2]
         return np.arctan2(self._t[j, 1], self._t[j, 0])
 
+    def steering_vertices(self) -> NDArray[np.float64]:
+        """The vertices the heading control steers along (``control.steering``)."""
+        return self.xy
+
 
 @dataclass(frozen=True, eq=False)
 class BranchPath:
@@ -160,6 +172,13 @@ class BranchPath:
     def heading(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         return self._all(x, y)[2]
 
+    def steering_vertices(self) -> NDArray[np.float64]:
+        """Steering along a branching path is undefined (which exit?): refused."""
+        raise ValueError(
+            "steering along a branching path (a T channel) is undefined: run it with "
+            "steering off"
+        )
+
     def branch(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.int64]:
         """−1 where the CM is nearest the stem, k where it is nearest exit k."""
         return self._all(x, y)[3]
@@ -197,7 +216,8 @@ class Experiment:
     environments come from a channels table), ``needs_series`` (:meth:`finish` reads the
     time series), ``runtime`` (minutes, a workflow job's limit) and ``reads`` (the
     config fields its runs read beyond every simulation's, for its stage key,
-    :mod:`shcsnake.stages`; default: its whole config section and ``contact``).
+    :mod:`shcsnake.stages`; default: its whole config section and ``contact``);
+    ``channels_stage`` names the stage whose table it reads (``channels``).
     """
 
     name: ClassVar[str]
@@ -210,6 +230,7 @@ class Experiment:
     needs_series: ClassVar[bool] = False
     runtime: ClassVar[int] = 30
     reads: ClassVar[tuple[str, ...] | None] = None
+    channels_stage: ClassVar[str] = "channels"  # the stage making its channels table
 
     @property
     def config_section(self) -> str:

@@ -1,0 +1,107 @@
+"""The future experiment (environments.future): environments, seed identity and the
+finish of a run along the path (arc-length progress, the exit taken in a T channel)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from shcsnake import channels_future as cf
+from shcsnake.config import load_config
+from shcsnake.environments import EXPERIMENTS
+from shcsnake.environments.future import FUTURE, T_OFFSET, future_summary
+from shcsnake.sim import Run
+
+CFG = load_config()
+
+
+@pytest.fixture(scope="module")
+def table():
+    return cf.generate_table(CFG["seed"], dict(CFG["future"], n_s=2, n_t=2))
+
+
+def _run(t, x, y, x_tail):
+    series = pd.DataFrame({"t": t, "x_cm": x, "y_cm": y, "x_tail": x_tail,
+                           "energy": 2.0 * t})  # fmt: skip
+    return Run("shc_lu_T", "t:0", float(t[-1]), "ok", {}, series)
+
+
+def test_future_is_registered_and_sharded(table):
+    assert EXPERIMENTS["future"] is FUTURE and FUTURE.sharded
+    envs = FUTURE.environments(CFG, channels=table)
+    assert [e.label for e in envs] == ["s:0", "s:1", "t:0", "t:1"]
+    assert [e.env_id for e in envs] == [0, 1, T_OFFSET, T_OFFSET + 1]
+    halves = [FUTURE.environments(CFG, channels=table, shard=k, n_shards=2)
+              for k in (0, 1)]  # fmt: skip
+    assert sorted(e.label for h in halves for e in h) == sorted(e.label for e in envs)
+    assert not any(e.steering for e in envs)  # future.steering: false
+    steered = FUTURE.environments(dict(CFG, future=dict(CFG["future"], steering=True)),
+                                  channels=table)  # fmt: skip
+    assert [e.steering for e in steered] == [True, True, False, False]
+
+
+def test_parse_names_a_channel(table, tmp_path):
+    path = tmp_path / "ch.parquet"
+    table.to_parquet(path)
+    env = FUTURE.parse(CFG, f"{path}#t1")
+    assert env.label == "t:1" and env.env_id == T_OFFSET + 1
+    with pytest.raises(ValueError, match="malformed"):
+        FUTURE.parse(CFG, f"{path}#x1")
+
+
+def test_t_run_records_the_exit_and_when(table):
+    env = FUTURE.environments(CFG, channels=table)[2]
+    stem = env.path.stem.length
+    xe = env.path.stem.xy[-1, 0]
+    # along the stem at 0.1 m/s, then 1 m up the left (+y) exit
+    t = np.arange(0, 60.01, 0.1)
+    s = 0.5 + 0.1 * t
+    x = np.minimum(s, xe) + 0.0
+    y = np.maximum(s - xe, 0.0)
+    run = _run(t, x, y, x - 0.55)
+    out = future_summary(CFG, env, run)
+    assert out["extra"]["exit"] == "left"
+    depth = CFG["future"]["exit_depth"]
+    assert out["extra"]["t_exit"] == pytest.approx((xe + depth - 0.5) / 0.1, abs=0.11)
+    # progress along the arc length: 0.1 m/s all the way, round the corner
+    assert out["v_avg"] == pytest.approx(0.1, rel=1e-6)
+    assert out["progress"] == "continual"
+    assert abs(stem - xe) < 1e-12
+    # mirrored: the right exit
+    out = future_summary(CFG, env, _run(t, x, -y, x - 0.55))
+    assert out["extra"]["exit"] == "right"
+
+
+def test_t_run_that_stalls_at_the_junction_takes_no_exit(table):
+    env = FUTURE.environments(CFG, channels=table)[2]
+    xe = env.path.stem.xy[-1, 0]
+    t = np.arange(0, 60.01, 0.1)
+    x = np.minimum(0.5 + 0.1 * t, xe - 0.2)
+    out = future_summary(CFG, env, _run(t, x, 0 * t, x - 0.55))
+    assert out["extra"]["exit"] == "none" and np.isnan(out["extra"]["t_exit"])
+    assert out["progress"] == "ceased"
+
+
+def test_s_run_progress_is_the_arc_length(table):
+    env = FUTURE.environments(CFG, channels=table)[0]
+    xy = env.path.xy
+    cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+    t = np.arange(0, 60.01, 0.1)
+    s = 0.5 + 0.05 * t
+    x, y = np.interp(s, cum, xy[:, 0]), np.interp(s, cum, xy[:, 1])
+    out = future_summary(CFG, env, _run(t, x, y, x - 0.55))
+    assert out["v_avg"] == pytest.approx(0.05, rel=1e-3)  # not the X_CM rate
+    assert (x[-1] - x[0]) / 60 < 0.049
+    assert out["extra"] == {
+        "channel_type": "S",
+        "exit": "",
+        "t_exit": out["extra"]["t_exit"],
+    }
+
+
+def test_never_entering_is_excluded(table):
+    env = FUTURE.environments(CFG, channels=table)[0]
+    t = np.arange(0, 10.01, 0.1)
+    out = future_summary(CFG, env, _run(t, 0 * t + 0.6, 0 * t, 0 * t))
+    assert out["status"] == "excluded"
