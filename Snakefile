@@ -34,6 +34,7 @@ report: "workflow/report/workflow.rst"
 
 include: "workflow/pipeline.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/future.smk"
 
 
 rule all:

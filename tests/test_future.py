@@ -105,3 +105,43 @@ def test_never_entering_is_excluded(table):
     t = np.arange(0, 10.01, 0.1)
     out = future_summary(CFG, env, _run(t, 0 * t + 0.6, 0 * t, 0 * t))
     assert out["status"] == "excluded"
+
+
+def test_report_statistics_and_table(tmp_path):
+    from shcsnake.future_report import future_stats, future_table
+
+    rng = np.random.default_rng(5)
+    rows = []
+    for kind in ("S", "T"):
+        for k, c in enumerate(("serpenoid_T", "shc_lu_T")):
+            for ch in range(8):
+                rows.append({
+                    "controller": c, "channel_type": kind, "status": "ok",
+                    "v_avg": 0.02 + 0.03 * k + rng.normal(0, 0.002),
+                    "cot": 5.0 - k + rng.normal(0, 0.1),
+                    "progress": "continual" if ch % 2 else "ceased",
+                    "exit": ("left" if ch < 4 else "none") if kind == "T" else "",
+                    "t_exit": 30.0 + ch if (kind == "T" and ch < 4) else np.nan,
+                })  # fmt: skip
+    runs = pd.DataFrame(rows)
+    cfg = dict(CFG, stats=dict(CFG["stats"], n_resamples=200))
+    order = ["serpenoid_T", "shc_lu_T"]
+    res = future_stats(runs, cfg, tmp_path, order)
+    assert res["S", "v_avg"].kruskal.p < 0.01  # the speeds differ by 15 sd
+    table, display = future_table(runs, tmp_path, order)
+    assert len(table) == 4 and list(display["type"]) == ["S", "S", "T", "T"]
+    t = table.set_index(["channel_type", "controller"])
+    assert t.loc[("T", "shc_lu_T"), "exit_left_pct"] == 50.0
+    assert t.loc[("T", "shc_lu_T"), "t_exit_median"] == 31.5
+    assert t.loc[("S", "serpenoid_T"), "continual_pct"] == 50.0
+    lo, hi = t.loc[("S", "shc_lu_T"), ["v_avg_lower", "v_avg_upper"]]
+    assert lo < t.loc[("S", "shc_lu_T"), "v_avg"] < hi
+
+
+def test_future_controllers_must_be_defined():
+    from shcsnake.config import ConfigError, validate_config
+
+    cfg = load_config()
+    cfg["future"]["controllers"] = ["shc_lu_T", "no_such_controller"]
+    with pytest.raises(ConfigError, match="future.controllers: unknown controller"):
+        validate_config(cfg)

@@ -55,7 +55,7 @@ SIMULATION_SECTIONS = (
 
 
 #: The experiment sections, each with its own list of controllers.
-EXPERIMENTS = ("open_water", "straight", "uneven")
+EXPERIMENTS = ("open_water", "straight", "uneven", "future")
 
 
 class ConfigError(ValueError):

@@ -31,6 +31,7 @@ COMMANDS = (
     "report_diff",
     "docs",
     "animate",
+    "future",
 )
 
 
