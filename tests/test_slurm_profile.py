@@ -248,6 +248,14 @@ def test_dry_run_makes_two_group_jobs(fake_slurm, tmp_path):
     assert ungrouped <= _local_rules(), ungrouped - _local_rules()  # no lone SLURM job
 
 
+def test_future_runs_as_one_group_job(fake_slurm, tmp_path):
+    out = _dry_run(tmp_path, "future")
+    assert "simulate_future_shard" in out and "report_future" in out
+    assert "simulate" in re.findall(r"Group job (\w+)", out)
+    ungrouped = set(re.findall(r"^(?:local)?rule (\w+):", out, re.M))
+    assert ungrouped <= _local_rules(), ungrouped - _local_rules()
+
+
 def test_sensitivity_groups_per_reading(fake_slurm, tmp_path):
     out = _dry_run(tmp_path, "sensitivity")
     groups = re.findall(r"Group job (\w+)", out)
