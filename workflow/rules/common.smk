@@ -361,6 +361,23 @@ def get_experiment_runtime(wildcards):
     return EXPERIMENTS[wildcards.experiment].runtime
 
 
+##### the S and T channels (issue 22, rules/future.smk) #####
+
+FUTURE = f"{RESULTS}/future"
+FUTURE_CONTROLLERS = list(config["future"]["controllers"])
+FUTURE_SHARDS = range(config["future"]["shards"])
+
+
+def get_future_shards(kind):
+    """input: every shard's run table (kind "runs") or kept series ("series")."""
+    suffix = "" if kind == "runs" else "_series"
+    return expand(
+        f"{FUTURE}/{{controller}}/shard{{shard}}{suffix}.parquet",
+        controller=FUTURE_CONTROLLERS,
+        shard=FUTURE_SHARDS,
+    )
+
+
 ##### targets #####
 
 

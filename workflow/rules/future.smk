@@ -3,20 +3,6 @@
 # like the uneven channels), statistics per channel type, the table, the figures and a
 # report section. Its own target: snakemake --cores 2 future (not in `all`).
 
-FUTURE = f"{RESULTS}/future"
-FUTURE_CONTROLLERS = list(config["future"]["controllers"])
-FUTURE_SHARDS = range(config["future"]["shards"])
-
-
-def get_future_shards(kind):
-    """input: every shard's run table (kind "runs") or kept series ("series")."""
-    suffix = "" if kind == "runs" else "_series"
-    return expand(
-        f"{FUTURE}/{{controller}}/shard{{shard}}{suffix}.parquet",
-        controller=FUTURE_CONTROLLERS,
-        shard=FUTURE_SHARDS,
-    )
-
 
 rule future_channels:
     output:
@@ -106,7 +92,7 @@ rule report_future:
         mem_mb=4000,
     params:
         config=get_effective_config,
-        out=FUTURE,
+        out=directory_of("table"),
         stats=lookup(dpath="stats", within=config),
         controllers=FUTURE_CONTROLLERS,
         version=VERSION,
