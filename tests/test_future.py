@@ -145,3 +145,18 @@ def test_future_controllers_must_be_defined():
     cfg["future"]["controllers"] = ["shc_lu_T", "no_such_controller"]
     with pytest.raises(ConfigError, match="future.controllers: unknown controller"):
         validate_config(cfg)
+
+
+def test_cli_future_channels_writes_the_table(tmp_path):
+    from shcsnake.cli import main
+
+    out = tmp_path / "ch.parquet"
+    rc = main(["future", "channels", "--out", str(out), "--set", "future.n_s=1",
+               "--set", "future.n_t=2"])  # fmt: skip
+    assert rc == 0
+    table = pd.read_parquet(out)
+    pairs = set(zip(table["kind"], table["channel"], strict=True))
+    assert pairs == {("s", 0), ("t", 0), ("t", 1)}
+    expected = cf.generate("t", 1, CFG["seed"], CFG["future"])
+    got = cf.read_channel(table, "t", 1, CFG["future"]["lead_in_length"])
+    np.testing.assert_array_equal(got.chains[2], expected.chains[2])
