@@ -152,34 +152,7 @@ future:                     # issue 22, the paper's §4 future work: S and T cha
   stall_distance: 0.1       # progress categories (m), as uneven
   stall_time: 7.2           # s
   series_every: 10          # thin the kept series to every 10th sample
-  controllers: [serpenoid_T, shc_lu_T, shc_learned_T]
-
-future:                     # issue 22, the paper's §4 future work: S and T channels
-  duration: 60.0            # s per run, as the uneven channels
-  n_s: 30                   # seeded S channels
-  n_t: 30                   # seeded T channels
-  shards: 5                 # jobs per controller (channels split over them)
-  dx: 0.025                 # vertex spacing along the centre line (m), as uneven.dx
-  sigma: 0.03               # wall step sd (m), as uneven.sigma
-  width_min: 0.30           # m, as uneven.width_min (measured along the normal)
-  width_max: 0.50           # m, as uneven.width_max
-  lead_in_length: 1.5       # straight lead-in along +x from x = 0 (m)
-  lead_in_width: 0.5        # m; also the T junction's width across the stem
-  max_drift: 0.1            # largest offset of the walls' midline from the centre line (m)
-  n_bends: [2, 3]           # S: bends of alternating sign ("two or more opposite bends")
-  bend_angle: [45.0, 90.0]  # S: each bend's angle (deg), drawn uniformly
-  bend_radius: [0.6, 1.2]   # S: each bend's centre-line radius (m)
-  straight_length: [0.3, 0.8]  # S: straight before each bend (m)
-  exit_length: 4.0          # S: straight after the last bend; T: each exit's length (m)
-  stem_length: 0.5          # T: rough stem after the lead-in (m)
-  junction_margin: 0.3      # T: straight walls before the junction and into each exit (m)
-  exit_depth: 0.5           # T: an exit is taken when the CM is this far along it (m)
-  steering: false           # heading control along the path (off, as in the uneven channels)
-  tail_start: 0.1           # x of the tail tip at t = 0 (m)
-  stall_distance: 0.1       # progress categories (m), as uneven
-  stall_time: 7.2           # s
-  series_every: 10          # thin the kept series to every 10th sample
-  controllers: [serpenoid_T, shc_lu_T, shc_learned_T]
+  controllers: [serpenoid_T, shc_lu_T, shc_learned_T, serpenoid_joint_T, shc_joint_T]
 
 learning:                   # §2.2.6
   duration: 10.0

@@ -802,7 +802,7 @@ properties:
       controllers:
         type: array
         description: "Controllers run in the S and T channels (the (+T) controllers and the per-joint variants when configured)"
-        default: [serpenoid_T, shc_lu_T, shc_learned_T]
+        default: [serpenoid_T, shc_lu_T, shc_learned_T, serpenoid_joint_T, shc_joint_T]
         items:
           type: string
         minItems: 1
