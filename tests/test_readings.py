@@ -11,7 +11,7 @@ import pytest
 
 from shcsnake.channels import _point_segment_d2, generate_uneven_channels, read_channel
 from shcsnake.config import ConfigError, load_config, validate_config
-from shcsnake.environments import names as experiment_names
+from shcsnake.environments import EXPERIMENTS
 from shcsnake.learn import SimulatorCost
 from shcsnake.metrics import (
     INTEGRAL_COLUMNS,
@@ -24,6 +24,13 @@ from shcsnake.metrics import (
     joint_cot,
 )
 from shcsnake.sim import simulate
+
+
+def experiment_names() -> list[str]:
+    """The experiments of the paper's study (the readings' trees share their runs; the
+    future experiment has its own target)."""
+    return [name for name, exp in EXPERIMENTS.items() if exp.in_study]
+
 
 # X_CM = 0.6 at t = 0; from t_start = 2 s (x = 1.0) to t_max = 10 s (x = 2.6)
 T = np.arange(0.0, 10.5, 0.5)

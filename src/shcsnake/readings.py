@@ -60,7 +60,7 @@ def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
     """The shareable units of a config: the channels, the learning and every
     (registered experiment, controller it runs)."""
     units: list[tuple[str, str | None]] = [("channels", None), ("learning", None)]
-    exps = environments.EXPERIMENTS.values()
+    exps = [e for e in environments.EXPERIMENTS.values() if e.in_study]
     return units + [(e.name, c) for e in exps for c in e.controllers(cfg)]
 
 

@@ -241,6 +241,7 @@ def get_run_tables():
     return [
         result(layout.runs(name, c))
         for name, exp in EXPERIMENTS.items()
+        if exp.in_study
         for c in exp.controllers(config)
     ]
 
@@ -385,7 +386,8 @@ def experiment_outputs():
     """What every registered experiment makes: per controller its run table and
     series, for a sharded one each shard's and the merged run table."""
     out = []
-    for name, exp in EXPERIMENTS.items():
+    study = {name: exp for name, exp in EXPERIMENTS.items() if exp.in_study}
+    for name, exp in study.items():
         for c in exp.controllers(config):
             if exp.sharded:
                 shards = range(config[exp.config_section]["shards"])
@@ -399,7 +401,7 @@ def experiment_outputs():
                     f"{RESULTS}/{layout.runs(name, c)}",
                     f"{RESULTS}/{layout.series(name, c)}",
                 ]
-    for name, exp in EXPERIMENTS.items():
+    for name, exp in study.items():
         if exp.sharded:
             out += [
                 f"{RESULTS}/{layout.runs(name, c)}" for c in exp.controllers(config)

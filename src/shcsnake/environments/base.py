@@ -217,7 +217,9 @@ class Experiment:
     time series), ``runtime`` (minutes, a workflow job's limit) and ``reads`` (the
     config fields its runs read beyond every simulation's, for its stage key,
     :mod:`shcsnake.stages`; default: its whole config section and ``contact``);
-    ``channels_stage`` names the stage whose table it reads (``channels``).
+    ``channels_stage`` names the stage whose table it reads (``channels``);
+    ``in_study`` False keeps an experiment out of the paper's study (the default
+    target, ``results/runs.parquet``, the readings' trees): it has its own target.
     """
 
     name: ClassVar[str]
@@ -231,6 +233,7 @@ class Experiment:
     runtime: ClassVar[int] = 30
     reads: ClassVar[tuple[str, ...] | None] = None
     channels_stage: ClassVar[str] = "channels"  # the stage making its channels table
+    in_study: ClassVar[bool] = True  # in the default target, runs.parquet, the readings
 
     @property
     def config_section(self) -> str:

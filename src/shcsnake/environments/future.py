@@ -137,6 +137,7 @@ class Future(Experiment):
     needs_series = True
     runtime = 120
     channels_stage = "future_channels"
+    in_study = False  # its own target (snakemake future), not in `all`
     # one job per shard: future.shards decides which channels are in a shard
     reads = (
         "contact",
