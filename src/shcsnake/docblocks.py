@@ -339,6 +339,34 @@ def _maybe_float(text: str) -> float | str:
 
 
 #: The blocks by name: each renders its Markdown from the summary directory.
+#: The physical readings' study (issue 20 §3): the summary.csv of `shcsnake
+#: sensitivity` over the default and the physical readings' full-scale trees, committed
+#: beside reports/full (reports/physics/, with its summary.md and claims.csv).
+PHYSICS = "physics"
+
+
+def _physics(s: Path) -> str:
+    summ = pd.read_csv(s.parent / PHYSICS / "summary.csv")
+    z_cols = [c for c in summ.columns if c.startswith("v_z.")]
+    head = " | ".join(f"z(v) {_label(c[4:])}" for c in z_cols)
+    lines = [
+        "| reading | holds | consistent | inconsistent | holds or consistent "
+        "| Table 4 error, mean (max) % "
+        f"| Table 5 category MAE, pp | {head} |",
+        "|---|---|---|---|---|---|---|" + "---|" * len(z_cols),
+    ]
+    for _, r in summ.iterrows():
+        z = " | ".join(_f(r[c], "+.1f") for c in z_cols)
+        lines.append(
+            f"| `{r['reading']}` | {r['holds']} | {r['consistent']} | "
+            f"{r['inconsistent']} | {r['holds'] + r['consistent']} of {r['claims']} | "
+            f"{_f(r['table4_mean_abs_error_pct'])} "
+            f"({_f(r['table4_max_abs_error_pct'])}) | "
+            f"{_f(r['table5_category_mae_pp'])} | {z} |"
+        )
+    return "\n".join(lines)
+
+
 BLOCKS: dict[str, Callable[[Path], str]] = {
     "summary": _summary,
     "table4": _table4,
@@ -346,6 +374,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "table5": _table5,
     "stats": _stats,
     "inconsistent": _inconsistent,
+    "physics": _physics,
 }
 
 
