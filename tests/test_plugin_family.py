@@ -79,8 +79,9 @@ class TestPluginFamilyInTheWorkflow:
         row = pd.read_parquet(tmp_path / "work" / target).iloc[0]
         assert (row["controller"], row["status"]) == ("sinusoid", "ok")
         assert row["v_avg"] > 0  # a travelling wave swims forward
-        # the controller's seed id is its place in the config's controllers
-        assert row["spawn_key"].split(",")[1] == "7"
+        # the controller's seed id is its place in the config's controllers: after
+        # every controller of the default config
+        assert row["spawn_key"].split(",")[1] == str(len(load_config()["controllers"]))
 
 
 class TestPluginsKey:
