@@ -108,7 +108,9 @@ __all__ = [
     "ContactForces",
     "ContactParams",
     "Sensors",
+    "add_ramp_damping",
     "add_stiction_damping",
+    "clear_outputs",
     "contact_forces",
     "contact_forces_numpy",
     "feel",
@@ -485,14 +487,7 @@ def contact_forces(
         Number of outline points in contact (d_N > 0).
     """
     n = xc.size
-    for i in range(n):
-        fx[i] = 0.0
-        fy[i] = 0.0
-        tau[i] = 0.0
-        counts[i] = 0.0
-        if damp is not None:
-            for k in range(6):
-                damp[i, k] = 0.0
+    clear_outputs(fx, fy, tau, counts, damp)
     if wall_x.size == 0:
         return 0
     inv_v0 = 1.0 / params.v0
@@ -670,21 +665,37 @@ def _wall_contact(  # noqa: PLR0913
             f_y += fpy
             t_z += rx * fpy - ry * fpx
             if damp is not None:
-                cp = friction_slope_eq23(abs(v_t), p.mu_s * f_n, p.v0, inv_v0)
-                if cp > 0.0:
-                    _add_outer(damp, i, cp, ntx, nty, rx * nty - ry * ntx)
+                add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, ntx, nty, rx, ry)
     return f_x, f_y, t_z, count
 
 
 @kernel
-def _add_outer(damp, i, cp, ax, ay, aw):
-    """damp[i] += cp a aᵀ for a = (ax, ay, aw), as (xx, xy, xω, yy, yω, ωω)."""
-    damp[i, 0] += cp * ax * ax
-    damp[i, 1] += cp * ax * ay
-    damp[i, 2] += cp * ax * aw
-    damp[i, 3] += cp * ay * ay
-    damp[i, 4] += cp * ay * aw
-    damp[i, 5] += cp * aw * aw
+def clear_outputs(fx, fy, tau, counts, damp):
+    """Zero a contact kernel's per-link outputs (``damp``'s rows too, when given)."""
+    for i in range(fx.size):
+        fx[i] = 0.0
+        fy[i] = 0.0
+        tau[i] = 0.0
+        counts[i] = 0.0
+        if damp is not None:
+            for k in range(6):
+                damp[i, k] = 0.0
+
+
+@kernel
+def add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, tx, ty, rx, ry):
+    """For an outline point on Eq. (23)'s stiction ramp (slope c, F_N = ``f_n``,
+    tangent t, arm r from link i's centre): damp[i] += c a aᵀ with
+    a = (t_x, t_y, r × t), as (xx, xy, xω, yy, yω, ωω) (the ``implicit`` step)."""
+    cp = friction_slope_eq23(abs(v_t), p.mu_s * f_n, p.v0, inv_v0)
+    if cp > 0.0:
+        aw = rx * ty - ry * tx
+        damp[i, 0] += cp * tx * tx
+        damp[i, 1] += cp * tx * ty
+        damp[i, 2] += cp * tx * aw
+        damp[i, 3] += cp * ty * ty
+        damp[i, 4] += cp * ty * aw
+        damp[i, 5] += cp * aw * aw
 
 
 @kernel

@@ -54,12 +54,12 @@ from numpy.typing import ArrayLike, NDArray
 from shcsnake import contact
 from shcsnake._jit import kernel
 from shcsnake.contact import (
-    _add_outer,
     _n_intervals,
     _point_load,
     _seg_d2_dn,
     _side,
-    friction_slope_eq23,
+    add_ramp_damping,
+    clear_outputs,
 )
 
 __all__ = [
@@ -297,14 +297,7 @@ def contact_forces(
     points in contact.
     """
     n = xc.size
-    for i in range(n):
-        fx[i] = 0.0
-        fy[i] = 0.0
-        tau[i] = 0.0
-        counts[i] = 0.0
-        if damp is not None:
-            for k in range(6):
-                damp[i, k] = 0.0
+    clear_outputs(fx, fy, tau, counts, damp)
     if walls.ax.size == 0:
         return 0
     p = params
@@ -358,9 +351,7 @@ def contact_forces(
                 f_y += fpy
                 t_z += rx * fpy - ry * fpx
                 if damp is not None:
-                    cp = friction_slope_eq23(abs(v_t), p.mu_s * f_n, p.v0, inv_v0)
-                    if cp > 0.0:
-                        _add_outer(damp, i, cp, tx, ty, rx * ty - ry * tx)
+                    add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, tx, ty, rx, ry)
         fx[i] = f_x
         fy[i] = f_y
         tau[i] = t_z
