@@ -22,7 +22,7 @@ fluid:                      # Table 3, Kelasidi et al. (2017)
   C_f: 0.03                 # drag coefficient along the link axis
   C_D: 2.0                  # drag coefficient perpendicular to the link
   added_mass: true          # SPEC §2 configurable: normal added mass on/off
-  added_mass_form: kelasidi # reading of §2.3.1 "irrotational": kelasidi | kirchhoff (SPEC §10)
+  added_mass_form: kirchhoff # reading of §2.3.1 "irrotational": kelasidi | kirchhoff (SPEC §10)
 
 motor:                      # Eq. (5)
   k_p: 50.0
@@ -75,7 +75,7 @@ contact:                    # §2.3.2, Eq. (23), Table 3
   v1: 0.002                 # m/s
   dx_segment: 0.01          # outline sampling (m)
   substeps: 1               # contact sub-steps per dt
-  stiction: explicit        # reading of §3.2: explicit (Eq. 23 as stepped) | implicit (no chatter)
+  stiction: implicit        # reading of §3.2: explicit (Eq. 23 as stepped) | implicit (no chatter)
   force_factor: spacing     # reading: F_N factor = each point's spacing (SPEC) | a length (m)
 
 controllers:                # parameter sets, in the paper's order

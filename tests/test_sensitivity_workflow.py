@@ -61,10 +61,13 @@ def test_contact_reading_reuses_channels_learning_and_open_water(jobs):
 
 def test_learning_runs_once_per_distinct_learning(jobs):
     learns = {r: n for r, n in jobs.items() if r.endswith("learn_weights")}
-    # the default, the scalar ||COT|| (cot_scalar, shared by spec), Table 2's lambda,
-    # the 60 s window, no added mass, Kirchhoff's added mass and the text's x_min
-    assert sum(learns.values()) == 7
-    assert "spec__learn_weights" not in learns
+    # the default, the scalar ||COT|| (cot_scalar), Table 2's lambda, the 60 s window,
+    # no added mass, Kelasidi's added mass (added_mass_kelasidi, shared by
+    # kelasidi_explicit: the stiction step does not touch open water), both (spec) and
+    # the text's x_min
+    assert sum(learns.values()) == 8
+    assert "kelasidi_explicit__learn_weights" not in learns
+    assert "stiction_explicit__learn_weights" not in learns  # the default's
     assert "as_printed__learn_weights" not in learns  # the default's
     rules = _rules(jobs, "cot_scalar")
     assert rules["simulate:straight"] == 1  # shc_learned_T, default contact
@@ -77,7 +80,7 @@ def test_channel_reading_regenerates_channels_and_reruns_uneven_only(jobs):
     rules = _rules(jobs, "wmin_euclidean")
     assert "generate_channels" not in rules
     assert "simulate:straight" not in rules and "learn_weights" not in rules
-    # spec's scalar learning differs, so only the learned gait's shards are new here
-    # and spec's other uneven runs (Euclidean channels, default contact) are shared
-    assert rules["simulate_uneven_shard"] == 2
+    # spec's Euclidean channels are run under Kelasidi's added mass and the explicit
+    # stiction step, so none of its uneven runs is shared: all shards are new here
+    assert rules["simulate_uneven_shard"] == 10
     assert _rules(jobs, "spec")["simulate_uneven_shard"] == 10

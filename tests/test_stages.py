@@ -167,8 +167,8 @@ def _other(leaf: str, value: Any) -> Any:
     """Another valid value of ``leaf`` (``value`` in config/config.yaml)."""
     choices = {
         "contact.force_factor": 0.01,
-        "contact.stiction": "implicit",
-        "fluid.added_mass_form": "kirchhoff",
+        "contact.stiction": "explicit",
+        "fluid.added_mass_form": "kelasidi",
         "metrics.v_avg_divisor": "t_max",
         "metrics.cot_distance": "displacement",
         "learning.cot_norm": "scalar",

@@ -223,10 +223,11 @@ class TestRobot:
 
 
 class TestKey:
-    def test_default_is_explicit(self, cfg):
-        assert cfg["contact"]["stiction"] == "explicit"
-        assert stiction_mode(cfg["contact"]) == 0
-        assert stiction_mode({"stiction": "implicit"}) == 1
+    def test_default_is_implicit(self, cfg):
+        """Adopted by the study's rule: it converges in time (docs/fidelity.md §6)."""
+        assert cfg["contact"]["stiction"] == "implicit"
+        assert stiction_mode(cfg["contact"]) == 1
+        assert stiction_mode({"stiction": "explicit"}) == 0
 
     def test_schema_rejects_an_unknown_update(self):
         with pytest.raises(ConfigError, match="stiction"):

@@ -856,7 +856,7 @@ def link_contact_forces(
 
 def stiction_mode(contact: Mapping[str, Any]) -> int:
     """``config["contact"]["stiction"]`` as the loop's flag: 0 explicit, 1 implicit."""
-    mode = contact.get("stiction", "explicit")
+    mode = contact.get("stiction", "implicit")
     if mode not in STICTION_MODES:
         raise ValueError(
             f"contact.stiction must be one of {STICTION_MODES}, got {mode!r}"

@@ -161,14 +161,15 @@ properties:
         - kirchhoff
         description: >-
           Reading (SPEC §10) of §2.3.1: "Fluid is viscous, incompressible, and irrotational
-          in the reference frame of the robot". 'kelasidi' (the default, SPEC §2):
+          in the reference frame of the robot". 'kelasidi' (SPEC §2's first choice):
           Kelasidi's normal added-mass force -mu_n n n^T r'' per link with the added
-          inertia -lambda1 theta'', which does not conserve energy. 'kirchhoff': the
+          inertia -lambda1 theta'', which does not conserve energy. 'kirchhoff' (the
+          default, adopted because it conserves energy, docs/fidelity.md §6): the
           potential-flow (Kirchhoff) form that irrotational flow implies, adding per link
           the rotational force terms mu_n omega (u n + v t) and the Munk moment
           -mu_n u v (u, v: the link's velocity along and across its axis), which
           conserves the kinetic energy of body plus fluid.
-        default: kelasidi
+        default: kirchhoff
     required:
     - density
     - C_A
@@ -502,13 +503,14 @@ properties:
           Reading (SPEC §10) of how the stiction ramp of Eq. (23) (slope mu_s F_N / v0)
           is stepped; §3.2: "frictional forces are overestimated such that the robot
           slows abruptly. In future work, this can be resolved with smaller time steps
-          during contact." 'explicit' (the default): Eq. (23) at the step's velocity,
+          during contact." 'explicit' (SPEC's first choice): Eq. (23) at the step's velocity,
           which chatters (a stuck point's friction flips sign from step to step) unless
-          the contact step is small. 'implicit': the same force, with the ramp's
+          the contact step is small. 'implicit' (the default,
+          adopted because it converges in time, docs/fidelity.md §6): the same force, with the ramp's
           damping added to the mass matrix times the (sub-)step, a linearised
           backward-Euler step that neither overshoots nor chatters and converges to
           the explicit motion as the step shrinks (shcsnake.contact).
-        default: explicit
+        default: implicit
       force_factor:
         description: >-
           Reading (SPEC §10) of the factor in F_N. §2.3.2: "points spaced
