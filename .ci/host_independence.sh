@@ -11,7 +11,10 @@
 #
 # With --plain DIR, DIR (a directory holding results/ of a plain quick run of this
 # checkout, as .ci/workflow.sh leaves it) stands for run 1, and only the switched run
-# happens (CI: one quick run fewer).
+# happens (CI: one quick run fewer). SWITCHED_CORES=N runs the switched run with
+# --cores N (default 2); CI sets 1, so the same byte comparison also shows that one and
+# two cores give the same outputs (tests/test_workflow.py's one-core test, which CI
+# then deselects).
 #
 # The scratch directory is removed on success and kept (its path printed) when files
 # differ or with KEEP_SCRATCH=1, so the two result trees can be compared.
@@ -37,11 +40,11 @@ EOF
 )
 echo "CPU features beyond NumPy's baseline on this host: ${features:-none}"
 
-run() {  # run DIR [VAR=VALUE ...]: the quick pipeline with results under DIR
-  local dir=$1
-  shift
+run() {  # run CORES DIR [VAR=VALUE ...]: the quick pipeline with results under DIR
+  local cores=$1 dir=$2
+  shift 2
   mkdir -p "$dir"
-  env "$@" snakemake -s "$repo/Snakefile" --directory "$dir" --cores 2 \
+  env "$@" snakemake -s "$repo/Snakefile" --directory "$dir" --cores "$cores" \
     --configfile "$repo/config/quick.yaml" --profile workflow/profiles/default \
     --quiet rules > "$dir.log" 2>&1 || { tail -n 40 "$dir.log"; exit 2; }
 }
@@ -53,7 +56,7 @@ if [ "${1:-}" = --plain ]; then
   echo "plain run: the results of $plain"
 else
   plain="$scratch/plain"
-  run "$plain"
+  run 2 "$plain"
   echo "plain run: $(( $(date +%s) - t0 )) s"
 fi
 switched=(NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR="$scratch/numba-generic")
@@ -61,8 +64,9 @@ if [ -n "$features" ]; then
   switched+=(NPY_DISABLE_CPU_FEATURES="$features")
 fi
 switched+=("$@")
-echo "switched run: ${switched[*]}"
-run "$scratch/switched" "${switched[@]}"
+cores=${SWITCHED_CORES:-2}
+echo "switched run (--cores $cores): ${switched[*]}"
+run "$cores" "$scratch/switched" "${switched[@]}"
 echo "both runs: $(( $(date +%s) - t0 )) s"
 
 # every output file (benchmarks/ holds timings, not results)

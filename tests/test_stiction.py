@@ -200,8 +200,9 @@ class TestRobot:
     def test_implicit_at_1ms_agrees_with_fine_explicit_steps(self):
         """The whole robot pressed into a 0.20 m channel for 2 s (shc_lu_T, in contact
         99 % of the steps). Largest CM distance from the explicit 64-sub-step motion
-        (measured; 100 sub-steps are within 0.4 µm of 64): explicit 1 ms 30 mm,
-        explicit 16 sub-steps 3.9 mm; implicit 1 ms 0.11 mm, 4 sub-steps 0.018 mm."""
+        (measured under the default Kirchhoff added mass; 100 sub-steps are within
+        0.5 µm of 64): explicit 1 ms 29 mm, explicit 16 sub-steps 4.3 mm; implicit
+        1 ms 0.11 mm, 4 sub-steps 0.018 mm (Kelasidi's: 30, 3.9, 0.11, 0.018 mm)."""
         from shcsnake.sim import simulate
 
         def x_cm(mode, sub):

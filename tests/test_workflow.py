@@ -617,11 +617,29 @@ def _run_quick(work: Path, cores: int = 2) -> subprocess.CompletedProcess:
     return res
 
 
+#: A directory where this checkout's quick workflow already ran to the end with
+#: --cores 2 (CI: the repository, after .ci/workflow.sh), to copy instead of rerunning.
+QUICK_RUN_ENV = "SHCSNAKE_QUICK_RUN"
+
+
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory) -> Path:
-    """The quick workflow, run once with --cores 2."""
+    """The quick workflow, run once with --cores 2, or a copy of the finished run that
+    ``$SHCSNAKE_QUICK_RUN`` names (its results/, logs/ and Snakemake's metadata, with
+    their mtimes). A copy must be complete for this checkout: a dry run of it must have
+    nothing to do, or the fixture fails rather than rerun."""
     work = tmp_path_factory.mktemp("quick")
-    _run_quick(work)
+    done = os.environ.get(QUICK_RUN_ENV)
+    if not done:
+        _run_quick(work)
+        return work
+    for sub in ("results", "logs", ".snakemake/metadata"):
+        shutil.copytree(Path(done) / sub, work / sub, symlinks=True)
+    res = snakemake(work, "-n", "--cores", "2")
+    assert "Nothing to be done" in res.stdout + res.stderr, (
+        f"${QUICK_RUN_ENV}={done} is not a finished quick run of this checkout:\n"
+        + (res.stdout + res.stderr)[-3000:]
+    )
     return work
 
 

@@ -63,8 +63,8 @@ Stiction update (``contact.stiction``, a reading of §3.2)
     N s/m with Table 3's values), a viscous damper far too stiff for an explicit
     1 ms step: a stuck point's tangential force flips sign from step to step (the
     paper's "frictional forces are overestimated such that the robot slows
-    abruptly", §3.2). ``explicit`` (default) evaluates Eq. (23) at the step's
-    velocity. ``implicit`` keeps that force and also returns, per link, the
+    abruptly", §3.2). ``explicit`` (SPEC's first choice) evaluates Eq. (23) at the
+    step's velocity. ``implicit`` (the default: it converges in time) keeps that force and also returns, per link, the
     damping matrix of the ramp points, C_i = Σ_p c_p a_p a_pᵀ with
     a_p = (t_x, t_y, r_x t_y − r_y t_x) (so v_T = a_p · (v_x, v_y, ω) and the point's
     force and moment are −c_p v_T a_p). :func:`add_stiction_damping` adds
