@@ -800,23 +800,38 @@ def _start_quick_run(work: Path, *extra: str) -> subprocess.Popen:
     )
 
 
+def _any_newer(paths, t: float) -> bool:
+    """Whether any of ``paths`` (that still exists) was modified after time ``t``."""
+    for p in paths:
+        try:
+            if p.stat().st_mtime > t:
+                return True
+        except FileNotFoundError:  # removed by the run meanwhile
+            pass
+    return False
+
+
 @pytest.mark.slow
 def test_interrupted_run_resumes_to_identical_outputs(quick_run, tmp_path):
-    work = tmp_path / "w"
-    work.mkdir()
-    proc = _start_quick_run(work)
+    """The uneven shards of a finished run forced to rerun, interrupted (SIGINT) once
+    the first new shard is written, then resumed: the outputs equal a clean run's."""
+    work = _copy_run(quick_run, tmp_path / "w")
+    started = time.time()
+    proc = _start_quick_run(work, "--forcerun", "simulate_uneven_shard")
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and proc.poll() is None:
-        if list((work / "results").glob("uneven/*/shard*.parquet")):
+        if _any_newer((work / "results").glob("uneven/*/shard*.parquet"), started):
             break
         time.sleep(0.2)
-    if proc.poll() is None:
-        os.killpg(proc.pid, signal.SIGINT)  # the group of the process started here
-        try:
-            proc.wait(timeout=120)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+    assert proc.poll() is None, "the run ended before it was interrupted"
+    os.killpg(proc.pid, signal.SIGINT)  # the group of the process started here
+    try:
+        proc.wait(timeout=120)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    left = snakemake(work, "-n", "--cores", "2", "--rerun-incomplete")
+    assert "Nothing to be done" not in left.stdout + left.stderr  # it was cut short
     res = snakemake(work, "--cores", "2", "--rerun-incomplete", timeout=1800)
     assert res.returncode == 0, res.stderr[-5000:]
     assert _outputs(work) == _outputs(quick_run)
