@@ -54,6 +54,29 @@ class TestHeadingErrorAlongAPath:
             _errors(p, True, xs, ys, th), _errors(p, False, xs, ys, th), atol=1e-12
         )
 
+    @pytest.mark.parametrize("kernel", [True, False])
+    def test_past_its_ends_the_path_continues_as_rays(self, kernel):
+        """A CM 1.5 m past the last vertex crossing the last segment's line, and one
+        1 m before the first vertex: the offset is the distance from the end
+        segment's line, so ψ_ref is continuous through the crossing (with the ends
+        clamped the offset jumped from +d to −d there, and the steered SHC robot
+        diverged on a bend under the Kirchhoff added mass)."""
+        xy = _arc()
+        p = steering.pack(CFG, "shc", True, xy)
+        d = xy[-1] - xy[-2]
+        t = d / np.hypot(*d)
+        left = np.array([-t[1], t[0]])
+        o = np.linspace(-0.3, 0.3, 61)
+        past = xy[-1] + 1.5 * t + o[:, None] * left
+        psi_ref = _errors(p, kernel, past[:, 0], past[:, 1], np.zeros(61))[:, 0]
+        # 1 cm steps across the line: ~0.01/Δ each (clamped: one jump of ~2.6 rad)
+        assert np.abs(np.diff(psi_ref)).max() < 1.1 * 0.01 / p.delta
+        np.testing.assert_allclose(
+            psi_ref, math.atan2(t[1], t[0]) - np.arctan(o / p.delta), atol=1e-9
+        )
+        before = _errors(p, kernel, np.full(61, -3.0), o, np.zeros(61))[:, 0]
+        np.testing.assert_allclose(before, -np.arctan(o / p.delta), atol=1e-12)
+
     def test_psi_ref_follows_the_bend_continuously(self):
         # the CM moving along the arc, on it: ψ_ref equals the path's heading, and
         # it never jumps at a vertex

@@ -9,7 +9,11 @@ the line y = 0 of every paper experiment, whose arithmetic is unchanged) Eq. (3)
 on the line) and h the path's heading at the CM's nearest point: the segment's own,
 blended linearly, within half the shorter of two adjacent segments of their shared
 vertex, towards the vertex heading (the mean of the two segments'), so ψ_ref has no
-jump at a vertex (on a finely sampled arc: piecewise linear between segment middles). The nearest segment is looked for within
+jump at a vertex (on a finely sampled arc: piecewise linear between segment middles).
+Before the first vertex and past the last the end segments continue as rays (as
+``environments.base.PolylinePath`` measures progress), so o stays the distance from
+the path's line there and ψ_ref stays continuous when the CM crosses that line (with
+the ends clamped, o would jump from +d to −d at a distance d past the end). The nearest segment is looked for within
 ``PATH_WINDOW`` segments of the previous step's (``SteeringState.seg``), over the whole
 path on the first step.
 ψ̇ = mean θ̇ and ψ̈ = mean θ̈ (from the previous dynamics solve) are exact; the derivatives of
@@ -141,16 +145,17 @@ def _blend(p, j, u, ll):
 
 @kernel
 def _segment_error(p, j, x, y):
-    """(distance², signed offset, heading) of the CM against path segment j."""
+    """(distance², signed offset, fraction along) of the CM against path segment j;
+    the first segment is a ray backwards, the last one forwards (module docstring)."""
     ax = p.path_x[j]
     ay = p.path_y[j]
     dx = p.path_x[j + 1] - ax
     dy = p.path_y[j + 1] - ay
     ll = dx * dx + dy * dy
     f = ((x - ax) * dx + (y - ay) * dy) / ll
-    if f < 0.0:
+    if f < 0.0 and j > 0:
         f = 0.0
-    elif f > 1.0:
+    elif f > 1.0 and j < p.path_x.size - 2:
         f = 1.0
     ex = x - ax - f * dx
     ey = y - ay - f * dy
@@ -262,8 +267,11 @@ def heading_error_numpy(
     else:
         xy = np.column_stack([p.path_x, p.path_y])
         a, d = xy[:-1], np.diff(xy, axis=0)
+        k = np.arange(len(d))
+        lo = np.where(k == 0, -np.inf, 0.0)  # the end segments are rays
+        hi = np.where(k == len(d) - 1, np.inf, 1.0)
         f = np.clip(((x_cm - a[:, 0]) * d[:, 0] + (y_cm - a[:, 1]) * d[:, 1])
-                    / (d[:, 0] ** 2 + d[:, 1] ** 2), 0.0, 1.0)  # fmt: skip
+                    / (d[:, 0] ** 2 + d[:, 1] ** 2), lo, hi)  # fmt: skip
         ex, ey = x_cm - a[:, 0] - f * d[:, 0], y_cm - a[:, 1] - f * d[:, 1]
         d2 = ex * ex + ey * ey
         j = int(np.argmin(d2))
