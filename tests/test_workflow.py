@@ -626,13 +626,20 @@ QUICK_RUN_ENV = "SHCSNAKE_QUICK_RUN"
 def quick_run(tmp_path_factory) -> Path:
     """The quick workflow, run once with --cores 2, or a copy of the finished run that
     ``$SHCSNAKE_QUICK_RUN`` names (its results/, logs/ and Snakemake's metadata, with
-    their mtimes). A copy must be complete for this checkout: a dry run of it must have
-    nothing to do, or the fixture fails rather than rerun."""
+    their mtimes). A copy must be complete for this checkout: made at its commit, with
+    nothing left to do in a dry run, or the fixture fails rather than rerun."""
     work = tmp_path_factory.mktemp("quick")
     done = os.environ.get(QUICK_RUN_ENV)
     if not done:
         _run_quick(work)
         return work
+    from shcsnake.aggregate import git_commit, read_provenance
+
+    made_by = read_provenance(Path(done) / "results" / "runs.parquet")["git_commit"]
+    assert made_by == git_commit(), (
+        f"${QUICK_RUN_ENV}={done} was made at commit {made_by}, this checkout is "
+        f"{git_commit()}: the provenance of rerun outputs would differ"
+    )
     for sub in ("results", "logs", ".snakemake/metadata"):
         shutil.copytree(Path(done) / sub, work / sub, symlinks=True)
     res = snakemake(work, "-n", "--cores", "2")
