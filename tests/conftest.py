@@ -1,5 +1,9 @@
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -48,3 +52,27 @@ def make_body(
         links=tuple(range(n)),
         kirchhoff_links=tuple(range(n)) if kirchhoff else (),
     )
+
+
+def numpy_host_features() -> str:
+    """The CPU features NumPy dispatches on beyond its baseline that this host has."""
+    from numpy._core import _multiarray_umath as m
+
+    return " ".join(f for f in m.__cpu_dispatch__ if m.__cpu_features__.get(f))
+
+
+def _run_at_numpy_baseline(code: str) -> str:
+    """stdout of ``python -c code`` with every dispatched CPU feature of NumPy off
+    (``NPY_DISABLE_CPU_FEATURES``): what a host without SIMD dispatch computes."""
+    env = {**os.environ, "NPY_DISABLE_CPU_FEATURES": numpy_host_features()}
+    done = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    return done.stdout
+
+
+@pytest.fixture(scope="session")
+def at_numpy_baseline():
+    """Run Python code as a host without NumPy's SIMD dispatch would; returns stdout."""
+    return _run_at_numpy_baseline

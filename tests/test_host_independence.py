@@ -12,6 +12,12 @@ amplifies such differences. The package therefore does its linear algebra with
   other code (they are test references).
 * The helpers of ``_fixed`` match NumPy to ~1e-14 and equal a plain Python loop
   in ascending order bit for bit.
+* The same scan finds every call of a NumPy ufunc whose float64 loops NumPy
+  dispatches on the CPU (the list comes from NumPy's own ``__cpu_targets_info__``)
+  and every ``**`` that could reach NumPy's dispatched ``power``, outside compiled
+  kernels and :data:`ALLOWED_UFUNC`; the package uses :mod:`shcsnake._libm` instead,
+  whose ufuncs are libm's, bit for bit, and NumPy's baseline loops' values.
+* Two values that an AVX-512 host used to move are pinned at their baseline bytes.
 
 ``.ci/host_independence.sh`` checks the whole quick pipeline with NumPy's SIMD paths
 and numba's target CPU switched (docs/guarantees.md, "Host independence").
@@ -325,3 +331,306 @@ def test_kl_matrix_is_the_spec_formula(cfg):
         @ np.diag(r.half_length)
     )
     np.testing.assert_allclose(r.kl, want, rtol=0, atol=1e-15)
+
+
+# ------------------------------------------- CPU-dispatched transcendental ufuncs
+
+#: float64 ufuncs NumPy dispatches but whose every loop is exact (correctly rounded
+#: IEEE 754 arithmetic, comparisons, rounding, min/max): the SIMD width cannot change
+#: their results, so they are not banned.
+EXACT_UFUNCS = frozenset(
+    {
+        "absolute", "add", "subtract", "multiply", "divide", "negative", "positive",
+        "sqrt", "square", "reciprocal", "maximum", "minimum", "fmax", "fmin",
+        "floor", "ceil", "rint", "trunc", "frexp", "ldexp", "argmax", "argmin",
+        "equal", "not_equal", "less", "less_equal", "greater", "greater_equal",
+        "isnan", "isinf", "isfinite", "signbit", "copysign", "nextafter", "spacing",
+        "logical_and", "logical_or", "logical_xor", "logical_not", "sign",
+        "conjugate", "fmod", "remainder", "divmod", "floor_divide", "modf",
+    }
+)  # fmt: skip
+
+#: NumPy functions that call a dispatched ufunc on float64 data (not ufuncs themselves).
+DERIVED = {
+    "angle": "arctan2",
+    "hanning": "cos",
+    "hamming": "cos",
+    "blackman": "cos",
+    "kaiser": "i0 (exp)",
+    "sinc": "sin",
+    "i0": "exp",
+    "logspace": "power",
+    "geomspace": "log, exp",
+    "float_power": "power",
+    "logaddexp": "exp, log1p",
+    "logaddexp2": "exp2, log1p",
+    "tan": "tan",
+    "deg2rad": None,  # a multiplication: exact
+}
+
+
+def dispatched_float64_ufuncs() -> set[str]:
+    """NumPy's float64 ufuncs with a CPU-dispatched loop that is not exact, read from
+    the pinned NumPy's own table of its dispatch targets."""
+    from numpy._core import _multiarray_umath as m
+
+    out = set()
+    for name, sigs in m.__cpu_targets_info__.items():
+        for sig in ("dd", "ddd"):
+            targets = sigs.get(sig, {}).get("available", "baseline")
+            if targets.split() != [t for t in targets.split() if "baseline" in t]:
+                out.add(name)
+    return out - EXACT_UFUNCS
+
+
+#: The banned names: every dispatched float64 ufunc of the pinned NumPy, the functions
+#: built on one, and the aliases NumPy exports for them.
+BANNED_UFUNCS = frozenset(
+    dispatched_float64_ufuncs()
+    | {k for k, v in DERIVED.items() if v}
+    | {"power", "exp", "log", "arctan2", "asin", "acos", "atan", "atan2", "pow"}
+)
+
+_COMPILED = ("kernel", "njit", "jit", "overload", "vectorize", "_ufunc", "_ufunc2")
+
+#: (file, function) -> why a banned operation there cannot reach an output.
+ALLOWED_UFUNC: dict[tuple[str, str], str] = {
+    ("stats.py", "_acceleration"): "a Python float ** 1.5: libm's pow, not NumPy's",
+    ("figures/fig10.py", "gaussian_kde"): "a Python int ** -0.2: libm's pow",
+}
+
+
+def _decorator_name(node: ast.expr) -> str:
+    node = node.func if isinstance(node, ast.Call) else node
+    return node.attr if isinstance(node, ast.Attribute) else getattr(node, "id", "")
+
+
+class _UfuncScanner(_Scanner):
+    """Calls of a banned NumPy function (``np.f``, ``numpy.f``, ``from numpy import
+    f``) and every ``**`` whose exponent is not the literal 2 (NumPy's exact
+    ``square``) or whose operands are not both literals, outside compiled functions."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.numpy_names: set[str] = set()
+
+    def _scoped(self, node):
+        if any(
+            _decorator_name(d) in _COMPILED for d in getattr(node, "decorator_list", [])
+        ):
+            return  # compiled by numba: its math is libm's (scalar), never NumPy's loops
+        super()._scoped(node)
+
+    visit_FunctionDef = visit_AsyncFunctionDef = visit_ClassDef = _scoped
+
+    def visit_BinOp(self, node: ast.BinOp) -> None:
+        if isinstance(node.op, ast.Pow):
+            literal2 = isinstance(node.right, ast.Constant) and node.right.value == 2
+            constants = isinstance(node.left, ast.Constant) and isinstance(
+                node.right, ast.Constant
+            )
+            if not (literal2 or constants):
+                self._hit(node, "**")
+        self.generic_visit(node)
+
+    def visit_AugAssign(self, node: ast.AugAssign) -> None:
+        if isinstance(node.op, ast.Pow):
+            self._hit(node, "**=")
+        self.generic_visit(node)
+
+    def visit_Call(self, node: ast.Call) -> None:
+        dotted = _dotted(node.func)
+        parts = dotted.split(".")
+        if (
+            len(parts) >= 2
+            and parts[0] in ("np", "numpy")
+            and parts[-1] in BANNED_UFUNCS
+            or dotted in self.numpy_names
+        ):
+            self._hit(node, f"{dotted}()")
+        if (
+            dotted == "pow"
+            or parts[-1] in ("reduce", "accumulate")
+            and any(p in BANNED_UFUNCS for p in parts[:-1])
+        ):
+            self._hit(node, f"{dotted}()")
+        self.generic_visit(node)
+
+    def visit_Attribute(self, node: ast.Attribute) -> None:
+        self.generic_visit(node)
+
+    def visit_Import(self, node: ast.Import) -> None:
+        pass
+
+    def visit_ImportFrom(self, node: ast.ImportFrom) -> None:
+        if (node.module or "").split(".")[0] == "numpy":
+            for alias in node.names:
+                if alias.name in BANNED_UFUNCS:
+                    self.numpy_names.add(alias.asname or alias.name)
+                    self._hit(node, f"from {node.module} import {alias.name}")
+
+
+def dispatched_operations(source: str) -> list[tuple[str, int, str]]:
+    """(enclosing function, line, operation) of every banned ufunc call or ``**``."""
+    scanner = _UfuncScanner()
+    scanner.visit(ast.parse(source))
+    return scanner.found
+
+
+def _package_ufunc_findings() -> dict[tuple[str, str], list[str]]:
+    found: dict[tuple[str, str], list[str]] = {}
+    for path in sorted(SRC.rglob("*.py")):
+        rel = path.relative_to(SRC).as_posix()
+        for func, line, what in dispatched_operations(path.read_text()):
+            if func.split(".")[-1].endswith("_numpy"):
+                continue  # a twin: unreachable from outputs (test_numpy_twins_...)
+            found.setdefault((rel, func), []).append(f"line {line}: {what}")
+    return found
+
+
+def test_the_banned_list_is_numpys_dispatch_table():
+    """Every non-exact float64 loop NumPy dispatches on the CPU is banned, and the list
+    holds the functions the issue measured moving on AVX-512 (a NumPy upgrade that
+    dispatches more functions extends the list by itself)."""
+    derived = dispatched_float64_ufuncs()
+    assert derived <= BANNED_UFUNCS
+    assert {"exp", "log", "log1p", "expm1", "power", "arctan2", "arctan"} <= derived
+    assert {"sin", "cos", "tanh", "tan", "log10", "cbrt"} <= derived
+
+
+def test_no_dispatched_ufunc_outside_the_allow_list():
+    found = _package_ufunc_findings()
+    unexpected = {k: v for k, v in found.items() if k not in ALLOWED_UFUNC}
+    assert not unexpected, (
+        "CPU-dispatched NumPy ufuncs (or **) on a possible path to an output (use "
+        f"shcsnake._libm, or allow-list them with a reason): {unexpected}"
+    )
+    stale = sorted(set(ALLOWED_UFUNC) - set(found))
+    assert not stale, f"allow-list entries with nothing left to allow: {stale}"
+
+
+PLANTED_UFUNC = [
+    "y = np.exp(x)",
+    "y = numpy.log(x)",
+    "y = np.log1p(-p)",
+    "y = np.expm1(x)",
+    "y = np.power(x, 1.5)",
+    "y = x ** 3",
+    "y = x ** 0.5",
+    "x **= 1.5",
+    "y = pow(x, 3)",
+    "y = np.arctan2(a, b)",
+    "y = np.angle(z)",
+    "y = np.hanning(64)",
+    "y = np.tanh(x)",
+    "y = np.sin(x) + np.cos(x)",
+    "from numpy import exp\ny = exp(x)",
+    "y = np.add.reduce(x) + np.exp.reduce(x)",
+    "def f(x):\n    return np.log10(x)",
+    "@numba.njit\ndef g(x):\n    return 1.0\ndef f(x):\n    return np.exp(x)",
+]
+
+
+@pytest.mark.parametrize("snippet", PLANTED_UFUNC)
+def test_ufunc_scanner_catches_planted_operations(snippet):
+    assert dispatched_operations(snippet), f"the scanner missed: {snippet!r}"
+
+
+def test_ufunc_scanner_passes_compiled_kernels_and_exact_operations():
+    clean = (
+        "@kernel\ndef k(x):\n    return np.exp(x) + math.atan2(x, 1.0) + x ** 3\n"
+        "@numba.njit(cache=True)\ndef j(x):\n    return np.tanh(x)\n"
+        "y = np.sqrt(x) + x ** 2 + np.maximum(a, b) + 2 ** 63\n"
+        "z = _libm.exp(x) + math.exp(1.0)\n"
+    )
+    assert dispatched_operations(clean) == []
+
+
+def test_numba_has_no_vector_math_library():
+    """Without SVML numba calls libm once per element: _libm's loops are libm's."""
+    import numba
+
+    assert not numba.config.USING_SVML
+
+
+def _libm_cases() -> dict[str, tuple]:
+    rng = np.random.default_rng(19)
+    x = np.concatenate([rng.uniform(-20, 20, 4000), [0.0, -0.0, 1.0, -1.0, 1e-300]])
+    pos = np.concatenate([rng.uniform(0, 50, 4000), rng.uniform(0, 1e-6, 100), [1.0]])
+    y = rng.uniform(-3, 3, x.size)
+    return {
+        "exp": (math.exp, (x,)),
+        "expm1": (math.expm1, (x,)),
+        "log": (math.log, (pos + 1e-12,)),
+        "log10": (math.log10, (pos + 1e-12,)),
+        "log1p": (math.log1p, (pos,)),
+        "arctan": (math.atan, (x,)),
+        "sin": (math.sin, (x,)),
+        "cos": (math.cos, (x,)),
+        "arctan2": (math.atan2, (y, x)),
+        "power": (math.pow, (pos[: x.size], y)),
+    }
+
+
+@pytest.mark.parametrize("name", sorted(_libm_cases()))
+def test_libm_ufuncs_are_the_c_librarys_functions(name):
+    """Each fixed ufunc is Python's math function (the C library's) element by element."""
+    from shcsnake import _libm
+
+    fn, args = _libm_cases()[name]
+    got = getattr(_libm, name)(*args)
+    want = np.array([fn(*v) for v in zip(*[a.tolist() for a in args], strict=True)])
+    assert got.dtype == np.float64 and got.tobytes() == want.tobytes()
+
+
+def test_libm_ufuncs_follow_numpys_special_values():
+    from shcsnake import _libm
+
+    with np.errstate(all="ignore"):
+        for name, x in (
+            ("log", [0.0, -1.0, np.inf, np.nan]),
+            ("log10", [0.0, -1.0, np.inf]),
+            ("log1p", [-1.0, -2.0, np.inf]),
+            ("exp", [1000.0, -1000.0, np.nan, -np.inf]),
+        ):
+            got, want = (
+                getattr(_libm, name)(np.array(x)),
+                getattr(np, name)(np.array(x)),
+            )
+            np.testing.assert_array_equal(got, want)
+    assert _libm.angle(np.array([1j, -1.0])).tolist() == [math.pi / 2, math.pi]
+    assert _libm.hanning(7).tobytes() == np.hanning(7).tobytes() or np.allclose(
+        _libm.hanning(7), np.hanning(7), rtol=0, atol=1e-16
+    )
+
+
+_BASELINE_PROBE = """
+import sys, numpy as np
+from shcsnake import _libm
+rng = np.random.default_rng(5)
+x = rng.uniform(-10, 10, 20000); p = np.abs(x) + 1e-3; y = rng.uniform(-2, 2, x.size)
+cases = [("exp", (x,)), ("expm1", (x,)), ("log", (p,)), ("log1p", (p,)), ("log10", (p,)),
+         ("arctan", (x,)), ("arctan2", (y, x)), ("power", (p, y)), ("sin", (x,)), ("cos", (x,))]
+bad = [n for n, a in cases if getattr(np, n)(*a).tobytes() != getattr(_libm, n)(*a).tobytes()]
+bad += ["angle"] * (np.angle(x + 1j * y).tobytes() != _libm.angle(x + 1j * y).tobytes())
+bad += ["hanning"] * (np.hanning(999).tobytes() != _libm.hanning(999).tobytes())
+print(" ".join(bad))
+"""
+
+
+def test_libm_ufuncs_are_numpys_baseline_loops(at_numpy_baseline):
+    """With every dispatched CPU feature off, NumPy's own loops give _libm's bytes: the
+    fixed values are the ones a host without SIMD dispatch (the references) computes."""
+    assert at_numpy_baseline(_BASELINE_PROBE).split() == []
+
+
+def test_pinned_values_an_avx512_host_moved():
+    """Issue 28: on an AVX-512 host a Šidák-adjusted p of the quick reference became
+    0.6814763844070536 and the full run's learned-gait phase prediction
+    2.214034866140757. Pinned at the baseline bytes (any host must give these)."""
+    from shcsnake.stats import sidak_adjust
+
+    # reports/reference/stats/v_avg/dunn.csv: serpenoid_T vs shc_learned_T, 10 pairs
+    assert (
+        float(sidak_adjust(np.full(10, 0.10810410784381894))[0]) == 0.6814763844070537
+    )

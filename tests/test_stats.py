@@ -622,3 +622,87 @@ class TestStableFrom:
     )
     def test_stable_from(self, bound, error, expected):
         assert st.stable_from([100, 200, 300, 400], bound, 1.3, error) == expected
+
+
+# ------------------------------------- the library steps computed host-independently
+
+
+def test_sidak_adjust_is_statsmodels_sidak(rng):
+    """st.sidak_adjust is multipletests(method="sidak")'s formula and values (its
+    NumPy expm1/log1p are CPU-dispatched; ours are libm's)."""
+    from statsmodels.stats.multitest import multipletests
+
+    for m in (1, 3, 10, 21):
+        p = np.concatenate([rng.uniform(0, 1, m - 1), [1.0]])
+        want = multipletests(p, method="sidak")[1]
+        np.testing.assert_allclose(st.sidak_adjust(p), want, rtol=1e-15, atol=0)
+    # 1 − (1 − p)^m by hand; p = 1 stays 1
+    assert st.sidak_adjust([0.5, 0.5]).tolist() == [0.75, 0.75]
+    assert st.sidak_adjust([1.0, 0.0]).tolist() == [1.0, 0.0]
+
+
+def test_dunn_p_adj_is_posthoc_dunn_sidak(rng):
+    df = pd.DataFrame(
+        {"v": rng.normal(size=60).round(1), "g": np.repeat(list("abcde"), 12)}
+    )
+    got = st.dunn_sidak(df, "v", "g").table
+    want = sp.posthoc_dunn(df, val_col="v", group_col="g", p_adjust="sidak")
+    for r in got.itertuples():
+        assert r.p_adj == pytest.approx(want.loc[r.group_a, r.group_b], rel=1e-15)
+
+
+_LIBRARY_AT_BASELINE = """
+import json, numpy as np
+from scipy import stats as ss
+from statsmodels.stats.multitest import multipletests
+rng = np.random.default_rng(7)
+out = {"kw": [], "bca": [], "sidak": []}
+for _ in range(150):
+    k = int(rng.integers(2, 6))
+    g = [rng.normal(size=int(rng.integers(1, 25))).round(int(rng.integers(0, 3))).tolist()
+         for _ in range(k)]
+    if np.ptp(np.concatenate(g)) == 0:
+        continue
+    r = ss.kruskal(*g)
+    out["kw"].append([g, float(r.statistic), float(r.pvalue)])
+for seed in range(40):
+    x = rng.lognormal(size=int(rng.integers(3, 70)))
+    ci = ss.bootstrap((x,), np.mean, method="BCa", n_resamples=1000,
+                      random_state=np.random.default_rng(seed)).confidence_interval
+    out["bca"].append([x.tolist(), seed, float(ci.low), float(ci.high)])
+p = rng.uniform(0, 1, 10)
+out["sidak"] = [p.tolist(), multipletests(p, method="sidak")[1].tolist()]
+print(json.dumps(out))
+"""
+
+
+@pytest.fixture(scope="module")
+def library_at_baseline(at_numpy_baseline) -> dict:
+    """scipy's Kruskal-Wallis and BCa and statsmodels' Šidák as a host without NumPy's
+    SIMD dispatch computes them (json round-trips floats exactly)."""
+    import json
+
+    return json.loads(at_numpy_baseline(_LIBRARY_AT_BASELINE))
+
+
+def test_kruskal_h_is_scipys_at_numpy_baseline(library_at_baseline):
+    """stats._kruskal_h mirrors scipy.stats.kruskal (with ties) to the last bit, as
+    scipy computes it with NumPy's baseline loops, on any host."""
+    for groups, h, p in library_at_baseline["kw"]:
+        assert st._kruskal_h([np.asarray(g) for g in groups]) == (h, p)
+
+
+def test_bca_interval_is_scipys_at_numpy_baseline(library_at_baseline):
+    """bca_interval (scipy's resamples, its BCa steps with libm's pow) equals
+    scipy.stats.bootstrap(method="BCa") on the same generator, as scipy computes it
+    with NumPy's baseline loops; in this process NumPy may take its AVX-512 power."""
+    for x, seed, lo, hi in library_at_baseline["bca"]:
+        got = st.bca_interval(
+            np.asarray(x), rng=np.random.default_rng(seed), n_resamples=1000
+        )
+        assert (got.lower, got.upper) == (lo, hi)
+
+
+def test_sidak_adjust_is_statsmodels_at_numpy_baseline(library_at_baseline):
+    p, want = library_at_baseline["sidak"]
+    assert st.sidak_adjust(p).tolist() == want

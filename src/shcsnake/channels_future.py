@@ -43,7 +43,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from shcsnake import polyline, seeds
+from shcsnake import _libm, polyline, seeds
 from shcsnake.environments.base import BranchPath, PolylinePath
 
 __all__ = [
@@ -138,7 +138,7 @@ def _offsets(rng, n, n_fixed, u0, d0, p):
 
 
 def _walls_of(xy, h, u, d):
-    n = np.column_stack([-np.sin(h), np.cos(h)])
+    n = np.column_stack([-_libm.sin(h), _libm.cos(h)])
     return xy + u[:, None] * n, xy + d[:, None] * n
 
 

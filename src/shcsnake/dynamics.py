@@ -40,6 +40,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from shcsnake import _libm
 from shcsnake._fixed import fixed_matmul
 from shcsnake._jit import kernel
 from shcsnake.fluid import coefficients_from_config
@@ -157,7 +158,7 @@ def accelerations(
     if u.shape != (n - 1,):
         raise ValueError(f"u must have shape ({n - 1},), got {u.shape}")
     theta, thetad, fx, fy, tau = arrs
-    cs = np.ascontiguousarray(np.vstack([np.cos(theta), np.sin(theta)]))
+    cs = np.ascontiguousarray(np.vstack([_libm.cos(theta), _libm.sin(theta)]))
     out = np.zeros(n + 2)
     generalised_acceleration(cs, thetad, body, fx, fy, tau, u, Scratch.zeros(n), out)
     return out

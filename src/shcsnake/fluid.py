@@ -82,14 +82,17 @@ def coefficients(
     >>> round(float(c.c_n[0]), 2), round(float(c.mu_n[0]), 3)
     (32.4, 4.58)
     """
+    from shcsnake import _libm  # NumPy's array power is CPU-dispatched
+
     l = np.asarray(half_length, dtype=float)
+    l3, l4 = _libm.power(l, 3.0), _libm.power(l, 4.0)
     rho = density
     c_t = 0.5 * rho * np.pi * C_f * (e1 + e2) / 2.0 * 2.0 * l
     c_n = 0.5 * rho * C_D * 2.0 * e1 * 2.0 * l
     mu_n = rho * np.pi * C_A * e1**2 * 2.0 * l
-    lambda1 = rho * np.pi * C_M * (e1**2 - e2**2) ** 2 * l**3 / 12.0
-    lambda2 = rho * np.pi * C_f * (e1 + e2) * l**3 / 6.0
-    lambda3 = rho * np.pi * C_f * (e1 + e2) * l**4 / 8.0
+    lambda1 = rho * np.pi * C_M * (e1**2 - e2**2) ** 2 * l3 / 12.0
+    lambda2 = rho * np.pi * C_f * (e1 + e2) * l3 / 6.0
+    lambda3 = rho * np.pi * C_f * (e1 + e2) * l4 / 8.0
     return FluidCoefficients(c_t, c_n, mu_n, lambda1, lambda2, lambda3)
 
 

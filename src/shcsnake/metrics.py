@@ -275,12 +275,14 @@ def joint_phase_offsets_deg(
     nj = phi.shape[1]
     if p.shape[0] < 8:
         return [float("nan")] * (nj - 1)
+    from shcsnake import _libm  # NumPy's hanning and angle are CPU-dispatched
+
     p = p - p.mean(axis=0)
-    spec = np.fft.rfft(p * np.hanning(p.shape[0])[:, None], axis=0)
+    spec = np.fft.rfft(p * _libm.hanning(p.shape[0])[:, None], axis=0)
     power = (np.abs(spec) ** 2).sum(axis=1)
     power[0] = 0.0
     k = int(np.argmax(power))
-    phase = np.angle(spec[k])  # phase of cos(ω t + φ)
+    phase = _libm.angle(spec[k])  # phase of cos(ω t + φ)
     return [float(a) for a in wrap_deg(np.degrees(np.diff(phase)))]
 
 

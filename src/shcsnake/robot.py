@@ -108,10 +108,12 @@ def link_centres(
     robot: Robot,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Link centres (…, n) from absolute angles θ (…, n) and the CM (…,)."""
+    from shcsnake import _libm  # NumPy's cos and sin are CPU-dispatched
+
     theta = np.asarray(theta, dtype=float)
     kl = robot.kl
-    x = fixed_matmul(np.cos(theta), kl.T) + np.asarray(px, dtype=float)[..., None]
-    y = fixed_matmul(np.sin(theta), kl.T) + np.asarray(py, dtype=float)[..., None]
+    x = fixed_matmul(_libm.cos(theta), kl.T) + np.asarray(px, dtype=float)[..., None]
+    y = fixed_matmul(_libm.sin(theta), kl.T) + np.asarray(py, dtype=float)[..., None]
     return x, y
 
 
@@ -122,9 +124,11 @@ def link_endpoints(
     robot: Robot,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Polyline of the body axis: (…, n+1) x and y, tail tip first, head tip last."""
+    from shcsnake import _libm
+
     x, y = link_centres(theta, px, py, robot)
     l = robot.half_length
-    c, s = np.cos(theta), np.sin(theta)
+    c, s = _libm.cos(theta), _libm.sin(theta)
     xs = np.concatenate([x[..., :1] - l[0] * c[..., :1], x + l * c], axis=-1)
     ys = np.concatenate([y[..., :1] - l[0] * s[..., :1], y + l * s], axis=-1)
     return xs, ys

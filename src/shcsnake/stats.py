@@ -37,7 +37,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from shcsnake import seeds
 from shcsnake.io import write_text_atomic
@@ -357,7 +357,6 @@ def kruskal_wallis(
     >>> round(kruskal_wallis(d, "v", "g").H, 6)
     6.402439
     """
-    from scipy import stats
 
     gr = _split_groups(df, value, group, order)
     n = tuple(int(v.size) for v in gr.values)
@@ -377,10 +376,7 @@ def kruskal_wallis(
     elif _constant(np.concatenate(tested)):
         reasons.append("all values are identical")
     else:
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
-            warnings.simplefilter("ignore")
-            res = stats.kruskal(*tested)
-        H, p = float(res.statistic), float(res.pvalue)
+        H, p = _kruskal_h(tested)
     return KruskalResult(
         H=H,
         p=p,
@@ -391,6 +387,33 @@ def kruskal_wallis(
         n_total=n_total,
         reason="; ".join(reasons),
     )
+
+
+def _kruskal_h(samples: Sequence[np.ndarray]) -> tuple[float, float]:
+    """H and p of ``scipy.stats.kruskal(*samples)``, its operations in its order, with
+    the tie sum Σ(t³ − t) taken in integers.
+
+    scipy raises the tie counts to the third power as floats with NumPy's CPU-dispatched
+    ``power`` (an SVML loop on AVX-512 hosts); for integers the exact product is what a
+    correctly rounded power gives, so H is scipy's on every host. p is χ²_{k−1}'s
+    survival function (``scipy.special.chdtrc``, as scipy takes it).
+    """
+    from scipy import special, stats
+
+    n = [int(v.size) for v in samples]
+    total = sum(n)
+    alldata = np.concatenate([np.asarray(v, dtype=np.float64) for v in samples])
+    ranked = stats.rankdata(alldata)
+    _, t = np.unique(alldata, return_counts=True)
+    t = t.astype(np.int64)
+    ties = 1 - float(np.sum(t * t * t - t)) / (total * total * total - total)
+    bounds = np.cumsum([0, *n])
+    ssbn = sum(
+        float(np.sum(ranked[a:b])) ** 2 / k
+        for a, b, k in zip(bounds[:-1], bounds[1:], n, strict=True)
+    )
+    h = (12.0 / (total * (total + 1)) * ssbn - 3 * (total + 1)) / ties
+    return float(h), float(special.chdtrc(len(samples) - 1, h))
 
 
 # --------------------------------------------------------------------------- Dunn
@@ -482,11 +505,8 @@ def _rank_summary(gr: _Groups, pooled: np.ndarray) -> tuple[list[float], float, 
         for a, b in zip(bounds[:-1], bounds[1:], strict=True)
     ]
     _, t = np.unique(pooled, return_counts=True)
-    ties = (
-        float(np.sum(t.astype(float) ** 3 - t)) / (12.0 * (n_total - 1))
-        if n_total > 1
-        else 0.0
-    )
+    t = t.astype(np.int64)  # t³ − t in integers: exact, as the float power is for them
+    ties = float(np.sum(t * t * t - t)) / (12.0 * (n_total - 1)) if n_total > 1 else 0.0
     return mean_rank, ties, n_total * (n_total + 1) / 12.0 - ties
 
 
@@ -502,8 +522,31 @@ def _posthoc_dunn(gr: _Groups, pooled: np.ndarray) -> tuple[pd.DataFrame, pd.Dat
         }
     )
     p_raw = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust=None)
-    p_adj = sp.posthoc_dunn(long, val_col="value", group_col="group", p_adjust="sidak")
+    # p_adjust="sidak" would apply statsmodels' -expm1(m log1p(-p)) with NumPy's
+    # CPU-dispatched expm1/log1p (other last bits on AVX-512 hosts): the same formula
+    # with the fixed ufuncs, over the same m = k(k-1)/2 pairs of the upper triangle
+    vs = p_raw.to_numpy(dtype=float, copy=True)
+    upper = np.triu_indices(vs.shape[0], 1)
+    vs[upper] = sidak_adjust(vs[upper])
+    lower = np.tril_indices(vs.shape[0], -1)
+    vs[lower] = vs.T[lower]
+    p_adj = pd.DataFrame(vs, index=p_raw.index, columns=p_raw.columns)
     return p_raw, p_adj
+
+
+def sidak_adjust(p: ArrayLike) -> NDArray[np.float64]:
+    """Šidák-adjusted p of m tests, ``1 - (1 - p)**m``, as statsmodels' ``multipletests(p,
+    method="sidak")`` computes it: ``-expm1(m log1p(-p))`` clipped at 1, with the
+    host-independent ufuncs of :mod:`shcsnake._libm`.
+
+    >>> [round(float(v), 6) for v in sidak_adjust([0.01, 0.5])]
+    [0.0199, 0.75]
+    """
+    from shcsnake import _libm
+
+    p = np.asarray(p, dtype=np.float64)
+    adj = -_libm.expm1(p.size * _libm.log1p(-p))
+    return np.minimum(adj, 1.0)
 
 
 def _dunn_rows(
@@ -640,13 +683,12 @@ def bca_interval(
                 res = stats.bootstrap(
                     (x,),
                     np.mean,
-                    method="BCa",
+                    method="percentile",
                     n_resamples=n_resamples,
                     confidence_level=confidence,
                     random_state=rng,
                 )
-            lower = float(res.confidence_interval.low)
-            upper = float(res.confidence_interval.high)
+                lower, upper = _scipy_bca(x, res.bootstrap_distribution, confidence)
             if not (math.isfinite(lower) and math.isfinite(upper)):
                 lower = upper = math.nan
                 reason = "BCa interval undefined (degenerate bootstrap distribution)"
@@ -661,6 +703,42 @@ def bca_interval(
         upper=upper,
         reason=reason,
     )
+
+
+def _scipy_bca(
+    x: np.ndarray, theta_b: np.ndarray, confidence: float
+) -> tuple[float, float]:
+    """The interval ``scipy.stats.bootstrap((x,), np.mean, method="BCa")`` returns for
+    the bootstrap distribution ``theta_b`` it drew: scipy's ``_bca_interval`` and
+    quantiles, its operations in its order (Efron & Tibshirani 1993, §14.3), except
+    that the jackknife's Σ U³ takes :func:`shcsnake._libm.power` (libm's ``pow``) where
+    scipy takes NumPy's CPU-dispatched ``U**3``. Same resamples, same bytes on every
+    host; scipy's own bytes wherever NumPy takes its baseline loops (tested).
+    """
+    from scipy import special, stats
+
+    from shcsnake import _libm
+
+    alpha = (1 - confidence) / 2
+    theta_hat = np.mean(x, axis=-1)
+    below = np.count_nonzero(theta_b < theta_hat) + np.count_nonzero(
+        theta_b <= theta_hat
+    )
+    z0 = special.ndtri(np.float64(below) / (2 * theta_b.size))
+    n = x.size
+    keep = ~np.eye(n, dtype=bool)  # row i leaves observation i out
+    theta_i = np.mean(np.broadcast_to(x, (n, n))[keep].reshape(n, n - 1), axis=-1)
+    u = (float(n) - 1) * (np.mean(theta_i, axis=-1, keepdims=True) - theta_i)
+    num = np.sum(_libm.power(u, 3.0), axis=-1) / float(n * n * n)  # exact, as n**3
+    den = np.sum(u**2, axis=-1) / float(n) ** 2
+    a_hat = 1 / 6 * num / _libm.power(den, 1.5)
+    z_alpha = float(special.ndtri(alpha))
+    bounds = []
+    for z in (z_alpha, -z_alpha):
+        num_z = z0 + z
+        bounds.append(special.ndtr(z0 + num_z / (1 - a_hat * num_z)))
+    ci = stats.quantile(theta_b, np.stack(bounds, axis=-1), axis=-1)
+    return float(ci[0]), float(ci[1])
 
 
 def bca_by_group(
@@ -777,10 +855,12 @@ def percentile_from_distribution(
 
 def _acceleration(x: np.ndarray) -> float:
     """Jackknife acceleration ``a = sum(d**3) / (6 sum(d**2)**1.5)`` of the mean."""
+    from shcsnake import _libm
+
     jack = (x.sum() - x) / (x.size - 1)  # leave-one-out means
     d = jack.mean() - jack
     den = 6.0 * float(np.sum(d**2)) ** 1.5
-    return float(np.sum(d**3)) / den if den > 0 else math.nan
+    return float(np.sum(_libm.power(d, 3.0))) / den if den > 0 else math.nan
 
 
 def bca_from_distribution(

@@ -77,8 +77,10 @@ class SteeringState(NamedTuple):
 
 def path_headings(xy: NDArray[np.float64]) -> NDArray[np.float64]:
     """Each segment's heading (rad), unwrapped along the path."""
+    from shcsnake import _libm  # NumPy's arctan2 is CPU-dispatched
+
     d = np.diff(xy, axis=0)
-    return np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    return np.unwrap(_libm.arctan2(d[:, 1], d[:, 0]))
 
 
 def pack(

@@ -79,19 +79,21 @@ def weight_phase_deg(w: Any) -> np.ndarray:
     >>> weight_phase_deg(w)
     array([80.])
     """
+    from shcsnake import _libm  # NumPy's cos, sin, arctan2 are CPU-dispatched
+
     arr = _validate_w(w)
     half = arr.shape[1] // 2
     ws = arr[:, :half]
     delta = np.deg2rad(360.0 * np.arange(half) / half)  # Eq. (24), k − 1 = 0 … K/2 − 1
     total = ws.sum(axis=1)
-    re = (ws * np.cos(delta)).sum(axis=1)
-    im = (ws * np.sin(delta)).sum(axis=1)
+    re = (ws * _libm.cos(delta)).sum(axis=1)
+    im = (ws * _libm.sin(delta)).sum(axis=1)
     # a zero sum or a centroid at the origin has no phase
     bad = (total == 0.0) | (np.hypot(re, im) <= 1e-12 * np.abs(ws).sum(axis=1))
     with np.errstate(divide="ignore", invalid="ignore"):
         x = re / np.where(bad, 1.0, total)  # Eq. (25)
         y = im / np.where(bad, 1.0, total)  # Eq. (26)
-    phase = np.rad2deg(np.arctan2(y, x))  # Eq. (27), with atan2
+    phase = np.rad2deg(_libm.arctan2(y, x))  # Eq. (27), with atan2
     # round away floating-point dust (e.g. -179.99999999999997 for a 180° centroid)
     phase = wrap_deg(np.round(phase, 9) + 0.0)
     return np.where(bad, np.nan, phase)

@@ -123,8 +123,10 @@ class PolylinePath:
         return self.project(x, y)[1]
 
     def heading(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
+        from shcsnake import _libm  # NumPy's arctan2 is CPU-dispatched
+
         j = self.project(x, y)[2]
-        return np.arctan2(self._t[j, 1], self._t[j, 0])
+        return _libm.arctan2(self._t[j, 1], self._t[j, 0])
 
     def steering_vertices(self) -> NDArray[np.float64]:
         """The vertices the heading control steers along (``control.steering``)."""
@@ -149,6 +151,8 @@ class BranchPath:
         object.__setattr__(self, "exits", exits)
 
     def _all(self, x: ArrayLike, y: ArrayLike):
+        from shcsnake import _libm  # NumPy's arctan2 is CPU-dispatched
+
         parts = [self.stem.project(x, y)]
         parts += [e.project(x, y) for e in self.exits]
         d2 = np.stack([p[3] for p in parts])
@@ -157,7 +161,7 @@ class BranchPath:
         arc[1:] += self.stem.length
         off = np.stack([p[1] for p in parts])
         head = np.stack(
-            [np.arctan2(b._t[p[2], 1], b._t[p[2], 0])
+            [_libm.arctan2(b._t[p[2], 1], b._t[p[2], 0])
              for b, p in zip([self.stem, *self.exits], parts, strict=True)]
         )  # fmt: skip
         pick = lambda a: np.take_along_axis(a, k[None], 0)[0]  # noqa: E731

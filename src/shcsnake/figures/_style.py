@@ -24,7 +24,7 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from shcsnake import ALL_CONTROLLERS, LOOKS
+from shcsnake import ALL_CONTROLLERS, LOOKS, _libm
 from shcsnake import CONTROLLER_LABELS as _PAPER_LABELS
 from shcsnake.io import atomic_path
 
@@ -217,7 +217,7 @@ def draw_robot(
 
     th = np.asarray(theta, dtype=float)
     xs, ys = link_endpoints(th, float(px), float(py), robot)
-    nx, ny = -np.sin(th) * robot.e1, np.cos(th) * robot.e1
+    nx, ny = -_libm.sin(th) * robot.e1, _libm.cos(th) * robot.e1
     for i in range(th.size):
         corners = np.array(
             [

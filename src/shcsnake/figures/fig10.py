@@ -8,13 +8,15 @@ over the channels (dots and violins) with the 95 % BCa intervals of the mean (bl
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 import pandas as pd
-from matplotlib import cbook, mlab
+from matplotlib import cbook
 from matplotlib.figure import Figure
 
+from shcsnake import _libm
 from shcsnake.figures._style import (
     CONTROLLER_SHORT_LABELS,
     PROGRESS_COLORS,
@@ -86,6 +88,23 @@ def example_channel(runs: pd.DataFrame, series: pd.DataFrame) -> int:
     return int(min(common))
 
 
+def gaussian_kde(x: np.ndarray, coords: np.ndarray) -> np.ndarray:
+    """Gaussian kernel density of the sample ``x`` at ``coords``, with Scott's bandwidth
+    factor n^(−1/5) times the sample's standard deviation (ddof 1): matplotlib's
+    ``mlab.GaussianKDE(x, "scott").evaluate`` for 1-D data, written without its
+    covariance and inverse (BLAS/LAPACK) and with the host-independent ``exp``.
+
+    >>> d = gaussian_kde(np.array([0.0, 1.0]), np.array([0.5]))
+    >>> round(float(d[0]), 4)  # σ = 0.7071 · 2^(−1/5) = 0.6156; 2 φ(0.812) / (2 σ)
+    0.466
+    """
+    x = np.asarray(x, dtype=np.float64)
+    sigma = x.size ** (-0.2) * float(np.std(x, ddof=1))
+    z = (np.asarray(coords, dtype=np.float64)[:, None] - x[None, :]) / sigma
+    total = _libm.exp(-0.5 * z * z).sum(axis=1)
+    return total / (x.size * sigma * math.sqrt(2.0 * math.pi))
+
+
 def _strip(ax, groups, values, bca: pd.DataFrame | None, log: bool) -> None:
     """Violins, jittered dots and BCa intervals of ``values`` (list per group)."""
     rng = np.random.default_rng(0)  # fixed jitter: deterministic figure
@@ -96,13 +115,11 @@ def _strip(ax, groups, values, bca: pd.DataFrame | None, log: bool) -> None:
         col = controller_color(c)
         if v.size >= 2 and np.ptp(v) > 0:
             # the density is estimated in log space for a log axis, drawn in data space
-            data = np.log10(v) if log else v
-            vp = cbook.violin_stats(
-                data, lambda x, coords: mlab.GaussianKDE(x, "scott").evaluate(coords)
-            )
+            data = _libm.log10(v) if log else v
+            vp = cbook.violin_stats(data, gaussian_kde)
             if log:
                 for st in vp:
-                    st["coords"] = 10.0 ** st["coords"]
+                    st["coords"] = _libm.power(10.0, st["coords"])
             parts = ax.violin(vp, positions=[i], widths=0.8, showextrema=False)
             for body in parts["bodies"]:
                 body.set_facecolor(col)
