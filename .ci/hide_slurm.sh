@@ -10,8 +10,10 @@
 # directories has /dev/null bind-mounted over it: not executable, so `which`,
 # shutil.which and `test -x` find nothing (running one fails: Permission denied), for CMD and everything it starts. Outside the
 # namespace nothing changes, and the mounts vanish with it.
-# Where nothing needs hiding it runs CMD as is; where it cannot hide (not root, no
-# unshare, or mounting not allowed) it says so and runs CMD as is. Exit status: CMD's.
+# Where nothing needs hiding it runs CMD as is. Where it cannot hide (not root, no
+# unshare, or mounting not allowed) it says so and runs CMD as is, except under CI=true,
+# where that is a failure (exit 1): CI must show the suite passes without SLURM.
+# Exit status: CMD's.
 set -euo pipefail
 [ "$#" -gt 0 ] || { echo "usage: $0 CMD [ARG...]" >&2; exit 2; }
 
@@ -55,6 +57,11 @@ if [ "${#found[@]}" = 0 ]; then
 fi
 if [ "$(id -u)" != 0 ] || ! command -v unshare >/dev/null 2>&1 \
   || ! unshare --mount --propagation private mount --bind /dev/null "${found[0]}" 2>/dev/null; then
+  if [ "${CI:-}" = true ]; then
+    echo "hide_slurm: FAILED, cannot hide SLURM (needs root and unshare -m) and CI=true:" \
+      "the suite would run with ${#found[@]} SLURM commands visible" >&2
+    exit 1
+  fi
   echo "hide_slurm: cannot hide SLURM (needs root and unshare -m); running $1 with" \
     "${#found[@]} SLURM commands visible" >&2
   exec "$@"

@@ -14,8 +14,10 @@
 #   3. checks the bad cases: a partition that does not exist, and a rule that asks for
 #      more CPUs or memory than the node has, fail at once naming rule and resource.
 # The daemons it started are always stopped by pid (trap), the cluster's files removed.
-# Exits non-zero on any failure; skips (exit 0, with a message) without root or apt-get,
-# or when apt-get cannot install the packages (no mirror reachable).
+# Exits non-zero on any failure. Outside CI it skips (exit 0, with a message) without
+# root or apt-get, or when apt-get cannot install the packages (no mirror reachable);
+# under CI=true each of those is a failure (issue 28 §3: a skipped check must not pass),
+# except on a machine that demonstrably has no package manager at all, which it says.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -24,16 +26,26 @@ if [ "${1:-}" = --local-results ]; then
   local_results=${2:?--local-results needs a directory}
 fi
 
-skip() {
-  echo "slurm.sh: SKIPPED, $*"
-  exit 0
-}
 fail() {
   echo "slurm.sh: FAILED, $*" >&2
   exit 1
 }
+skip() {
+  [ "${CI:-}" = true ] && fail "$* (CI=true: a skipped SLURM check is a failure)"
+  echo "slurm.sh: SKIPPED, $*"
+  exit 0
+}
+MANAGERS="apt-get dnf yum zypper apk pacman"
+found_manager=
+for m in $MANAGERS; do command -v "$m" >/dev/null 2>&1 && found_manager="$found_manager $m"; done
+if [ -z "$found_manager" ]; then
+  echo "slurm.sh: NOT POSSIBLE here: this machine has no package manager (none of" \
+    "$MANAGERS on PATH), so SLURM cannot be installed; the profile's dry-run tests" \
+    "(tests/test_slurm_profile.py) are the check on such a machine"
+  exit 0
+fi
 [ "$(id -u)" = 0 ] || skip "needs root (it installs and starts SLURM)"
-command -v apt-get >/dev/null 2>&1 || skip "needs apt-get (Debian or Ubuntu)"
+command -v apt-get >/dev/null 2>&1 || skip "needs apt-get (Debian or Ubuntu); found:$found_manager"
 
 # one test cluster per machine at a time; never take over a SLURM we did not write
 mkdir -p /run/lock

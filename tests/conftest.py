@@ -76,3 +76,35 @@ def _run_at_numpy_baseline(code: str) -> str:
 def at_numpy_baseline():
     """Run Python code as a host without NumPy's SIMD dispatch would; returns stdout."""
     return _run_at_numpy_baseline
+
+
+#: The only skips a CI run (CI=true) accepts: reason text -> why a CI host may
+#: legitimately lack what the test needs. Any other skip fails the run there
+#: (issue 28 §3: a skipped test must not count as a pass).
+ALLOWED_CI_SKIPS = {
+    "chattr +i not permitted": "a filesystem that refuses the immutable flag (e.g. "
+    "overlayfs or tmpfs) cannot make the read-only directory the test needs",
+}
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if os.environ.get("CI") != "true" or hasattr(session.config, "workerinput"):
+        return
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    skipped = reporter.stats.get("skipped", []) if reporter else []
+    bad = [
+        r
+        for r in skipped
+        if not any(reason in str(r.longrepr) for reason in ALLOWED_CI_SKIPS)
+    ]
+    if bad:
+        lines = [
+            f"  {r.nodeid}: {r.longrepr[-1] if isinstance(r.longrepr, tuple) else r.longrepr}"
+            for r in bad
+        ]
+        reporter.write_line(
+            f"CI=true: {len(bad)} test(s) skipped outside ALLOWED_CI_SKIPS "
+            "(tests/conftest.py):\n" + "\n".join(lines),
+            red=True,
+        )
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED

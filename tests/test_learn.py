@@ -3,7 +3,6 @@ the weight analyses of Figs. 6–7 (Eqs. 24–27) and the ``shcsnake learn`` CLI
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
 import warnings
@@ -17,13 +16,6 @@ from shcsnake import learn as L
 from shcsnake.cli import main
 from shcsnake.config import load_config
 from shcsnake.control import weight_phases as W
-
-HAVE_SIM = (
-    importlib.util.find_spec("shcsnake.sim") is not None
-    and importlib.util.find_spec("shcsnake.control") is not None
-    and importlib.util.find_spec("shcsnake.control.shc") is not None
-)
-
 
 # --------------------------------------------------------------- module-level toys
 # (module level so that they pickle into worker processes)
@@ -466,7 +458,6 @@ class TestWeightAnalysis:
         with pytest.raises(ValueError, match="K even"):
             W.weight_phase_deg(np.ones((5, 9)))
 
-    @pytest.mark.skipif(not HAVE_SIM, reason="control.shc not available yet")
     def test_weight_analyses_lu_offsets_with_control_weight_matrix(self):
         from shcsnake.control.shc import lu_lambda, weight_matrix
 
@@ -512,7 +503,6 @@ class TestCli:
 
 
 # ≈ 4 s with a warm numba cache, ≈ 8 s cold: kept in the fast suite
-@pytest.mark.skipif(not HAVE_SIM, reason="shcsnake.sim not available yet")
 def test_learn_one_real_iteration(tmp_path):
     # the scalar ||COT|| reading, so the recorded cost is checked by hand below
     cfg = load_config(None, ["learning.duration=1.0", "learning.cot_norm=scalar"])

@@ -6,27 +6,19 @@ The README and ``docs/*.md`` hold *generated blocks*::
     ...
     <!-- /generated -->
 
-whose text :func:`render` makes from a committed full-scale summary,
-``reports/full/`` (:data:`SUMMARY_FILES`: the scorecard, Tables 4-5, the statistics,
-the straight-channel summary and the channel draws of one full reproduction).
-``shcsnake docs --update RESULTS`` copies that summary from a full run's results and
-rewrites every block; ``shcsnake docs --check`` (CI) fails when a block is not what the
-committed summary gives, so the docs cannot drift from it, and CI's full-scale check
-(``report-diff reports/full``) fails when the code moves the summary's numbers.
+whose text :func:`render` makes from the committed summaries under ``reports/``
+(:mod:`shcsnake_dev.summaries`: the full reproduction's ``reports/full`` and the
+studies'). ``shcsnake docs`` rewrites every block; ``shcsnake docs --check`` (CI) fails
+when a block is not what the committed summaries give, or a summary is stale, so the
+docs cannot drift from the runs.
 
-The summary also records the *code fingerprint* of the checkout that made it
-(:data:`FINGERPRINT`, :func:`code_fingerprint`: a hash of every tracked file that can
-change a full-scale output). CI reruns the full reproduction (``.ci/full.sh``, ~8 min)
-only when the checkout's fingerprint differs from the committed one, that is, when the
-code changed since the summary was made.
+Repository tooling, not part of the simulation package: it reads ``reports/`` and
+the docs of a checkout.
 """
 
 from __future__ import annotations
 
-import hashlib
 import re
-import shutil
-import subprocess
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -38,48 +30,14 @@ from shcsnake import CONTROLLER_LABELS, STUDY_CONTROLLERS
 __all__ = [
     "BLOCKS",
     "DOCS",
-    "FINGERPRINT",
-    "FINGERPRINTED",
-    "SUMMARY_FILES",
-    "code_fingerprint",
-    "fingerprint_matches",
     "render",
     "stale_blocks",
     "straight_summary",
-    "update_summary",
     "write_blocks",
-    "write_fingerprint",
 ]
 
-#: The files of a full run that the blocks read, relative to its results directory.
-SUMMARY_FILES = (
-    "fidelity.csv",
-    "tables/table4.csv",
-    "tables/table5.csv",
-    "stats/v_avg/kruskal.csv",
-    "stats/v_avg/dunn.csv",
-    "stats/cot/kruskal.csv",
-    "stats/cot/dunn.csv",
-    "replicates/claims.csv",
-    "replicates/table5_spread.csv",
-)
-#: Derived from the run rows (``runs.parquet`` is too large to commit).
-STRAIGHT = "straight.csv"
-#: The summary's record of the code that made it (not compared by the byte check).
-FINGERPRINT = "FINGERPRINT"
-#: What can change a full-scale output: the package, the workflow, the default config
-#: and the pinned environment (not the tests, docs, reports or CI scripts).
-FINGERPRINTED = (
-    "src",
-    "workflow",
-    "Snakefile",
-    "config/config.yaml",
-    "pyproject.toml",
-    "requirements.lock",
-    "tools/bootstrap.sh",
-)
 #: The files that hold generated blocks, relative to the repository.
-DOCS = ("README.md", "docs/fidelity.md")
+DOCS = ("README.md", "docs/fidelity.md", "docs/future.md")
 
 _BLOCK = re.compile(
     r"(<!-- generated: (?P<name>[a-z0-9_]+) -->\n)(?P<body>.*?)(<!-- /generated -->)",
@@ -116,63 +74,6 @@ def straight_summary(runs: pd.DataFrame) -> pd.DataFrame:
             }
         )
     return pd.DataFrame(rows)
-
-
-def update_summary(results: str | Path, summary: str | Path) -> list[Path]:
-    """Copy :data:`SUMMARY_FILES` of a full run's ``results`` into ``summary`` and
-    derive :data:`STRAIGHT` from its run rows; return the files written."""
-    from shcsnake.io import write_text_atomic
-
-    results, summary = Path(results), Path(summary)
-    missing = [
-        f for f in (*SUMMARY_FILES, "runs.parquet") if not (results / f).is_file()
-    ]
-    if missing:
-        raise FileNotFoundError(f"{results} has no {', '.join(missing)}")
-    out = []
-    for rel in SUMMARY_FILES:
-        dst = summary / rel
-        dst.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(results / rel, dst)
-        out.append(dst)
-    straight = straight_summary(pd.read_parquet(results / "runs.parquet"))
-    text = straight.to_csv(index=False, float_format="%.6g", lineterminator="\n")
-    write_text_atomic(summary / STRAIGHT, text)
-    return [*out, summary / STRAIGHT]
-
-
-def code_fingerprint(repo: str | Path) -> str:
-    """SHA-256 over the path and bytes of every git-tracked file of
-    :data:`FINGERPRINTED` in the checkout ``repo`` (its working tree's contents)."""
-    repo = Path(repo)
-    listed = subprocess.run(
-        ["git", "ls-files", "-z", "--", *FINGERPRINTED],
-        cwd=repo,
-        capture_output=True,
-        check=True,
-    ).stdout.split(b"\0")
-    h = hashlib.sha256()
-    for rel in sorted(f.decode() for f in listed if f):
-        path = repo / rel
-        if not path.is_file():  # deleted in the working tree
-            continue
-        h.update(rel.encode() + b"\0" + path.read_bytes() + b"\0")
-    return h.hexdigest()
-
-
-def write_fingerprint(repo: str | Path, summary: str | Path) -> str:
-    """Record ``repo``'s :func:`code_fingerprint` in ``summary``; return it."""
-    from shcsnake.io import write_text_atomic
-
-    fp = code_fingerprint(repo)
-    write_text_atomic(Path(summary) / FINGERPRINT, fp + "\n")
-    return fp
-
-
-def fingerprint_matches(repo: str | Path, summary: str | Path) -> bool:
-    """Whether ``summary`` was recorded from code identical to ``repo``'s."""
-    path = Path(summary) / FINGERPRINT
-    return path.is_file() and path.read_text().strip() == code_fingerprint(repo)
 
 
 # ---------------------------------------------------------------------- the blocks
@@ -217,7 +118,7 @@ def _table4(s: Path) -> str:
 
 
 def _straight(s: Path) -> str:
-    t = pd.read_csv(s / STRAIGHT)
+    t = pd.read_csv(s / "straight.csv")
     widest = t["widest"].iloc[0] if len(t) else np.nan
     lines = [
         "| controller | first width with forward progress (m) | v at 0.30 m | "
@@ -367,6 +268,70 @@ def _physics(s: Path) -> str:
     return "\n".join(lines)
 
 
+#: The S/T-channel experiment's committed summary (reports/future, issue 22).
+FUTURE = "future"
+
+
+def _future_table(s: Path) -> str:
+    lines = (s.parent / FUTURE / "table.md").read_text(encoding="utf-8").splitlines()
+    return "\n".join(line for line in lines if not line.startswith("#")).strip()
+
+
+def _future_kruskal(s: Path) -> str:
+    text = (s.parent / FUTURE / "kruskal.txt").read_text(encoding="utf-8").strip()
+    return f"```\n{text}\n```"
+
+
+def _future_findings(s: Path) -> str:
+    """The per-joint variants against the global controllers, number by number."""
+    t = pd.read_csv(s.parent / FUTURE / "table.csv").set_index(
+        ["channel_type", "controller"]
+    )
+
+    def v(kind, c, col):
+        return float(t.loc[(kind, c), col])
+
+    def exits(c):
+        r = t.loc[("T", c)]
+        n = int(r["n_valid"])
+        k = round((100.0 - float(r["exit_none_pct"])) * n / 100.0)
+        return f"{k} of {n}"
+
+    kw = {}
+    for line in (s.parent / FUTURE / "kruskal.txt").read_text().splitlines():
+        kind, metric = line.split()[:2]
+        kw[(kind, metric.rstrip(":"))] = line.split("p = ")[1].split(",")[0]
+    dunn_v = [
+        pd.read_csv(s.parent / FUTURE / "stats" / k / "v_avg" / "dunn.csv")["p_adj"]
+        for k in ("S", "T")
+    ]
+    lo = min(float(d.min()) for d in dunn_v)
+    sj, sg, lu, jj = "serpenoid_joint_T", "serpenoid_T", "shc_lu_T", "shc_joint_T"
+    return "\n".join(
+        [
+            f"* **The per-joint serpenoid** against the global serpenoid (+T): "
+            f"{v('S', sj, 'continual_pct'):.0f} % of S runs continual against "
+            f"{v('S', sg, 'continual_pct'):.0f} %; T exits {exits(sj)} against "
+            f"{exits(sg)} (LU SHC (+T) {exits(lu)}, learned SHC (+T) "
+            f"{exits('shc_learned_T')}, per-joint SHC {exits(jj)}); mean velocity "
+            f"{v('S', sj, 'v_avg'):.3f} vs {v('S', sg, 'v_avg'):.3f} m/s in S, "
+            f"{v('T', sj, 'v_avg'):.3f} vs {v('T', sg, 'v_avg'):.3f} in T; COT "
+            f"{v('S', sj, 'cot'):.2f} vs {v('S', sg, 'cot'):.2f} in S, "
+            f"{v('T', sj, 'cot'):.2f} vs {v('T', sg, 'cot'):.2f} in T.",
+            f"* **The per-joint SHC** against LU SHC (+T): "
+            f"{v('S', jj, 'continual_pct'):.0f} % of S runs continual against "
+            f"{v('S', lu, 'continual_pct'):.0f} %; T exits {exits(jj)} against "
+            f"{exits(lu)}; mean velocity {v('S', jj, 'v_avg'):.3f} vs "
+            f"{v('S', lu, 'v_avg'):.3f} m/s in S; COT {v('S', jj, 'cot'):.2f} vs "
+            f"{v('S', lu, 'cot'):.2f} in S.",
+            f"* **Velocity tests:** Kruskal–Wallis p = {kw[('S', 'v_avg')]} in S, "
+            f"{kw[('T', 'v_avg')]} in T; the smallest Dunn–Šidák adjusted p of a "
+            f"velocity pair is {lo:.2g} (COT: Kruskal–Wallis p = {kw[('S', 'cot')]} "
+            f"in S, {kw[('T', 'cot')]} in T).",
+        ]
+    )
+
+
 BLOCKS: dict[str, Callable[[Path], str]] = {
     "summary": _summary,
     "table4": _table4,
@@ -375,6 +340,9 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "stats": _stats,
     "inconsistent": _inconsistent,
     "physics": _physics,
+    "future_table": _future_table,
+    "future_kruskal": _future_kruskal,
+    "future_findings": _future_findings,
 }
 
 
