@@ -96,6 +96,7 @@ metrics:
   steady_fraction: 0.5      # amplitudes/phases from the last half of a run
   v_avg_divisor: elapsed    # reading of Eq. (19): t_max - t_start (SPEC) | t_max (printed)
   cot_distance: position    # reading of Eq. (20): position (printed; chosen) | displacement (SPEC)
+  window: after_entry       # uneven v and COT from: after_entry (§2.3.3) | whole_run (t_start = 0)
 
 open_water:                 # §2.3.1
   duration: 60.0

@@ -55,6 +55,7 @@ def _straight_rows() -> list[dict]:
             rows.append({"experiment": "straight", "controller": c, "width": w,
                          "environment": f"straight:{w:.2f}", "status": "ok",
                          "v_avg": v, "cot": 1 / v if v > 0 else np.nan,
+                         "contact_fraction": max(0.0, 0.6 - w),
                          "duration": 30.0, "t_start": 0.0})  # fmt: skip
     return rows
 
@@ -182,7 +183,12 @@ def test_claims_that_hold(results):
         card["note"].str.startswith("error")
     ][["id", "note"]]
     na = card[card["verdict"] == "n/a"]
-    assert set(na["id"]) == {"disc.width_min", "disc.width_max", "disc.wander"}
+    assert set(na["id"]) == {
+        "disc.width_min",
+        "disc.width_max",
+        "disc.wander",
+        "disc.wander_low",
+    }
 
 
 def test_claims_that_fail_are_flagged(tmp_path):

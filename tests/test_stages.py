@@ -171,6 +171,7 @@ def _other(leaf: str, value: Any) -> Any:
         "fluid.added_mass_form": "kelasidi",
         "metrics.v_avg_divisor": "t_max",
         "metrics.cot_distance": "displacement",
+        "metrics.window": "whole_run",
         "learning.cot_norm": "scalar",
         "uneven.width_min_rule": "euclidean",
         "learning.controller": "shc_lu",

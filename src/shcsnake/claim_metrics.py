@@ -510,14 +510,28 @@ def straight_velocity_gap(inp: Inputs, a: str, b: str) -> Ours:
 
 @metric
 def tactile_cot_lower_share(inp: Inputs, base: str) -> Ours:
-    """% of widths where COT(base_T) < COT(base); an undefined COT counts as worst."""
+    """% of the widths with wall contact where COT(base_T) < COT(base); an undefined
+    COT counts as worst.
+
+    Where neither robot touches a wall the tactile term is zero and the two are the
+    same controller (equal COTs), so the paper's "consistently lower" can only be
+    about the widths where one of them touches (issue 31 §7; before, such widths
+    counted as failures).
+    """
     t = base + "_T"
     tab = _straight(inp, "cot", (base, t))
-    tab = tab[tab.notna().any(axis=1)].fillna(np.inf)  # undefined COT = worst
+    touch = _straight(inp, "contact_fraction", (base, t)).fillna(0.0)
+    contact = (touch > 0).any(axis=1)
+    tab = tab[tab.notna().any(axis=1) & contact].fillna(np.inf)  # undefined = worst
     if tab.empty:
-        return Ours(np.nan, None, "no width with a defined COT")
+        return Ours(np.nan, None, "no width with contact and a defined COT")
     share = 100.0 * float((tab[t] < tab[base]).mean())
-    return Ours(share, None, f"{len(tab)} widths with a COT")
+    n_free = int((~contact).sum())
+    return Ours(
+        share,
+        None,
+        f"{len(tab)} widths with contact and a COT ({n_free} without contact left out)",
+    )
 
 
 @metric
@@ -791,24 +805,41 @@ def uneven_extreme(inp: Inputs, controller: str, column: str, how: str) -> float
 
 @metric
 def width_ratio(inp: Inputs, how: str) -> Ours:
-    """Narrowest clearance (``min``) or widest vertical gap (``max``) in robot widths."""
+    """Narrowest (``min``) or widest (``max``) channel width in robot widths, each
+    measured by the rule the generator bounds it with: the W_max rule is the vertical
+    gap y_upper − y_lower (§2.3.3), the W_min rule the config's
+    ``uneven.width_min_rule`` (vertical gap by default, Euclidean clearance under
+    ``wmin_euclidean``). Before issue 31 §7 the minimum was always the Euclidean
+    clearance, a rule the default generator does not apply."""
     from shcsnake.channels import channel_width_profile, read_channel
 
+    if how not in ("min", "max"):
+        raise ValueError(f"how must be 'min' or 'max', got {how!r}")
     ch = inp.channel_table()
-    lead = float(inp.config["uneven"]["lead_in_length"])
+    uneven = inp.config["uneven"]
+    lead = float(uneven["lead_in_length"])
+    rule = uneven.get("width_min_rule", "vertical") if how == "min" else "vertical"
+    col = "clearance" if rule == "euclidean" else "width"
     vals = []
     for c in sorted(ch["channel"].unique()):
         prof = channel_width_profile(read_channel(ch, int(c)))
         prof = prof[prof["x"] > lead]
-        vals.append(prof["clearance"].min() if how == "min" else prof["width"].max())
+        vals.append(prof[col].min() if how == "min" else prof[col].max())
     w = float(min(vals) if how == "min" else max(vals))
-    what = "narrowest clearance" if how == "min" else "widest vertical gap"
-    return Ours(w / _robot_width(inp), None, f"{what} {w:.3g} m, {len(vals)} channels")
+    what = {"clearance": "Euclidean clearance", "width": "vertical gap"}[col]
+    word = "narrowest" if how == "min" else "widest"
+    return Ours(
+        w / _robot_width(inp), None, f"{word} {what} {w:.3g} m, {len(vals)} channels"
+    )
 
 
 @metric
-def lateral_wander(inp: Inputs) -> Ours:
-    """Largest centre-line shift over one robot length, in robot widths."""
+def lateral_wander(inp: Inputs, how: str = "max") -> Ours:
+    """Each channel's largest centre-line shift over one robot length (robot widths):
+    their maximum over the channels (``max``, the text's "up to … 3.0") or minimum
+    (``min``, its "1.6", §2.3.3 "1.6–3.0 robot widths … depending on the channel")."""
+    if how not in ("min", "max"):
+        raise ValueError(f"how must be 'min' or 'max', got {how!r}")
     from shcsnake.robot import Robot
 
     ch = inp.channel_table()
@@ -823,7 +854,7 @@ def lateral_wander(inp: Inputs) -> Ours:
         worst.append(max(shifts) if shifts else np.nan)
     w = np.asarray(worst) / _robot_width(inp)
     return Ours(
-        float(np.nanmax(w)),
+        float(np.nanmax(w) if how == "max" else np.nanmin(w)),
         None,
         f"per-channel max {np.nanmin(w):.2f}–{np.nanmax(w):.2f} robot widths",
     )

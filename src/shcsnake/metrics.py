@@ -40,6 +40,7 @@ __all__ = [
     "COT_DISTANCES",
     "INTEGRAL_COLUMNS",
     "V_AVG_DIVISORS",
+    "WINDOWS",
     "Integrals",
     "Readings",
     "apply_readings",
@@ -61,6 +62,10 @@ V_AVG_DIVISORS = ("elapsed", "t_max")
 #: Values of ``metrics.cot_distance`` (the first is the default): X_CM(t_max) − X_CM(0)
 #: (Eq. 20 as printed) or X_CM(t_max) − X_CM(t_start) (SPEC's first choice).
 COT_DISTANCES = ("position", "displacement")
+#: Values of ``metrics.window`` (the first is the default): the uneven channels' v and
+#: COT after the robot has fully entered the uneven section (§2.3.3), or over the whole
+#: run from t = 0 (§2.2.6, Eqs. 19-20).
+WINDOWS = ("after_entry", "whole_run")
 
 
 class Readings(NamedTuple):
@@ -68,12 +73,17 @@ class Readings(NamedTuple):
 
     v_avg_divisor: str = V_AVG_DIVISORS[0]
     cot_distance: str = COT_DISTANCES[0]
+    window: str = WINDOWS[0]
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> Readings:
         m = cfg["metrics"]
         r = cls(**{k: m.get(k, d) for k, d in cls._field_defaults.items()})
-        if r.v_avg_divisor not in V_AVG_DIVISORS or r.cot_distance not in COT_DISTANCES:
+        if (
+            r.v_avg_divisor not in V_AVG_DIVISORS
+            or r.cot_distance not in COT_DISTANCES
+            or r.window not in WINDOWS
+        ):
             raise ValueError(f"unknown metric reading {r}")
         return r
 
@@ -198,7 +208,21 @@ def performance(
     m_total: float,
     gravity: float,
 ) -> dict[str, float]:
-    """v_avg, COT and COT after the late start under ``readings``."""
+    """v_avg, COT and COT after the late start under ``readings``.
+
+    Under the ``whole_run`` window the run's v and COT start at t = 0 (where the
+    cumulative energy is 0 and X_CM is ``x_origin``) whatever its t_start.
+
+    >>> ig = Integrals(2.0, 12.0, 0.0, 1.0, 3.0, 5.0, 25.0)
+    >>> p = performance(ig, ig, Readings(cot_distance="displacement"), 1.0, 10.0)
+    >>> p["v_avg"], p["cot"]  # (3 - 1) / (12 - 2); (25 - 5) / (10 * (3 - 1))
+    (0.2, 1.0)
+    >>> p = performance(ig, ig, Readings(window="whole_run"), 1.0, 10.0)
+    >>> p["v_avg"], p["cot"]  # 3 / 12; 25 / (10 * 3)
+    (0.25, 0.8333333333333334)
+    """
+    if readings.window == "whole_run":
+        first = first._replace(t_first=0.0, x_first=first.x_origin, e_first=0.0)
     return {
         "v_avg": eq19(first, readings.v_avg_divisor),
         "cot": eq20(first, m_total, gravity, readings.cot_distance),

@@ -56,7 +56,7 @@ __all__ = [
 ]
 
 #: ``metrics`` keys applied to finished runs (``metrics.apply_readings``).
-METRIC_READING_KEYS = ("v_avg_divisor", "cot_distance")
+METRIC_READING_KEYS = ("v_avg_divisor", "cot_distance", "window")
 
 #: What every simulation reads: the seed, the plant (robot, fluid, motor), the
 #: integrator (``sim``, ``contact.substeps`` of every step, walls or not) and the

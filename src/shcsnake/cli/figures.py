@@ -90,7 +90,13 @@ FIGURES = tuple(FIGURE_INPUTS)
 #: each figure on a config that records what it reads and checks this table.
 FIGURE_READS: dict[str, tuple[str, ...]] = {
     "fig04": (),
-    "fig05": ("robot", "sim.gravity", "metrics.v_avg_divisor", "metrics.cot_distance"),
+    "fig05": (
+        "robot",
+        "sim.gravity",
+        "metrics.v_avg_divisor",
+        "metrics.cot_distance",
+        "metrics.window",
+    ),
     "fig06": (
         "open_water.controllers",
         "controllers",

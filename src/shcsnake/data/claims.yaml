@@ -782,7 +782,7 @@ sections:
         metric: anguilliform_proportional
         check: {below: 5, unit: " pp"}
       - id: disc.width_min
-        statement: "uneven channels ≥ 1.7 robot widths wide"
+        statement: "uneven channels ≥ 1.7 robot widths wide (by the generator's W_min rule)"
         paper: 1.7
         metric: width_ratio
         args: {how: min}
@@ -794,9 +794,16 @@ sections:
         args: {how: max}
         check: {rel: 0.05}
       - id: disc.wander
-        statement: "centre line wanders up to 3 robot widths over one robot length (§2.3.3: 1.6–3.0)"
+        statement: "centre line wanders up to 3 robot widths over one robot length (§2.3.3: 1.6–3.0; the high end)"
         paper: 3.0
         metric: lateral_wander
+        args: {how: max}
+        check: {rel: 0.2}
+      - id: disc.wander_low
+        statement: "centre line shifts laterally up to 1.6–3.0 robot widths over one robot length, depending on the channel (§2.3.3; the low end: the least-wandering channel's largest shift)"
+        paper: 1.6
+        metric: lateral_wander
+        args: {how: min}
         check: {rel: 0.2}
       - id: disc.serp_T_v_min
         statement: "Serpenoid (+T) velocity range low end 0.037 m/s"

@@ -585,6 +585,20 @@ properties:
           as printed, the position at t_max measured from the start of the run,
           X_CM(t_max) - X_CM(0). The same when t_start = 0.
         default: position
+      window:
+        type: string
+        enum:
+        - after_entry
+        - whole_run
+        description: >-
+          Reading (SPEC §10) of the window of the uneven (and S/T) channels' velocity
+          and COT, one key for both. 'after_entry' (the default, §2.3.3: "We compute
+          the COT and velocity using only time steps after the robot has fully entered
+          the uneven section"): both from t_start, the first time the whole robot is
+          past the lead-in. 'whole_run' (§2.2.6 "where t_start = 0 s", Eqs. 19-20):
+          both from t = 0, lead-in included. The same where t_start = 0 (open water,
+          straight channels). Applied to finished runs: no simulation reruns.
+        default: after_entry
     required:
     - cot_late_start
     - steady_fraction
