@@ -239,15 +239,14 @@ def _maybe_float(text: str) -> float | str:
         return text
 
 
-#: The blocks by name: each renders its Markdown from the summary directory.
-#: The physical readings' study (issue 20 §3): the summary.csv of `shcsnake
-#: sensitivity` over the default and the physical readings' full-scale trees, committed
-#: beside reports/full (reports/physics/, with its summary.md and claims.csv).
-PHYSICS = "physics"
+#: The sensitivity study on today's base (issue 31 §1): `snakemake sensitivity`'s
+#: summary.csv over the default tree and every reading, committed beside reports/full
+#: (reports/sensitivity/, with its summary.md, claims.csv and heatmap).
+SENSITIVITY = "sensitivity"
 
 
-def _physics(s: Path) -> str:
-    summ = pd.read_csv(s.parent / PHYSICS / "summary.csv")
+def _sensitivity(s: Path) -> str:
+    summ = pd.read_csv(s.parent / SENSITIVITY / "summary.csv")
     z_cols = [c for c in summ.columns if c.startswith("v_z.")]
     head = " | ".join(f"z(v) {_label(c[4:])}" for c in z_cols)
     lines = [
@@ -339,7 +338,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "table5": _table5,
     "stats": _stats,
     "inconsistent": _inconsistent,
-    "physics": _physics,
+    "sensitivity": _sensitivity,
     "future_table": _future_table,
     "future_kruskal": _future_kruskal,
     "future_findings": _future_findings,

@@ -121,6 +121,15 @@ SUMMARIES: dict[str, Summary] = {
             draws_from="replicates/claims.csv",
         ),
         Summary(
+            "sensitivity",
+            "reports/sensitivity",
+            ("summary.csv", "summary.md", "claims.csv", "heatmap.png"),
+            make="snakemake --cores 2 sensitivity && shcsnake docs --update results "
+            "--study sensitivity",
+            source="sensitivity",
+            code_paths=("config/readings",),
+        ),
+        Summary(
             "future",
             "reports/future",
             ("table.csv", "table.md", "kruskal.txt", "stats/*/*/*.csv", "*.png"),
