@@ -1,8 +1,9 @@
-"""``shcsnake report-diff REFERENCE_DIR NEW_DIR [--rtol R] [--bootstrap-rtol R] [--image-tol T]``.
+"""``shcsnake report-diff REFERENCE_DIR NEW_DIR [--exact | --update] [tolerances]``.
 
 Exit 0 when nothing changed beyond tolerance, 1 when something did (the Markdown table
-on stdout says what), 2 on unusable input. ``--update`` instead makes REFERENCE_DIR
-hold NEW_DIR's tables, statistics CSVs and figures (exit 0).
+on stdout says what), 2 on unusable input or a tolerance that is not a finite number
+>= 0. ``--exact`` instead lists the CSV and Markdown files that are not byte-identical
+(exit 1 when any). ``--update`` instead makes REFERENCE_DIR mirror NEW_DIR (exit 0).
 """
 
 from __future__ import annotations
@@ -13,37 +14,42 @@ from shcsnake.cli import UsageError
 
 
 def _tolerance(text: str) -> float:
+    from shcsnake.reportdiff import ReportDiffError, check_tolerance
+
     try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not value >= 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0: {text!r}")
-    return value
+        return check_tolerance("the tolerance", text)
+    except ReportDiffError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def register(subparsers) -> None:
     from shcsnake.reportdiff import (
         DEFAULT_BOOTSTRAP_RTOL,
         DEFAULT_IMAGE_TOL,
+        DEFAULT_P_TOL,
         DEFAULT_RTOL,
-        REFERENCE_PATTERNS,
+        IMAGE_WINDOW,
+        P_FLOOR,
     )
 
+    w = IMAGE_WINDOW
     p = subparsers.add_parser(
         "report-diff",
-        help="compare result CSVs and figures with a reference",
-        description="Compare every CSV and PNG under REFERENCE_DIR with the file at "
-        "the same relative path under NEW_DIR (e.g. reports/reference and results). "
-        "Deterministic numbers must agree within --rtol, the Monte-Carlo ones (the "
-        "BCa bootstrap bounds of stats/*/bca.csv and tables/table5.csv) within "
-        "--bootstrap-rtol, text exactly; a tolerance is relative to the larger of "
-        "the two values, |a - b| <= rtol max(|a|, |b|). A figure changed when its "
-        "size differs or its mean absolute pixel difference (RGB, 0-1) exceeds "
-        "--image-tol. A file of the reference's kind that only NEW_DIR has is a "
-        "change. Prints a Markdown table of the changes. Exit 0: no change, "
-        "1: changes, 2: unusable input (missing directory or file, unreadable CSV "
-        "or PNG).",
+        help="compare a results tree with a reference (tables, Markdown, figures)",
+        description="Compare every file REFERENCE_DIR and NEW_DIR hold (e.g. "
+        "reports/reference and results), except the exclusions of "
+        "shcsnake.reportdiff.EXCLUDED (parquet, PDF, LaTeX, configs, the optional "
+        "targets' folders, hidden files), and print a Markdown table of what changed. "
+        "A file on one side only is a change. CSVs: rows matched by their leading "
+        "text columns, row and column order compared, text exactly (whitespace "
+        "included; an empty cell is not 'nan' or 'None'), numbers within --rtol "
+        "relative to the larger value (the BCa bounds within --bootstrap-rtol), "
+        f"p-values within --p-tol decades (both <= {P_FLOOR:g}: equal). Markdown and "
+        "other text: line by line, exactly. PNGs: size, mode and RGBA pixels; a "
+        f"figure changed when the mean absolute difference of one channel over some "
+        f"{w}x{w} px window exceeds --image-tol. Exit 0: no change, 1: changes, 2: "
+        "unusable input (a missing directory, an unreadable file, a reference "
+        "without CSV, a bad tolerance).",
     )
     p.add_argument("reference", metavar="REFERENCE_DIR")
     p.add_argument("new", metavar="NEW_DIR")
@@ -51,27 +57,44 @@ def register(subparsers) -> None:
         "--rtol",
         type=_tolerance,
         default=DEFAULT_RTOL,
-        help="tolerance of deterministic numbers, relative to the larger value",
+        help="tolerance of numbers, relative to the larger value",
     )
     p.add_argument(
         "--bootstrap-rtol",
         type=_tolerance,
         default=DEFAULT_BOOTSTRAP_RTOL,
         help="tolerance of the BCa bootstrap bounds and their Monte-Carlo errors, "
-        "relative to the larger value",
+        "relative to the larger value (loosen it to compare runs made with other "
+        "resampling settings)",
+    )
+    p.add_argument(
+        "--p-tol",
+        type=_tolerance,
+        default=DEFAULT_P_TOL,
+        help="tolerance of p-values (columns p, p_adj, p_value, *_p, ...) in decades: "
+        "|log10 p_new - log10 p_ref|",
     )
     p.add_argument(
         "--image-tol",
         type=_tolerance,
         default=DEFAULT_IMAGE_TOL,
-        help="mean absolute pixel difference (RGB on a 0-1 scale) a figure may have",
+        help=f"largest mean absolute difference (0-1) of one channel over a {w}x{w} "
+        "px window that a figure may show",
     )
-    p.add_argument(
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument(
+        "--exact",
+        action="store_true",
+        help="instead of explaining the changes, list the CSV and Markdown files "
+        "that are not byte-identical or on one side only (exit 1 when any); "
+        "tolerances do not apply",
+    )
+    mode.add_argument(
         "--update",
         action="store_true",
-        help=f"copy NEW_DIR's {', '.join(REFERENCE_PATTERNS)} into REFERENCE_DIR "
-        "(removing reference CSVs and PNGs NEW_DIR no longer has) instead of "
-        "comparing",
+        help="make REFERENCE_DIR mirror NEW_DIR (every file but the exclusions, "
+        "written together; reference files NEW_DIR no longer has are removed) "
+        "instead of comparing",
     )
     p.set_defaults(func=run)
 
@@ -80,6 +103,8 @@ def run(args: argparse.Namespace) -> int:
     from shcsnake.reportdiff import (
         ReportDiffError,
         compare_dirs,
+        exact_diff,
+        format_exact,
         format_markdown,
         update_reference,
     )
@@ -89,12 +114,17 @@ def run(args: argparse.Namespace) -> int:
             for line in update_reference(args.reference, args.new):
                 print(line)
             return 0
+        if args.exact:
+            result = exact_diff(args.reference, args.new)
+            print(format_exact(result), end="")
+            return 1 if result.changed else 0
         result = compare_dirs(
             args.reference,
             args.new,
             rtol=args.rtol,
             bootstrap_rtol=args.bootstrap_rtol,
             image_tol=args.image_tol,
+            p_tol=args.p_tol,
         )
     except ReportDiffError as exc:
         raise UsageError(str(exc)) from None
