@@ -311,6 +311,8 @@ class TestCompareTables:
             ("0", "0.0", False),
             ("0", "1e-299", True),
             ("1e-310", "1e-299", True),
+            ("-0.5", "-0.6", True),  # not a p-value: a number, no floor
+            ("-0.5", "-0.5000000000001", False),
         ],
     )
     def test_compare_tables_p_values_on_a_log_scale(self, ref, new, changed):

@@ -11,9 +11,9 @@ files differ byte for byte (CI's check, now that the outputs are host-independen
 Files
 -----
 * A file on one side only is a change (row ``(file)``); byte-identical files are
-  equal. A missing directory, a
-  reference without any CSV, a new tree holding none of the reference's files, or a
-  file that cannot be read (not UTF-8, a ragged CSV, not an image) is *unusable input*.
+  equal. A missing directory, a reference without any CSV, a new tree holding none of
+  the reference's files, or a file that cannot be read (not UTF-8, a ragged CSV, not
+  an image) is *unusable input*.
 * A ``.csv`` is compared as a table, a ``.png`` as a picture, any other file as text,
   line by line (the first differing lines are shown, :data:`MAX_TEXT_LINES` at most).
   Markdown is compared exactly: the outputs record no provenance (commit, config hash,
@@ -40,8 +40,8 @@ Tables
   swapping the two sides gives the same verdict; no absolute tolerance (it hid a
   p-value of 5e-13 against 2.7e-42). ``rtol`` (default :data:`DEFAULT_RTOL`, 1e-9)
   covers the last-bit differences of a double printed with 17 digits (relative 1e-16,
-  e.g. a Šidák p of 0.6814763844070537 against ...536), and nothing a table shows:
-  the tables print at most 10 significant digits.
+  e.g. a Šidák p of 0.6814763844070537 against ...536) and stays below the rounding
+  of every rounded table (at most 10 significant digits).
 * The Monte-Carlo columns (the BCa bootstrap bounds and their Monte-Carlo errors,
   :data:`MONTE_CARLO_COLUMNS`) get ``bootstrap_rtol`` instead, by default the same
   1e-9: the outputs are host-independent (docs/guarantees.md), so the resamples and
@@ -53,8 +53,8 @@ Tables
   ``|log10 a - log10 b| <= p_tol`` (default :data:`DEFAULT_P_TOL`, 1e-9 of a decade,
   a factor of 1 + 2.3e-9), as their size spans hundreds of decades. Two p-values at or
   below :data:`P_FLOOR` (1e-300, exact zeros included) are equal: below it a p-value
-  is an underflow. A p-value that is zero or negative against one above the floor
-  is a change.
+  is an underflow. Zero against a p-value above the floor is a change; a negative
+  number in such a column is compared as a number.
 
 Figures
 -------
@@ -66,18 +66,17 @@ palette), is a change. Otherwise the rule is regional: the mean absolute differe
 largest exceeds ``image_tol`` (default :data:`DEFAULT_IMAGE_TOL`, 0.01). The
 thresholds, measured (tests/test_reportdiff.py):
 
-* the committed figures compared with themselves, and with a fresh quick run on this
-  (AVX-512) host, differ in no pixel at all (the figures are byte-identical), so any
+* the committed figures compared with themselves, and with a fresh quick run on an
+  AVX-512 host, differ in no pixel at all (the PNGs are byte-identical), so any
   tolerance above zero passes them;
-* a 16 x 16 px box of one colour scores 1 in the window it fills (0.25 over the old
-  32 px windows); a short label such as ``0.1`` in Pillow's default 10 px font scores
-  0.04-0.1; a single black ``x`` 0.04; a mid-grey ``1`` 0.019; all fail. A full-size
-  rerender of a data change moves curves over many windows;
+* tampered at the corners and the centre of each of the 11 committed figures, a
+  16 x 16 px box of one colour scores 0.71-1, the label ``0.1`` in Pillow's default
+  10 px font 0.055-0.10 and a single letter ``x`` 0.017-0.042: all fail;
 * 0.01 is about 2.5 fully changed pixels in one window, or 10 pixels changed by a
-  quarter: anti-aliasing of a curve moved by a last-bit change of its data alters
-  single pixels by a few levels of 255, far below it. What passes is a change a
-  person cannot find either: a lone dot (0.003) or every alpha value lowered by one
-  level (0.004).
+  quarter. Anti-aliasing of a curve moved by a last-bit change of its data alters
+  single pixels by a few levels of 255, far below it. What passes is what a person
+  cannot find either: a lone dot (0.003), every alpha value lowered by one level
+  (0.004).
 
 The mean over the whole figure, the old rule, let a 96 x 96 px box through.
 
