@@ -7,5 +7,8 @@ snakemake --lint
 t0=$(date +%s)
 snakemake --cores 2 --configfile config/quick.yaml --profile workflow/profiles/default --quiet rules
 echo "quick workflow: $(( $(date +%s) - t0 )) s"
-# what changed against the committed reference (exit 1 = something did)
+# what changed against the committed reference, explained (exit 1 = something did),
+# then byte for byte: the outputs are host-independent, so every CSV and Markdown file
+# must be the reference's bytes on any host (figures: report-diff's region rule)
 shcsnake report-diff reports/reference results
+shcsnake report-diff --exact reports/reference results
