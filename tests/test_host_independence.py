@@ -634,3 +634,26 @@ def test_pinned_values_an_avx512_host_moved():
     assert (
         float(sidak_adjust(np.full(10, 0.10810410784381894))[0]) == 0.6814763844070537
     )
+
+
+def test_pinned_learned_gait_phase_prediction():
+    """Issue 28: an AVX-512 host gave the full run's ow.phase_pred.shc_learned as
+    2.214034866140757 (np.angle of the joint spectra); the baseline bytes are
+    2.2140348661407643. The learned λ of that full run (tests/data, from
+    reports/full's run at 6fc365f) swim 60 s in open water as the pipeline's job does;
+    the claim's value from the run and the weights is pinned."""
+    from shcsnake.config import load_config
+    from shcsnake.control.shc import weight_matrix
+    from shcsnake.control.weight_phases import weight_phase_offsets_deg
+    from shcsnake.experiments import run_experiment
+    from shcsnake.metrics import wrap_deg
+    from shcsnake.weights import read_weights
+
+    cfg = load_config()
+    lam = read_weights(Path(__file__).parent / "data" / "full_learned_weights.json")
+    rows, _ = run_experiment(
+        cfg, "open_water", "shc_learned", weights=lam, progress=False
+    )
+    jo = rows[[f"phase_{i}" for i in range(1, 5)]].to_numpy(float)[0]
+    wo = weight_phase_offsets_deg(weight_matrix(lam))
+    assert float(np.mean(np.abs(wrap_deg(jo - wo)))) == 2.2140348661407643
