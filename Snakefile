@@ -3,6 +3,7 @@
 #   snakemake --cores 2                                  full reproduction
 #   snakemake --cores 2 --configfile config/quick.yaml   CI scale
 #   snakemake --cores 2 sensitivity                      every reading of the paper
+#   snakemake --cores 2 screening                        what moves Table 5 (Morris)
 #   snakemake --report reports/report.html               HTML report (of a full run;
 #                                                        add the run's --configfile)
 #
@@ -35,6 +36,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/pipeline.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/future.smk"
+include: "workflow/rules/screening.smk"
 
 
 rule all:

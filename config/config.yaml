@@ -174,5 +174,63 @@ stats:                      # §2.3.3, §3.3
   power_target: 0.95
   power_alpha: 0.05
 
+screening:                  # issue 31 §3, SPEC §12: Morris elementary effects (SALib) of what
+                            # the paper leaves open or states loosely, on Table 5's quantities;
+                            # a diagnostic, never a default. snakemake --cores 2 screening
+                            # (not in `all`); ranges justified in docs/screening.md
+  trajectories: 10          # r: Morris trajectories; points r (k + 1), plus the base point
+  levels: 4                 # p: grid levels (even); a step moves a parameter p / (2 (p - 1))
+                            # of its range (2/3 at p = 4)
+  n_channels: 20            # the first N channels of the primary draw, per point
+  n_resamples: 1000         # bootstrap resamples of mu*'s confidence interval (SALib)
+  conf_level: 0.95          # level of mu_star_conf
+  parameters:               # key (dotted), low/high (scale lin | log), or values (levels)
+    - {key: contact.k_wall, low: 9500.0, high: 95000.0, scale: log}
+        # Table 3 / §2.3.2 "30,000 N/m", but it multiplies dx_segment, 0.001 m in the
+        # text and 0.01 m in Table 3: the stiffness per length is loose by 10x -> one
+        # decade, log-centred on 3e4
+    - {key: contact.c_wall, low: 160.0, high: 1600.0, scale: log}
+        # "500 N/(m·s)" in the text, "N·s/m" in Table 3 (units disagree), and the same
+        # ·dx_segment factor of 10 -> one decade, log-centred on 500
+    - {key: contact.force_factor, values: [spacing, 0.01]}
+        # SPEC §10's reading of "F_N = (...)·dx_segment": each point's spacing, or the
+        # fixed 0.01 m of Table 3 (overlay contact_literal); a 0/1 factor
+    - {key: contact.dx_segment, low: 0.001, high: 0.01, scale: log}
+        # "points spaced dx_segment = 0.001 m apart" (§2.3.2) vs Table 3's 0.01 m
+    - {key: contact.mu_s, low: 0.6, high: 1.0, scale: lin}
+        # "mu_s = 0.8": no surface material is named; kept >= mu_k's range so F_S >= F_C
+        # as Eq. (23)'s stiction (Marques et al. 2016) needs
+    - {key: contact.mu_k, low: 0.3, high: 0.6, scale: lin}
+        # "mu_k = 0.6": as mu_s; down to half
+    - {key: contact.v0, low: 0.0005, high: 0.0015, scale: log}
+        # "v0 = 0.001 m/s": a regularisation speed of the "linear model with stiction"
+        # (§3.2: "can be resolved with smaller time steps"); kept below v1's range
+    - {key: contact.v1, low: 0.0016, high: 0.004, scale: log}
+        # "v1 = 0.002 m/s": as v0, up to twice
+    - {key: serpenoid.tactile.k_T, low: 250.0, high: 750.0, scale: lin}
+        # Table 1 "k_r = 500" (Eq. 7's k_T): +-50 %; in sustained contact Eq. (7) gives
+        # alpha_h = pi/6 - k_T/k_alpha, a narrowed gait only for k_T < k_alpha pi/6 = 785
+    - {key: shc.tactile.k_T, low: 0.275, high: 0.825, scale: lin}
+        # "k_T = 0.55" (Eq. 18), stated without derivation: +-50 %
+    - {key: motor.k_p, low: 25.0, high: 75.0, scale: lin}
+        # "k_p = 50 ... as in Kelasidi et al. (2014)", not derived: +-50 %
+    - {key: motor.k_d, low: 0.25, high: 0.75, scale: lin}
+        # "k_d = 0.5", as k_p: +-50 %
+    - {key: uneven.sigma, low: 0.02, high: 0.045, scale: lin}
+        # "N(mu = 0, sigma = 0.03)"; the text's own check, centre lines that "shift
+        # laterally up to 1.6-3.0 robot widths over a single length of the robot", is
+        # 1.44-2.77 in ours: -1/3 .. +1/2
+    - {key: uneven.width_min, low: 0.27, high: 0.36, scale: lin}
+        # "W_min = 0.30 m (1.7 times robot width)", 1.7 x 0.18 = 0.306, measured by a
+        # rule the text states loosely (SPEC §10): 1.5 .. 2.0 robot widths
+    - {key: uneven.width_max, low: 0.5, high: 0.6, scale: lin}
+        # "W_max = 0.5 m (2.8 times robot width)" = 0.504 m; not below the lead-in's
+        # 0.5 m (the generator needs W_min <= lead-in width <= W_max): 2.8 .. 3.3 widths
+    - {key: uneven.tail_start, low: 0.0, high: 0.38, scale: lin}
+        # "The robot begins completely straight, at rest, and inside the channel": the
+        # tail tip from the entrance (x = 0) until the head (1.12 m on) reaches the end
+        # of the 1.5 m lead-in; sets the run-up to the uneven section, as the lead-in's
+        # length would
+
 # videos:                   # Supplementary Videos S1-S3 (snakemake videos), optional
 #   format: mp4             # gif (default) or mp4 (needs ffmpeg)

@@ -30,3 +30,8 @@ learning:
 
 stats:
   n_resamples: 1000
+
+screening:                  # a tiny design: 2 Morris trajectories, 2 channels a point
+  trajectories: 2
+  n_channels: 2
+  n_resamples: 100

@@ -177,9 +177,13 @@ def _other(leaf: str, value: Any) -> Any:
         "straight.width_step": 0.05,  # series_width stays on the grid of widths
         "stats.confidence": 0.9,
         "stats.power_target": 0.9,
+        "screening.levels": 6,  # even, as Morris' grid needs
+        "screening.conf_level": 0.9,
     }
     if leaf in choices:
         return choices[leaf]
+    if leaf == "screening.parameters":
+        return value[1:]  # one screened key fewer
     if leaf.endswith(".family"):
         return "shc" if value == "serpenoid" else "serpenoid"
     if leaf.endswith(".weights"):

@@ -63,6 +63,7 @@ __all__ = [
     "CHANNEL_PARAM_KEYS",
     "GeneratorStats",
     "Walls",
+    "channel_params",
     "channel_width_profile",
     "generate_uneven_channels",
     "read_channel",
@@ -188,6 +189,12 @@ def _validate_params(params: Mapping[str, Any]) -> dict[str, Any]:
             f"params['lead_in_length'] ({p['lead_in_length']})"
         )
     return p
+
+
+def channel_params(params: Mapping[str, Any]) -> dict[str, Any]:
+    """The generator's parameters of ``params`` (``config["uneven"]``), checked: the
+    ValueError :func:`uneven_channel` would raise, without drawing a channel."""
+    return _validate_params(params)
 
 
 def _check_seed(seed: int) -> int:

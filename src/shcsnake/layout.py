@@ -33,11 +33,15 @@ __all__ = [
     "REPLICATE_SPREAD",
     "REPLICATE_TABLE5",
     "RUNS",
+    "SCREENING",
+    "SCREENING_POINTS",
+    "SCREENING_RUNS",
     "STATS",
     "TABLES",
     "WEIGHTS",
     "draw",
     "owner",
+    "screening_point",
     "runs",
     "series",
     "shard",
@@ -63,6 +67,12 @@ FIDELITY_CSV = "fidelity.csv"
 REPLICATE_CLAIMS = "replicates/claims.csv"
 REPLICATE_TABLE5 = "replicates/table5.csv"
 REPLICATE_SPREAD = "replicates/table5_spread.csv"
+#: The screening study (issue 31 §3): the design, the points' quantities, the report
+#: (``screening/<file>``); each point a results tree of its own (:func:`screening_point`).
+SCREENING = "screening"
+SCREENING_POINTS = "screening/points"
+#: In a screening point's tree: the uneven runs that point makes (its own controllers).
+SCREENING_RUNS = "uneven.parquet"
 
 
 def runs(stage: str, controller: str) -> str:
@@ -97,6 +107,16 @@ def table(name: str, ext: str) -> str:
 def draw(number: int | str, rel: str) -> str:
     """``rel`` of channel draw ``number``: draw 0 is the study's own (``rel`` itself)."""
     return rel if str(number) == "0" else f"replicates/{number}/{rel}"
+
+
+def screening_point(point: str, rel: str = "") -> str:
+    """The results tree of screening point ``point``, or ``rel`` in it.
+
+    >>> screening_point("p007", CHANNELS)
+    'screening/points/p007/channels/uneven.parquet'
+    """
+    tree = f"{SCREENING_POINTS}/{point}"
+    return f"{tree}/{rel}" if rel else tree
 
 
 def _owned(name: str, sharded: bool) -> tuple[str, ...]:

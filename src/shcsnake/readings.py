@@ -68,10 +68,13 @@ def tree_configs(
     base: dict[str, Any],
     overlays: dict[str, dict[str, Any]],
     root: str = "results",
+    subdir: str = "readings",
 ) -> dict[str, dict[str, Any]]:
     """The config of every reading: its overlay over ``base``, with a ``tree`` section.
 
-    ``tree.results`` is ``<root>/readings/<name>``; ``tree.from`` sends each unit (the
+    ``tree.results`` is ``<root>/<subdir>/<name>`` (``subdir``: ``readings``, or
+    ``screening/points`` for the points of the screening study, which are configs
+    too); ``tree.from`` sends each unit (the
     channels, the learning, each simulated ``stage/controller``) whose :func:`stage_key`
     an earlier tree already has to the tree that makes it: the default tree ``root``
     first, then the readings in the order given. The learned controllers read the
@@ -81,7 +84,7 @@ def tree_configs(
     makers = {(s, c, stage_key(base, s, c)): root for s, c in _units(base)}
     out = {}
     for name, overlay in overlays.items():
-        results = f"{root}/readings/{name}"
+        results = f"{root}/{subdir}/{name}"
         cfg = merge_config(copy.deepcopy(base), overlay)
         cfg.pop("tree", None)
         shared: dict[str, str] = {}

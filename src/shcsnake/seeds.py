@@ -20,6 +20,7 @@ replicate      8     (8, r)  (root seed of replicated draw r)              seeds
 channels_s     9     (9, c)  (S channel c, issue 22)                       bends, walls
 channels_t     10    (10, c)  (T channel c, issue 22)                      walls
 future         11    (11, controller id, env id)  (S: c, T: 10000 + c)     SHC noise
+screening      12    (12, 0) the Morris design; (12, 1) its bootstrap       design, CI
 =============  ====  ====================================================  ============
 
 Why no two stages share a stream: every id is a 32-bit word (0 <= id < 2**32) and every
@@ -70,6 +71,7 @@ NAMESPACES: dict[str, int] = {
     "channels_s": 9,
     "channels_t": 10,
     "future": 11,
+    "screening": 12,
 }
 
 #: Largest id of a spawn key: one 32-bit word of the SeedSequence's entropy.

@@ -7,6 +7,7 @@
 # depends on the config alone, not on the host. So a second snakemake, even a dry run
 # with another config, cannot change a run in progress.
 
+import functools
 import json
 import os
 import shlex
@@ -30,6 +31,7 @@ from shcsnake.config import (
 )
 from shcsnake.io import write_text_atomic
 from shcsnake.replicates import draw_seed
+from shcsnake.screening import config_reads as screening_reads
 from shcsnake.readings import (
     DEFAULT_TREE,
     load_readings,
@@ -131,6 +133,7 @@ wildcard_constraints:
     shard=r"\d+",
     draw=r"\d+",
     metric="|".join(STATS_METRICS),
+    point=r"base|p\d+",
 
 
 ##### the effective config #####
@@ -342,6 +345,93 @@ def reading_inputs(readings):
     """What the claims matrix reads from each tree: the scorecard and Tables 4-5."""
     files = ("fidelity.csv", "tables/table4.csv", "tables/table5.csv")
     return [f"{t}/{f}" for t in reading_trees(readings).values() for f in files]
+
+
+##### the screening study (rules/screening.smk) #####
+
+SCREENING = f"{RESULTS}/{layout.SCREENING}"
+# the config fields the design and the report read (their rerun param)
+SCREENING_READS = fields_key(config, screening_reads(config))
+
+
+@functools.cache
+def screening_points():
+    """Every point of the screening's design: its config, with its results tree.
+
+    Computed on first use only (the screening target or one of its jobs), so a run of
+    other targets neither pays for the design nor writes the points' configs. Each
+    point's config is registered in EFFECTIVE_CONFIGS, which the onstart handler writes
+    once the DAG is built.
+    """
+    from shcsnake.screening import ScreeningError, point_configs
+
+    try:
+        points = point_configs(config, RESULTS)
+    except ScreeningError as exc:
+        raise WorkflowError(str(exc)) from None
+    for cfg in points.values():
+        EFFECTIVE_CONFIGS[effective_config_path(cfg)] = cfg
+    return points
+
+
+def screening_config(wildcards, input):
+    """params: the effective config of screening point ``wildcards.point`` (derived
+    from the input, so not compared between runs; get_effective_config)."""
+    return effective_config_path(screening_points()[wildcards.point])
+
+
+@functools.cache
+def screening_plan():
+    """The controllers each point runs itself (shcsnake.screening.run_plan): the
+    others' runs come from the tree that makes them (equal stage keys)."""
+    from shcsnake.screening import run_plan
+
+    return run_plan(screening_points(), UNEVEN_CONTROLLERS)
+
+
+def screening_stage(stage):
+    """params: the stage key of point ``wildcards.point``'s channels, or of each of
+    the uneven runs it makes."""
+
+    def get(wildcards):
+        cfg = screening_points()[wildcards.point]
+        if stage == "channels":
+            return stage_key(cfg, "channels")
+        mine = screening_plan()[wildcards.point]
+        return json.dumps([stage_key(cfg, stage, c) for c in mine])
+
+    return get
+
+
+def screening_tree(point):
+    """The results tree of screening point ``point``."""
+    return f"{RESULTS}/{layout.screening_point(point)}"
+
+
+def screening_controllers(wildcards):
+    """params: the controllers point ``wildcards.point`` runs itself."""
+    return " ".join(screening_plan()[wildcards.point])
+
+
+def get_screening_channels(wildcards):
+    """The channels point ``wildcards.point`` reads, from the tree that makes them."""
+    return tree_path(screening_points()[wildcards.point], layout.CHANNELS)
+
+
+def get_screening_weights(wildcards):
+    """The learned weights (the base tree's: every point reuses the base's learned
+    gait), where the point runs a learned controller itself."""
+    mine = screening_plan()[wildcards.point]
+    return [WEIGHTS_IN] if any(is_learned(c) for c in mine) else []
+
+
+def get_screening_runs(wildcards):
+    """Every file holding a point's uneven runs (each from the tree that makes them)."""
+    from shcsnake.screening import run_file
+
+    points = screening_points()
+    files = [run_file(points, p, c) for p in points for c in UNEVEN_CONTROLLERS]
+    return list(dict.fromkeys(files))
 
 
 ##### the experiments (shcsnake.environments) #####

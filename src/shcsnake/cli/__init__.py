@@ -28,6 +28,7 @@ COMMANDS = (
     "scorecard",
     "replicates",
     "sensitivity",
+    "screening",
     "report_diff",
     "docs",
     "animate",

@@ -1044,6 +1044,95 @@ properties:
     - power_effect_size
     - power_target
     - power_alpha
+  screening:
+    type: object
+    description: >-
+      The screening study (issue 31 §3, SPEC §12; snakemake screening, not in `all`):
+      Morris elementary effects (SALib) of the parameters the paper leaves open or
+      states loosely on the uneven experiment's Table 5 quantities. A diagnostic: its
+      findings never set a default. Optional; ranges justified in docs/screening.md
+    additionalProperties: false
+    properties:
+      trajectories:
+        type: integer
+        description: >-
+          r, the Morris trajectories (SALib.sample.morris.sample's N); the design has
+          r (k + 1) points for k parameters, plus the base point (the config itself)
+        default: 8
+        minimum: 1
+        maximum: 200
+      levels:
+        type: integer
+        description: >-
+          p, the grid levels of every parameter (even, as Morris' design needs); a
+          trajectory's step moves one parameter by p / (2 (p - 1)) of its range
+        default: 4
+        minimum: 2
+        maximum: 20
+        multipleOf: 2
+      n_channels:
+        type: integer
+        description: >-
+          Channels per point: the first N channels of the primary draw (the study's
+          own seed streams), each run by every controller of uneven.controllers
+        default: 20
+        minimum: 1
+        maximum: 10000
+      n_resamples:
+        type: integer
+        description: Bootstrap resamples of mu*'s confidence interval (SALib's analyze)
+        default: 1000
+        minimum: 10
+      conf_level:
+        type: number
+        description: Confidence level of mu_star_conf
+        default: 0.95
+        exclusiveMinimum: 0
+        maximum: 0.9999
+      parameters:
+        type: array
+        description: >-
+          The screened config keys, in design order. A number between low and high,
+          on a linear or a logarithmic scale, or one of values (a reading's levels,
+          e.g. contact.force_factor: the Morris grid's levels are split evenly among
+          them). Every point's config must validate (shcsnake.screening)
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          properties:
+            key:
+              type: string
+              description: A dotted config key (e.g. contact.k_wall)
+              pattern: ^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)+$
+            low:
+              type: number
+              description: Lower end of the range (the key's unit)
+            high:
+              type: number
+              description: Upper end of the range (the key's unit)
+            scale:
+              type: string
+              enum: [lin, log]
+              description: Levels evenly spaced in the value (lin) or its logarithm (log)
+            values:
+              type: array
+              description: The key's values (levels); strings or numbers
+              minItems: 2
+              items:
+                type: [string, number]
+          oneOf:
+          - required: [key, low, high, scale]
+            not: {required: [values]}
+          - required: [key, values]
+            not: {anyOf: [{required: [low]}, {required: [high]}, {required: [scale]}]}
+    required:
+    - trajectories
+    - levels
+    - n_channels
+    - n_resamples
+    - conf_level
+    - parameters
   videos:
     type: object
     description: Supplementary Videos S1-S3 (snakemake videos). Optional, and not part
