@@ -23,10 +23,9 @@ import pytest
 from test_slurm_profile import _dry_run, _local_rules, fake_slurm  # noqa: F401
 from test_workflow import job_counts
 
-from shcsnake import contact
+from shcsnake import contact, seeds
 from shcsnake import screening as S
 from shcsnake.channels import channel_params
-from shcsnake import seeds
 from shcsnake.cli import main as cli_main
 from shcsnake.config import load_config, validate_config
 from shcsnake.stages import stage_key
