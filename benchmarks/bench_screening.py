@@ -27,13 +27,21 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 from _timing import verdict
 
-from shcsnake import layout, study_controllers
+from shcsnake import controllers, layout, study_controllers
+from shcsnake.aggregate import aggregate_runs
 from shcsnake.channels import generate_uneven_channels, write_channels
 from shcsnake.config import load_config
 from shcsnake.experiments import learned_weights, run_experiment
-from shcsnake.screening import point_configs, run_plan
+from shcsnake.metrics import apply_readings
+from shcsnake.screening import (
+    level_quantities,
+    point_configs,
+    point_quantities,
+    run_plan,
+)
 
 #: The default descent's recorded iterations (docs/learning.md: 455).
 LEARNING_ITERATIONS = 455
@@ -141,6 +149,7 @@ def main() -> None:
         for dx, names in sorted(strata.items())
     }
     timed: dict[float, dict[str, list[float]]] = {}
+    quantities = []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         first = points[next(iter(points))]
@@ -158,16 +167,19 @@ def main() -> None:
             for name in names:
                 pcfg = points[name]
                 chn = generate_uneven_channels(n_channels, pcfg["seed"], pcfg["uneven"])
-                line = []
+                line, tables = [], []
                 for c in study:
-                    sec, _ = _cpu(
+                    sec, out = _cpu(
                         lambda c=c, pcfg=pcfg, chn=chn: run_experiment(
                             pcfg, "uneven", c, channels=chn, weights=_weights(pcfg, c),
                             progress=False,
                         )
                     )  # fmt: skip
                     cell[c].append(sec)
+                    tables.append(out[0])
                     line.append(f"{c} {sec:5.2f}")
+                rows = apply_readings(aggregate_runs(tables, controllers(cfg)), pcfg)
+                quantities.append(point_quantities(name, rows, study))
                 print(
                     f"  {name} (dx_segment {dx:.4g} m): " + ", ".join(line) + " s CPU"
                 )
@@ -205,6 +217,16 @@ def main() -> None:
         f"{verdict(total / 120, TARGET_MIN)}"
         + ("" if learn_it else " (without the base's learning: --learning)")
     )
+    levels = level_quantities(pd.concat(quantities, ignore_index=True))
+    p = int(sc["levels"])
+    delta = p / (2 * (p - 1))
+    for q in ("v_ratio", "cot_ratio"):
+        se = float(np.median(levels[f"{q}_se"].dropna()))
+        print(
+            f"level.{q} over the timed points: {levels[q].min():.3g} .. "
+            f"{levels[q].max():.3g}; channel-sample SE {se:.3g} -> noise floor of an "
+            f"elementary effect sqrt(2) SE / delta = {np.sqrt(2) * se / delta:.3g}"
+        )
     per_trajectory = (total - learning) / max(r, 1)
     fits = int((TARGET_MIN * 120 - learning) // per_trajectory) if per_trajectory else 0
     print(

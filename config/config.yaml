@@ -178,7 +178,7 @@ screening:                  # issue 31 §3, SPEC §12: Morris elementary effects
                             # the paper leaves open or states loosely, on Table 5's quantities;
                             # a diagnostic, never a default. snakemake --cores 2 screening
                             # (not in `all`); ranges justified in docs/screening.md
-  trajectories: 10          # r: Morris trajectories; points r (k + 1), plus the base point
+  trajectories: 8           # r: Morris trajectories; points r (k + 1), plus the base point
   levels: 4                 # p: grid levels (even); a step moves a parameter p / (2 (p - 1))
                             # of its range (2/3 at p = 4)
   n_channels: 20            # the first N channels of the primary draw, per point

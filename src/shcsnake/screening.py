@@ -1007,8 +1007,8 @@ def format_summary(
         cells = []
         for c in cfg["uneven"]["controllers"]:
             m = morris[morris["quantity"] == f"{c}.{q}"].dropna(subset=["mu_star"])
-            if m.empty:
-                cells.append("–")
+            if m.empty or not (m["mu_star"] > 0).any():
+                cells.append("–" if m.empty else "no effect")
                 continue
             best = m.loc[m["mu_star"].idxmax()]
             cells.append(
