@@ -106,12 +106,13 @@ rule screening_collect:
         mem_mb=2000,
     params:
         config=get_effective_config,
+        root=directory_of("points", up=2),
         reads=SCREENING_READS,
         readings=metric_readings(),
         version=VERSION,
     shell:
         "shcsnake screening collect --config {params.config} --runs {input.runs}"
-        " --root {RESULTS} --out {output.points} > {log} 2>&1"
+        " --root {params.root} --out {output.points} > {log} 2>&1"
 
 
 rule screening_report:
