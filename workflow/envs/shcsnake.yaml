@@ -23,3 +23,4 @@ dependencies:
   - matplotlib-base ==3.11.2
   - pillow ==13.0.0
   - tqdm ==4.70.1
+  - salib ==1.6.0
