@@ -1,7 +1,8 @@
 # shcsnake — quick (CI) scale: only the keys that differ from config/config.yaml, which
 # Snakemake (and the shcsnake commands' --config) merge this file over. 6 uneven
 # channels in 2 shards, 10 s open-water and straight runs (20 s uneven), widths every
-# 0.05 m, 5 learning iterations, 1,000 bootstrap resamples, 2 channel draws; everything else is the
+# 0.05 m, 5 learning iterations, 1,000 bootstrap resamples, 2 channel draws, a 2-trajectory
+# screening of 2 channels a point; everything else is the
 # paper's. Drives CI and the committed reference under reports/reference/:
 #   snakemake --cores 2 --configfile config/quick.yaml
 

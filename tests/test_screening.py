@@ -27,6 +27,7 @@ from shcsnake import contact, seeds
 from shcsnake import screening as S
 from shcsnake.channels import channel_params
 from shcsnake.cli import main as cli_main
+from shcsnake.cli.screening import REPORT_FILES as S_REPORT_FILES
 from shcsnake.config import load_config, validate_config
 from shcsnake.stages import stage_key
 
@@ -413,6 +414,29 @@ class TestCommand:
         assert code == 2 and len(err.splitlines()) == 1
         assert "screening point p" in err and "lead_in_width" in err
         assert not out.exists()
+
+    def test_report_writes_every_file_from_a_design_and_its_points(self, tmp_path):
+        quick = load_config(QUICK)
+        d = S.design(quick)
+        u = d["level:uneven.sigma"] / (quick["screening"]["levels"] - 1)
+        values = {n: {"shc_lu_T.v_mean": 0.05 + 0.04 * x}  # only sigma moves it
+                  for n, x in zip(d["point"], u, strict=True)}  # fmt: skip
+        values[S.BASE_POINT] = {"shc_lu_T.v_mean": 0.07}
+        design, points = tmp_path / "design.csv", tmp_path / "points.csv"
+        d.to_csv(design, index=False)
+        _points_table(list(d["point"]), values).to_csv(points, index=False)
+        out = tmp_path / "out"
+        assert cli_main(["screening", "report", "--config", str(QUICK), "--design",
+                         str(design), "--points", str(points), "--out",
+                         str(out)]) == 0  # fmt: skip
+        for name in (*S_REPORT_FILES, "mu_star.png", "mu_star.pdf"):
+            assert (out / name).stat().st_size > 0, name
+        m = pd.read_csv(out / "morris.csv")
+        q = m[m["quantity"] == "level.v_ratio"].set_index("parameter")["mu_star"]
+        assert q.idxmax() == "uneven.sigma" and (q.drop("uneven.sigma") == 0).all()
+        summary = (out / "summary.md").read_text()
+        top = summary.split("## Top parameters for the velocity level")[1]
+        assert top.split("| `")[1].startswith("uneven.sigma")
 
     def test_a_foreign_design_is_refused(self, tmp_path, capsys):
         d = S.design(load_config(QUICK))

@@ -946,7 +946,6 @@ def format_robustness(rob: pd.DataFrame, cfg: Mapping[str, Any]) -> str:
 
 def format_summary(
     cfg: Mapping[str, Any],
-    table: pd.DataFrame,
     points: pd.DataFrame,
     morris: pd.DataFrame,
     rob: pd.DataFrame,
@@ -993,7 +992,7 @@ def format_summary(
         )
     for q, title in (("v_ratio", "velocity"), ("cot_ratio", "COT")):
         lines += ["", f"## Top parameters for the {title} level (`level.{q}`)", ""]
-        lines += _top_table(morris, f"level.{q}", top, table, params)
+        lines += _top_table(morris, f"level.{q}", top, params)
     lines += [
         "",
         "## Top parameter per controller and quantity",
@@ -1029,11 +1028,7 @@ def format_summary(
 
 
 def _top_table(
-    morris: pd.DataFrame,
-    quantity: str,
-    top: int,
-    table: pd.DataFrame,
-    params: Sequence[Parameter],
+    morris: pd.DataFrame, quantity: str, top: int, params: Sequence[Parameter]
 ) -> list[str]:
     m = morris[morris["quantity"] == quantity]
     if m.empty or m["mu_star"].isna().all():

@@ -290,7 +290,7 @@ def run_report(args: argparse.Namespace) -> int:
         "morris.csv": _csv(morris),
         "robustness.csv": _csv(rob),
         "robustness.md": format_robustness(rob, cfg),
-        "summary.md": format_summary(cfg, table, points, morris, rob),
+        "summary.md": format_summary(cfg, points, morris, rob),
     }
     files = [out / n for n in (*REPORT_FILES, FIGURE, "mu_star.pdf")]
     with output_set(*files) as temps:
