@@ -267,6 +267,18 @@ def _sensitivity(s: Path) -> str:
     return "\n".join(lines)
 
 
+#: The screening study's committed summary (reports/screening, issue 31 §3).
+SCREENING = "screening"
+
+
+def _screening(s: Path) -> str:
+    """summary.md of the screening (its levels, top parameters, orderings), its own
+    title dropped and its headings two levels down."""
+    text = (s.parent / SCREENING / "summary.md").read_text(encoding="utf-8")
+    lines = text.strip().splitlines()[1:]
+    return "\n".join("##" + ln if ln.startswith("#") else ln for ln in lines).strip()
+
+
 #: The S/T-channel experiment's committed summary (reports/future, issue 22).
 FUTURE = "future"
 
@@ -339,6 +351,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "stats": _stats,
     "inconsistent": _inconsistent,
     "sensitivity": _sensitivity,
+    "screening": _screening,
     "future_table": _future_table,
     "future_kruskal": _future_kruskal,
     "future_findings": _future_findings,

@@ -130,6 +130,22 @@ SUMMARIES: dict[str, Summary] = {
             code_paths=("config/readings",),
         ),
         Summary(
+            "screening",
+            "reports/screening",
+            (
+                "design.csv",
+                "points.csv",
+                "morris.csv",
+                "robustness.csv",
+                "robustness.md",
+                "summary.md",
+                "mu_star.png",
+            ),
+            make="snakemake --cores 2 screening && shcsnake docs --update results "
+            "--study screening",
+            source="screening",
+        ),  # fmt: skip
+        Summary(
             "future",
             "reports/future",
             ("table.csv", "table.md", "kruskal.txt", "stats/*/*/*.csv", "*.png"),
