@@ -388,8 +388,8 @@ class TestValues:
         fails(capsys, [*SIMULATE, "--config", str(tmp_path)], "is a directory")
 
     def test_channels_count_is_bounded(self, capsys, tmp_path):
-        argv = ["channels", "--n", "100000000000", "--out", str(tmp_path / "c.pq")]
-        fails(capsys, argv, "--n", tmp_path / "c.pq")
+        out = tmp_path / "c.parquet"
+        fails(capsys, ["channels", "--n", "100000000000", "--out", str(out)], "--n", out)
 
     def test_learning_a_serpenoid_is_refused(self, capsys, tmp_path):
         argv = ["learn", "--iterations", "1", "--out", str(tmp_path)]

@@ -13,6 +13,7 @@ from shcsnake.config import (
     config_hash,
     load_config,
     merge_config,
+    normalize_config,
     validate_config,
 )
 
@@ -67,7 +68,7 @@ class TestRejected:
 
     def test_nan_override_is_rejected_by_name_not_by_a_comparison(self, cfg):
         with pytest.raises(ConfigError, match=r"'shc\.x_min'.*finite"):
-            validate_config(apply_overrides(cfg, ["shc.x_min=nan"]))
+            normalize_config(apply_overrides(cfg, ["shc.x_min=nan"]))
 
     def test_yaml_syntax_error_names_file_and_line(self, tmp_path):
         msg = _rejects(tmp_path, "seed: 1\nuneven:\n  n_channels: [1, 2\n", "line ")

@@ -23,9 +23,15 @@ from typing import Any
 import yaml
 
 __all__ = [
+    "MAX_CONFIG_BYTES",
+    "MAX_CONFIG_DEPTH",
+    "MAX_CONFIG_NODES",
+    "MAX_WALL_VERTICES",
     "SIMULATION_SECTIONS",
     "ConfigError",
     "apply_overrides",
+    "check_size",
+    "check_wall_vertices",
     "coerce_to_schema",
     "config_hash",
     "default_config_path",
@@ -33,9 +39,11 @@ __all__ = [
     "load_plugins",
     "load_schema",
     "merge_config",
+    "normalize_config",
     "parse_override",
     "read_yaml",
     "validate_config",
+    "workflow_config",
 ]
 
 
@@ -71,13 +79,71 @@ _EXPONENT_FLOAT = re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$")
 _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
+#: A config file is at most this many bytes (config/config.yaml is under 10 kB), so a
+#: huge file is refused before it is read rather than by a MemoryError.
+MAX_CONFIG_BYTES = 1_000_000
+#: At most this many values (mappings, lists and scalars, each alias counted as often
+#: as it is used) and this many levels of nesting: the paper's config has about 400
+#: values 4 levels deep. A YAML alias bomb (a kilobyte of nested aliases expanding to
+#: billions of values) is refused after counting this many, before any other walk.
+MAX_CONFIG_NODES = 100_000
+MAX_CONFIG_DEPTH = 32
+
+
 class _Loader(_SAFE_LOADER):  # type: ignore[misc, valid-type]
-    """PyYAML's safe loader that also reads ``1e-9`` (no dot) as a float."""
+    """PyYAML's safe loader that also reads ``1e-9`` (no dot) as a float and refuses
+    a key given twice in one mapping (naming it and its line)."""
+
+    def construct_mapping(self, node, deep=False):  # type: ignore[no-untyped-def]
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":  # `<<: *base` merges
+                continue
+            key = self.construct_object(key_node, deep=True)
+            try:
+                first = seen.get(key)
+            except TypeError:  # an unhashable key: PyYAML's own error says so
+                break
+            if first is not None:
+                raise yaml.constructor.ConstructorError(
+                    None,
+                    None,
+                    f"duplicate key '{key}' (first given on line {first + 1})",
+                    key_node.start_mark,
+                )
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
 
 
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float", _EXPONENT_FLOAT, list("-+0123456789")
 )
+
+
+def check_size(node: Any, what: str = "config") -> None:
+    """Refuse a config of more than MAX_CONFIG_NODES values or MAX_CONFIG_DEPTH levels.
+
+    Walks without recursion and stops at the limit, so an alias bomb (or a list that
+    contains itself, ``&a [*a]``) costs at most MAX_CONFIG_NODES steps.
+    """
+    count = 0
+    stack = [(node, 1)]
+    while stack:
+        item, depth = stack.pop()
+        count += 1
+        if count > MAX_CONFIG_NODES:
+            raise ConfigError(
+                f"{what} holds more than {MAX_CONFIG_NODES:,} values (YAML aliases "
+                "expanding?); the paper's config has about 400"
+            )
+        if depth > MAX_CONFIG_DEPTH:
+            raise ConfigError(
+                f"{what} is nested more than {MAX_CONFIG_DEPTH} levels deep"
+            )
+        if isinstance(item, dict):
+            stack.extend((v, depth + 1) for v in item.values())
+        elif isinstance(item, list | tuple):
+            stack.extend((v, depth + 1) for v in item)
 
 
 def _schema_types(schema: dict[str, Any]) -> set[str]:
@@ -89,9 +155,13 @@ def _schema_types(schema: dict[str, Any]) -> set[str]:
     return types
 
 
-def _coerce_scalar(text: str, schema: dict[str, Any]) -> Any:
-    """``text`` read as YAML when that gives a value of a type ``schema`` allows."""
+def _coerce_scalar(text: Any, schema: dict[str, Any]) -> Any:
+    """``text`` read as YAML when that gives a value of a type ``schema`` allows; a
+    whole float (``5.0``) where only an integer is allowed, that integer."""
     types = _schema_types(schema)
+    if isinstance(text, float):
+        whole = math.isfinite(text) and text.is_integer()
+        return int(text) if whole and types == {"integer"} else text
     if "string" in types or not types & {"integer", "number", "boolean"}:
         return text
     try:
@@ -104,6 +174,11 @@ def _coerce_scalar(text: str, schema: dict[str, Any]) -> Any:
         return value
     if isinstance(value, float) and "number" in types:
         return value
+    if isinstance(value, str) and "number" in types:
+        try:  # "nan", "inf": then refused by name as not finite
+            return float(value)
+        except ValueError:
+            pass
     return text
 
 
@@ -115,8 +190,10 @@ def coerce_to_schema(
     Snakemake's ``--config KEY=VALUE`` reads the values inside a nested VALUE as
     strings (``--config "uneven={shards: 5}"`` gives ``'5'``), and YAML 1.1 reads
     ``1e-9`` as one. A string is read as YAML where the schema says integer, number
-    or boolean and the result has that type; anything else is left for the schema's
-    validation to report.
+    or boolean and the result has that type, and a whole float where the schema says
+    integer (``shards: 5.0``) becomes that integer; anything else is left for the
+    schema's validation to report. Part of :func:`normalize_config`, the one contract
+    of the CLI and the workflow.
 
     >>> schema = {"properties": {"uneven": {"properties": {"shards": {"type": "integer"}}}}}
     >>> coerce_to_schema({"uneven": {"shards": "5"}}, schema)
@@ -137,7 +214,7 @@ def coerce_to_schema(
         items = schema.get("items")
         items = items if isinstance(items, dict) else {}
         return [coerce_to_schema(v, items, root) for v in node]
-    if isinstance(node, str):
+    if isinstance(node, str | float):
         return _coerce_scalar(node, schema)
     return node
 
@@ -169,11 +246,44 @@ def _check_finite(node: Any, where: str = "") -> None:
             _check_finite(value, f"{where}[{i}]")
 
 
+def normalize_config(cfg: Any) -> dict[str, Any]:
+    """The one config contract of the ``shcsnake`` commands and the workflow.
+
+    ``cfg`` (a complete config: the packaged one with any overlays merged over it) is
+    size-checked (:func:`check_size`, before any other walk), its strings and whole
+    floats are read as the types the schema wants (:func:`coerce_to_schema`: ``seed:
+    "123"`` is the seed 123 for both), and it is validated (:func:`validate_config`).
+    :func:`load_config` (every command's ``--config`` and ``--set``) and
+    :func:`workflow_config` (the Snakefile) both end here, so they accept and coerce
+    exactly the same values (``tests/test_config.py``, ``CONTRACT``).
+    """
+    check_size(cfg)
+    if not isinstance(cfg, dict):
+        raise ConfigError(f"a config must be a mapping, got {type(cfg).__name__}")
+    return validate_config(coerce_to_schema(cfg, load_schema()))
+
+
+def workflow_config(config: Any) -> dict[str, Any]:
+    """The Snakefile's config: Snakemake's ``config`` merged over the packaged default.
+
+    In a plain run Snakemake has merged any ``--configfile`` over the Snakefile's
+    ``config/config.yaml`` already and the merge changes nothing; a workflow used as a
+    module gets only its project's configfiles, so an overlay alone
+    (``configfile: "config/quick.yaml"``) is completed from the packaged default, as
+    the commands' ``--config FILE`` is. Then :func:`normalize_config`.
+    """
+    check_size(config)
+    if not isinstance(config, dict):
+        raise ConfigError(f"a config must be a mapping, got {type(config).__name__}")
+    return normalize_config(merge_config(read_yaml(default_config_path()), config))
+
+
 def validate_config(cfg: dict[str, Any]) -> dict[str, Any]:
     """Validate ``cfg``: finite numbers, the schema, then the cross-field rules.
 
     Raises :class:`ConfigError` naming the key and the problem.
     """
+    check_size(cfg)
     _check_finite(cfg)
     import jsonschema  # here, not at import: it costs ~0.1 s of every start-up
 
@@ -225,12 +335,53 @@ def _check_cross_fields(cfg: dict[str, Any]) -> None:
             f"uneven.shards ({u['shards']}) must not exceed uneven.n_channels "
             f"({u['n_channels']}): every shard needs a channel"
         )
+    check_wall_vertices(u["n_channels"], u)
+    _check_future_size(cfg["future"])
     _check_controllers(cfg)
     learned = cfg["learning"]["controller"]
     if cfg["controllers"][learned]["family"] != "shc":
         raise ConfigError(
             f"learning.controller must be an SHC controller (its weights are learned), "
             f"got '{learned}' of family {cfg['controllers'][learned]['family']}"
+        )
+
+
+#: The walls of all the channels a config generates, at most this many vertices (about
+#: 40 bytes each as a table): 137 times the paper's 65 uneven channels of 561.
+MAX_WALL_VERTICES = 5_000_000
+
+
+def check_wall_vertices(n: int, uneven: dict[str, Any], what: str = "") -> int:
+    """The wall vertices of ``n`` uneven channels, or ConfigError beyond the bound."""
+    total = int(n) * (math.ceil(uneven["length"] / uneven["dx"]) + 1)
+    if total > MAX_WALL_VERTICES:
+        count = what or f"uneven.n_channels ({n})"
+        raise ConfigError(
+            f"{count} channels of uneven.length / uneven.dx = {uneven['length']:g} / "
+            f"{uneven['dx']:g} m would have {total:,} wall vertices; at most "
+            f"{MAX_WALL_VERTICES:,}"
+        )
+    return total
+
+
+def _check_future_size(f: dict[str, Any]) -> None:
+    """The S and T channels' wall vertices (their longest centre lines), bounded."""
+    bend = f["straight_length"][1] + f["bend_radius"][1] * math.radians(
+        f["bend_angle"][1]
+    )
+    s_length = f["lead_in_length"] + f["n_bends"][1] * bend + f["exit_length"]
+    t_length = (
+        f["lead_in_length"]
+        + f["stem_length"]
+        + f["lead_in_width"]
+        + 2 * (f["junction_margin"] + f["exit_length"])
+    )
+    total = math.ceil((f["n_s"] * s_length + f["n_t"] * t_length) / f["dx"])
+    if total > MAX_WALL_VERTICES:
+        raise ConfigError(
+            f"future.n_s ({f['n_s']}) S and future.n_t ({f['n_t']}) T channels at "
+            f"future.dx {f['dx']:g} m would have up to {total:,} centre-line vertices; "
+            f"at most {MAX_WALL_VERTICES:,}"
         )
 
 
@@ -281,7 +432,11 @@ def _check_series_width(s: dict[str, Any]) -> None:
 
 
 def parse_override(text: str) -> tuple[str, Any]:
-    """Parse ``KEY=VALUE`` (VALUE in YAML syntax) into a dotted key and a value."""
+    """Parse ``KEY=VALUE`` (VALUE in YAML syntax) into a dotted key and a value.
+
+    The value is what the same YAML in a config file gives; :func:`normalize_config`
+    then reads it as the schema's type, as it does a file's.
+    """
     if "=" not in text:
         raise ConfigError(f"malformed --set '{text}': expected KEY=VALUE")
     key, raw = text.split("=", 1)
@@ -293,19 +448,16 @@ def parse_override(text: str) -> tuple[str, Any]:
     except yaml.YAMLError as exc:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ConfigError(f"malformed value for '{key}': {raw!r} ({problem})") from None
-    if isinstance(value, str):  # YAML 1.1 reads "1e-9" as a string
-        try:
-            value = float(value)
-        except ValueError:
-            pass
+    check_size(value, f"--set {key}")
     return key, value
 
 
 def apply_overrides(cfg: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
     """Return a copy of ``cfg`` with dotted ``KEY=VALUE`` overrides applied.
 
-    Unknown keys are rejected (the key must already exist in the config); the type
-    is checked afterwards by :func:`validate_config`.
+    Unknown keys are rejected (the key must already exist in the config); a whole
+    number replacing a float stays a float (``--set sim.dt=1`` is 1.0); the value is
+    then read and checked by :func:`normalize_config`, as a file's would be.
     """
     out = copy.deepcopy(cfg)
     for item in overrides:
@@ -319,17 +471,7 @@ def apply_overrides(cfg: dict[str, Any], overrides: list[str]) -> dict[str, Any]
         if not isinstance(node, dict) or parts[-1] not in node:
             raise ConfigError(f"unknown config key '{key}'")
         old = node[parts[-1]]
-        if isinstance(old, bool) != isinstance(value, bool) or (
-            isinstance(old, int | float) and not isinstance(value, int | float)
-        ):
-            raise ConfigError(
-                f"malformed value for '{key}': {value!r} (expected {type(old).__name__})"
-            )
-        if (
-            isinstance(old, float)
-            and isinstance(value, int)
-            and not isinstance(value, bool)
-        ):
+        if isinstance(old, float) and type(value) is int:
             value = float(value)
         node[parts[-1]] = value
     return out
@@ -360,6 +502,15 @@ def read_yaml(p: Path) -> dict[str, Any]:
     if problem:
         raise ConfigError(f"config file {p} {problem}")
     try:
+        size = p.stat().st_size
+    except OSError:
+        size = 0  # the read below says what is wrong
+    if size > MAX_CONFIG_BYTES:
+        raise ConfigError(
+            f"config file {p} is {size / 1e6:.3g} MB; a config is at most "
+            f"{MAX_CONFIG_BYTES / 1e6:g} MB (config/config.yaml is under 10 kB)"
+        )
+    try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"config file not found: {p}") from None
@@ -376,6 +527,7 @@ def read_yaml(p: Path) -> dict[str, Any]:
         raise ConfigError(f"config file {p} is not valid YAML: {problem}") from None
     if not isinstance(cfg, dict):
         raise ConfigError(f"config file {p} must hold a mapping")
+    check_size(cfg, f"config file {p}")
     return cfg
 
 
@@ -391,12 +543,13 @@ def _yaml_problem(exc: yaml.YAMLError) -> str:
 def load_config(
     path: str | Path | None = None, overrides: list[str] | None = None
 ) -> dict[str, Any]:
-    """The packaged paper config with the overlay ``path`` and ``overrides``, validated."""
+    """The packaged paper config with the overlay ``path`` and ``overrides`` merged over
+    it, through :func:`normalize_config` (the workflow's contract too)."""
     cfg = read_yaml(default_config_path())
     if path is not None:
         cfg = merge_config(cfg, read_yaml(Path(path)))
     cfg = apply_overrides(cfg, overrides or [])
-    return validate_config(cfg)
+    return normalize_config(cfg)
 
 
 def config_hash(cfg: dict[str, Any]) -> str:

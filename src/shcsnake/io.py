@@ -12,7 +12,10 @@ together or not at all:
 * :func:`output_set` hands out temporary paths for a set of targets and, when the
   block succeeds, renames them all into place while holding a lock on their
   directories, so two commands writing the same set cannot leave a mixed pair; when
-  the block fails, the temporaries are removed and no target is touched;
+  the block fails, the temporaries and the directories it made are removed and no
+  target is touched; the temporaries a killed command left (``.tmp-HOST-PID-*`` of
+  a process of this host that no longer runs) are removed by the next one writing
+  there;
 * :func:`atomic_path` is the one-file case;
 * :func:`write_parquet` is the one parquet writer of the package (run tables, series,
   channels, learning iterations): its metadata is one JSON object under the key
@@ -28,8 +31,10 @@ import contextlib
 import fcntl
 import json
 import os
+import re
 import secrets
 import shutil
+import socket
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -46,7 +51,9 @@ __all__ = [
     "error_reason",
     "input_problem",
     "output_set",
+    "output_tree",
     "read_parquet_metadata",
+    "remove_stale_temporaries",
     "write_parquet",
     "write_parquet_atomic",
     "write_text_atomic",
@@ -113,6 +120,60 @@ def _locked(directories: list[Path]) -> Iterator[None]:
         yield
 
 
+#: A temporary directory of :func:`output_set`: ``.tmp-HOST-PID-HEX`` (before issue
+#: 29 ``.tmp-PID-HEX``, taken as this host's).
+_TEMPORARY = re.compile(r"^\.tmp-(?:(?P<host>.+)-)?(?P<pid>\d+)-[0-9a-f]{8}$")
+
+
+def _host() -> str:
+    return re.sub(r"[^A-Za-z0-9.]", "_", socket.gethostname()) or "host"
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # e.g. another user's process: it runs
+        return True
+    return True
+
+
+def remove_stale_temporaries(directory: str | Path) -> list[Path]:
+    """Remove the temporary directories that killed commands left in ``directory``.
+
+    Only those of this host whose process no longer runs (a live one is writing);
+    another host's are left alone, since its processes cannot be asked. Returns
+    what was removed.
+    """
+    removed: list[Path] = []
+    host = _host()
+    try:
+        entries = list(Path(directory).iterdir())
+    except OSError:
+        return removed
+    for d in entries:
+        m = _TEMPORARY.match(d.name)
+        if not m or m["host"] not in (None, host) or not d.is_dir():
+            continue
+        pid = int(m["pid"])
+        if pid != os.getpid() and not _running(pid):
+            shutil.rmtree(d, ignore_errors=True)
+            removed.append(d)
+    return removed
+
+
+def _make_parents(directory: Path) -> list[Path]:
+    """Create ``directory`` and its missing parents; the ones made, deepest first."""
+    made = []
+    d = directory
+    while not d.exists() and d != d.parent:
+        made.append(d)
+        d = d.parent
+    directory.mkdir(parents=True, exist_ok=True)
+    return made
+
+
 @contextlib.contextmanager
 def output_set(*paths: str | Path) -> Iterator[list[Path]]:
     """Temporary paths for ``paths``, renamed over them together if the block succeeds.
@@ -120,19 +181,22 @@ def output_set(*paths: str | Path) -> Iterator[list[Path]]:
     A temporary has its target's name, in a new hidden directory beside the target
     (one per target directory), so writers that infer the format from the suffix, or
     write several files of a set at once (``table4.csv``, ``.md``, ``.tex`` into one
-    directory), work unchanged. Parent directories are created. Raises
-    :class:`OutputError` for a target that is not a regular file or cannot be
-    written; the temporaries are removed in any case.
+    directory), work unchanged. Parent directories are created (and removed again
+    when the block fails). Raises :class:`OutputError` for a target that is not a
+    regular file or cannot be written; the temporaries are removed in any case.
     """
     targets = [check_output(p) for p in paths]
     if len(set(targets)) != len(targets):
         raise OutputError(f"the same output is named twice: {', '.join(paths)}")
-    token = f"{os.getpid()}-{secrets.token_hex(4)}"
+    token = f"{_host()}-{os.getpid()}-{secrets.token_hex(4)}"
     staging: dict[Path, Path] = {}  # target directory -> its temporary directory
+    made: list[Path] = []  # the directories this call created
+    done = False
     try:
         for t in targets:
             if t.parent not in staging:
-                t.parent.mkdir(parents=True, exist_ok=True)
+                made += _make_parents(t.parent)
+                remove_stale_temporaries(t.parent)
                 staging[t.parent] = t.parent / f".tmp-{token}"
                 staging[t.parent].mkdir()
         temps = [staging[t.parent] / t.name for t in targets]
@@ -145,12 +209,40 @@ def output_set(*paths: str | Path) -> Iterator[list[Path]]:
         with _locked(list(staging)):
             for tmp, target in zip(temps, targets, strict=True):
                 os.replace(tmp, target)
+        done = True
     except OSError as exc:
         names = ", ".join(map(str, targets))
         raise OutputError(f"cannot write {names}: {error_reason(exc)}") from None
     finally:
         for d in staging.values():
             shutil.rmtree(d, ignore_errors=True)
+        if not done:  # a failed command leaves no empty directory behind
+            for d in sorted(made, key=lambda p: len(p.parts), reverse=True):
+                with contextlib.suppress(OSError):
+                    d.rmdir()  # only if empty
+
+
+@contextlib.contextmanager
+def output_tree(root: str | Path, names: list[str]) -> Iterator[Path]:
+    """A work directory whose files ``names`` (relative paths) become ``root/NAME``,
+    as one :func:`output_set`.
+
+    For writers that lay out a tree of files themselves (``stats/S/v_avg/*.csv``,
+    figures with their PDFs): they write under the work directory, and the files are
+    renamed into place together when the block succeeds, or none of them.
+    """
+    root = Path(root)
+    with output_set(*(root / n for n in names)) as temps:
+        work = temps[0].parent / ".work"
+        work.mkdir()
+        yield work
+        missing = [n for n in names if not (work / n).is_file()]
+        if missing:
+            raise OutputError(
+                f"{', '.join(str(root / n) for n in missing)} not written"
+            )
+        for name, tmp in zip(names, temps, strict=True):
+            os.replace(work / name, tmp)
 
 
 def atomic_path(path: str | Path, writer: Callable[[Path], None]) -> Path:

@@ -34,7 +34,7 @@ import sys
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -720,7 +720,8 @@ def learn(
     cfg : dict
         Validated config; uses the ``learning`` section.
     iterations : int, optional
-        Total iteration cap (default ``learning.max_iterations``).
+        Total iteration cap (default ``learning.max_iterations``); with 0 the result
+        is the starting weights, evaluated once.
     workers : int, optional(default=1)
         Threads evaluating the 41 runs of an iteration (a process pool for a cost
         without ``many``). The result does not depend
@@ -786,6 +787,9 @@ def learn(
             )
     finally:
         bar.close()
+    if not result.records:  # no iteration (a cap of 0): the starting weights, evaluated
+        cost, v_avg, cot = fn(lam_start)
+        result = replace(result, cost=cost, v_avg=v_avg, cot=cot)
 
     _write_outputs(out, result, meta, str(lc["controller"]))
     return result

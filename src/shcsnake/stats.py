@@ -1046,17 +1046,26 @@ def anova_sample_size(
     >>> round(r.nobs_total, 1), r.n_per_group, round(r.achieved_power, 3)
     (301.9, 61, 0.952)
     """
+    import warnings
+
     from statsmodels.stats.power import FTestAnovaPower
 
-    nobs = float(
-        FTestAnovaPower().solve_power(
-            effect_size=effect_size,
-            nobs=None,
-            alpha=alpha,
-            power=power,
-            k_groups=k_groups,
+    with warnings.catch_warnings():  # a failed root search is reported below
+        warnings.simplefilter("ignore")
+        nobs = float(
+            FTestAnovaPower().solve_power(
+                effect_size=effect_size,
+                nobs=None,
+                alpha=alpha,
+                power=power,
+                k_groups=k_groups,
+            )
         )
-    )
+    if not math.isfinite(nobs):  # statsmodels' root finder gave up
+        raise ValueError(
+            f"the power analysis has no finite sample size for effect size "
+            f"{effect_size:g}, alpha {alpha:g} and power {power:g}"
+        )
     per_group = math.ceil(nobs / k_groups)
     return PowerResult(
         effect_size=float(effect_size),

@@ -28,6 +28,7 @@ __all__ = [
     "add_force_option",
     "check_duration",
     "check_seed",
+    "check_workers",
     "config_from_args",
     "read_weights_file",
     "read_channels_table",
@@ -40,6 +41,8 @@ __all__ = [
 ]
 
 MAX_SEED = 2**63 - 1  # numpy seeds are arbitrary, but seeds are stored as int64
+#: Threads or processes of one command (a job gets what Snakemake's --cores gives it).
+MAX_WORKERS = 256
 CHANNEL_COLUMNS = ("channel", "x", "y_lower", "y_upper")
 
 
@@ -63,6 +66,13 @@ def check_seed(seed: int, option: str = "--seed") -> int:
     if not 0 <= seed <= MAX_SEED:
         raise UsageError(f"{option} must be an integer in [0, 2**63 - 1], got {seed}")
     return seed
+
+
+def check_workers(option: str, n: int) -> int:
+    """A count of threads or processes: 1 to MAX_WORKERS."""
+    if not 1 <= n <= MAX_WORKERS:
+        raise UsageError(f"{option} must be an integer in [1, {MAX_WORKERS}], got {n}")
+    return n
 
 
 def config_from_args(args: argparse.Namespace) -> dict[str, Any]:

@@ -17,7 +17,12 @@ from shcsnake.cli._common import (
     read_channels_table,
 )
 
-__all__ = ["register", "run"]
+__all__ = ["MAX_FPS", "MAX_FRAMES", "register", "run"]
+
+#: Bounds of a video: its frame rate and its frames (duration x fps; each frame is
+#: drawn by matplotlib, ~30 ms). The videos use 15 fps for up to 60 s: 900 frames.
+MAX_FPS = 60
+MAX_FRAMES = 10_000
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -43,7 +48,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--fps",
         type=int,
         default=DEFAULT_FPS,
-        help="frames per second",
+        help=f"frames per second, 1 to {MAX_FPS}",
     )
     p.add_argument(
         "--channels", metavar="FILE", help="uneven channels parquet (video uneven)"
@@ -53,8 +58,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=int,
         default=0,
         metavar="N",
-        help="uneven channel number (default: 0; generated from the config's seed "
-        "unless --channels is given)",
+        help="uneven channel number (default: 0): one of the config's "
+        "uneven.n_channels channels, generated from its seed, or of --channels",
     )
     p.add_argument(
         "--controllers",
@@ -71,8 +76,8 @@ def run(args: argparse.Namespace) -> int:
     from shcsnake.animate import VIDEOS, animate, choose_output
     from shcsnake.io import check_output
 
-    if args.fps < 1:
-        raise UsageError(f"--fps must be a positive integer, got {args.fps}")
+    if not 1 <= args.fps <= MAX_FPS:
+        raise UsageError(f"--fps must be an integer in [1, {MAX_FPS}], got {args.fps}")
     if args.channel < 0:
         raise UsageError(
             f"--channel must be a non-negative integer, got {args.channel}"
@@ -97,11 +102,24 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError("--channels only applies to the uneven video")
         channels = read_channels_table(args.channels, "--channels")
     cfg = config_from_args(args)
+    n_channels = cfg["uneven"]["n_channels"]
+    if channels is None and args.channel >= n_channels:
+        raise UsageError(
+            f"--channel {args.channel} is not one of the config's uneven.n_channels "
+            f"= {n_channels} channels (0 ... {n_channels - 1}); give --channels for "
+            "another table"
+        )
     spec = VIDEOS[args.video]
     duration = args.duration
     if duration is None:
         duration = cfg[spec.experiment]["duration"]
     check_duration("--duration", duration, cfg)
+    frames = duration * args.fps
+    if frames > MAX_FRAMES:
+        raise UsageError(
+            f"--duration {duration:g} s at --fps {args.fps} is {frames:,.0f} frames; "
+            f"a video has at most {MAX_FRAMES:,}"
+        )
     try:
         path = animate(
             cfg,

@@ -32,23 +32,28 @@ def register(subparsers) -> None:
         default=None,
         help="number of channels (default: uneven.n_channels)",
     )
-    p.add_argument("--out", required=True, help="output parquet file")
+    p.add_argument("--out", required=True, help="output file (.parquet)")
     add_config_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from shcsnake.channels import generate_uneven_channels, write_channels
+    from shcsnake.config import check_wall_vertices
     from shcsnake.io import check_output
 
+    if not args.out:
+        raise UsageError("--out must name a file")
+    check_output(args.out)
+    if not args.out.lower().endswith(".parquet"):  # the one format it writes
+        raise UsageError(f"--out must name a .parquet file, got {args.out}")
     cfg = config_from_args(args)
     n = cfg["uneven"]["n_channels"] if args.n is None else args.n
     seed = cfg["seed"]
     if not 1 <= n <= MAX_CHANNELS:
         raise UsageError(f"--n must be an integer in [1, {MAX_CHANNELS}], got {n}")
-    if not args.out:
-        raise UsageError("--out must name a file")
-    check_output(args.out)
+    if args.n is not None:
+        check_wall_vertices(n, cfg["uneven"], f"--n {n}")
     params = {k: cfg["uneven"][k] for k in cfg["uneven"]}
     try:
         df = generate_uneven_channels(n, seed, params, progress=n >= 10)

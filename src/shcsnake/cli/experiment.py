@@ -10,6 +10,7 @@ from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
     check_duration,
+    check_workers,
     config_from_args,
     read_channels_table,
     weights_for,
@@ -85,8 +86,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(
             f"need 0 <= --shard < --n-shards, got {args.shard} of {args.n_shards}"
         )
-    if args.threads < 1:
-        raise UsageError(f"--threads must be >= 1, got {args.threads}")
+    check_workers("--threads", args.threads)
     if exp.needs_channels and not args.channels:
         raise UsageError(f"the {exp.name} experiment needs --channels FILE")
     duration = exp.duration(cfg)

@@ -401,7 +401,13 @@ def run(args: argparse.Namespace) -> int:
         role: [Path(tree_path(cfg, p, str(root))) for p in paths]
         for role, paths in figure_inputs(args.figure, cfg).items()
     }
-    fig = _DRAW[args.figure](cfg, files)
+    try:
+        fig = _DRAW[args.figure](cfg, files)
+    except KeyError as exc:  # a table without a column the figure draws
+        raise UsageError(
+            f"{args.figure}: an input table has no column {exc} "
+            f"(inputs: {', '.join(str(p) for f in files.values() for p in f)})"
+        ) from None
     with output_set(png, pdf) as temps:
         save_figure(fig, temps[0])
     print(to_json({"figure": args.figure, "png": str(png), "pdf": str(pdf)}))

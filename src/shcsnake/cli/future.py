@@ -39,21 +39,42 @@ def register(subparsers) -> None:
     r.set_defaults(func=run_report)
 
 
+#: The columns ``report`` reads: of the channels table, of the run tables (those of
+#: ``shcsnake experiment future``) and of the kept series.
+CHANNEL_COLUMNS = ("kind", "channel", "part", "index", "x", "y")
+RUN_COLUMNS = ("controller", "channel_type", "status", "v_avg", "cot", "progress",
+               "exit", "t_exit")  # fmt: skip
+SERIES_COLUMNS = ("controller", "environment", "t", "x_cm", "y_cm")
+
+
 def run_channels(args: argparse.Namespace) -> int:
     from shcsnake import __version__
     from shcsnake.channels_future import generate_table
-    from shcsnake.io import check_output, write_parquet
+    from shcsnake.io import atomic_path, check_output, write_parquet
 
-    cfg = config_from_args(args)
     check_output(args.out)
+    if not args.out.lower().endswith(".parquet"):
+        raise UsageError(f"--out must name a .parquet file, got {args.out}")
+    cfg = config_from_args(args)
     try:
         df = generate_table(cfg["seed"], cfg["future"])
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     meta = {"seed": cfg["seed"], "params": cfg["future"], "version": __version__}
-    write_parquet(df, args.out, meta)
+    atomic_path(args.out, lambda tmp: write_parquet(df, tmp, meta))
     print(json.dumps({"out": args.out, "rows": len(df)}))
     return 0
+
+
+def _report_files(with_series: bool) -> list[str]:
+    """The files ``report`` writes, relative to ``--out``."""
+    from shcsnake.future_report import CHANNEL_TYPES, METRICS
+
+    names = ["runs.parquet", "table.csv", "table.md", "table.tex", "kruskal.txt"]
+    names += [f"stats/{k}/{m}/{f}.csv" for k in CHANNEL_TYPES for m in METRICS
+              for f in ("kruskal", "dunn", "bca")]  # fmt: skip
+    figures = ["metrics", "trajectories"] if with_series else ["metrics"]
+    return names + [f"figures/{f}.{ext}" for f in figures for ext in ("png", "pdf")]
 
 
 def run_report(args: argparse.Namespace) -> int:
@@ -61,34 +82,44 @@ def run_report(args: argparse.Namespace) -> int:
 
     import pandas as pd
 
+    from shcsnake.cli._common import read_parquet_table
     from shcsnake.figures._style import save_figure
     from shcsnake.figures.future import plot_future_metrics, plot_future_trajectories
     from shcsnake.future_report import future_stats, future_table, kruskal_lines
-    from shcsnake.io import write_parquet
+    from shcsnake.io import check_output, output_tree, write_parquet
     from shcsnake.tables import write_table
 
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a directory")
     cfg = config_from_args(args)
     order = list(cfg["future"]["controllers"])
-    out = Path(args.out)
-    try:
-        runs = pd.concat([pd.read_parquet(p) for p in args.runs], ignore_index=True)
-        series = (pd.concat([pd.read_parquet(p) for p in args.series], ignore_index=True)
-                  if args.series else pd.DataFrame())  # fmt: skip
-        channels = pd.read_parquet(args.channels)
-    except OSError as exc:
-        raise UsageError(str(exc)) from None
-    out.mkdir(parents=True, exist_ok=True)
-    write_parquet(runs, out / "runs.parquet", {"experiment": "future"})
-    future_stats(runs, cfg, out / "stats", order)
-    table, display = future_table(runs, out / "stats", order)
-    title = "S and T channels: valid runs, v_avg and COT along the centre line (BCa)"
-    write_table(table, out, "table", title, display)
-    (out / "kruskal.txt").write_text("\n".join(kruskal_lines(out / "stats")) + "\n")
-    figs = out / "figures"
-    figs.mkdir(exist_ok=True)
-    if len(series):
-        save_figure(plot_future_trajectories(channels, series, order),
-                    figs / "trajectories.png")  # fmt: skip
-    save_figure(plot_future_metrics(runs, out / "stats", order), figs / "metrics.png")
+    runs = pd.concat([read_parquet_table(p, "--runs", RUN_COLUMNS) for p in args.runs],
+                     ignore_index=True)  # fmt: skip
+    series = (pd.concat([read_parquet_table(p, "--series", SERIES_COLUMNS)
+                         for p in args.series], ignore_index=True)
+              if args.series else pd.DataFrame())  # fmt: skip
+    channels = read_parquet_table(args.channels, "--channels", CHANNEL_COLUMNS)
+    names = _report_files(len(series) > 0)  # the trajectories need kept series
+    for name in names:
+        check_output(out / name)
+    with output_tree(out, names) as work:
+        write_parquet(runs, work / "runs.parquet", {"experiment": "future"})
+        future_stats(runs, cfg, work / "stats", order)
+        table, display = future_table(runs, work / "stats", order)
+        title = (
+            "S and T channels: valid runs, v_avg and COT along the centre line (BCa)"
+        )
+        write_table(table, work, "table", title, display)
+        (work / "kruskal.txt").write_text(
+            "\n".join(kruskal_lines(work / "stats")) + "\n"
+        )
+        figs = work / "figures"
+        figs.mkdir()
+        if len(series):
+            save_figure(plot_future_trajectories(channels, series, order),
+                        figs / "trajectories.png")  # fmt: skip
+        save_figure(plot_future_metrics(runs, work / "stats", order),
+                    figs / "metrics.png")  # fmt: skip
     print(json.dumps({"out": str(out), "runs": len(runs)}))
     return 0

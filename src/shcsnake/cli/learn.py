@@ -20,6 +20,7 @@ from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_force_option,
     check_duration,
+    check_workers,
     refuse_workflow_outputs,
 )
 
@@ -41,7 +42,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=int,
         default=None,
         metavar="N",
-        help="total iteration cap (default: learning.max_iterations)",
+        help="total iteration cap; 0 writes the starting weights, evaluated "
+        "(default: learning.max_iterations)",
     )
     p.add_argument(
         "--out",
@@ -110,8 +112,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.iterations is not None and args.iterations < 0:
         raise UsageError(f"--iterations must be >= 0, got {args.iterations}")
-    if args.workers < 1:
-        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    check_workers("--workers", args.workers)
     cfg = load_config(args.config, args.overrides)
     out = Path(args.out)
     if out.exists() and not out.is_dir():

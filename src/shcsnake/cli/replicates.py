@@ -43,7 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "tables beside the study's other runs, its channels, the learned weights. "
         "Writes OUT/claims.csv and OUT/table5.csv.",
     )
-    d.add_argument("--draw", type=int, required=True, help="draw number R >= 0")
+    d.add_argument("--draw", type=int, required=True, help="draw number R, 0 to 999")
     add_config_options(d)
     d.add_argument(
         "--runs", required=True, metavar="RUNS.parquet", help="the study's run rows"
@@ -89,10 +89,14 @@ def _write(out: Path, tables: dict) -> list[Path]:
 
 
 def run_draw(args: argparse.Namespace) -> int:
+    from shcsnake.config import load_schema
     from shcsnake.replicates import draw_config, summarise_draw
 
-    if args.draw < 0:
-        raise UsageError(f"--draw must be >= 0, got {args.draw}")
+    most = load_schema()["properties"]["replicates"]["maximum"]  # draws 0 ... most - 1
+    if not 0 <= args.draw < most:
+        raise UsageError(
+            f"--draw must be an integer in [0, {most - 1}], got {args.draw}"
+        )
     cfg = draw_config(config_from_args(args), args.draw)
     runs = read_parquet_table(args.runs, "--runs", ("experiment", "controller"))
     uneven = [

@@ -3,8 +3,9 @@
 Checks every number and claim of the paper's §3.1–3.3, Discussion and Tables 4–5
 against the pipeline's results (see :mod:`shcsnake.scorecard`) and writes a Markdown
 scorecard plus ``fidelity.csv`` beside it. Inputs missing from the results directory
-make their claims ``n/a`` (with a warning); unreadable inputs, and inputs named on the
-command line that do not exist, are errors (exit code 2).
+make their claims ``n/a`` (with a warning; with ``--strict`` they are an error);
+unreadable inputs, and inputs named on the command line that do not exist, are errors
+(exit code 2).
 """
 
 from __future__ import annotations
@@ -77,7 +78,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--strict",
         action="store_true",
-        help="exit with status 1 when any claim fails",
+        help="exit with status 1 when any claim fails, and refuse (status 2, "
+        "nothing written) when an input is missing",
     )
     add_force_option(p)
     p.set_defaults(func=run)
@@ -113,6 +115,11 @@ def _check_inputs(args: argparse.Namespace, inp) -> None:
             missing.append(str(path))
     if args.stats and not inp.stats_dir.is_dir():
         raise UsageError(f"--stats: no such directory: {inp.stats_dir}")
+    if missing and args.strict:
+        raise UsageError(
+            f"--strict: inputs not found: {', '.join(missing)} (their claims would "
+            "read n/a)"
+        )
     if missing:
         print(
             f"shcsnake scorecard: warning: not found: {', '.join(missing)}; "

@@ -38,6 +38,9 @@ if TYPE_CHECKING:  # loaded where used: start-up
 __all__ = ["register", "run", "run_power"]
 
 STATS_FILES = ("kruskal", "dunn", "bca")
+#: At most this many Monte-Carlo bootstrap seeds per BCa bound (the study: 20); each
+#: reruns the bootstrap of every group.
+MAX_MC_REPLICATES = 100
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -58,7 +61,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=int,
         default=None,
         metavar="B",
-        help="bootstrap resamples (default: config stats.n_resamples)",
+        help="bootstrap resamples, at most the schema's stats.n_resamples maximum "
+        "(default: config stats.n_resamples)",
     )
     p.add_argument(
         "--confidence",
@@ -79,8 +83,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=int,
         default=None,
         metavar="R",
-        help="bootstrap seeds of the Monte-Carlo error of each BCa bound "
-        "(default: 20; 0 skips it)",
+        help="bootstrap seeds of the Monte-Carlo error of each BCa bound, at most "
+        f"{MAX_MC_REPLICATES} (default: 20; 0 skips it)",
     )
     p.add_argument(
         "--query",
@@ -149,15 +153,23 @@ def run(args: argparse.Namespace) -> int:
     )
     confidence = args.confidence if args.confidence is not None else st["confidence"]
     alpha = args.alpha if args.alpha is not None else st["alpha"]
-    if n_resamples < 1:
-        raise UsageError(f"--n-resamples must be a positive integer, got {n_resamples}")
+    from shcsnake.config import load_schema
+
+    most = load_schema()["properties"]["stats"]["properties"]["n_resamples"]["maximum"]
+    if not 1 <= n_resamples <= most:
+        raise UsageError(
+            f"--n-resamples must be an integer in [1, {most:,}], got {n_resamples}"
+        )
     if not 0.0 < confidence < 1.0:
         raise UsageError(f"--confidence must be in (0, 1), got {confidence}")
     if not 0.0 < alpha < 1.0:
         raise UsageError(f"--alpha must be in (0, 1), got {alpha}")
     mc_replicates = MC_REPLICATES if args.mc_replicates is None else args.mc_replicates
-    if mc_replicates < 0:
-        raise UsageError(f"--mc-replicates must be >= 0, got {mc_replicates}")
+    if not 0 <= mc_replicates <= MAX_MC_REPLICATES:
+        raise UsageError(
+            f"--mc-replicates must be an integer in [0, {MAX_MC_REPLICATES}], "
+            f"got {mc_replicates}"
+        )
 
     order = None
     if args.order:
@@ -205,7 +217,10 @@ def run_power(args: argparse.Namespace) -> int:
 
     cfg = config_from_args(args)
     check_output(args.out)
-    result = power_analysis(cfg)
+    try:
+        result = power_analysis(cfg)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
     path = write_power(result, args.out)
     print(to_json(result | {"out": str(path)}))
     return 0

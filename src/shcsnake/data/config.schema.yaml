@@ -56,6 +56,8 @@ properties:
     items:
       type: string
       pattern: ^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$
+    maxItems: 20
+    uniqueItems: true
   replicates:
     type: integer
     description: >-
@@ -203,14 +205,18 @@ properties:
     properties:
       dt:
         type: number
-        description: Time step (s)
+        description: >-
+          Time step (s); at least 1e-5, a hundredth of the paper's 0.001 (a 60 s
+          run is then 6 million steps)
         default: 0.001
+        minimum: 1.0e-05
         maximum: 0.1
-        exclusiveMinimum: 0
       decimation:
         type: integer
-        description: Keep every n-th step in the time series
+        description: >-
+          Keep every n-th step in the time series; at most 1000 (the paper: 10)
         default: 10
+        maximum: 1000
         minimum: 1
       gravity:
         type: number
@@ -484,10 +490,12 @@ properties:
         exclusiveMinimum: 0
       dx_segment:
         type: number
-        description: Outline sampling resolution (m)
+        description: >-
+          Outline sampling resolution (m); at least 1e-4, a tenth of the finest
+          spacing the paper names (0.001 m, §2.3.2), which bounds the contact points
         default: 0.01
+        minimum: 1.0e-04
         maximum: 0.1
-        exclusiveMinimum: 0
       substeps:
         type: integer
         description: Contact sub-steps per time step
@@ -547,6 +555,7 @@ properties:
       pattern: ^[A-Za-z][A-Za-z0-9_]*$
     additionalProperties:
       $ref: '#/$defs/controller'
+    maxProperties: 100
   metrics:
     type: object
     description: "Summary metrics, SPEC \xA75"
@@ -595,8 +604,11 @@ properties:
     properties:
       duration:
         type: number
-        description: Run length (s)
+        description: >-
+          Run length (s); at most 600, ten times the paper's longest run (60 s),
+          which bounds a run's steps and its recorded series
         default: 60.0
+        maximum: 600
         exclusiveMinimum: 0
       controllers:
         type: array
@@ -606,6 +618,7 @@ properties:
         - shc_lu
         - shc_anguilliform
         - shc_learned
+        uniqueItems: true
         items:
           type: string
         minItems: 1
@@ -619,8 +632,11 @@ properties:
     properties:
       duration:
         type: number
-        description: Run length (s)
+        description: >-
+          Run length (s); at most 600, ten times the paper's longest run (60 s),
+          which bounds a run's steps and its recorded series
         default: 30.0
+        maximum: 600
         exclusiveMinimum: 0
       width_min:
         type: number
@@ -629,14 +645,18 @@ properties:
         exclusiveMinimum: 0.18
       width_max:
         type: number
-        description: Widest channel (m)
+        description: >-
+          Widest channel (m); at most 2, about three times the paper's 0.7
         default: 0.7
+        maximum: 2.0
         exclusiveMinimum: 0
       width_step:
         type: number
-        description: Width step (m)
+        description: >-
+          Width step (m); at least 0.001, a tenth of the paper's 0.01 (at most
+          about 1,800 widths per controller)
         default: 0.01
-        exclusiveMinimum: 0
+        minimum: 0.001
       controllers:
         type: array
         description: Controllers
@@ -646,13 +666,17 @@ properties:
         - shc_lu
         - shc_lu_T
         - shc_learned_T
+        uniqueItems: true
         items:
           type: string
         minItems: 1
       series_width:
         type: number
-        description: Channel width whose time series is kept for Fig. 8 (m)
+        description: >-
+          Channel width whose time series is kept for Fig. 8 (m); one of the
+          swept widths
         default: 0.3
+        maximum: 2.0
         exclusiveMinimum: 0
     required:
     - duration
@@ -668,18 +692,26 @@ properties:
     properties:
       duration:
         type: number
-        description: "Run length (s)"
+        description: >-
+          Run length (s); at most 600, ten times the paper's longest run (60 s),
+          which bounds a run's steps and its recorded series
         default: 60.0
+        maximum: 600
         exclusiveMinimum: 0
       n_s:
         type: integer
-        description: "Number of seeded S channels"
+        description: >-
+          Number of seeded S channels; at most 10,000, and the walls of all S and
+          T channels at most 5,000,000 vertices
         default: 30
+        maximum: 10000
         minimum: 0
       n_t:
         type: integer
-        description: "Number of seeded T channels"
+        description: >-
+          Number of seeded T channels; at most 10,000
         default: 30
+        maximum: 10000
         minimum: 0
       shards:
         type: integer
@@ -688,9 +720,10 @@ properties:
         minimum: 1
       dx:
         type: number
-        description: "Vertex spacing along the centre line (m), as uneven.dx"
+        description: >-
+          Vertex spacing along the centre line (m), as uneven.dx; at least 0.001
         default: 0.025
-        exclusiveMinimum: 0
+        minimum: 0.001
       sigma:
         type: number
         description: "Standard deviation of a wall step (m), the uneven generator rule"
@@ -708,8 +741,10 @@ properties:
         exclusiveMinimum: 0
       lead_in_length:
         type: number
-        description: "Straight lead-in along +x from x = 0 (m)"
+        description: >-
+          Straight lead-in along +x from x = 0 (m); at most 100
         default: 1.5
+        maximum: 100
         exclusiveMinimum: 0
       lead_in_width:
         type: number
@@ -723,49 +758,63 @@ properties:
         minimum: 0
       n_bends:
         type: array
-        description: "S channels: number of bends [lo, hi], alternating sign (the paper, section 4: S-shaped channels; issue 22: two or more opposite bends)"
+        description: >-
+          S channels: number of bends [lo, hi], alternating sign (the paper,
+          section 4: S-shaped channels; issue 22: two or more opposite bends); at
+          most 20
         default: [2, 3]
         items:
           type: integer
           minimum: 0
+          maximum: 20
         minItems: 2
         maxItems: 2
       bend_angle:
         type: array
-        description: "S channels: bend angle range (deg), drawn uniformly"
+        description: >-
+          S channels: bend angle range (deg), drawn uniformly; at most 180
         default: [45.0, 90.0]
         items:
           type: number
           minimum: 0
+          maximum: 180
         minItems: 2
         maxItems: 2
       bend_radius:
         type: array
-        description: "S channels: centre-line bend radius range (m)"
+        description: >-
+          S channels: centre-line bend radius range (m); at most 20
         default: [0.6, 1.2]
         items:
           type: number
           minimum: 0
+          maximum: 20
         minItems: 2
         maxItems: 2
       straight_length:
         type: array
-        description: "S channels: straight before each bend, range (m)"
+        description: >-
+          S channels: straight before each bend, range (m); at most 20
         default: [0.3, 0.8]
         items:
           type: number
           minimum: 0
+          maximum: 20
         minItems: 2
         maxItems: 2
       exit_length:
         type: number
-        description: "S: straight after the last bend; T: length of each exit (m)"
+        description: >-
+          S: straight after the last bend; T: length of each exit (m); at most 100
         default: 4.0
+        maximum: 100
         exclusiveMinimum: 0
       stem_length:
         type: number
-        description: "T channels: rough stem after the lead-in (m)"
+        description: >-
+          T channels: rough stem after the lead-in (m); at most 100
         default: 0.5
+        maximum: 100
         minimum: 0
       junction_margin:
         type: number
@@ -805,6 +854,7 @@ properties:
         type: array
         description: "Controllers run in the S and T channels (the (+T) controllers and the per-joint variants when configured)"
         default: [serpenoid_T, shc_lu_T, shc_learned_T, serpenoid_joint_T, shc_joint_T]
+        uniqueItems: true
         items:
           type: string
         minItems: 1
@@ -816,12 +866,17 @@ properties:
     properties:
       duration:
         type: number
-        description: Run length (s)
+        description: >-
+          Run length (s); at most 600, ten times the paper's longest run (60 s),
+          which bounds a run's steps and its recorded series
         default: 60.0
+        maximum: 600
         exclusiveMinimum: 0
       n_channels:
         type: integer
-        description: Number of seeded channels
+        description: >-
+          Number of seeded channels; at most 10,000 (the paper: 65), and the walls
+          of all of them at most 5,000,000 vertices (n_channels length / dx)
         default: 65
         minimum: 1
         maximum: 10000
@@ -832,8 +887,10 @@ properties:
         minimum: 1
       lead_in_length:
         type: number
-        description: Straight lead-in length (m)
+        description: >-
+          Straight lead-in length (m); at most 100
         default: 1.5
+        maximum: 100
         exclusiveMinimum: 0
       lead_in_width:
         type: number
@@ -842,9 +899,10 @@ properties:
         exclusiveMinimum: 0
       dx:
         type: number
-        description: Wall vertex spacing (m)
+        description: >-
+          Wall vertex spacing (m); at least 0.001, a 25th of the paper's 0.025
         default: 0.025
-        exclusiveMinimum: 0
+        minimum: 0.001
       sigma:
         type: number
         description: Random-walk step sd (m)
@@ -877,8 +935,11 @@ properties:
         default: vertical
       length:
         type: number
-        description: Total channel length (m)
+        description: >-
+          Total channel length (m); at most 200, about 14 times the paper's 14 m
+          (longer than any 600 s run swims)
         default: 14.0
+        maximum: 200
         exclusiveMinimum: 0
       stall_distance:
         type: number
@@ -899,6 +960,7 @@ properties:
         - shc_lu
         - shc_lu_T
         - shc_learned_T
+        uniqueItems: true
         items:
           type: string
         minItems: 1
@@ -935,8 +997,11 @@ properties:
     properties:
       duration:
         type: number
-        description: Evaluation run length (s)
+        description: >-
+          Evaluation run length (s); at most 600, ten times the paper's longest run (60 s),
+          which bounds a run's steps and its recorded series
         default: 10.0
+        maximum: 600
         exclusiveMinimum: 0
       learning_rate:
         type: number
@@ -955,8 +1020,11 @@ properties:
         exclusiveMinimum: 0
       max_iterations:
         type: integer
-        description: Iteration cap
+        description: >-
+          Iteration cap; at most 10,000 (the paper: 300); 0 keeps the starting
+          weights (evaluated, not learned)
         default: 300
+        maximum: 10000
         minimum: 0
       cost_cot_weight:
         type: number
@@ -1005,8 +1073,11 @@ properties:
     properties:
       n_resamples:
         type: integer
-        description: Bootstrap resamples
+        description: >-
+          Bootstrap resamples; at most 100,000, ten times the paper's 10,000
+          (memory grows with them)
         default: 10000
+        maximum: 100000
         minimum: 10
       confidence:
         type: number
@@ -1022,21 +1093,26 @@ properties:
         exclusiveMinimum: 0
       power_effect_size:
         type: number
-        description: Cohen's f for the power analysis
+        description: >-
+          Cohen's f for the power analysis; in [0.01, 1] (the paper: 0.25; outside,
+          the sample size has no finite answer)
         default: 0.25
-        exclusiveMinimum: 0
+        maximum: 1
+        minimum: 0.01
       power_target:
         type: number
-        description: Target power
+        description: >-
+          Target power; in [0.5, 0.9999] (the paper: 0.95)
         default: 0.95
+        minimum: 0.5
         maximum: 0.9999
-        exclusiveMinimum: 0
       power_alpha:
         type: number
-        description: Alpha of the power analysis
+        description: >-
+          Alpha of the power analysis; in [0.0001, 0.5] (the paper: 0.05)
         default: 0.05
+        minimum: 0.0001
         maximum: 0.5
-        exclusiveMinimum: 0
     required:
     - n_resamples
     - confidence
