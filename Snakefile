@@ -6,27 +6,38 @@
 #   snakemake --report reports/report.html               HTML report (of a full run;
 #                                                        add the run's --configfile)
 #
-# The DAG, the outputs and the profiles are described in docs/workflow.md.
+# The DAG, the outputs, the profiles and how to use this workflow as a module of
+# another project are described in docs/workflow.md.
 
 import os
+import sys
+from pathlib import Path
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
-from shcsnake.config import coerce_to_schema, load_schema
+from shcsnake.config import ConfigError, read_yaml, workflow_config
 
 min_version("9.0")
 
 
 # The paper's config; --configfile overlays (config/quick.yaml) are merged over it. The
-# path is the Snakefile's own, so --directory elsewhere still finds it.
+# path is the Snakefile's own, so --directory elsewhere still finds it. (A workflow used
+# as a module reads its project's configfiles instead.)
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
-# Strings where the schema wants a number, an integer or a boolean are read as YAML:
-# Snakemake's --config "uneven={shards: 5}" passes the nested 5 as a string, and YAML
-# 1.1 reads 1e-9 (no dot) as one (shcsnake.config.coerce_to_schema).
-config.update(coerce_to_schema(config, load_schema()))
-validate(config, "workflow/schemas/config.schema.yaml")
+# The config contract of the shcsnake commands (shcsnake.config.workflow_config): every
+# config file read strictly (a key given twice is an error naming it and its line; the
+# size is bounded), the config merged over the packaged config/config.yaml (so an
+# overlay alone works in a module's project), its strings read as the schema's types
+# (Snakemake's --config "uneven={shards: 5}" passes the 5 as a string), then the schema
+# and the cross-field rules. A bad config stops here, before any job, with one line.
+try:
+    for path in workflow.configfiles:
+        read_yaml(Path(path))
+    config.update(workflow_config(config))
+except ConfigError as exc:
+    sys.exit(f"config error: {exc}")
 
 
 report: "workflow/report/workflow.rst"

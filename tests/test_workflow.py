@@ -214,40 +214,48 @@ class TestDag:
         counts = job_counts(res.stdout)
         assert counts["simulate_uneven_shard"] == 5 * 2
         cmds = shell_commands(res.stdout)
-        assert len(cmds) == counts["total"] - 1  # rule all has no command
+        # rule all has no command, effective_config runs Python (run:)
+        assert len(cmds) == counts["total"] - 2
         effective = f"results/config/{config_hash(load_config(QUICK))}.yaml"
         for cmd in cmds:
             if cmd.split()[1] in ("channels", "experiment", "learn", "figures"):
                 assert f"--config {effective}" in cmd, cmd
         assert not (tmp_path / "results").exists()
 
-    def test_effective_config_is_written_when_jobs_start(self, tmp_path, stub_bin):
+    def test_effective_config_is_a_rule_output_named_by_its_hash(
+        self, tmp_path, stub_bin
+    ):
+        """Issue 29: rule effective_config writes results/config/HASH.yaml (no onstart:
+        handler, which a module's Snakemake does not run); a job run without it (a
+        single target after a config change) writes its own from --config-overlay,
+        and neither touches the file of another config."""
         from shcsnake.config import config_hash, load_config
 
         def configs():
             found = (tmp_path / "results" / "config").glob("*.yaml")
             return {p.name: p.read_bytes() for p in found}
 
-        target = "results/channels/uneven.parquet"
-        res = snakemake(tmp_path, target, "--cores", "1", bin_dir=stub_bin)
-        assert res.returncode == 0, res.stderr
         quick = load_config(QUICK)
+        name = f"{config_hash(quick)}.yaml"
+        res = snakemake(tmp_path, f"results/config/{name}", "--cores", "1")
+        assert res.returncode == 0, res.stderr
         written = configs()
-        assert yaml.safe_load(written[f"{config_hash(quick)}.yaml"]) == quick
-        # the sensitivity study's readings have theirs too; each is named by its hash
-        for name, text in written.items():
-            assert name == f"{config_hash(yaml.safe_load(text))}.yaml"
-        # a dry run with another config plans a rerun but writes nothing
+        assert list(written) == [name]  # only the config of this run
+        assert yaml.safe_load(written[name]) == quick
+        # a dry run with another config plans its jobs but writes nothing
         other = ("--config", "seed=11")
+        target = "results/channels/uneven.parquet"
         res = snakemake(tmp_path, target, "-n", "--cores", "1", *other)
         assert res.returncode == 0, res.stderr
-        assert job_counts(res.stdout)["generate_channels"] == 1
+        assert set(job_counts(res.stdout)) == {"generate_channels", "total"}
         assert configs() == written
-        # a run with it writes its own file and leaves the first one alone
-        res = snakemake(tmp_path, target, "--cores", "1", *other, bin_dir=stub_bin)
+        # the job of a single target writes its own config (the real command)
+        res = snakemake(tmp_path, target, "--cores", "1", *other)
         assert res.returncode == 0, res.stderr
-        assert f"{config_hash(load_config(QUICK, ['seed=11']))}.yaml" in configs()
-        assert {k: v for k, v in configs().items() if k in written} == written
+        seed11 = load_config(QUICK, ["seed=11"])
+        now = configs()
+        assert yaml.safe_load(now[f"{config_hash(seed11)}.yaml"]) == seed11
+        assert {k: v for k, v in now.items() if k in written} == written
 
     @pytest.mark.parametrize(
         ("overlay", "ext"), [({}, "gif"), ({"format": "mp4"}, "mp4")]

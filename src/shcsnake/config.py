@@ -34,7 +34,10 @@ __all__ = [
     "check_wall_vertices",
     "coerce_to_schema",
     "config_hash",
+    "config_overlay",
     "default_config_path",
+    "effective_config_text",
+    "ensure_effective_config",
     "load_config",
     "load_plugins",
     "load_schema",
@@ -541,12 +544,20 @@ def _yaml_problem(exc: yaml.YAMLError) -> str:
 
 
 def load_config(
-    path: str | Path | None = None, overrides: list[str] | None = None
+    path: str | Path | None = None,
+    overrides: list[str] | None = None,
+    overlay: str | None = None,
 ) -> dict[str, Any]:
     """The packaged paper config with the overlay ``path`` and ``overrides`` merged over
-    it, through :func:`normalize_config` (the workflow's contract too)."""
+    it, through :func:`normalize_config` (the workflow's contract too).
+
+    With ``overlay`` (the workflow's ``--config-overlay``), ``path`` is an effective
+    config file written from it first when missing (:func:`ensure_effective_config`).
+    """
     cfg = read_yaml(default_config_path())
-    if path is not None:
+    if path is not None and overlay is not None:
+        cfg = merge_config(cfg, _read_effective(Path(path), overlay))
+    elif path is not None:
         cfg = merge_config(cfg, read_yaml(Path(path)))
     cfg = apply_overrides(cfg, overrides or [])
     return normalize_config(cfg)
@@ -556,3 +567,89 @@ def config_hash(cfg: dict[str, Any]) -> str:
     """Stable 12-hex-digit hash of a config (key order does not matter)."""
     blob = json.dumps(cfg, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
+
+
+# ------------------------------------------------------------ the effective config
+
+
+def effective_config_text(cfg: dict[str, Any]) -> str:
+    """The text of the effective config file of ``cfg`` (``results/config/HASH.yaml``).
+
+    Keys in the order of the packaged config/config.yaml; the same bytes whoever
+    writes it (rule effective_config or a job, :func:`ensure_effective_config`).
+    """
+    default = read_yaml(default_config_path())
+    # keys the default lacks (tree, videos) sorted, so the text does not depend on
+    # the order the config was built in
+    plain = merge_config(default, json.loads(json.dumps(cfg, sort_keys=True)))
+    return (
+        "# Effective configuration of this run (config/config.yaml merged with any\n"
+        "# --configfile/--config), named by its hash. Do not edit.\n"
+        + yaml.safe_dump(plain, sort_keys=False)
+    )
+
+
+def _differences(base: Any, cfg: Any) -> Any:
+    """What :func:`merge_config` must lay over ``base`` to give ``cfg``."""
+    return {
+        k: _differences(base[k], v)
+        if isinstance(v, dict) and isinstance(base.get(k), dict)
+        else v
+        for k, v in cfg.items()
+        if k not in base or type(v) is not type(base[k]) or v != base[k]
+    }
+
+
+def config_overlay(cfg: dict[str, Any]) -> str:
+    """``cfg`` as the JSON of its differences from the packaged config (compact: the
+    quick config's is about 300 characters), from which :func:`ensure_effective_config`
+    rebuilds it."""
+    diff = _differences(read_yaml(default_config_path()), cfg)
+    return json.dumps(diff, sort_keys=True, separators=(",", ":"))
+
+
+def _read_effective(p: Path, overlay: str) -> dict[str, Any]:
+    """The effective config file ``p``, written from ``overlay`` when missing. Read
+    again once when it vanishes in between (Snakemake removes an output before the
+    job making it runs, rule effective_config's too, and writes it afresh)."""
+    for attempt in range(3):
+        ensure_effective_config(p, overlay)
+        try:
+            return read_yaml(p)
+        except ConfigError:
+            if p.exists() or attempt == 2:
+                raise
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def ensure_effective_config(path: str | Path, overlay: str) -> Path:
+    """Write the effective config file ``path`` (``HASH.yaml``) from ``overlay`` when
+    it does not exist, atomically; refuse an overlay whose config is not ``HASH``.
+
+    The workflow's jobs pass both (``--config results/config/HASH.yaml
+    --config-overlay JSON``), so a job finds its config file whatever ran before it:
+    a single target after a config change, a workflow used as a module, a deleted
+    file. A file of that name always holds that config: a job never writes another.
+    """
+    from shcsnake.io import json_depth, write_text_atomic
+
+    p = Path(path)
+    if p.exists():
+        return p
+    if len(overlay) > MAX_CONFIG_BYTES or json_depth(overlay) > MAX_CONFIG_DEPTH:
+        raise ConfigError("--config-overlay is too large or too deeply nested")
+    try:
+        diff = json.loads(overlay)
+    except json.JSONDecodeError as exc:
+        raise ConfigError(f"--config-overlay is not valid JSON: {exc}") from None
+    if not isinstance(diff, dict):
+        raise ConfigError("--config-overlay must be a JSON object")
+    cfg = normalize_config(merge_config(read_yaml(default_config_path()), diff))
+    if config_hash(cfg) != p.stem:
+        raise ConfigError(
+            f"--config-overlay gives the config {config_hash(cfg)}, not {p.stem} of "
+            f"{p}: this shcsnake's packaged config differs from the workflow's "
+            "(another version?)"
+        )
+    write_text_atomic(p, effective_config_text(cfg))
+    return p

@@ -50,6 +50,7 @@ __all__ = [
     "check_output",
     "error_reason",
     "input_problem",
+    "json_depth",
     "output_set",
     "output_tree",
     "read_parquet_metadata",
@@ -84,6 +85,24 @@ def input_problem(path: str | Path) -> str | None:
     if p.is_dir():
         return "is a directory"
     return "is not a regular file (a FIFO, socket or device)"
+
+
+_JSON_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')
+
+
+def json_depth(text: str) -> int:
+    """The deepest nesting of arrays and objects in the JSON ``text`` (strings
+    skipped), found without parsing it: Python's parser recurses and fails with a
+    RecursionError on deep input, so readers check the depth first."""
+    depth = deepest = 0
+    for m in _JSON_TOKEN.finditer(text):
+        token = m.group()
+        if token in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif token in "]}":
+            depth -= 1
+    return deepest
 
 
 def check_output(path: str | Path) -> Path:

@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from shcsnake.io import input_problem, write_text_atomic
+from shcsnake.io import input_problem, json_depth, write_text_atomic
 
 __all__ = [
     "LAMBDA_SHAPE",
@@ -45,6 +45,10 @@ __all__ = [
 
 #: λ of Eq. (13): joints 1 (tail) … 5 by [λ1, λ2, λ3, λ4].
 LAMBDA_SHAPE = (5, 4)
+#: A weights file is at most this large and this deeply nested (``learn`` writes
+#: about 600 bytes, 3 levels deep), checked before it is parsed.
+MAX_WEIGHTS_BYTES = 100_000
+MAX_WEIGHTS_DEPTH = 8
 
 
 class WeightsError(ValueError):
@@ -60,6 +64,15 @@ def _read_text(p: Path) -> str:
     problem = input_problem(p)
     if problem:
         raise WeightsError(f"learned weights file {p} {problem}")
+    try:
+        size = p.stat().st_size
+    except OSError:
+        size = 0  # the read below says what is wrong
+    if size > MAX_WEIGHTS_BYTES:
+        raise WeightsError(
+            f"learned weights file {p} is {size:,} bytes; a weights file is at most "
+            f"{MAX_WEIGHTS_BYTES:,}"
+        )
     try:
         return p.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -89,6 +102,11 @@ def read_weights(path: str | Path) -> np.ndarray:
     text = _read_text(p)
     if not text.strip():
         raise WeightsError(f"learned weights file {p} is empty")
+    if json_depth(text) > MAX_WEIGHTS_DEPTH:
+        raise WeightsError(
+            f"learned weights file {p} is nested more than {MAX_WEIGHTS_DEPTH} "
+            "levels deep"
+        )
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:

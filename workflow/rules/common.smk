@@ -2,8 +2,8 @@
 # through params:, the get_* input functions and the list of final targets. Rule files
 # contain rules only.
 #
-# Parsing has no side effects: it writes nothing (the config the jobs read is written
-# when the jobs start, see config.smk), changes no environment variable and the DAG
+# Parsing has no side effects: it writes nothing (the config the jobs read is the
+# output of a rule, see config.smk), changes no environment variable and the DAG
 # depends on the config alone, not on the host. So a second snakemake, even a dry run
 # with another config, cannot change a run in progress.
 
@@ -11,9 +11,6 @@ import json
 import os
 import shlex
 import sys
-
-import yaml
-from snakemake.exceptions import WorkflowError
 
 import shcsnake
 import shcsnake.environments
@@ -24,9 +21,9 @@ from shcsnake.cli.figures import FIGURE_READS, figure_inputs
 from shcsnake.config import (
     ConfigError,
     config_hash,
-    default_config_path,
-    merge_config,
-    validate_config,
+    config_overlay,
+    effective_config_text,
+    normalize_config,
 )
 from shcsnake.io import write_text_atomic
 from shcsnake.replicates import draw_seed
@@ -39,12 +36,14 @@ from shcsnake.readings import (
 )
 from shcsnake.stages import METRIC_READING_KEYS, fields_key, stage_key
 
-# The schema was checked by validate() in the Snakefile; this adds the cross-field
-# checks of shcsnake.config (equal list lengths, v1 > v0, ...), still before any job.
+# The config contract of the shcsnake commands (shcsnake.config.normalize_config: the
+# schema's types, bounds and the cross-field rules), for this tree's config (the
+# Snakefile's, or a reading's of the sensitivity study), before any job. A bad config
+# stops here with one line naming the key.
 try:
-    validate_config(config)
+    config.update(normalize_config(config))
 except ConfigError as exc:
-    raise WorkflowError(str(exc)) from None
+    sys.exit(f"config error: {exc}")
 
 
 # Rules call the shcsnake CLI through shell:. When it is not on PATH (snakemake started
@@ -87,11 +86,12 @@ def effective_config_path(cfg):
 CONFIG_HASH = config_hash(config)
 
 # The config the shcsnake commands get as --config: config/config.yaml merged with any
-# --configfile or --config, in a file named by its hash (written at the start of a run,
-# config.smk). Each config has its own file, which never changes. The readings of the
-# sensitivity study add theirs to EFFECTIVE_CONFIGS.
+# --configfile or --config, in a file named by its hash (rule effective_config,
+# config.smk). Each config has its own file, which never changes. The commands also
+# get CONFIG_OVERLAY (--config-overlay), the config's differences from the packaged
+# one, and write the file from it when it is missing (get_effective_config).
 EFFECTIVE_CONFIG = effective_config_path(config)
-EFFECTIVE_CONFIGS = {EFFECTIVE_CONFIG: config}
+CONFIG_OVERLAY = config_overlay(config)
 ENV = "../envs/shcsnake.yaml"
 
 # Output paths (shcsnake.layout): what this tree's rules write, and what its jobs read
@@ -133,36 +133,24 @@ wildcard_constraints:
     metric="|".join(STATS_METRICS),
 
 
-##### the effective config #####
-
-
-def write_effective_config(path, cfg):
-    """Write the merged, validated config ``cfg`` to ``path``.
-
-    Keys in the order of config/config.yaml (Snakemake puts an overlay's keys first).
-    """
-    default = yaml.safe_load(default_config_path().read_text())
-    plain = merge_config(default, json.loads(json.dumps(cfg)))
-    text = (
-        "# Effective configuration of this run (config/config.yaml merged with any\n"
-        "# --configfile/--config), written when a run starts. Do not edit.\n"
-        + yaml.safe_dump(plain, sort_keys=False)
-    )
-    write_text_atomic(path, text)
-
-
 ##### values for params: #####
 
 
 def get_effective_config(wildcards, input):
-    """params: the effective config file, EFFECTIVE_CONFIG.
+    """params: the effective config file, EFFECTIVE_CONFIG, and CONFIG_OVERLAY to write
+    it from (``--config HASH.yaml --config-overlay JSON``).
+
+    A job finds its config whatever ran before it: rule effective_config is no job's
+    input (see config.smk), so a job run on its own (a single target after a config
+    change, a workflow used as a module) writes the file itself, atomically, and only
+    a config whose hash is its name (shcsnake.config.ensure_effective_config).
 
     A function of the job's input, so Snakemake does not compare it between runs (it
     takes such params as derived from the input): its name is the config's hash, and a
     job reruns for a change of the config values it depends on (its other params), not
     for a change elsewhere in the config.
     """
-    return EFFECTIVE_CONFIG
+    return f"{EFFECTIVE_CONFIG} --config-overlay {shlex.quote(CONFIG_OVERLAY)}"
 
 
 def metric_readings():
@@ -417,7 +405,7 @@ def get_final_output():
     intermediate alone while its dependants are up to date).
     """
     return (
-        [CHANNELS, ITERATIONS, WEIGHTS]
+        [EFFECTIVE_CONFIG, CHANNELS, ITERATIONS, WEIGHTS]
         + experiment_outputs()
         + [RUNS]
         + stats_files()

@@ -1,16 +1,32 @@
 # Stage 0: the effective config, the file every shcsnake command gets as --config.
 #
-# It is written when the jobs start, by the Snakemake process that runs them and holds
-# the lock (onstart: never on a dry run), under a name that is the config's hash. So a
-# second snakemake started meanwhile, whatever its config, cannot change what a running
-# workflow reads, and no job reads a config it was not planned with.
+# results/config/HASH.yaml: the config Snakemake validated (config/config.yaml merged
+# with any --configfile or --config), named by its hash and written atomically, so a
+# file of that name always holds that config and a second snakemake, whatever its
+# config, cannot change what a running workflow reads (issue 12). Parsing writes
+# nothing (not even a dry run's).
 #
-# It is not a rule output on purpose: every job would depend on it, and Snakemake does
-# not look at the params of jobs downstream of one it reruns, so a config change would
-# rerun that rule and nothing else. What decides a rerun is each rule's params: (the
-# config values it depends on).
+# It is a rule output (rule all lists it) that no rerun logic depends on: it is no
+# job's input. A hash-named input would change every job's set of inputs at every
+# config change, and Snakemake reruns a job whose set of inputs changed; a file of
+# fixed name in between (ancient) either reruns every reader when it is rewritten or
+# keeps the rule from running for a single target (measured with Snakemake 9.27,
+# issue 29). What decides a rerun is each rule's params: (the config values it depends
+# on). So that a job finds its file whatever ran before it (a single target after a
+# config change, a workflow used as a module, whose onstart: handlers Snakemake does
+# not run), every job gets with it the config's differences from the packaged one and
+# writes the file itself when it is missing (get_effective_config in common.smk;
+# shcsnake.config.ensure_effective_config: the same bytes, and only a config whose
+# hash is its name).
 
 
-onstart:
-    for path, cfg in EFFECTIVE_CONFIGS.items():
-        write_effective_config(path, cfg)
+rule effective_config:
+    output:
+        EFFECTIVE_CONFIG,
+    log:
+        f"{LOGS}/config/{CONFIG_HASH}.log",
+    priority: 100
+    localrule: True
+    run:
+        write_text_atomic(output[0], effective_config_text(config))
+        write_text_atomic(log[0], f"wrote {output[0]}\n")

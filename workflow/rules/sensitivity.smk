@@ -7,12 +7,20 @@
 # the reading cannot change to the first tree that makes it (the default tree, then the
 # readings in name order), so those jobs run once for all.
 
-READINGS_DIR = os.path.join(workflow.basedir, "config", "readings")
-READINGS = tree_configs(config, load_readings(READINGS_DIR), RESULTS)
+# The repository's config/readings/, found from this file (a workflow used as a module
+# from a local path finds it too; one fetched from a remote has no readings to list).
+RULES_DIR = workflow.current_basedir
+READINGS_DIR = (
+    os.path.join(RULES_DIR, "..", "..", "config", "readings")
+    if isinstance(RULES_DIR, str)
+    else None
+)
+READINGS = (
+    tree_configs(config, load_readings(READINGS_DIR), RESULTS) if READINGS_DIR else {}
+)
 
 for reading_name, reading_config in READINGS.items():
-    # the onstart of the default tree writes every reading's effective config too
-    EFFECTIVE_CONFIGS[effective_config_path(reading_config)] = reading_config
+    # each reading's module has its own rule effective_config (its config and marker)
     reading_prefix = f"{reading_name}__"
 
     module:

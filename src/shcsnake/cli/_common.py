@@ -25,6 +25,8 @@ if TYPE_CHECKING:  # numpy and pandas load where they are used (start-up)
 __all__ = [
     "MAX_SEED",
     "add_config_options",
+    "add_config_overlay_option",
+    "config_of",
     "add_force_option",
     "check_duration",
     "check_seed",
@@ -60,6 +62,26 @@ def add_config_options(p: argparse.ArgumentParser) -> None:
         help="override a dotted config key, e.g. --set shc.x_min=0.0005 (repeatable)",
     )
     p.add_argument("--seed", type=int, help="override the config's root seed")
+    add_config_overlay_option(p)
+
+
+def add_config_overlay_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--config-overlay",
+        metavar="JSON",
+        help="the workflow's: the config's differences from the packaged one "
+        "(JSON), from which --config FILE (named by the config's hash) is written "
+        "when it does not exist",
+    )
+
+
+def config_of(args: argparse.Namespace, overrides: list[str] | None = None) -> dict:
+    """The config of ``--config`` (written first from ``--config-overlay`` when that is
+    given and the file is missing) with ``overrides``."""
+    overlay = getattr(args, "config_overlay", None)
+    if overlay is not None and not args.config:
+        raise UsageError("--config-overlay needs --config FILE")
+    return load_config(args.config, overrides, overlay)
 
 
 def check_seed(seed: int, option: str = "--seed") -> int:
@@ -79,7 +101,7 @@ def config_from_args(args: argparse.Namespace) -> dict[str, Any]:
     overrides = list(args.set)
     if getattr(args, "seed", None) is not None:
         overrides.append(f"seed={check_seed(args.seed)}")
-    return load_config(args.config, overrides)
+    return config_of(args, overrides)
 
 
 # ----------------------------------------------------------------- run size

@@ -5,7 +5,11 @@ from __future__ import annotations
 import argparse
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import read_parquet_table
+from shcsnake.cli._common import (
+    add_config_overlay_option,
+    config_of,
+    read_parquet_table,
+)
 
 
 def register(subparsers) -> None:
@@ -26,16 +30,16 @@ def register(subparsers) -> None:
         "evaluated under (default: as simulated); its hash is recorded when the rows "
         "do not share one",
     )
+    add_config_overlay_option(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from shcsnake.aggregate import aggregate_frames
-    from shcsnake.config import load_config
     from shcsnake.io import check_output
 
     check_output(args.out)
-    cfg = load_config(args.config) if args.config else None
+    cfg = config_of(args) if args.config else None
     frames = [read_parquet_table(p, "IN.parquet") for p in args.inputs]
     try:
         df = aggregate_frames(frames, args.out, cfg)

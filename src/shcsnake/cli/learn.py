@@ -18,9 +18,11 @@ from typing import TYPE_CHECKING
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
+    add_config_overlay_option,
     add_force_option,
     check_duration,
     check_workers,
+    config_of,
     refuse_workflow_outputs,
 )
 
@@ -80,6 +82,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="no progress bar on stderr",
     )
     add_force_option(p)
+    add_config_overlay_option(p)
     p.set_defaults(func=run)
 
 
@@ -106,14 +109,13 @@ def _check_start(cfg: dict) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.config import load_config
     from shcsnake.io import check_output
     from shcsnake.learn import learn
 
     if args.iterations is not None and args.iterations < 0:
         raise UsageError(f"--iterations must be >= 0, got {args.iterations}")
     check_workers("--workers", args.workers)
-    cfg = load_config(args.config, args.overrides)
+    cfg = config_of(args, args.overrides)
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out} exists and is not a directory")

@@ -16,7 +16,9 @@ from pathlib import Path
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
+    add_config_overlay_option,
     add_force_option,
+    config_of,
     read_channels_table,
     read_csv_table,
     read_parquet_table,
@@ -82,6 +84,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "nothing written) when an input is missing",
     )
     add_force_option(p)
+    add_config_overlay_option(p)
     p.set_defaults(func=run)
 
 
@@ -129,7 +132,6 @@ def _check_inputs(args: argparse.Namespace, inp) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.config import load_config
     from shcsnake.io import check_output, output_set
     from shcsnake.scorecard import Inputs, scorecard, summary_counts, write_scorecard
 
@@ -138,7 +140,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--out must name a .md file, got {out}")
     refuse_workflow_outputs([out, out.with_suffix(".csv")], args.force)
     outputs = [check_output(out), check_output(out.with_suffix(".csv"))]
-    cfg = load_config(args.config)
+    cfg = config_of(args)
     inp = Inputs(
         results=Path(args.results),
         runs=args.runs,
