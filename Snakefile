@@ -11,11 +11,10 @@
 
 import os
 import sys
-from pathlib import Path
 
 from snakemake.utils import min_version
 
-from shcsnake.config import ConfigError, read_yaml, workflow_config
+from shcsnake.config import ConfigError, snakefile_config
 
 min_version("9.0")
 
@@ -26,16 +25,15 @@ min_version("9.0")
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
-# The config contract of the shcsnake commands (shcsnake.config.workflow_config): every
-# config file read strictly (a key given twice is an error naming it and its line; the
-# size is bounded), the config merged over the packaged config/config.yaml (so an
-# overlay alone works in a module's project), its strings read as the schema's types
-# (Snakemake's --config "uneven={shards: 5}" passes the 5 as a string), then the schema
-# and the cross-field rules. A bad config stops here, before any job, with one line.
+# The config contract of the shcsnake commands (shcsnake.config.snakefile_config):
+# every config file read again strictly (a key given twice is an error naming it and
+# its line; the size is bounded), the config merged over the packaged
+# config/config.yaml (so an overlay alone works in a module's project), its strings
+# read as the schema's types (Snakemake's --config "uneven={shards: 5}" passes the 5
+# as a string), then the schema and the cross-field rules. A bad config stops here,
+# before any job, with one line (not Snakemake's schema dump).
 try:
-    for path in workflow.configfiles:
-        read_yaml(Path(path))
-    config.update(workflow_config(config))
+    config.update(snakefile_config(config, workflow.configfiles))
 except ConfigError as exc:
     sys.exit(f"config error: {exc}")
 

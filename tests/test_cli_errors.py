@@ -389,7 +389,9 @@ class TestValues:
 
     def test_channels_count_is_bounded(self, capsys, tmp_path):
         out = tmp_path / "c.parquet"
-        fails(capsys, ["channels", "--n", "100000000000", "--out", str(out)], "--n", out)
+        fails(
+            capsys, ["channels", "--n", "100000000000", "--out", str(out)], "--n", out
+        )
 
     def test_learning_a_serpenoid_is_refused(self, capsys, tmp_path):
         argv = ["learn", "--iterations", "1", "--out", str(tmp_path)]
@@ -593,3 +595,173 @@ def test_commands_reading_the_config_take_set(command):
         a.option_strings[0] for n, _, a in _options(build_parser()) if n == command
     }
     assert {"--config", "--set"} <= options
+
+
+# ------------------------------------------------------------ issue 29: the table
+
+
+@pytest.fixture(scope="module")
+def bad(tmp_path_factory, runs_file, channels_file):
+    """The bad input files of the table, made once (none costs a simulation)."""
+    from types import SimpleNamespace
+
+    d = tmp_path_factory.mktemp("bad")
+    rows = ['a0: &a0 ["x", "x", "x", "x", "x", "x", "x", "x", "x"]']
+    rows += [f"a{k}: &a{k} [{', '.join([f'*a{k - 1}'] * 9)}]" for k in range(1, 10)]
+    (d / "bomb.yaml").write_text("\n".join(rows) + "\n")  # 1 kB, 9**10 values
+    (d / "dup.yaml").write_text("uneven:\n  shards: 2\n  shards: 3\n")
+    (d / "unique.yaml").write_text(
+        "uneven:\n  controllers: [serpenoid_T, serpenoid_T]\n"
+    )
+    with (d / "big.yaml").open("wb") as f:
+        f.truncate(3 * 10**9)  # 3 GB, sparse
+    (d / "deep.json").write_text('{"lambda": ' + "[" * 1000 + "]" * 1000 + "}")
+    (d / "garbage.parquet").write_bytes(b"PAR1 this is not a parquet file PAR1")
+    runs = pd.read_parquet(runs_file)
+    (d / "no_width").mkdir()
+    runs.to_parquet(d / "no_width" / "runs.parquet")  # fig09 needs a width column
+    future = runs.assign(
+        channel_type="S", progress="continual", exit="none", t_exit=0.0
+    )
+    future.drop(columns="status").to_parquet(d / "no_status.parquet")
+    channels = pd.DataFrame(
+        {"kind": ["s"], "channel": [0], "part": ["wall"], "index": [0]}
+        | {"x": [0.0], "y": [0.0]}
+    )
+    channels.to_parquet(d / "future_channels.parquet")
+    os.mkfifo(d / "fifo")
+    return SimpleNamespace(
+        dir=d, runs=runs_file, channels=channels_file, **{
+            p.stem: p for p in d.iterdir() if p.suffix in (".yaml", ".json", ".parquet")
+        }, fifo=d / "fifo", no_width=d / "no_width",
+    )  # fmt: skip
+
+
+#: Issue 29 §2: one row per bad input. ``argv(f, out)`` builds the command from the
+#: files of :func:`bad` and the output path ``out`` (in a directory that does not
+#: exist yet); the command must exit 2 with one line of stderr holding every keyword,
+#: within 10 s (the hangs of the issue), and create neither ``out`` nor its directory.
+BAD_INPUTS = [
+    # tracebacks of the issue
+    ("simulate --weights deep JSON", lambda f, o: [*SIMULATE[:2], "shc_learned", "--duration", "1", "--weights", str(f.deep), "--out", o], ("deep.json", "nested more than 8")),
+    ("channels uneven.dx 1e-9", lambda f, o: ["channels", "--n", "1", "--set", "uneven.dx=1e-9", "--out", o], ("uneven.dx", "minimum of 0.001")),
+    ("channels uneven.length 1e6", lambda f, o: ["channels", "--n", "1", "--set", "uneven.length=1e6", "--out", o], ("uneven.length", "maximum of 200")),
+    ("channels wall vertices", lambda f, o: ["channels", "--n", "10000", "--set", "uneven.dx=0.001", "--out", o], ("--n 10000", "wall vertices")),
+    ("stats --n-resamples 1e9", lambda f, o: ["stats", str(f.runs), "--value", "v_avg", "--group", "controller", "--n-resamples", "1000000000", "--out", o], ("--n-resamples", "100,000")),
+    ("power effect size 1e-9", lambda f, o: ["power", "--set", "stats.power_effect_size=1e-9", "--out", o], ("stats.power_effect_size", "minimum")),
+    ("power without a finite answer", lambda f, o: ["power", "--set", "stats.power_effect_size=1.0", "--set", "stats.power_target=0.5", "--set", "stats.power_alpha=0.5", "--out", o], ("no finite sample size",)),
+    ("figures fig09 without width", lambda f, o: ["figures", "fig09", "--results", str(f.no_width), "--out", o + ".png"], ("fig09", "width")),
+    ("replicates draw 2**32", lambda f, o: ["replicates", "draw", "--draw", "4294967296", "--runs", str(f.runs), "--uneven", str(f.runs), "--channels", str(f.channels), "--out", o], ("--draw", "[0, 999]")),
+    ("3 GB config", lambda f, o: ["channels", "--n", "1", "--config", str(f.big), "--out", o], ("big.yaml", "3 GB")),
+    ("future report garbage parquet", lambda f, o: ["future", "report", "--channels", str(f.future_channels), "--runs", str(f.garbage), "--out", o], ("--runs", "garbage.parquet", "cannot read")),
+    ("future report runs without status", lambda f, o: ["future", "report", "--channels", str(f.future_channels), "--runs", str(f.no_status), "--out", o], ("--runs", "'status'")),
+    # hangs of the issue
+    ("YAML alias bomb", lambda f, o: ["channels", "--n", "1", "--config", str(f.bomb), "--out", o], ("bomb.yaml", "100,000 values")),
+    ("animate --channel 99999", lambda f, o: ["animate", "uneven", "--channel", "99999", "--out", o + ".gif"], ("--channel 99999", "uneven.n_channels")),
+    ("animate --fps 100000", lambda f, o: ["animate", "open_water", "--fps", "100000", "--out", o + ".gif"], ("--fps", "[1, 60]")),
+    ("animate frames", lambda f, o: ["animate", "open_water", "--fps", "60", "--duration", "600", "--out", o + ".gif"], ("36,000 frames", "10,000")),
+    ("stats --mc-replicates 100000", lambda f, o: ["stats", str(f.runs), "--value", "v_avg", "--group", "controller", "--mc-replicates", "100000", "--out", o], ("--mc-replicates", "[0, 100]")),
+    ("a FIFO as --config", lambda f, o: ["channels", "--n", "1", "--config", str(f.fifo), "--out", o], ("fifo", "not a regular file")),
+    # silently wrong in the issue
+    ("a controller listed twice", lambda f, o: ["channels", "--n", "1", "--config", str(f.unique), "--out", o], ("uneven.controllers", "non-unique")),
+    ("scorecard --strict, inputs missing", lambda f, o: ["scorecard", "--results", str(f.dir / "nonexistent"), "--strict", "--out", o + ".md"], ("--strict", "not found")),
+    ("channels --out c.txt", lambda f, o: ["channels", "--n", "1", "--out", o + ".txt"], ("--out", ".parquet")),
+    ("future channels --out c.txt", lambda f, o: ["future", "channels", "--out", o + ".txt"], ("--out", ".parquet")),
+    ("a duplicate key", lambda f, o: ["channels", "--n", "1", "--config", str(f.dup), "--out", o], ("duplicate key 'shards'", "line 3")),
+    # every size the schema or a command admits, bounded
+    ("sim.dt", lambda f, o: ["power", "--set", "sim.dt=1e-9", "--out", o], ("sim.dt", "minimum")),
+    ("sim.decimation", lambda f, o: ["power", "--set", "sim.decimation=1000000000", "--out", o], ("sim.decimation", "maximum")),
+    ("contact.dx_segment", lambda f, o: ["power", "--set", "contact.dx_segment=1e-9", "--out", o], ("contact.dx_segment", "minimum")),
+    ("open_water.duration", lambda f, o: ["power", "--set", "open_water.duration=1e6", "--out", o], ("open_water.duration", "maximum")),
+    ("straight.width_step", lambda f, o: ["power", "--set", "straight.width_step=1e-9", "--out", o], ("straight.width_step", "minimum")),
+    ("learning.max_iterations", lambda f, o: ["power", "--set", "learning.max_iterations=1000000000", "--out", o], ("learning.max_iterations", "maximum")),
+    ("stats.n_resamples", lambda f, o: ["power", "--set", "stats.n_resamples=1000000000", "--out", o], ("stats.n_resamples", "maximum")),
+    ("future.n_s", lambda f, o: ["power", "--set", "future.n_s=1000000000", "--out", o], ("future.n_s", "maximum")),
+    ("future.dx", lambda f, o: ["power", "--set", "future.dx=1e-9", "--out", o], ("future.dx", "minimum")),
+    ("future vertices", lambda f, o: ["power", "--set", "future.n_s=10000", "--set", "future.n_t=10000", "--out", o], ("future.n_s", "centre-line vertices")),
+    ("future.n_bends", lambda f, o: ["power", "--set", "future.n_bends=[2, 1000000]", "--out", o], ("future.n_bends", "maximum")),
+    ("learn --workers", lambda f, o: ["learn", "--workers", "100000", "--out", o], ("--workers", "[1, 256]")),
+    ("experiment --threads", lambda f, o: ["experiment", "open_water", "--controller", "serpenoid", "--threads", "100000", "--out", o], ("--threads", "[1, 256]")),
+    ("--set alias bomb", lambda f, o: ["power", "--set", "seed=[&a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1], " + ", ".join(["*a"] * 20000) + "]", "--out", o], ("--set seed", "100,000 values")),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("argv", "keywords"),
+    [pytest.param(a, k, id=name) for name, a, k in BAD_INPUTS],
+)
+def test_bad_input_table(capsys, tmp_path, bad, argv, keywords):
+    import signal
+
+    out_dir = tmp_path / "out"
+    out = out_dir / "o.parquet"
+
+    class Hung(BaseException):  # not an OSError, which main() would report
+        pass
+
+    def hung(signum, frame):
+        raise Hung("the command hung")
+
+    previous = signal.signal(signal.SIGALRM, hung)
+    signal.setitimer(signal.ITIMER_REAL, 10.0)
+    try:
+        err = fails(capsys, argv(bad, str(out)), keywords[0], out)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    for word in keywords[1:]:
+        assert word in err, err
+    assert not out_dir.exists(), f"{out_dir} was made"  # no folder left behind
+
+
+def test_the_table_covers_every_bound_of_the_issue():
+    names = {name for name, _, _ in BAD_INPUTS}
+    assert len(BAD_INPUTS) == len(names) >= 35
+
+
+# ------------------------------------------------------------ litter (issue 29)
+
+
+def test_a_failed_set_leaves_no_directory_it_made(tmp_path):
+    from shcsnake.io import output_set
+
+    target = tmp_path / "a" / "b" / "c.csv"
+    with pytest.raises(RuntimeError), output_set(target) as (tmp,):
+        tmp.write_text("x")
+        raise RuntimeError("boom")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_temporaries_of_killed_commands_are_removed_by_the_next(tmp_path):
+    """A SIGKILLed command leaves its .tmp-HOST-PID-* (or, before issue 29,
+    .tmp-PID-*) directory; the next writing there removes it, not a live one's
+    nor another host's."""
+    from shcsnake.io import _host, output_set
+
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])
+    proc.wait()
+    dead = proc.pid  # no longer runs (not reused within this test)
+    live = os.getppid()
+    names = {
+        "dead": f".tmp-{_host()}-{dead}-deadbeef",
+        "old_dead": f".tmp-{dead}-0badcafe",
+        "live": f".tmp-{_host()}-{live}-feedf00d",
+        "other_host": f".tmp-elsewhere-{dead}-abad1dea",
+    }
+    for name in names.values():
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "half.parquet").write_bytes(b"half")
+    with output_set(tmp_path / "new.csv") as (tmp,):
+        tmp.write_text("new")
+    left = {p.name for p in tmp_path.iterdir()}
+    assert left == {"new.csv", names["live"], names["other_host"]}
+
+
+def test_learn_with_no_iterations_writes_the_evaluated_start(capsys, tmp_path):
+    """--iterations 0: the starting weights and their run, not a failure."""
+    argv = ["learn", "--iterations", "0", "--out", str(tmp_path), "--no-progress"]
+    assert main([*argv, "--set", "learning.duration=2.0"]) == 0
+    weights = json.loads((tmp_path / "weights.json").read_text())
+    assert weights["iterations"] == 0 and weights["lambda"] == LU
+    assert weights["v_avg"] > 0 and weights["cot"] > 0
+    assert pd.read_parquet(tmp_path / "iterations.parquet").empty

@@ -201,3 +201,154 @@ class TestControllers:
         node = {"controllers": {"x": {"family": "shc", "tactile": "true"}}}
         out = coerce_to_schema(node, load_schema())
         assert out["controllers"]["x"]["tactile"] is True
+
+
+# ------------------------------------------------------------ one config contract
+
+#: Issue 29 §3: one row per value, what both the CLI (``shcsnake --config FILE``,
+#: :func:`load_config`) and the pipeline (Snakemake's configfile, then the Snakefile's
+#: :func:`snakefile_config`) make of it: the coerced value at ``key``, or the words of
+#: the one-line error. Strings and whole floats are read as the schema's type (seed
+#: "123" is the seed 123 for both); anything else the schema does not allow is refused
+#: by both.
+CONTRACT = [
+    ('seed: "123"\n', "seed", 123),
+    ("replicates: '5'\n", "replicates", 5),
+    ("uneven:\n  shards: 2.0\n", "uneven.shards", 2),
+    ("uneven:\n  shards: '3'\n", "uneven.shards", 3),
+    ("shc:\n  eta: 1e-9\n", "shc.eta", 1e-9),
+    ("shc:\n  eta: '2e-9'\n", "shc.eta", 2e-9),
+    ("fluid:\n  added_mass: 'false'\n", "fluid.added_mass", False),
+    ("open_water:\n  duration: 12\n", "open_water.duration", 12),
+    ("uneven:\n  shards: 2.5\n", None, ("uneven.shards", "integer")),
+    ("fluid:\n  added_mass: 0\n", None, ("fluid.added_mass", "boolean")),
+    ("seed: -1\n", None, ("seed", "minimum")),
+    ("seed: abc\n", None, ("seed", "integer")),
+    ("open_water:\n  duration: .nan\n", None, ("open_water.duration", "finite")),
+    ("open_water:\n  duration: 'nan'\n", None, ("open_water.duration", "finite")),
+    ("tree:\n  results: 123\n", None, ("tree.results", "string")),
+    ("uneven:\n  shards: 2\n  shards: 3\n", None, ("duplicate key 'shards'", "line 3")),
+    (
+        "uneven:\n  controllers: [serpenoid_T, serpenoid_T]\n",
+        None,
+        ("uneven.controllers", "non-unique"),
+    ),
+    ("uneven:\n  n_chanels: 3\n", None, ("uneven", "n_chanels")),
+]
+
+
+def _pipeline_config(path: Path) -> dict:
+    """What the workflow makes of ``--configfile path``: Snakemake's own reading of
+    the Snakefile's configfile and the overlay, then the Snakefile's function."""
+    from snakemake.common.configfile import load_configfile
+    from snakemake.utils import update_config
+
+    from shcsnake.config import snakefile_config
+
+    full = REPO / "config" / "config.yaml"
+    config = load_configfile(str(full))
+    update_config(config, load_configfile(str(path)))
+    return snakefile_config(config, [str(full), str(path)])
+
+
+def _at(cfg: dict, key: str):
+    for part in key.split("."):
+        cfg = cfg[part]
+    return cfg
+
+
+@pytest.mark.parametrize(("text", "key", "expected"), CONTRACT)
+def test_cli_and_pipeline_accept_and_coerce_the_same(tmp_path, text, key, expected):
+    path = _overlay(tmp_path, text)
+    outcomes = []
+    for read in (load_config, _pipeline_config):
+        try:
+            outcomes.append(read(path))
+        except ConfigError as exc:
+            outcomes.append(exc)
+    cli, pipeline = outcomes
+    if key is None:
+        for exc in outcomes:
+            assert isinstance(exc, ConfigError), exc
+            assert "\n" not in str(exc)
+            for needle in expected:
+                assert needle in str(exc), exc
+        assert str(cli) == str(pipeline)
+    else:
+        assert not isinstance(cli, Exception), cli
+        assert not isinstance(pipeline, Exception), pipeline
+        assert _at(cli, key) == expected and type(_at(cli, key)) is type(expected)
+        assert config_hash(cli) == config_hash(pipeline)  # the same config, too
+
+
+def test_set_gives_what_the_same_value_in_a_file_gives(tmp_path):
+    """--set KEY=VALUE is the YAML VALUE at KEY of a file (a float field keeps a
+    whole number a float, as before)."""
+    for setting, text in (
+        ('seed="123"', 'seed: "123"\n'),
+        ("uneven.shards=3.0", "uneven:\n  shards: 3.0\n"),
+        ("shc.eta=1e-9", "shc:\n  eta: 1e-9\n"),
+    ):
+        assert load_config(overrides=[setting]) == load_config(_overlay(tmp_path, text))
+    assert load_config(overrides=["open_water.duration=12"])["open_water"][
+        "duration"
+    ] == pytest.approx(12.0)
+
+
+class TestYamlLimits:
+    def test_an_alias_bomb_is_refused_before_it_is_walked(self, tmp_path):
+        rows = ['a0: &a0 ["x", "x", "x", "x", "x", "x", "x", "x", "x"]']
+        for k in range(1, 10):
+            rows.append(f"a{k}: &a{k} [{', '.join([f'*a{k - 1}'] * 9)}]")
+        bomb = _overlay(tmp_path, "\n".join(rows) + "\n")  # 9**10 values, ~1 kB
+        assert bomb.stat().st_size < 2000
+        _rejects(tmp_path, bomb.read_text(), "100,000 values")
+
+    def test_a_list_that_contains_itself_is_refused(self, tmp_path):
+        _rejects(tmp_path, "a: &a [*a]\n", "levels deep")
+
+    def test_deep_nesting_is_refused(self, tmp_path):
+        _rejects(tmp_path, "a: " + "[" * 40 + "]" * 40 + "\n", "levels deep")
+
+    def test_a_huge_file_is_refused_unread(self, tmp_path):
+        big = tmp_path / "big.yaml"
+        with big.open("wb") as f:
+            f.truncate(3 * 10**9)  # sparse: nothing is written
+        with pytest.raises(ConfigError, match="3 GB; a config is at most 1 MB"):
+            load_config(big)
+
+    def test_merge_keys_are_not_duplicates(self, tmp_path):
+        text = "x: &base {shards: 2}\nuneven:\n  <<: *base\n  shards: 3\n"
+        with pytest.raises(ConfigError, match="'x'"):  # unknown key, not a duplicate
+            load_config(_overlay(tmp_path, text))
+
+    def test_an_override_is_read_as_strictly(self):
+        with pytest.raises(ConfigError, match="duplicate key 'a'"):
+            load_config(overrides=["seed={a: 1, a: 2}"])
+
+
+class TestEffectiveConfig:
+    def test_a_job_writes_the_file_of_its_hash_from_the_overlay(self, tmp_path):
+        from shcsnake.config import config_overlay, ensure_effective_config
+
+        quick = load_config(REPO / "config" / "quick.yaml")
+        path = tmp_path / f"{config_hash(quick)}.yaml"
+        cfg = load_config(path, overlay=config_overlay(quick))
+        assert cfg == quick and yaml.safe_load(path.read_text()) == quick
+        other = tmp_path / "0123456789ab.yaml"
+        with pytest.raises(ConfigError, match="not 0123456789ab"):
+            ensure_effective_config(other, config_overlay(quick))
+        assert not other.exists()
+
+    def test_the_rule_and_a_job_write_the_same_bytes(self, tmp_path):
+        from shcsnake.config import (
+            config_overlay,
+            effective_config_text,
+            ensure_effective_config,
+        )
+
+        cfg = load_config(overrides=["uneven.shards=3"])
+        cfg["tree"] = {"results": "results/readings/x", "from": {"b": "r", "a": "s"}}
+        path = tmp_path / f"{config_hash(cfg)}.yaml"
+        ensure_effective_config(path, config_overlay(cfg))
+        assert path.read_text() == effective_config_text(cfg)

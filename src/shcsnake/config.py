@@ -45,6 +45,7 @@ __all__ = [
     "normalize_config",
     "parse_override",
     "read_yaml",
+    "snakefile_config",
     "validate_config",
     "workflow_config",
 ]
@@ -281,6 +282,18 @@ def workflow_config(config: Any) -> dict[str, Any]:
     return normalize_config(merge_config(read_yaml(default_config_path()), config))
 
 
+def snakefile_config(config: Any, configfiles: list[str]) -> dict[str, Any]:
+    """What the Snakefile runs on Snakemake's ``config`` and ``workflow.configfiles``.
+
+    Snakemake has read the config files already, silently taking the last of a key
+    given twice: each is read again strictly (:func:`read_yaml`: a duplicate key named
+    with its line, the size bounded) before :func:`workflow_config`.
+    """
+    for path in configfiles:
+        read_yaml(Path(path))
+    return workflow_config(config)
+
+
 def validate_config(cfg: dict[str, Any]) -> dict[str, Any]:
     """Validate ``cfg``: finite numbers, the schema, then the cross-field rules.
 
@@ -510,7 +523,9 @@ def read_yaml(p: Path) -> dict[str, Any]:
         size = 0  # the read below says what is wrong
     if size > MAX_CONFIG_BYTES:
         raise ConfigError(
-            f"config file {p} is {size / 1e6:.3g} MB; a config is at most "
+            f"config file {p} is "
+            + (f"{size / 1e9:.3g} GB" if size >= 1e9 else f"{size / 1e6:.3g} MB")
+            + f"; a config is at most "
             f"{MAX_CONFIG_BYTES / 1e6:g} MB (config/config.yaml is under 10 kB)"
         )
     try:

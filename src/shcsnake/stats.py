@@ -1048,6 +1048,7 @@ def anova_sample_size(
     """
     import warnings
 
+    import statsmodels.tools.sm_exceptions  # noqa: F401  (sets its filters at import)
     from statsmodels.stats.power import FTestAnovaPower
 
     with warnings.catch_warnings():  # a failed root search is reported below

@@ -408,6 +408,8 @@ def run(args: argparse.Namespace) -> int:
             f"{args.figure}: an input table has no column {exc} "
             f"(inputs: {', '.join(str(p) for f in files.values() for p in f)})"
         ) from None
+    except ValueError as exc:  # inputs the figure's checks refuse (require_columns)
+        raise UsageError(f"{args.figure}: {exc}") from None
     with output_set(png, pdf) as temps:
         save_figure(fig, temps[0])
     print(to_json({"figure": args.figure, "png": str(png), "pdf": str(pdf)}))
