@@ -283,11 +283,15 @@ class TestConfig:
             ({"uneven": {"n_channels": 6, "shards": 10}}, "uneven.shards"),
             ({"open_water": {"duration": float("nan")}}, "open_water.duration"),
             ({"straight": {"series_width": 0.305}}, "straight.series_width"),
+            ("uneven:\n  shards: 2\n  shards: 3\n", "duplicate key 'shards'"),
         ],
     )
     def test_bad_config_stops_before_any_job(self, tmp_path, overlay, name):
+        """... with one line of its own (issue 29), after Snakemake's line that the
+        configfile is extended: never the schema dump (2,294 lines for an unknown
+        key before)."""
         bad = tmp_path / "bad.yaml"
-        bad.write_text(yaml.safe_dump(overlay))
+        bad.write_text(overlay if isinstance(overlay, str) else yaml.safe_dump(overlay))
         work = tmp_path / "work"
         work.mkdir()
         res = snakemake(work, "--cores", "1", configfiles=(QUICK, bad))
@@ -296,14 +300,24 @@ class TestConfig:
         assert name in out
         assert "rule " not in out and "Job stats" not in out
         assert not (work / "results").exists()
+        lines = out.strip().splitlines()
+        assert len(lines) <= 3, out
+        assert lines[-1].startswith("config error: ") and name in lines[-1], out
 
-    def test_yaml_11_exponent_floats_are_numbers(self, tmp_path):
+    def test_yaml_11_exponent_floats_and_quoted_numbers_are_numbers(self, tmp_path):
+        """1e-9 (YAML 1.1: a string) and seed "123" are numbers for the workflow as
+        for the commands: the jobs read the config load_config gives (issue 29 §3)."""
+        from shcsnake.config import config_hash, load_config
+
         overlay = tmp_path / "eta.yaml"
-        overlay.write_text("shc:\n  eta: 1e-9\n")
+        overlay.write_text('shc:\n  eta: 1e-9\nseed: "123"\n')
         work = tmp_path / "w"
         work.mkdir()
-        res = snakemake(work, "-n", "--cores", "1", configfiles=(QUICK, overlay))
+        res = snakemake(work, "-n", "-p", "--cores", "1", configfiles=(QUICK, overlay))
         assert res.returncode == 0, res.stdout + res.stderr
+        cfg = load_config(QUICK, ["shc.eta=1e-9", "seed=123"])
+        assert cfg == load_config(QUICK) | {"seed": 123, "shc": cfg["shc"]}
+        assert f"--config results/config/{config_hash(cfg)}.yaml" in res.stdout
 
     def test_nested_command_line_override_is_validated_and_used(self, tmp_path):
         """--config "section={key: value}" (issue 23): Snakemake passes the nested
@@ -358,6 +372,59 @@ class TestConfig:
         # everything else is the paper's
         for section in ("robot", "fluid", "motor", "sim", "shc", "contact"):
             assert quick[section] == full[section]
+
+
+# ---------------------------------------------------------------- as a module
+# The workflow used as a module of another project, as snakedeploy sets one up: the
+# project's Snakefile is the one docs/workflow.md documents, with this clone's path.
+
+
+def module_project(root: Path, configfile: str = "config/config.yaml") -> Path:
+    """A project in ``root`` using this clone's workflow as a module: ``config/`` copied
+    from the clone and ``workflow/Snakefile`` the documented one."""
+    doc = (REPO / "docs" / "workflow.md").read_text()
+    section = doc.split("## Using shcsnake as a module", 1)[1]
+    snakefile = section.split("```python\n", 1)[1].split("```", 1)[0]
+    assert '"/path/to/shcsnake/Snakefile"' in snakefile
+    snakefile = snakefile.replace("/path/to/shcsnake/Snakefile", str(SNAKEFILE))
+    snakefile = snakefile.replace('"config/config.yaml"', f'"{configfile}"')
+    (root / "workflow").mkdir(parents=True)
+    (root / "workflow" / "Snakefile").write_text(snakefile)
+    shutil.copytree(REPO / "config", root / "config")
+    return root
+
+
+def snakemake_in(project: Path, *args: str, timeout: float = 600):
+    """snakemake in ``project`` (its workflow/Snakefile, found as snakemake does)."""
+    return subprocess.run(
+        [sys.executable, "-m", "snakemake", *args],
+        cwd=project,
+        env=_env(),
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+
+
+class TestModule:
+    def test_module_dry_run_plans_the_plain_jobs(self, tmp_path):
+        """Issue 29: a project whose configfile is the quick overlay alone plans the
+        plain quick run's jobs, as shcsnake_*, reading the same effective config."""
+        project = module_project(tmp_path / "project", "config/quick.yaml")
+        res = snakemake_in(project, "-n", "-p", "--cores", "2")
+        assert res.returncode == 0, res.stdout + res.stderr
+        plain = snakemake(tmp_path / "plain", "-n", "-p", "--cores", "2")
+        assert plain.returncode == 0, plain.stderr
+        module = job_counts(res.stdout)
+        assert {k.removeprefix("shcsnake_"): n for k, n in module.items()} == (
+            job_counts(plain.stdout)
+        )
+        commands = [c.replace("shcsnake_", "") for c in shell_commands(res.stdout)]
+        assert sorted(commands) == sorted(shell_commands(plain.stdout))
+        assert not (project / "results").exists()  # parsing wrote nothing
+
+
+# ---------------------------------------------------------------- lint
 
 
 class TestLint:
@@ -892,3 +959,22 @@ def test_second_snakemake_does_not_change_a_run_in_progress(quick_run, tmp_path)
     assert _result_files(work) == _result_files(quick_run)
     res = snakemake(work, "-n", "--cores", "2")
     assert "Nothing to be done" in res.stdout + res.stderr
+
+
+@pytest.mark.slow
+def test_module_quick_run_matches_the_plain_run(quick_run, tmp_path):
+    """Issue 29: the workflow as a module of a project (the Snakefile of
+    docs/workflow.md) runs the quick config to the end, and every file of its results/
+    equals the plain quick run's, byte for byte."""
+    project = module_project(tmp_path / "project")
+    res = snakemake_in(
+        project, "--cores", "2", "--configfile", "config/quick.yaml", timeout=1800
+    )
+    assert res.returncode == 0, res.stderr[-5000:]
+    ours, plain = _result_files(project), _result_files(quick_run)
+    assert sorted(ours) == sorted(plain)
+    assert [f for f in plain if ours[f] != plain[f]] == []
+    done = snakemake_in(
+        project, "-n", "--cores", "2", "--configfile", "config/quick.yaml"
+    )
+    assert "Nothing to be done" in done.stdout + done.stderr
