@@ -12,6 +12,7 @@ with ``snakemake.utils.validate``.
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import json
 import math
@@ -87,8 +88,8 @@ _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 #: huge file is refused before it is read rather than by a MemoryError.
 MAX_CONFIG_BYTES = 1_000_000
 #: At most this many values (mappings, lists and scalars, each alias counted as often
-#: as it is used) and this many levels of nesting: the paper's config has about 400
-#: values 4 levels deep. A YAML alias bomb (a kilobyte of nested aliases expanding to
+#: as it is used) and this many levels of nesting: the paper's config has 239 values
+#: 5 levels deep. A YAML alias bomb (a kilobyte of nested aliases expanding to
 #: billions of values) is refused after counting this many, before any other walk.
 MAX_CONFIG_NODES = 100_000
 MAX_CONFIG_DEPTH = 32
@@ -138,7 +139,7 @@ def check_size(node: Any, what: str = "config") -> None:
         if count > MAX_CONFIG_NODES:
             raise ConfigError(
                 f"{what} holds more than {MAX_CONFIG_NODES:,} values (YAML aliases "
-                "expanding?); the paper's config has about 400"
+                "expanding?); the paper's config has 239"
             )
         if depth > MAX_CONFIG_DEPTH:
             raise ConfigError(
@@ -233,7 +234,13 @@ def default_config_path() -> Path:
 
 
 def load_schema() -> dict[str, Any]:
-    """The JSON schema of the configuration."""
+    """The JSON schema of the configuration (a copy: the caller may change it)."""
+    return copy.deepcopy(_schema())
+
+
+@functools.cache
+def _schema() -> dict[str, Any]:
+    """The schema, parsed once per process (read only)."""
     text = (resources.files("shcsnake") / "data" / "config.schema.yaml").read_text()
     return yaml.load(text, Loader=_SAFE_LOADER)  # noqa: S506 (a safe loader)
 
@@ -264,7 +271,7 @@ def normalize_config(cfg: Any) -> dict[str, Any]:
     check_size(cfg)
     if not isinstance(cfg, dict):
         raise ConfigError(f"a config must be a mapping, got {type(cfg).__name__}")
-    return validate_config(coerce_to_schema(cfg, load_schema()))
+    return validate_config(coerce_to_schema(cfg, _schema()))
 
 
 def workflow_config(config: Any) -> dict[str, Any]:
@@ -303,7 +310,7 @@ def validate_config(cfg: dict[str, Any]) -> dict[str, Any]:
     _check_finite(cfg)
     import jsonschema  # here, not at import: it costs ~0.1 s of every start-up
 
-    validator = jsonschema.Draft202012Validator(load_schema())
+    validator = jsonschema.Draft202012Validator(_schema())
     errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:
         err = errors[0]

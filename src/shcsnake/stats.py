@@ -1132,8 +1132,7 @@ def power_analysis(cfg: dict) -> dict[str, float | int]:
 
 def write_power(result: dict[str, float | int], path: str | os.PathLike[str]) -> Path:
     """Write :func:`power_analysis`'s result as a one-row CSV, atomically."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    path = Path(path)  # its directory is made by the atomic write (and not left)
     _write_csv_atomic(pd.DataFrame([result], columns=list(POWER_COLUMNS)), path)
     return path
 
