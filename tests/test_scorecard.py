@@ -274,20 +274,21 @@ def test_cli_writes_markdown_and_csv(results, tmp_path, capsys):
         "fidelity.md",
     ]
 
-    # --strict turns failures into exit 1; a missing results dir still writes n/a rows
-    args = parser.parse_args(
-        [
-            "scorecard",
-            "--results",
-            str(tmp_path / "none"),
-            "--out",
-            str(out),
-            "--strict",
-        ]
-    )
+    # without --strict a missing results dir writes n/a rows (with a warning); with
+    # it (which also turns failures into exit 1) that is refused, nothing written
+    # (issue 29: it reported "0 fails, 129 n/a" and exited 0)
+    from shcsnake.cli import UsageError
+
+    argv = ["scorecard", "--results", str(tmp_path / "none"), "--out", str(out)]
+    args = parser.parse_args(argv)
     assert args.func(args) == 0
     assert (pd.read_csv(out.with_suffix(".csv"))["verdict"] != "fails").all()
     assert "not found" in capsys.readouterr().err
+    before = out.read_bytes()
+    args = parser.parse_args([*argv, "--strict"])
+    with pytest.raises(UsageError, match="--strict: inputs not found"):
+        args.func(args)
+    assert out.read_bytes() == before
 
 
 def test_cli_bad_out_is_usage_error(tmp_path):

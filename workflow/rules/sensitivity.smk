@@ -9,14 +9,13 @@
 
 # The repository's config/readings/, found from this file (a workflow used as a module
 # from a local path finds it too; one fetched from a remote has no readings to list).
-RULES_DIR = workflow.current_basedir
-READINGS_DIR = (
-    os.path.join(RULES_DIR, "..", "..", "config", "readings")
-    if isinstance(RULES_DIR, str)
-    else None
+READINGS_DIR = os.path.join(
+    str(workflow.current_basedir), "..", "..", "config", "readings"
 )
 READINGS = (
-    tree_configs(config, load_readings(READINGS_DIR), RESULTS) if READINGS_DIR else {}
+    tree_configs(config, load_readings(READINGS_DIR), RESULTS)
+    if os.path.isdir(READINGS_DIR)
+    else {}
 )
 
 for reading_name, reading_config in READINGS.items():
