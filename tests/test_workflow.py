@@ -129,6 +129,14 @@ def _keys(node, prefix=""):
 # ---------------------------------------------------------------- fast tests
 
 
+@pytest.fixture(scope="module")
+def quick_dry_run(tmp_path_factory) -> subprocess.CompletedProcess:
+    """``snakemake -n -p --cores 2`` of the quick config, in an empty directory."""
+    res = snakemake(tmp_path_factory.mktemp("dry"), "-n", "-p", "--cores", "2")
+    assert res.returncode == 0, res.stderr
+    return res
+
+
 class TestDag:
     def test_dry_run_full_config_builds_dag(self, tmp_path):
         res = snakemake(tmp_path, "-n", "--cores", "1", configfiles=(FULL,))
@@ -206,11 +214,12 @@ class TestDag:
         assert job_counts(res.stdout)["learn_weights"] == 1
         assert "--workers 2" in res.stdout  # learning uses the threads it gets
 
-    def test_quick_dry_run_commands_read_the_effective_config(self, tmp_path):
+    def test_quick_dry_run_commands_read_the_effective_config(
+        self, tmp_path, quick_dry_run
+    ):
         from shcsnake.config import config_hash, load_config
 
-        res = snakemake(tmp_path, "-n", "-p", "--cores", "1")
-        assert res.returncode == 0, res.stderr
+        res = quick_dry_run
         counts = job_counts(res.stdout)
         assert counts["simulate_uneven_shard"] == 5 * 2
         cmds = shell_commands(res.stdout)
@@ -407,14 +416,13 @@ def snakemake_in(project: Path, *args: str, timeout: float = 600):
 
 
 class TestModule:
-    def test_module_dry_run_plans_the_plain_jobs(self, tmp_path):
+    def test_module_dry_run_plans_the_plain_jobs(self, tmp_path, quick_dry_run):
         """Issue 29: a project whose configfile is the quick overlay alone plans the
         plain quick run's jobs, as shcsnake_*, reading the same effective config."""
         project = module_project(tmp_path / "project", "config/quick.yaml")
         res = snakemake_in(project, "-n", "-p", "--cores", "2")
         assert res.returncode == 0, res.stdout + res.stderr
-        plain = snakemake(tmp_path / "plain", "-n", "-p", "--cores", "2")
-        assert plain.returncode == 0, plain.stderr
+        plain = quick_dry_run
         module = job_counts(res.stdout)
         assert {k.removeprefix("shcsnake_"): n for k, n in module.items()} == (
             job_counts(plain.stdout)
