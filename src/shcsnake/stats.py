@@ -1126,17 +1126,27 @@ def anova_sample_size(
     >>> round(r.nobs_total, 1), r.n_per_group, round(r.achieved_power, 3)
     (301.9, 61, 0.952)
     """
+    import warnings
+
+    import statsmodels.tools.sm_exceptions  # noqa: F401  (sets its filters at import)
     from statsmodels.stats.power import FTestAnovaPower
 
-    nobs = float(
-        FTestAnovaPower().solve_power(
-            effect_size=effect_size,
-            nobs=None,
-            alpha=alpha,
-            power=power,
-            k_groups=k_groups,
+    with warnings.catch_warnings():  # a failed root search is reported below
+        warnings.simplefilter("ignore")
+        nobs = float(
+            FTestAnovaPower().solve_power(
+                effect_size=effect_size,
+                nobs=None,
+                alpha=alpha,
+                power=power,
+                k_groups=k_groups,
+            )
         )
-    )
+    if not math.isfinite(nobs):  # statsmodels' root finder gave up
+        raise ValueError(
+            f"the power analysis has no finite sample size for effect size "
+            f"{effect_size:g}, alpha {alpha:g} and power {power:g}"
+        )
     per_group = math.ceil(nobs / k_groups)
     return PowerResult(
         effect_size=float(effect_size),
@@ -1202,8 +1212,7 @@ def power_analysis(cfg: dict) -> dict[str, float | int]:
 
 def write_power(result: dict[str, float | int], path: str | os.PathLike[str]) -> Path:
     """Write :func:`power_analysis`'s result as a one-row CSV, atomically."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    path = Path(path)  # its directory is made by the atomic write (and not left)
     _write_csv_atomic(pd.DataFrame([result], columns=list(POWER_COLUMNS)), path)
     return path
 

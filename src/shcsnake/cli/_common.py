@@ -25,10 +25,13 @@ if TYPE_CHECKING:  # numpy and pandas load where they are used (start-up)
 __all__ = [
     "MAX_SEED",
     "add_config_options",
+    "add_config_overlay_option",
     "add_force_option",
     "check_duration",
     "check_seed",
+    "check_workers",
     "config_from_args",
+    "config_of",
     "read_weights_file",
     "read_channels_table",
     "read_csv_table",
@@ -40,6 +43,8 @@ __all__ = [
 ]
 
 MAX_SEED = 2**63 - 1  # numpy seeds are arbitrary, but seeds are stored as int64
+#: Threads or processes of one command (a job gets what Snakemake's --cores gives it).
+MAX_WORKERS = 256
 CHANNEL_COLUMNS = ("channel", "x", "y_lower", "y_upper")
 
 
@@ -57,6 +62,26 @@ def add_config_options(p: argparse.ArgumentParser) -> None:
         help="override a dotted config key, e.g. --set shc.x_min=0.0005 (repeatable)",
     )
     p.add_argument("--seed", type=int, help="override the config's root seed")
+    add_config_overlay_option(p)
+
+
+def add_config_overlay_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--config-overlay",
+        metavar="JSON",
+        help="the workflow's: the config's differences from the packaged one "
+        "(JSON), from which --config FILE (named by the config's hash) is written "
+        "when it does not exist",
+    )
+
+
+def config_of(args: argparse.Namespace, overrides: list[str] | None = None) -> dict:
+    """The config of ``--config`` (written first from ``--config-overlay`` when that is
+    given and the file is missing) with ``overrides``."""
+    overlay = getattr(args, "config_overlay", None)
+    if overlay is not None and not args.config:
+        raise UsageError("--config-overlay needs --config FILE")
+    return load_config(args.config, overrides, overlay)
 
 
 def check_seed(seed: int, option: str = "--seed") -> int:
@@ -65,11 +90,18 @@ def check_seed(seed: int, option: str = "--seed") -> int:
     return seed
 
 
+def check_workers(option: str, n: int) -> int:
+    """A count of threads or processes: 1 to MAX_WORKERS."""
+    if not 1 <= n <= MAX_WORKERS:
+        raise UsageError(f"{option} must be an integer in [1, {MAX_WORKERS}], got {n}")
+    return n
+
+
 def config_from_args(args: argparse.Namespace) -> dict[str, Any]:
     overrides = list(args.set)
     if getattr(args, "seed", None) is not None:
         overrides.append(f"seed={check_seed(args.seed)}")
-    return load_config(args.config, overrides)
+    return config_of(args, overrides)
 
 
 # ----------------------------------------------------------------- run size

@@ -3,8 +3,9 @@
 Checks every number and claim of the paper's §3.1–3.3, Discussion and Tables 4–5
 against the pipeline's results (see :mod:`shcsnake.scorecard`) and writes a Markdown
 scorecard plus ``fidelity.csv`` beside it. Inputs missing from the results directory
-make their claims ``n/a`` (with a warning); unreadable inputs, and inputs named on the
-command line that do not exist, are errors (exit code 2).
+make their claims ``n/a`` (with a warning; with ``--strict`` they are an error);
+unreadable inputs, and inputs named on the command line that do not exist, are errors
+(exit code 2).
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ from pathlib import Path
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
+    add_config_overlay_option,
     add_force_option,
+    config_of,
     read_channels_table,
     read_csv_table,
     read_parquet_table,
@@ -77,9 +80,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--strict",
         action="store_true",
-        help="exit with status 1 when any claim fails",
+        help="exit with status 1 when any claim fails, and refuse (status 2, "
+        "nothing written) when an input is missing",
     )
     add_force_option(p)
+    add_config_overlay_option(p)
     p.set_defaults(func=run)
 
 
@@ -113,6 +118,11 @@ def _check_inputs(args: argparse.Namespace, inp) -> None:
             missing.append(str(path))
     if args.stats and not inp.stats_dir.is_dir():
         raise UsageError(f"--stats: no such directory: {inp.stats_dir}")
+    if missing and args.strict:
+        raise UsageError(
+            f"--strict: inputs not found: {', '.join(missing)} (their claims would "
+            "read n/a)"
+        )
     if missing:
         print(
             f"shcsnake scorecard: warning: not found: {', '.join(missing)}; "
@@ -122,7 +132,6 @@ def _check_inputs(args: argparse.Namespace, inp) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.config import load_config
     from shcsnake.io import check_output, output_set
     from shcsnake.scorecard import Inputs, scorecard, summary_counts, write_scorecard
 
@@ -131,7 +140,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--out must name a .md file, got {out}")
     refuse_workflow_outputs([out, out.with_suffix(".csv")], args.force)
     outputs = [check_output(out), check_output(out.with_suffix(".csv"))]
-    cfg = load_config(args.config)
+    cfg = config_of(args)
     inp = Inputs(
         results=Path(args.results),
         runs=args.runs,
