@@ -347,25 +347,25 @@ def screening_points():
     """Every point of the screening's design: its config, with its results tree.
 
     Computed on first use only (the screening target or one of its jobs), so a run of
-    other targets neither pays for the design nor writes the points' configs. Each
-    point's config is registered in EFFECTIVE_CONFIGS, which the onstart handler writes
-    once the DAG is built.
+    other targets pays nothing for the design. A point's job gets its effective config
+    as every job does (get_effective_config): the hash-named file and the overlay to
+    write it from when it is missing.
     """
     from shcsnake.screening import ScreeningError, point_configs
 
     try:
-        points = point_configs(config, RESULTS)
+        return point_configs(config, RESULTS)
     except ScreeningError as exc:
         raise WorkflowError(str(exc)) from None
-    for cfg in points.values():
-        EFFECTIVE_CONFIGS[effective_config_path(cfg)] = cfg
-    return points
 
 
 def screening_config(wildcards, input):
-    """params: the effective config of screening point ``wildcards.point`` (derived
-    from the input, so not compared between runs; get_effective_config)."""
-    return effective_config_path(screening_points()[wildcards.point])
+    """params: the effective config of screening point ``wildcards.point`` and its
+    overlay (``--config HASH.yaml --config-overlay JSON``, as get_effective_config;
+    derived from the input, so not compared between runs)."""
+    cfg = screening_points()[wildcards.point]
+    overlay = shlex.quote(config_overlay(cfg))
+    return f"{effective_config_path(cfg)} --config-overlay {overlay}"
 
 
 @functools.cache
