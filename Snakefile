@@ -4,6 +4,7 @@
 #   snakemake --cores 2 --configfile config/quick.yaml   CI scale
 #   snakemake --cores 2 sensitivity                      every reading of the paper
 #   snakemake --cores 2 screening                        what moves Table 5 (Morris)
+#   snakemake --cores 2 bends                            beyond the paper: S and T channels
 #   snakemake --report reports/report.html               HTML report (of a full run;
 #                                                        add the run's --configfile)
 #
@@ -44,7 +45,6 @@ report: "workflow/report/workflow.rst"
 
 include: "workflow/pipeline.smk"
 include: "workflow/rules/sensitivity.smk"
-include: "workflow/rules/future.smk"
 include: "workflow/rules/screening.smk"
 
 

@@ -4,7 +4,7 @@ today's x-monotone kernel (``shcsnake.contact.contact_forces``).
 Cases: a 6-link robot resting 0.5 mm into the lower wall of seeded uneven channel 0
 (today's kernel, and the same walls as polyline chains), a robot resting on the wall
 of an S and a T channel (the first of ``future``'s draws, when
-:mod:`shcsnake.channels_future` is there), and free in a wide channel. Both kernels are
+:mod:`shcsnake.bend_channels` is there), and free in a wide channel. Both kernels are
 timed from inside a jitted loop, as the simulation calls them. Besides µs per call it
 prints ms per simulated second of the contact step (``1/dt · substeps`` calls). Run::
 
@@ -71,12 +71,12 @@ def _cases(cfg, hl, e1):
     yield "uneven #0, x-monotone kernel", uneven, _on_chain(lower, 3.0, hl, e1, 5e-4)
     yield "uneven #0, polyline kernel", as_poly, _on_chain(lower, 3.0, hl, e1, 5e-4)
     try:
-        from shcsnake import channels_future
+        from shcsnake import bend_channels
     except ImportError:
-        channels_future = None
-    if channels_future is not None:
+        bend_channels = None
+    if bend_channels is not None:
         for kind in ("s", "t"):
-            ch = channels_future.generate(kind, 0, cfg["seed"], cfg["future"])
+            ch = bend_channels.generate(kind, 0, cfg["seed"], cfg["bends"])
             wall = polyline.chains_of(ch.walls)[0]
             yield (
                 f"{kind.upper()} #0, polyline kernel",

@@ -4,7 +4,11 @@
 # words allow more than one model, the key is a "reading" (SPEC §10); its value here is
 # the one the sensitivity study chose (docs/fidelity.md §6), the alternatives are the
 # overlays in config/readings/.
-# Validated against workflow/schemas/config.schema.yaml before anything runs.
+# The packaged defaults (src/shcsnake/data/config.yaml), the one source of them:
+# config/config.yaml is the same file for the workflow (a test keeps the two equal, and
+# each key's schema default equal to its value here). Validated against
+# src/shcsnake/data/config.schema.yaml (with the fragments of any plugins) before
+# anything runs.
 
 seed: 1507644               # root of every SeedSequence (doi suffix of the paper)
 replicates: 5               # channel draws judged (SPEC §11): the study's own + 4 redrawn
@@ -78,18 +82,18 @@ contact:                    # §2.3.2, Eq. (23), Table 3
   stiction: implicit        # reading of §3.2: explicit (Eq. 23 as stepped) | implicit (no chatter)
   force_factor: spacing     # reading: F_N factor = each point's spacing (SPEC) | a length (m)
 
-controllers:                # parameter sets, in the paper's order
-  serpenoid:        {family: serpenoid, tactile: false}
-  serpenoid_T:      {family: serpenoid, tactile: true}
-  shc_lu:           {family: shc, weights: lateral_undulation, tactile: false}
-  shc_lu_T:         {family: shc, weights: lateral_undulation, tactile: true}
-  shc_learned_T:    {family: shc, weights: learned, tactile: true}
-  shc_anguilliform: {family: shc, weights: anguilliform, tactile: false}
-  shc_learned:      {family: shc, weights: learned, tactile: false}
+controllers:                # parameter sets; id: the stable seed id and the order (unique)
+  serpenoid:        {id: 0, family: serpenoid, tactile: false}
+  serpenoid_T:      {id: 1, family: serpenoid, tactile: true}
+  shc_lu:           {id: 2, family: shc, weights: lateral_undulation, tactile: false}
+  shc_lu_T:         {id: 3, family: shc, weights: lateral_undulation, tactile: true}
+  shc_learned_T:    {id: 4, family: shc, weights: learned, tactile: true}
+  shc_anguilliform: {id: 5, family: shc, weights: anguilliform, tactile: false}
+  shc_learned:      {id: 6, family: shc, weights: learned, tactile: false}
   # beyond the paper (docs/future.md): tactile adaptation per joint, not in the paper's
-  # experiments; appended so the paper's controllers keep their seed ids
-  serpenoid_joint_T: {family: serpenoid, tactile: joint}
-  shc_joint_T:       {family: shc, weights: lateral_undulation, tactile: joint}
+  # experiments
+  serpenoid_joint_T: {id: 7, family: serpenoid, tactile: joint}
+  shc_joint_T:       {id: 8, family: shc, weights: lateral_undulation, tactile: joint}
 
 metrics:
   cot_late_start: 1.0       # s; Table 4's "COT after t = 1 s"
@@ -128,7 +132,7 @@ uneven:                     # §2.3.3
   series_every: 10          # thin the kept time series to every 10th sample (0.1 s)
   controllers: [serpenoid, serpenoid_T, shc_lu, shc_lu_T, shc_learned_T]
 
-future:                     # issue 22, the paper's §4 future work: S and T channels
+bends:                      # issue 22, the paper's §4 future work: bend (S) and junction (T) channels
   duration: 60.0            # s per run, as the uneven channels
   n_s: 30                   # seeded S channels
   n_t: 30                   # seeded T channels
@@ -165,7 +169,6 @@ learning:                   # §2.2.6
   cost_velocity_weight: 5000.0
   cot_norm: joint_l2        # reading of ||COT|| in Eq. (21): joint_l2 (chosen) | scalar (SPEC)
   controller: shc_lu_T
-  weights_file: results/learning/weights.json
 
 stats:                      # §2.3.3, §3.3
   n_resamples: 10000

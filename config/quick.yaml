@@ -20,7 +20,7 @@ uneven:
   n_channels: 6
   shards: 2
 
-future:
+bends:
   duration: 30.0
   n_s: 3
   n_t: 3

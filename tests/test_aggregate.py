@@ -10,7 +10,6 @@ import pandas as pd
 import pytest
 import yaml
 
-from shcsnake import ALL_CONTROLLERS
 from shcsnake.aggregate import (
     aggregate_files,
     aggregate_runs,
@@ -22,9 +21,14 @@ from shcsnake.aggregate import (
     write_runs,
 )
 from shcsnake.cli import main
-from shcsnake.config import config_hash
+from shcsnake.config import config_hash, load_config
+from shcsnake.study import Study
 
 REPO = Path(__file__).resolve().parents[1]
+
+
+#: The paper config's controllers in the order of their ids.
+ORDER = Study.from_config(load_config()).order
 
 
 def _open_water(controllers=("shc_learned", "serpenoid")) -> pd.DataFrame:
@@ -64,11 +68,11 @@ def _sha(path: Path) -> str:
 
 class TestAggregateRuns:
     def test_aggregate_runs_orders_controllers_in_spec_order(self):
-        df = aggregate_runs([_open_water(tuple(reversed(ALL_CONTROLLERS)))])
-        assert df["controller"].tolist() == list(ALL_CONTROLLERS)
+        df = aggregate_runs([_open_water(tuple(reversed(ORDER)))], ORDER)
+        assert df["controller"].tolist() == list(ORDER)
         dtype = df["controller"].dtype
         assert isinstance(dtype, pd.CategoricalDtype) and dtype.ordered
-        assert list(dtype.categories) == list(ALL_CONTROLLERS)
+        assert list(dtype.categories) == list(ORDER)
 
     def test_aggregate_runs_sorts_by_experiment_controller_channel(self):
         frames = [
@@ -76,7 +80,7 @@ class TestAggregateRuns:
             _uneven("serpenoid", [2, 1, 0]),
             _open_water(),
         ]
-        df = aggregate_runs(frames)
+        df = aggregate_runs(frames, ORDER)
         assert df["experiment"].tolist()[:2] == ["open_water"] * 2
         unev = df[df["experiment"] == "uneven"]
         assert unev["controller"].tolist() == ["serpenoid"] * 3 + ["shc_lu_T"] * 2
@@ -85,12 +89,12 @@ class TestAggregateRuns:
 
     def test_aggregate_runs_is_independent_of_input_order(self):
         frames = [_uneven("shc_lu_T", [1, 0]), _open_water(), _uneven("shc_lu", [0])]
-        a = aggregate_runs(frames)
-        b = aggregate_runs(frames[::-1])
+        a = aggregate_runs(frames, ORDER)
+        b = aggregate_runs(frames[::-1], ORDER)
         pd.testing.assert_frame_equal(a, b)
 
     def test_aggregate_runs_makes_label_columns_ordered_categoricals(self):
-        df = aggregate_runs([_uneven("serpenoid", [0, 1]), _open_water()])
+        df = aggregate_runs([_uneven("serpenoid", [0, 1]), _open_water()], ORDER)
         for col, first in [("experiment", "open_water"), ("status", "ok")]:
             assert df[col].dtype.ordered
             assert df[col].cat.categories[0] == first
@@ -103,14 +107,14 @@ class TestAggregateRuns:
         assert df.loc[df["experiment"] == "open_water", "progress"].isna().all()
 
     def test_aggregate_runs_keeps_channel_integer_when_missing_elsewhere(self):
-        df = aggregate_runs([_open_water(), _uneven("serpenoid", [5, 6])])
+        df = aggregate_runs([_open_water(), _uneven("serpenoid", [5, 6])], ORDER)
         assert str(df["channel"].dtype) == "Int64"
         assert df["channel"].dropna().tolist() == [5, 6]
 
     def test_aggregate_runs_puts_known_columns_first(self):
         frame = _open_water()[["cot", "v_avg", "controller", "experiment"]]
         frame["extra"] = 1
-        df = aggregate_runs([frame])
+        df = aggregate_runs([frame], ORDER)
         assert df.columns.tolist() == [
             "experiment",
             "controller",
@@ -122,25 +126,25 @@ class TestAggregateRuns:
     def test_aggregate_runs_with_unknown_controller_raises(self):
         bad = _open_water(("serpenoid", "snake_9000"))
         with pytest.raises(ValueError, match="snake_9000"):
-            aggregate_runs([bad])
+            aggregate_runs([bad], ORDER)
 
     def test_aggregate_runs_without_controller_column_raises(self):
         with pytest.raises(ValueError, match="controller"):
-            aggregate_runs([pd.DataFrame({"v_avg": [1.0]})])
+            aggregate_runs([pd.DataFrame({"v_avg": [1.0]})], ORDER)
 
     def test_aggregate_runs_without_tables_raises(self):
         with pytest.raises(ValueError, match="no run tables"):
-            aggregate_runs([])
+            aggregate_runs([], ORDER)
 
     def test_aggregate_runs_accepts_empty_shard(self):
         empty = _uneven("serpenoid", [0]).iloc[:0]
-        df = aggregate_runs([empty, _uneven("serpenoid", [1, 2])])
+        df = aggregate_runs([empty, _uneven("serpenoid", [1, 2])], ORDER)
         assert len(df) == 2
 
 
 class TestProvenance:
     def test_make_provenance_records_hash_commit_and_versions(self, cfg):
-        df = aggregate_runs([_open_water()])
+        df = aggregate_runs([_open_water()], ORDER)
         prov = make_provenance(df, cfg)
         assert prov["config_hash"] == config_hash(cfg)
         assert prov["git_commit"]
@@ -185,12 +189,12 @@ class TestProvenance:
 
 class TestWrite:
     def test_write_runs_round_trips_with_categoricals(self, tmp_path):
-        df = aggregate_runs([_uneven("shc_lu", [0, 1]), _open_water()])
+        df = aggregate_runs([_uneven("shc_lu", [0, 1]), _open_water()], ORDER)
         out = tmp_path / "runs.parquet"
         write_runs(df, out, {"config_hash": "x"})
         back = read_runs(out)
         pd.testing.assert_frame_equal(back, df)
-        assert list(back["controller"].cat.categories) == list(ALL_CONTROLLERS)
+        assert list(back["controller"].cat.categories) == list(ORDER)
         assert read_provenance(out) == {"config_hash": "x"}
         assert list(tmp_path.iterdir()) == [out]  # no temporary file left
 
@@ -264,16 +268,19 @@ class TestCli:
 
 
 class TestConfigControllers:
-    def test_controller_categories_are_the_configs_in_its_order(self, cfg):
+    def test_controller_categories_are_the_configs_in_the_order_of_their_ids(self, cfg):
         from shcsnake import controllers
 
-        cfg = {**cfg, "controllers": {"sinusoid": {}, **cfg["controllers"]}}
+        # listed first, but its id is the last: the ids decide the order
+        sinusoid = {"id": 9, "family": "serpenoid", "tactile": False}
+        cfg = {**cfg, "controllers": {"sinusoid": sinusoid, **cfg["controllers"]}}
         order = controllers(cfg)
-        df = aggregate_runs([_open_water(("serpenoid", "sinusoid"))], order)
+        assert order[-1] == "sinusoid" and order[:-1] == ORDER
+        df = aggregate_runs([_open_water(("sinusoid", "serpenoid"))], order)
         assert list(df["controller"].cat.categories) == list(order)
-        assert df["controller"].tolist() == ["sinusoid", "serpenoid"]  # config order
+        assert df["controller"].tolist() == ["serpenoid", "sinusoid"]
         with pytest.raises(ValueError, match="sinusoid"):  # not a default controller
-            aggregate_runs([_open_water(("serpenoid", "sinusoid"))])
+            aggregate_runs([_open_water(("serpenoid", "sinusoid"))], ORDER)
 
     def test_amplitude_and_phase_columns_follow_the_joints_present(self):
         df = _open_water(("serpenoid",))
@@ -281,7 +288,7 @@ class TestConfigControllers:
             df[f"amp_{j}"] = float(j)
         df["phase_2"], df["phase_1"] = 2.0, 1.0
         df["config_hash"] = "abc"
-        cols = list(aggregate_runs([df]).columns)
+        cols = list(aggregate_runs([df], ORDER).columns)
         # in RUN_COLUMNS' place: after the metrics, before the provenance
         i = cols.index("cot") + 1
         assert cols[i:] == [

@@ -620,15 +620,13 @@ def bad(tmp_path_factory, runs_file, channels_file):
     runs = pd.read_parquet(runs_file)
     (d / "no_width").mkdir()
     runs.to_parquet(d / "no_width" / "runs.parquet")  # fig09 needs a width column
-    future = runs.assign(
-        channel_type="S", progress="continual", exit="none", t_exit=0.0
-    )
-    future.drop(columns="status").to_parquet(d / "no_status.parquet")
+    bends = runs.assign(channel_type="S", progress="continual", exit="none", t_exit=0.0)
+    bends.drop(columns="status").to_parquet(d / "no_status.parquet")
     channels = pd.DataFrame(
         {"kind": ["s"], "channel": [0], "part": ["wall"], "index": [0]}
         | {"x": [0.0], "y": [0.0]}
     )
-    channels.to_parquet(d / "future_channels.parquet")
+    channels.to_parquet(d / "bends_channels.parquet")
     os.mkfifo(d / "fifo")
     return SimpleNamespace(
         dir=d, runs=runs_file, channels=channels_file, **{
@@ -653,8 +651,8 @@ BAD_INPUTS = [
     ("figures fig09 without width", lambda f, o: ["figures", "fig09", "--results", str(f.no_width), "--out", o + ".png"], ("fig09", "width")),
     ("replicates draw 2**32", lambda f, o: ["replicates", "draw", "--draw", "4294967296", "--runs", str(f.runs), "--uneven", str(f.runs), "--channels", str(f.channels), "--out", o], ("--draw", "[0, 999]")),
     ("3 GB config", lambda f, o: ["channels", "--n", "1", "--config", str(f.big), "--out", o], ("big.yaml", "3 GB")),
-    ("future report garbage parquet", lambda f, o: ["future", "report", "--channels", str(f.future_channels), "--runs", str(f.garbage), "--out", o], ("--runs", "garbage.parquet", "cannot read")),
-    ("future report runs without status", lambda f, o: ["future", "report", "--channels", str(f.future_channels), "--runs", str(f.no_status), "--out", o], ("--runs", "'status'")),
+    ("bends report garbage parquet", lambda f, o: ["experiment", "bends", "report", "--channels", str(f.bends_channels), "--runs", str(f.garbage), "--out", o], ("--runs", "garbage.parquet", "cannot read")),
+    ("bends report runs without status", lambda f, o: ["experiment", "bends", "report", "--channels", str(f.bends_channels), "--runs", str(f.no_status), "--out", o], ("--runs", "'status'")),
     # hangs of the issue
     ("YAML alias bomb", lambda f, o: ["channels", "--n", "1", "--config", str(f.bomb), "--out", o], ("bomb.yaml", "100,000 values")),
     ("animate --channel 99999", lambda f, o: ["animate", "uneven", "--channel", "99999", "--out", o + ".gif"], ("--channel 99999", "uneven.n_channels")),
@@ -666,7 +664,7 @@ BAD_INPUTS = [
     ("a controller listed twice", lambda f, o: ["channels", "--n", "1", "--config", str(f.unique), "--out", o], ("uneven.controllers", "non-unique")),
     ("scorecard --strict, inputs missing", lambda f, o: ["scorecard", "--results", str(f.dir / "nonexistent"), "--strict", "--out", o + ".md"], ("--strict", "not found")),
     ("channels --out c.txt", lambda f, o: ["channels", "--n", "1", "--out", o + ".txt"], ("--out", ".parquet")),
-    ("future channels --out c.txt", lambda f, o: ["future", "channels", "--out", o + ".txt"], ("--out", ".parquet")),
+    ("bends channels --out c.txt", lambda f, o: ["experiment", "bends", "channels", "--out", o + ".txt"], ("--out", ".parquet")),
     ("a duplicate key", lambda f, o: ["channels", "--n", "1", "--config", str(f.dup), "--out", o], ("duplicate key 'shards'", "line 3")),
     # every size the schema or a command admits, bounded
     ("sim.dt", lambda f, o: ["power", "--set", "sim.dt=1e-9", "--out", o], ("sim.dt", "minimum")),
@@ -676,10 +674,10 @@ BAD_INPUTS = [
     ("straight.width_step", lambda f, o: ["power", "--set", "straight.width_step=1e-9", "--out", o], ("straight.width_step", "minimum")),
     ("learning.max_iterations", lambda f, o: ["power", "--set", "learning.max_iterations=1000000000", "--out", o], ("learning.max_iterations", "maximum")),
     ("stats.n_resamples", lambda f, o: ["power", "--set", "stats.n_resamples=1000000000", "--out", o], ("stats.n_resamples", "maximum")),
-    ("future.n_s", lambda f, o: ["power", "--set", "future.n_s=1000000000", "--out", o], ("future.n_s", "maximum")),
-    ("future.dx", lambda f, o: ["power", "--set", "future.dx=1e-9", "--out", o], ("future.dx", "minimum")),
-    ("future vertices", lambda f, o: ["power", "--set", "future.n_s=10000", "--set", "future.n_t=10000", "--out", o], ("future.n_s", "centre-line vertices")),
-    ("future.n_bends", lambda f, o: ["power", "--set", "future.n_bends=[2, 1000000]", "--out", o], ("future.n_bends", "maximum")),
+    ("bends.n_s", lambda f, o: ["power", "--set", "bends.n_s=1000000000", "--out", o], ("bends.n_s", "maximum")),
+    ("bends.dx", lambda f, o: ["power", "--set", "bends.dx=1e-9", "--out", o], ("bends.dx", "minimum")),
+    ("bends vertices", lambda f, o: ["power", "--set", "bends.n_s=10000", "--set", "bends.n_t=10000", "--out", o], ("bends.n_s", "centre-line vertices")),
+    ("bends.n_bends", lambda f, o: ["power", "--set", "bends.n_bends=[2, 1000000]", "--out", o], ("bends.n_bends", "maximum")),
     ("learn --workers", lambda f, o: ["learn", "--workers", "100000", "--out", o], ("--workers", "[1, 256]")),
     ("experiment --threads", lambda f, o: ["experiment", "open_water", "--controller", "serpenoid", "--threads", "100000", "--out", o], ("--threads", "[1, 256]")),
     ("--set alias bomb", lambda f, o: ["power", "--set", "seed=[&a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1], " + ", ".join(["*a"] * 20000) + "]", "--out", o], ("--set seed", "100,000 values")),

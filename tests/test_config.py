@@ -157,8 +157,9 @@ class TestControllers:
         self, tmp_path
     ):
         text = (
-            "controllers:\n  shc_lu_fast: {family: shc, weights: lateral_undulation,"
-            " tactile: false}\nopen_water:\n  controllers: [serpenoid, shc_lu_fast]\n"
+            "controllers:\n  shc_lu_fast: {id: 9, family: shc, weights:"
+            " lateral_undulation, tactile: false}\nopen_water:\n  controllers:"
+            " [serpenoid, shc_lu_fast]\n"
         )
         cfg = load_config(_overlay(tmp_path, text))
         assert list(cfg["controllers"])[-1] == "shc_lu_fast"
@@ -175,9 +176,23 @@ class TestControllers:
                 ("uneven.controllers", "nope"),
             ),
             ("learning:\n  controller: nope\n", ("learning.controller", "nope")),
-            ("controllers:\n  x: {family: shc, tactile: true, gain: 2}\n", ("gain",)),
-            ("controllers:\n  x: {family: shc}\n", ("controllers.x", "tactile")),
-            ("controllers:\n  2x: {family: shc, tactile: true}\n", ("controllers",)),
+            (
+                "controllers:\n  x: {id: 9, family: shc, tactile: true, gain: 2}\n",
+                ("gain",),
+            ),
+            ("controllers:\n  x: {id: 9, family: shc}\n", ("controllers.x", "tactile")),
+            (
+                "controllers:\n  x: {family: shc, tactile: true}\n",
+                ("controllers.x", "id"),
+            ),
+            (
+                "controllers:\n  x: {id: 0, family: shc, tactile: true}\n",
+                ("controllers.x.id", "0 is already controller 'serpenoid''s"),
+            ),
+            (
+                "controllers:\n  2x: {id: 9, family: shc, tactile: true}\n",
+                ("controllers",),
+            ),
         ],
     )
     def test_bad_controllers_are_rejected_by_name(self, tmp_path, text, needles):
@@ -198,9 +213,10 @@ class TestControllers:
     def test_string_booleans_of_a_controller_are_coerced(self):
         from shcsnake.config import coerce_to_schema, load_schema
 
-        node = {"controllers": {"x": {"family": "shc", "tactile": "true"}}}
+        node = {"controllers": {"x": {"id": "9", "family": "shc", "tactile": "true"}}}
         out = coerce_to_schema(node, load_schema())
         assert out["controllers"]["x"]["tactile"] is True
+        assert out["controllers"]["x"]["id"] == 9
 
 
 # ------------------------------------------------------------ one config contract
@@ -352,3 +368,65 @@ class TestEffectiveConfig:
         path = tmp_path / f"{config_hash(cfg)}.yaml"
         ensure_effective_config(path, config_overlay(cfg))
         assert path.read_text() == effective_config_text(cfg)
+
+
+# ------------------------------------------- one source of the defaults (issue 30)
+
+
+def _schema_defaults(schema: dict, prefix: str = "") -> dict[str, object]:
+    """Every ``default`` of the schema by dotted key."""
+    out = {}
+    for key, sub in schema.get("properties", {}).items():
+        path = f"{prefix}{key}"
+        if "default" in sub:
+            out[path] = sub["default"]
+        out |= _schema_defaults(sub, f"{path}.")
+    return out
+
+
+def _leaves(node: object, prefix: str = "") -> dict[str, object]:
+    if isinstance(node, dict):
+        return {
+            k: v
+            for key, sub in node.items()
+            for k, v in _leaves(sub, f"{prefix}{key}.").items()
+        }
+    return {prefix[:-1]: node}
+
+
+class TestOneDefaultsSource:
+    """The packaged config is the one file of the defaults: a real file (no symlink),
+    the workflow's config/config.yaml equal to it, and every default the schema states
+    equal to its value there."""
+
+    def test_the_packaged_config_is_a_file_and_the_workflows_is_the_same(self):
+        from shcsnake.config import default_config_path
+
+        packaged = default_config_path()
+        assert not packaged.is_symlink() and packaged.is_file()
+        assert (REPO / "config" / "config.yaml").read_bytes() == packaged.read_bytes()
+        for path in (REPO / "src" / "shcsnake" / "data").iterdir():
+            assert not path.is_symlink(), path
+
+    def test_every_schema_default_is_the_packaged_configs_value(self):
+        from shcsnake.config import default_config_path, load_schema, read_yaml
+
+        defaults = _schema_defaults(load_schema())
+        values = _leaves(read_yaml(default_config_path()))
+        wrong = {k: (d, values.get(k, "absent")) for k, d in defaults.items()
+                 if k in values and values[k] != d}  # fmt: skip
+        assert wrong == {}
+        # the optional sections (videos) are the only defaults the config leaves out
+        missing = sorted(k for k in defaults if k not in values)
+        assert missing == ["videos.format"]
+
+    def test_a_drifted_default_is_caught(self):
+        from shcsnake.config import default_config_path, load_schema, read_yaml
+
+        schema = load_schema()
+        schema["properties"]["learning"]["properties"]["max_iterations"]["default"] = (
+            300
+        )
+        values = _leaves(read_yaml(default_config_path()))
+        defaults = _schema_defaults(schema)
+        assert defaults["learning.max_iterations"] != values["learning.max_iterations"]

@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from shcsnake import ALL_CONTROLLERS, contact, environments
+from shcsnake import contact, environments
 from shcsnake.channels import generate_uneven_channels
 from shcsnake.config import load_config
 from shcsnake.experiments import run_environment, run_experiment, seed_key
@@ -126,21 +126,23 @@ class TestRegisteredExperimentIsEverywhere:
 
 
 class TestSeedIdentity:
-    @pytest.mark.parametrize("controller", ALL_CONTROLLERS)
+    #: The paper's controllers' ids: their positions in the config of issue 21
+    #: (the seeds of every run), now explicit in the config.
+    PAPER_IDS = {"serpenoid": 0, "serpenoid_T": 1, "shc_lu": 2, "shc_lu_T": 3,
+                 "shc_learned_T": 4, "shc_anguilliform": 5, "shc_learned": 6,
+                 "serpenoid_joint_T": 7, "shc_joint_T": 8}  # fmt: skip
+
+    @pytest.mark.parametrize("controller", list(PAPER_IDS))
     def test_spawn_keys_are_the_studys(self, cfg, controller):
-        c = ALL_CONTROLLERS.index(controller)
+        c = cfg["controllers"][controller]["id"]
+        assert c == self.PAPER_IDS[controller]
         (open_env,) = environments.experiment("open_water").environments(cfg)
-        assert seed_key(open_env, controller) == (1, c, 0)
+        assert seed_key(open_env, c) == (1, c, 0)
         widths = environments.experiment("straight").environments(cfg)
-        assert [seed_key(e, controller) for e in widths[:2]] == [
-            (2, c, 200),
-            (2, c, 210),
-        ]
+        assert [seed_key(e, c) for e in widths[:2]] == [(2, c, 200), (2, c, 210)]
         ch = generate_uneven_channels(3, cfg["seed"], cfg["uneven"])
         uneven = environments.experiment("uneven").environments(cfg, channels=ch)
-        assert [seed_key(e, controller) for e in uneven] == [
-            (3, c, k) for k in range(3)
-        ]
+        assert [seed_key(e, c) for e in uneven] == [(3, c, k) for k in range(3)]
 
 
 class TestReferencePath:

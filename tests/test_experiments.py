@@ -26,8 +26,9 @@ def test_seed_keys_come_from_stable_ids_not_positions(cfg):
     ch = generate_uneven_channels(6, cfg["seed"], cfg["uneven"])
     shard1 = environments(cfg, "uneven", channels=ch, shard=1, n_shards=2)
     assert [e.channel for e in shard1] == [1, 3, 5]
-    assert seed_key(shard1[0], "shc_lu_T") == (3, 3, 1)
-    assert seed_key(parse_environment(cfg, "straight:0.30"), "serpenoid") == (2, 0, 300)
+    lu, serpenoid = (cfg["controllers"][c]["id"] for c in ("shc_lu_T", "serpenoid"))
+    assert seed_key(shard1[0], lu) == (3, 3, 1)
+    assert seed_key(parse_environment(cfg, "straight:0.30"), serpenoid) == (2, 0, 300)
 
 
 def test_shards_reproduce_the_whole(cfg):

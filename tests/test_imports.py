@@ -74,7 +74,9 @@ def test_the_graph_sees_function_level_imports():
     assert {"shcsnake.sensitivity", "shcsnake.figures.sensitivity"} <= graph[
         "shcsnake.cli.sensitivity"
     ]
-    assert "shcsnake.control" in graph["shcsnake.config"]  # inside _check_controllers
+    # inside check_config: the experiments extend the config, never the other way
+    assert "shcsnake.config" in graph["shcsnake.environments.uneven"]
+    assert not {"shcsnake.control", "shcsnake.environments"} & graph["shcsnake.config"]
 
 
 def test_find_cycle_finds_one(tmp_path):

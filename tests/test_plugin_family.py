@@ -26,7 +26,7 @@ QUICK = REPO / "config" / "quick.yaml"
 
 OVERLAY = {
     "plugins": ["sinusoid_family"],
-    "controllers": {"sinusoid": {"family": "sinusoid", "tactile": False}},
+    "controllers": {"sinusoid": {"id": 9, "family": "sinusoid", "tactile": False}},
     "open_water": {"duration": 0.5, "controllers": ["serpenoid", "sinusoid"]},
 }
 
@@ -79,9 +79,8 @@ class TestPluginFamilyInTheWorkflow:
         row = pd.read_parquet(tmp_path / "work" / target).iloc[0]
         assert (row["controller"], row["status"]) == ("sinusoid", "ok")
         assert row["v_avg"] > 0  # a travelling wave swims forward
-        # the controller's seed id is its place in the config's controllers: after
-        # every controller of the default config
-        assert row["spawn_key"].split(",")[1] == str(len(load_config()["controllers"]))
+        # the controller's seed id is its id in the config
+        assert row["spawn_key"].split(",")[1] == "9"
 
 
 class TestPluginsKey:

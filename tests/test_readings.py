@@ -289,13 +289,18 @@ class TestSharing:
                 assert (f"{s}/{c}" in shared) == ("learned" not in c), (s, c)
 
     def test_learned_controllers_read_the_weights_of_their_learning_tree(self, cfg):
-        from shcsnake.readings import tree_config
+        from shcsnake import layout
+        from shcsnake.readings import tree_config, tree_path
 
         a = tree_config(cfg, {"metrics": {"cot_distance": "displacement"}}, "x")
         b = tree_config(cfg, {"learning": {"duration": 60.0}}, "y")
-        assert a["learning"]["weights_file"] == "results/learning/weights.json"
+        assert tree_path(a, layout.WEIGHTS) == "results/learning/weights.json"
         assert (
-            b["learning"]["weights_file"] == "results/readings/y/learning/weights.json"
+            tree_path(b, layout.WEIGHTS) == "results/readings/y/learning/weights.json"
+        )
+        # where the outputs go is not in the model config
+        assert (
+            "weights_file" not in a["learning"] and "weights_file" not in b["learning"]
         )
 
     def test_a_reading_shares_with_an_earlier_reading_too(self, cfg):

@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 from scipy.stats import chi2, norm
 
+from shcsnake.config import load_config
 from shcsnake.replicates import (
     CLAIM_COLUMNS,
     collect,
@@ -21,8 +22,12 @@ from shcsnake.replicates import (
     table5_spread,
 )
 from shcsnake.scorecard import CLAIMS, Claim, Inputs, Ours, sampling_counts, scorecard
+from shcsnake.study import Study
 
 BY_ID = {c.id: c for c in CLAIMS}
+
+#: The paper config's study (the judged controllers are the tests' groups).
+STUDY = Study.from_config(load_config())
 
 
 # ----------------------------------------------------------------- the draws' seeds
@@ -125,7 +130,7 @@ def test_judge_each_kind_of_claim():
     card = _card([(pct, "fails", True), (kw, "fails", True), (num, "fails", True),
                   (flag, "fails", True), (ow, "fails", False),
                   ("t4.v_avg.shc_lu", "holds", False)])  # fmt: skip
-    out = judge(card, draws).set_index("id")["sampling_verdict"]
+    out = judge(card, draws, study=STUDY).set_index("id")["sampling_verdict"]
     assert out[pct] == "inconsistent"
     assert out[kw] == "consistent"
     assert out[num] == "inconsistent"
@@ -138,17 +143,19 @@ def test_judge_each_kind_of_claim():
         _draws(num, values=[0.09, 0.1, 0.094]),
         _draws(flag, verdicts=["fails"] * 3),
     ])  # fmt: skip
-    out = judge(card.iloc[[0, 2, 3]], near).set_index("id")["sampling_verdict"]
+    out = judge(card.iloc[[0, 2, 3]], near, study=STUDY).set_index("id")[
+        "sampling_verdict"
+    ]
     assert out[pct] == "consistent" and out[num] == "consistent"
     assert out[flag] == "inconsistent"
-    counts = sampling_counts(judge(card, draws))
+    counts = sampling_counts(judge(card, draws, study=STUDY))
     assert counts == {"holds": 1, "consistent": 2, "inconsistent": 3, "n/a": 0}
 
 
 def test_judge_with_one_draw_finds_nothing_consistent_but_counts():
     num = "t5.v_upper.shc_lu_T"
     card = _card([(num, "fails", True)])
-    out = judge(card, _draws(num, values=[0.096]))
+    out = judge(card, _draws(num, values=[0.096]), study=STUDY)
     assert out["sampling_verdict"].iloc[0] == "inconsistent"  # no interval from 1
 
 

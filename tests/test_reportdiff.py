@@ -435,7 +435,7 @@ class TestExclusions:
             ("learning/weights.json", True),
             ("stats/.tmp-12-ab/bca.csv", True),
             (".snakemake_timestamp", True),
-            ("future/table.csv", True),
+            ("bends/table.csv", True),
             ("sensitivity/summary.md", True),
             ("readings/low_drag/tables/table4.csv", True),
             ("videos/uneven.gif", True),
@@ -458,7 +458,7 @@ class TestExclusions:
             "b.md",
             "runs.parquet",
             "config/x.yaml",
-            "future/t.csv",
+            "bends/t.csv",
             "s/.tmp-1/c.csv",
             "s/d.png",
         ):

@@ -203,7 +203,6 @@ class TestPoints:
     def test_every_point_learns_nothing_it_reads_the_bases_gait(self, points):
         for point in points.values():
             assert point["tree"]["from"]["learning"] == "results"
-            assert point["learning"]["weights_file"] == "results/learning/weights.json"
             assert point["tree"]["results"].startswith("results/screening/points/")
 
     def test_a_contact_only_point_shares_open_water_with_the_default_tree(self, cfg):

@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import pytest
 
-from shcsnake import ALL_CONTROLLERS, seeds
+from shcsnake import seeds
 from shcsnake.channels import uneven_channel
 from shcsnake.config import load_config
 from shcsnake.experiments import (
@@ -69,15 +69,14 @@ def test_ids_are_single_words():
 
 def test_the_modules_draw_from_their_namespaces():
     cfg = load_config()
-    lu = ALL_CONTROLLERS.index("shc_lu_T")
-    assert seed_key(open_environment(), "shc_lu_T") == seeds.spawn_key(
-        "open_water", lu, 0
-    )
-    assert seed_key(parse_environment(cfg, "straight:0.30"), "shc_lu_T") == (
+    lu = cfg["controllers"]["shc_lu_T"]["id"]  # its config id, 3
+    assert lu == 3
+    assert seed_key(open_environment(), lu) == seeds.spawn_key("open_water", lu, 0)
+    assert seed_key(parse_environment(cfg, "straight:0.30"), lu) == (
         seeds.spawn_key("straight", lu, 300)
     )
     uneven = Environment("uneven", "uneven:17", 17)
-    assert seed_key(uneven, "shc_lu_T") == seeds.spawn_key("uneven", lu, 17)
+    assert seed_key(uneven, lu) == seeds.spawn_key("uneven", lu, 17)
     assert LEARN_KEY == seeds.spawn_key("learning")
     a, b = group_rng(ROOT, 3, 2), seeds.rng(ROOT, "bootstrap", 3, 2)
     assert a.random(4).tolist() == b.random(4).tolist()

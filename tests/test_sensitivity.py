@@ -19,6 +19,7 @@ from test_scorecard import _open_water_rows, _straight_rows, _uneven_rows, _writ
 
 import shcsnake.cli as cli
 from shcsnake.cli.sensitivity import write_sensitivity
+from shcsnake.config import load_config
 from shcsnake.scorecard import CLAIMS, Inputs, scorecard, write_scorecard
 from shcsnake.sensitivity import (
     ABSENT,
@@ -29,9 +30,13 @@ from shcsnake.sensitivity import (
     summary,
     table5_category_mae,
 )
+from shcsnake.study import Study
 from shcsnake.tables import table4, table5, write_table
 
 REFERENCE = Path(__file__).resolve().parents[1] / "reports" / "reference"
+
+#: The paper config's study (the judged controllers are the tests' groups).
+STUDY = Study.from_config(load_config())
 
 
 def _tree(root: Path, perturb: bool) -> Path:
@@ -269,7 +274,7 @@ def _write_tree_with_draws(root: Path) -> Path:
                          "count_k": k, "count_n": n, "verdict": "holds",
                          "reads_draw": r.reads_draw})  # fmt: skip
     draws = pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
-    write_scorecard(judge(card, draws), root / "fidelity.md", draws=2)
+    write_scorecard(judge(card, draws, study=STUDY), root / "fidelity.md", draws=2)
     return root
 
 

@@ -22,6 +22,7 @@ cluster. The profile on a real cluster is .ci/slurm.sh's job.
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import inspect
 import os
@@ -29,6 +30,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -201,13 +203,45 @@ def test_profile_without_slurm(tmp_path, monkeypatch):
     assert profile["executor"] == "slurm"
 
 
+@functools.cache
+def _rule_names() -> tuple[str, ...]:
+    """Every rule of the workflow (``snakemake --list-rules``)."""
+    with tempfile.TemporaryDirectory() as work:
+        out = subprocess.run(
+            [sys.executable, "-m", "snakemake", "--list-rules", "-s",
+             str(REPO / "Snakefile"), "--directory", work, "--configfile",
+             str(REPO / "config/quick.yaml")],
+            capture_output=True, text=True, check=True, cwd=work,
+        ).stdout  # fmt: skip
+    return tuple(out.split())
+
+
 def _local_rules() -> set[str]:
-    """Rules of the workflow marked ``localrule: True``."""
+    """Rules of the workflow marked ``localrule: True``: a rule written by name, or
+    one emitted in a loop (``rule:`` with a ``name:`` expression: a variable bound to
+    an f-string such as ``f"merge_{exp.name}_shards"``, or an experiment's name), each
+    rule of the workflow its template matches."""
+    from shcsnake.environments import EXPERIMENTS
+
+    names = _rule_names()
     local = set()
     for path in [REPO / "Snakefile", *(REPO / "workflow").rglob("*.smk")]:
-        for block in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
-            if re.search(r"^\s+localrule:\s*True", block, re.M):
-                local.add(block.split(":", 1)[0].strip())
+        text = path.read_text()
+        bound = dict(re.findall(r'^\s*(\w+) = (f"[^"\n]+")$', text, re.M))
+        for block in re.split(r"^\s*rule\b", text, flags=re.M)[1:]:
+            if not re.search(r"^\s+localrule:\s*True", block, re.M):
+                continue
+            named = re.match(r" (\w+):", block)
+            if named:
+                local.add(named.group(1))
+                continue
+            expr = re.search(r"name:\s*\n\s*(\S+)", block).group(1)
+            template = bound.get(expr, expr)
+            if template.startswith('f"'):
+                pattern = re.sub(r"\\\{[^}]*\\\}", r"\\w+", re.escape(template[2:-1]))
+                local |= {n for n in names if re.fullmatch(pattern, n)}
+            else:  # exp.name: the target of an experiment outside the study
+                local |= set(EXPERIMENTS) & set(names)
     return local
 
 
@@ -248,9 +282,9 @@ def test_dry_run_makes_two_group_jobs(fake_slurm, tmp_path):
     assert ungrouped <= _local_rules(), ungrouped - _local_rules()  # no lone SLURM job
 
 
-def test_future_runs_as_one_group_job(fake_slurm, tmp_path):
-    out = _dry_run(tmp_path, "future")
-    assert "simulate_future_shard" in out and "report_future" in out
+def test_bends_runs_as_one_group_job(fake_slurm, tmp_path):
+    out = _dry_run(tmp_path, "bends")
+    assert "simulate_bends_shard" in out and "report_bends" in out
     assert "simulate" in re.findall(r"Group job (\w+)", out)
     ungrouped = set(re.findall(r"^(?:local)?rule (\w+):", out, re.M))
     assert ungrouped <= _local_rules(), ungrouped - _local_rules()

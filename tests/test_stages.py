@@ -18,15 +18,15 @@ import pytest
 import yaml
 
 from shcsnake import environments, stages
+from shcsnake.bend_channels import generate_table
 from shcsnake.channels import generate_uneven_channels
-from shcsnake.channels_future import generate_table
 from shcsnake.config import load_config, validate_config
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
 
 #: Fields a stage's rule passes on its command line rather than through --config.
-RULE_ARGUMENTS = {"uneven": ("uneven.shards",), "future": ("future.shards",)}
+RULE_ARGUMENTS = {"uneven": ("uneven.shards",), "bends": ("bends.shards",)}
 #: The contact fields a run without walls packs (``sim._pack_many`` validates every
 #: run's contact record) but never uses: no wall, no contact force.
 #: TestWithoutWalls checks that open-water outputs do not change with them.
@@ -80,12 +80,12 @@ def _tiny() -> dict[str, Any]:
     """The paper's config at a scale where every stage runs in a fraction of a second
     and takes its every branch (the robot starts inside the uneven section)."""
     cfg = load_config()
-    for exp in ("open_water", "straight", "uneven", "future"):
+    for exp in ("open_water", "straight", "uneven", "bends"):
         cfg[exp]["duration"] = 0.05
     cfg["straight"].update(width_min=0.30, width_max=0.30)
     cfg["uneven"].update(n_channels=1, lead_in_length=0.05, length=2.0)
     cfg["learning"].update(duration=0.02, max_iterations=1)
-    cfg["future"].update(n_s=1, n_t=1, lead_in_length=0.05)
+    cfg["bends"].update(n_s=1, n_t=1, lead_in_length=0.05)
     return cfg
 
 
@@ -106,11 +106,11 @@ def _run(stage: str, controller: str | None, tmp: Path) -> set[str]:
         generate_uneven_channels(
             rec["uneven"]["n_channels"], rec["seed"], rec["uneven"]
         )
-    elif stage == "future_channels":
-        generate_table(rec["seed"], rec["future"])
-    elif stage == "future":
-        table = generate_table(cfg["seed"], cfg["future"])
-        run_experiment(rec, "future", controller, channels=table, weights=weights,
+    elif stage == "bends_channels":
+        generate_table(rec["seed"], rec["bends"])
+    elif stage == "bends":
+        table = generate_table(cfg["seed"], cfg["bends"])
+        run_experiment(rec, "bends", controller, channels=table, weights=weights,
                        progress=False)  # fmt: skip
     elif stage == "learning":
         # SimulatorCost keeps a deep copy of dict(cfg): record the copy's reads too
@@ -139,7 +139,7 @@ def _run(stage: str, controller: str | None, tmp: Path) -> set[str]:
 
 def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
     sim = [(s, c) for s in stages.simulated() for c in cfg["controllers"]]
-    return [("channels", None), ("learning", None), ("future_channels", None), *sim]
+    return [("channels", None), ("learning", None), ("bends_channels", None), *sim]
 
 
 @pytest.fixture(scope="module")
@@ -185,6 +185,8 @@ def _other(leaf: str, value: Any) -> Any:
         return choices[leaf]
     if leaf == "screening.parameters":
         return value[1:]  # one screened key fewer
+    if leaf.startswith("controllers.") and leaf.endswith(".id"):
+        return value + 100  # another id no other controller has
     if leaf.endswith(".family"):
         return "shc" if value == "serpenoid" else "serpenoid"
     if leaf.endswith(".weights"):

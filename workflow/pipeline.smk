@@ -8,10 +8,8 @@
 
 include: "rules/common.smk"
 include: "rules/config.smk"
-include: "rules/channels.smk"
-include: "rules/simulate.smk"
+include: "rules/experiments.smk"
 include: "rules/learning.smk"
-include: "rules/uneven.smk"
 include: "rules/replicates.smk"
 include: "rules/aggregate.smk"
 include: "rules/stats.smk"

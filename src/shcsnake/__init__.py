@@ -21,7 +21,8 @@ class Look(NamedTuple):
 
 
 # The one registry of how the controllers are shown. Which controllers exist, and in
-# what order, is the config's: the keys of ``controllers`` (see :func:`controllers`).
+# what order, is the config's: the keys of ``controllers`` in the order of their ids
+# (see :func:`controllers`, :class:`shcsnake.study.Study`).
 # Okabe–Ito colours: orange/vermillion (serpenoid), sky blue/blue (LU SHC), bluish
 # green (learned), reddish purple (anguilliform); the pairs with and without tactile
 # sensing share a hue (lighter without, darker with) and a marker.
@@ -46,13 +47,15 @@ CONTROLLER_LABELS: dict[str, str] = {c: look.label for c, look in LOOKS.items()}
 
 def controllers(cfg: dict[str, Any]) -> tuple[str, ...]:
     """The controllers of ``cfg``, in the order used everywhere (tables, plots,
-    categories, seed ids): the order of its ``controllers`` section."""
-    return tuple(cfg["controllers"])
+    categories): the order of their ids (:attr:`shcsnake.study.Study.order`)."""
+    entries = cfg["controllers"]
+    return tuple(sorted(entries, key=lambda c: int(entries[c]["id"])))
 
 
 def study_controllers(cfg: dict[str, Any]) -> tuple[str, ...]:
-    """The controllers compared in the channels (``uneven.controllers``; the paper's five
-    in the default config)."""
+    """The controllers the claims compare: the uneven channels' (the paper's five in
+    the default config); :attr:`shcsnake.study.Study.judged_controllers` is the same,
+    from the judged experiment of the registry."""
     return tuple(cfg["uneven"]["controllers"])
 
 
@@ -65,7 +68,8 @@ def controller_label(controller: str) -> str:
 def __getattr__(name: str) -> tuple[str, ...]:
     """``ALL_CONTROLLERS`` and ``STUDY_CONTROLLERS``: :func:`controllers` and
     :func:`study_controllers` of the packaged default config (the paper's), read on
-    first use."""
+    first use. Kept for the modules not yet given the run's
+    :class:`~shcsnake.study.Study`; a run's code takes its controllers from that."""
     if name not in ("ALL_CONTROLLERS", "STUDY_CONTROLLERS"):
         raise AttributeError(f"module 'shcsnake' has no attribute {name!r}")
     from shcsnake.config import default_config_path, read_yaml

@@ -12,7 +12,7 @@ Examples
 >>> import pandas as pd
 >>> a = pd.DataFrame({"experiment": ["uneven"], "controller": ["shc_lu_T"]})
 >>> b = pd.DataFrame({"experiment": ["open_water"], "controller": ["serpenoid"]})
->>> aggregate_runs([a, b])["controller"].tolist()
+>>> aggregate_runs([a, b], ["serpenoid", "shc_lu_T"])["controller"].tolist()
 ['serpenoid', 'shc_lu_T']
 """
 
@@ -27,8 +27,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-import shcsnake
-from shcsnake import ALL_CONTROLLERS, environments
+from shcsnake import environments
 from shcsnake.io import read_parquet_metadata, write_parquet_atomic
 
 __all__ = [
@@ -40,6 +39,7 @@ __all__ = [
     "aggregate_files",
     "aggregate_frames",
     "aggregate_runs",
+    "categories",
     "git_commit",
     "make_provenance",
     "package_versions",
@@ -58,10 +58,9 @@ RUN_COLUMNS = (
     + ("config_hash", "version")
 )
 
-# Label columns stored as ordered categoricals, with their order.
+# Label columns stored as ordered categoricals, with their order; ``experiment`` and
+# ``controller`` are those of the study when the table is aggregated (categories()).
 CATEGORIES: dict[str, tuple[str, ...]] = {
-    "experiment": tuple(environments.names()),  # the registered experiments
-    "controller": (),  # the config's controllers (aggregate_runs)
     "status": ("ok", "diverged", "excluded"),
     "progress": ("continual", "intermittent", "ceased"),
 }
@@ -87,8 +86,18 @@ PROVENANCE_KEY = b"shcsnake"  # the key shcsnake.io writes
 _PACKAGES = ("numpy", "scipy", "pandas", "pyarrow", "numba", "shcsnake")
 
 
+def categories(controllers: Sequence[str]) -> dict[str, tuple[str, ...]]:
+    """Every categorical column's categories: the experiments registered now (a
+    plugin's too), ``controllers`` in order, and :data:`CATEGORIES`."""
+    return {
+        "experiment": tuple(environments.names()),
+        "controller": tuple(controllers),
+        **CATEGORIES,
+    }
+
+
 def aggregate_runs(
-    frames: Sequence[pd.DataFrame], controllers: Sequence[str] | None = None
+    frames: Sequence[pd.DataFrame], controllers: Sequence[str]
 ) -> pd.DataFrame:
     """Concatenate run tables into one tidy, deterministically ordered table.
 
@@ -97,15 +106,15 @@ def aggregate_runs(
     frames : sequence of DataFrame
         Run tables with at least a ``controller`` column. Columns missing from a table
         are filled with missing values.
-    controllers : sequence of str, optional
-        The categories of ``controller``, in order: the config's controllers
-        (:func:`shcsnake.controllers`); the default config's when not given.
+    controllers : sequence of str
+        The categories of ``controller``, in order: the run's controllers
+        (:attr:`shcsnake.study.Study.order`).
 
     Returns
     -------
     DataFrame
-        Columns in :data:`RUN_COLUMNS` order, then any others; :data:`CATEGORIES`
-        columns as ordered categoricals (missing, ``None`` or ``""`` become NaN);
+        Columns in :data:`RUN_COLUMNS` order, then any others; the
+        :func:`categories` columns as ordered categoricals (missing, ``None`` or ``""`` become NaN);
         ``channel``/``seed`` as integers (nullable where missing); rows sorted by
         :data:`SORT_KEYS` with a stable sort and a fresh index.
 
@@ -120,8 +129,7 @@ def aggregate_runs(
     df = pd.concat([f.reset_index(drop=True) for f in frames], ignore_index=True)
     if "controller" not in df.columns:
         raise ValueError("run tables have no 'controller' column")
-    order = tuple(ALL_CONTROLLERS if controllers is None else controllers)
-    for col, cats in (CATEGORIES | {"controller": order}).items():
+    for col, cats in categories(controllers).items():
         if col in df.columns:
             present = set(df[col].dropna().astype(str))
             extra = [c for c in EXTRA_CATEGORIES.get(col, ()) if c in present]
@@ -306,9 +314,15 @@ def aggregate_frames(
 
     With ``cfg``, v_avg and the COTs are evaluated under its metric readings
     (:func:`shcsnake.metrics.apply_readings`), so one set of simulations serves every
-    reading of Eqs. (19)–(20).
+    reading of Eqs. (19)–(20). The controllers' order is ``cfg``'s study's (without
+    one, the default config's, as every command without ``--config``).
     """
-    df = aggregate_runs(frames, None if cfg is None else shcsnake.controllers(cfg))
+    from shcsnake.config import load_config
+    from shcsnake.study import Study
+
+    # without a config, the config every command runs under without --config
+    order = Study.from_config(load_config() if cfg is None else cfg).order
+    df = aggregate_runs(frames, order)
     if cfg is not None:
         from shcsnake.metrics import apply_readings
 

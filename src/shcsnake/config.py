@@ -1,12 +1,20 @@
 """Configuration: load, validate against the JSON schema, dotted overrides, stable hash.
 
-The default configuration is ``config/config.yaml`` (shipped inside the package as
-``shcsnake/data/config.yaml``). A config file given to :func:`load_config` is an
-*overlay*: it holds only the keys that differ from the default (``config/quick.yaml``),
-merged over it as Snakemake merges ``--configfile`` over the Snakefile's configfile
-(mappings key by key, any other value replaced). A complete config is an overlay too.
-The schema ``workflow/schemas/config.schema.yaml`` is the same file Snakemake validates
-with ``snakemake.utils.validate``.
+The default configuration is the packaged ``shcsnake/data/config.yaml``, the one file
+of the defaults (``config/config.yaml``, the workflow's, is a copy a test keeps equal
+to it; the schema's ``default`` of every key is checked against it too). A config file
+given to :func:`load_config` is an *overlay*: it holds only the keys that differ from
+the default (``config/quick.yaml``), merged over it as Snakemake merges
+``--configfile`` over the Snakefile's configfile (mappings key by key, any other value
+replaced). A complete config is an overlay too.
+
+The schema a config is validated against (:func:`full_schema`) is the packaged
+``shcsnake/data/config.schema.yaml`` with the fragments of what registers its own
+config: each registered experiment's section (``Experiment.schema``), each controller
+family's section and controller keys (its module's ``SCHEMA``,
+``CONTROLLER_SCHEMA``) and the layout's placement of the outputs (``tree``,
+:data:`shcsnake.layout.TREE_SCHEMA`). The config's ``plugins`` are imported first, so a
+plugin's section validates like the paper's, and is required.
 """
 
 from __future__ import annotations
@@ -17,6 +25,8 @@ import hashlib
 import json
 import math
 import re
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -24,13 +34,16 @@ from typing import Any
 import yaml
 
 __all__ = [
+    "BUILTIN_PLUGINS",
+    "EXTENSIONS",
     "MAX_CONFIG_BYTES",
     "MAX_CONFIG_DEPTH",
     "MAX_CONFIG_NODES",
     "MAX_WALL_VERTICES",
-    "SIMULATION_SECTIONS",
     "ConfigError",
+    "Extension",
     "apply_overrides",
+    "check_robot_width",
     "check_size",
     "check_wall_vertices",
     "coerce_to_schema",
@@ -39,6 +52,9 @@ __all__ = [
     "default_config_path",
     "effective_config_text",
     "ensure_effective_config",
+    "extend",
+    "families",
+    "full_schema",
     "load_config",
     "load_plugins",
     "load_schema",
@@ -50,25 +66,6 @@ __all__ = [
     "validate_config",
     "workflow_config",
 ]
-
-
-#: The config sections that change a simulation: the model and its controllers. A run
-#: depends on these, the root ``seed`` and its experiment's section; nothing else.
-SIMULATION_SECTIONS = (
-    "robot",
-    "fluid",
-    "motor",
-    "sim",
-    "serpenoid",
-    "shc",
-    "contact",
-    "controllers",
-    "metrics",
-)
-
-
-#: The experiment sections, each with its own list of controllers.
-EXPERIMENTS = ("open_water", "straight", "uneven", "future")
 
 
 class ConfigError(ValueError):
@@ -234,13 +231,105 @@ def default_config_path() -> Path:
 
 
 def load_schema() -> dict[str, Any]:
-    """The JSON schema of the configuration (a copy: the caller may change it)."""
+    """The packaged JSON schema of the configuration (a copy: the caller may change
+    it); :func:`full_schema` adds the registered fragments."""
     return copy.deepcopy(_schema())
+
+
+# ------------------------------------------------ what the plugins add (extensions)
+
+
+@dataclass(frozen=True)
+class Extension:
+    """What a registered plugin adds to the config's contract: an experiment
+    (``shcsnake.environments.register``), a controller family
+    (``shcsnake.control.register``) or the layout's ``tree``.
+
+    ``section``: the config section it reads (None: none of its own); ``schema``: that
+    section's JSON schema, merged into the validated schema (None: the packaged schema
+    holds it, or another's); ``module``: the module that registers it (its section is
+    required of a config naming that module in ``plugins``); ``controllers``: the
+    section lists controllers (each must be defined); ``check``: the rules between the
+    section's keys the schema cannot state (``check(cfg)``, a ValueError naming the
+    key); ``family``: a controller family's name, ``controller_keys`` the JSON schemas
+    of the keys its controllers' entries add.
+    """
+
+    owner: str
+    module: str
+    section: str | None = None
+    schema: dict[str, Any] | None = None
+    controllers: bool = False
+    check: Callable[[dict[str, Any]], None] | None = None
+    family: str | None = None
+    controller_keys: dict[str, Any] = field(default_factory=dict)
+
+
+#: The registered extensions by owner, in registration order; their registries fill it.
+EXTENSIONS: dict[str, Extension] = {}
+
+#: The modules that register the paper's controller families, experiments and the
+#: layout's ``tree``: loaded by name before any config is checked, as its plugins are.
+BUILTIN_PLUGINS = ("shcsnake.layout", "shcsnake.control", "shcsnake.environments")
+
+
+_REGISTERED = [0]  # how many extensions were added: the built schema's version
+
+
+def extend(ext: Extension) -> None:
+    """Add (or replace) ``ext`` (the one call a registry makes for a plugin)."""
+    EXTENSIONS[ext.owner] = ext
+    _REGISTERED[0] += 1
+
+
+def families() -> list[str]:
+    """The registered controller families."""
+    return [e.family for e in EXTENSIONS.values() if e.family]
+
+
+def full_schema(plugins: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The schema a config is validated against: the packaged one with every
+    extension's fragment (module docstring); the sections of the modules of
+    ``plugins`` (the config's) required. Read only (built once per set of
+    extensions)."""
+    return _full_schema(_REGISTERED[0], tuple(EXTENSIONS), tuple(plugins))
+
+
+def _named(module: str, plugins: tuple[str, ...]) -> bool:
+    """Whether ``module`` is one of ``plugins`` (or inside one of them)."""
+    return any(module == p or module.startswith(f"{p}.") for p in plugins)
+
+
+@functools.lru_cache(maxsize=16)
+def _full_schema(
+    version: int, owners: tuple[str, ...], plugins: tuple[str, ...]
+) -> dict[str, Any]:
+    """The schema of the extensions registered at ``version`` (their ``owners``)."""
+    schema = copy.deepcopy(_schema())
+    props, required = schema["properties"], schema["required"]
+    entry = schema["$defs"]["controller"]["properties"]
+    for ext in (EXTENSIONS[o] for o in owners):
+        if ext.schema is not None:
+            if ext.section in props:
+                raise ConfigError(
+                    f"{ext.owner}: the config section '{ext.section}' is already in "
+                    "the schema"
+                )
+            props[ext.section] = copy.deepcopy(ext.schema)
+            if _named(ext.module, plugins):  # a section of the config's own plugins
+                required.append(ext.section)
+        for key, sub in ext.controller_keys.items():
+            if entry.get(key, sub) != sub:
+                raise ConfigError(
+                    f"{ext.owner}: the controller key '{key}' is already another's"
+                )
+            entry[key] = copy.deepcopy(sub)
+    return schema
 
 
 @functools.cache
 def _schema() -> dict[str, Any]:
-    """The schema, parsed once per process (read only)."""
+    """The packaged schema, parsed once per process (read only)."""
     text = (resources.files("shcsnake") / "data" / "config.schema.yaml").read_text()
     return yaml.load(text, Loader=_SAFE_LOADER)  # noqa: S506 (a safe loader)
 
@@ -271,7 +360,9 @@ def normalize_config(cfg: Any) -> dict[str, Any]:
     check_size(cfg)
     if not isinstance(cfg, dict):
         raise ConfigError(f"a config must be a mapping, got {type(cfg).__name__}")
-    return validate_config(coerce_to_schema(cfg, _schema()))
+    load_plugins(cfg)
+    plugins = tuple(cfg.get("plugins", []))
+    return validate_config(coerce_to_schema(cfg, full_schema(plugins)))
 
 
 def workflow_config(config: Any) -> dict[str, Any]:
@@ -308,9 +399,12 @@ def validate_config(cfg: dict[str, Any]) -> dict[str, Any]:
     """
     check_size(cfg)
     _check_finite(cfg)
+    load_plugins(cfg)
     import jsonschema  # here, not at import: it costs ~0.1 s of every start-up
 
-    validator = jsonschema.Draft202012Validator(_schema())
+    validator = jsonschema.Draft202012Validator(
+        full_schema(tuple(cfg.get("plugins", [])))
+    )
     errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:
         err = errors[0]
@@ -321,7 +415,9 @@ def validate_config(cfg: dict[str, Any]) -> dict[str, Any]:
 
 
 def _check_cross_fields(cfg: dict[str, Any]) -> None:
-    """The rules between keys, so that a config that validates also runs."""
+    """The rules between keys, so that a config that validates also runs: the model's
+    here, each extension's own (an experiment's ``check_config``), the controllers'
+    and the learning's."""
     if len(cfg["robot"]["half_length"]) != len(cfg["robot"]["mass"]):
         raise ConfigError("robot.half_length and robot.mass must have the same length")
     c = cfg["contact"]
@@ -332,40 +428,28 @@ def _check_cross_fields(cfg: dict[str, Any]) -> None:
         raise ConfigError(
             f"shc.x_min ({h['x_min']}) must be below shc.x_max ({h['x_max']})"
         )
-    width = 2 * cfg["robot"]["e1"]
-    s, u = cfg["straight"], cfg["uneven"]
-    for key, value in (
-        ("straight.width_min", s["width_min"]),
-        ("uneven.width_min", u["width_min"]),
-        ("uneven.lead_in_width", u["lead_in_width"]),
-    ):
-        if not value > width:
-            raise ConfigError(
-                f"{key} ({value}) must exceed the robot width 2 robot.e1 ({width:g})"
-            )
-    if s["width_max"] < s["width_min"]:
-        raise ConfigError("straight.width_max must be >= straight.width_min")
-    _check_series_width(s)
-    if u["width_max"] <= u["width_min"]:
-        raise ConfigError("uneven.width_max must exceed uneven.width_min")
-    if not u["length"] > u["lead_in_length"]:
-        raise ConfigError(
-            f"uneven.length ({u['length']}) must exceed uneven.lead_in_length "
-            f"({u['lead_in_length']})"
-        )
-    if u["shards"] > u["n_channels"]:
-        raise ConfigError(
-            f"uneven.shards ({u['shards']}) must not exceed uneven.n_channels "
-            f"({u['n_channels']}): every shard needs a channel"
-        )
-    check_wall_vertices(u["n_channels"], u)
-    _check_future_size(cfg["future"])
+    for ext in list(EXTENSIONS.values()):
+        if ext.check is not None and ext.section in cfg:
+            try:
+                ext.check(cfg)
+            except ValueError as exc:
+                raise ConfigError(str(exc)) from None
     _check_controllers(cfg)
     learned = cfg["learning"]["controller"]
     if cfg["controllers"][learned]["family"] != "shc":
         raise ConfigError(
             f"learning.controller must be an SHC controller (its weights are learned), "
             f"got '{learned}' of family {cfg['controllers'][learned]['family']}"
+        )
+
+
+def check_robot_width(cfg: dict[str, Any], key: str) -> None:
+    """The channel width at the dotted ``key`` must exceed the robot's, 2 robot.e1."""
+    section, name = key.split(".")
+    value, width = cfg[section][name], 2 * cfg["robot"]["e1"]
+    if not value > width:
+        raise ConfigError(
+            f"{key} ({value}) must exceed the robot width 2 robot.e1 ({width:g})"
         )
 
 
@@ -387,32 +471,24 @@ def check_wall_vertices(n: int, uneven: dict[str, Any], what: str = "") -> int:
     return total
 
 
-def _check_future_size(f: dict[str, Any]) -> None:
-    """The S and T channels' wall vertices (their longest centre lines), bounded."""
-    bend = f["straight_length"][1] + f["bend_radius"][1] * math.radians(
-        f["bend_angle"][1]
-    )
-    s_length = f["lead_in_length"] + f["n_bends"][1] * bend + f["exit_length"]
-    t_length = (
-        f["lead_in_length"]
-        + f["stem_length"]
-        + f["lead_in_width"]
-        + 2 * (f["junction_margin"] + f["exit_length"])
-    )
-    total = math.ceil((f["n_s"] * s_length + f["n_t"] * t_length) / f["dx"])
-    if total > MAX_WALL_VERTICES:
-        raise ConfigError(
-            f"future.n_s ({f['n_s']}) S and future.n_t ({f['n_t']}) T channels at "
-            f"future.dx {f['dx']:g} m would have up to {total:,} centre-line vertices; "
-            f"at most {MAX_WALL_VERTICES:,}"
-        )
-
-
 def load_plugins(cfg: dict[str, Any]) -> None:
-    """Import the modules of ``cfg["plugins"]``; each registers what it adds."""
+    """Import the paper's own plugins (:data:`BUILTIN_PLUGINS`) and the modules of
+    ``cfg["plugins"]`` (checked against the schema's ``plugins`` first), by name; each
+    registers what it adds (its :class:`Extension`)."""
     import importlib
 
-    for name in cfg.get("plugins", []):
+    plugins = cfg.get("plugins", [])
+    schema = _schema()["properties"]["plugins"]
+    if plugins:
+        import jsonschema
+
+        errors = list(jsonschema.Draft202012Validator(schema).iter_errors(plugins))
+        if errors:
+            where = ".".join(["plugins", *(str(p) for p in errors[0].absolute_path)])
+            raise ConfigError(f"invalid config at '{where}': {errors[0].message}")
+    for name in BUILTIN_PLUGINS:
+        importlib.import_module(name)
+    for name in plugins:
         try:
             importlib.import_module(name)
         except ImportError as exc:
@@ -420,38 +496,33 @@ def load_plugins(cfg: dict[str, Any]) -> None:
 
 
 def _check_controllers(cfg: dict[str, Any]) -> None:
-    """Every controller's family is registered; every controller named is defined."""
-    from shcsnake import control
-
-    load_plugins(cfg)
+    """Every controller's family is registered and its id its own; every controller
+    an experiment names is defined."""
     defined = cfg["controllers"]
+    known = families()
+    ids: dict[int, str] = {}
     for name, spec in defined.items():
-        if spec["family"] not in control.FAMILIES:
+        if spec["family"] not in known:
             raise ConfigError(
                 f"controllers.{name}.family: unknown family '{spec['family']}' "
-                f"(registered: {', '.join(control.FAMILIES)})"
+                f"(registered: {', '.join(known)})"
             )
-    named = [
-        (f"{s}.controllers", c) for s in EXPERIMENTS for c in cfg[s]["controllers"]
-    ]
+        other = ids.setdefault(spec["id"], name)
+        if other != name:
+            raise ConfigError(
+                f"controllers.{name}.id: {spec['id']} is already controller "
+                f"'{other}''s (ids are the controllers' seed identities: unique)"
+            )
+    sections = dict.fromkeys(
+        e.section for e in EXTENSIONS.values() if e.controllers and e.section in cfg
+    )
+    named = [(f"{s}.controllers", c) for s in sections for c in cfg[s]["controllers"]]
     for key, name in named + [("learning.controller", cfg["learning"]["controller"])]:
         if name not in defined:
             raise ConfigError(
                 f"{key}: unknown controller '{name}' (the controllers section defines "
                 f"{', '.join(defined)})"
             )
-
-
-def _check_series_width(s: dict[str, Any]) -> None:
-    """straight.series_width must be one of the widths of the sweep (Fig. 8 needs it)."""
-    k = (s["series_width"] - s["width_min"]) / s["width_step"]
-    n = math.floor((s["width_max"] - s["width_min"]) / s["width_step"] + 1e-9)
-    if not (-1e-6 < k < n + 1e-6 and abs(k - round(k)) < 1e-6):
-        raise ConfigError(
-            f"straight.series_width ({s['series_width']}) must be one of the widths "
-            f"straight.width_min + k straight.width_step up to straight.width_max "
-            f"({s['width_min']} ... {s['width_max']} in steps of {s['width_step']})"
-        )
 
 
 def parse_override(text: str) -> tuple[str, Any]:

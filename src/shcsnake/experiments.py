@@ -4,18 +4,18 @@ other registered in :mod:`shcsnake.environments`), run with one controller each.
 Each experiment is a list of environments run with one controller; every run gets its
 own seed, ``SeedSequence(config seed, spawn_key=(experiment id, controller id, env id))``
 (:func:`shcsnake.seeds.spawn_key`, the experiment's namespace), from stable integer ids
-(never list positions), so a run is identical whichever job, shard or core count
-produces it.
+(never list positions: the controller's ``id`` in the config, through the run's
+:class:`~shcsnake.study.Study`), so a run is identical whichever job, shard or core
+count produces it, and whatever the order of the config's controllers.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from shcsnake import ALL_CONTROLLERS, __version__, controllers
+from shcsnake import __version__, layout
 from shcsnake import environments as registry
 from shcsnake.config import config_hash
 from shcsnake.environments import Environment
@@ -25,6 +25,7 @@ from shcsnake.environments.uneven import uneven_environment
 from shcsnake.metrics import INTEGRAL_COLUMNS
 from shcsnake.seeds import spawn_key
 from shcsnake.sim import Run, RunSetup, RunSpec, run_setup, simulate_many
+from shcsnake.study import Controller, Study
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -51,29 +52,28 @@ def parse_environment(cfg: dict[str, Any], text: str) -> Environment:
     return registry.parse(cfg, text)
 
 
+#: Where a standalone command looks for the learned weights without ``--weights``:
+#: the default tree's (the workflow passes the file of the tree that makes them).
+DEFAULT_WEIGHTS = f"{layout.ROOT}/{layout.WEIGHTS}"
+
+
 def learned_weights(
     cfg: dict[str, Any], controller: str, path: str | None = None
 ) -> np.ndarray | None:
     """λ (5 × 4) a controller needs from outside: the learned weights file for the
-    learned controllers (``path``, else ``learning.weights_file``), None for the others.
+    learned controllers (``path``, else :data:`DEFAULT_WEIGHTS`), None for the others.
     """
-    if cfg["controllers"][controller].get("weights") != "learned":
+    if not Controller.from_config(cfg, controller).learned:
         return None
     from shcsnake.weights import read_weights
 
-    return read_weights(path or cfg["learning"]["weights_file"])
+    return read_weights(path or DEFAULT_WEIGHTS)
 
 
-def seed_key(
-    env: Environment, controller: str, order: Sequence[str] = ALL_CONTROLLERS
-) -> tuple[int, ...]:
-    """Spawn key of a run: ``(experiment id, controller id, env id)``.
-
-    The controller id is its position in ``order``, the config's controllers
-    (:func:`shcsnake.controllers`; the paper config's order by default), so a
-    controller an overlay adds gets the next id and the paper's keep theirs.
-    """
-    return spawn_key(env.seed_stage, list(order).index(controller), env.env_id)
+def seed_key(env: Environment, controller_id: int) -> tuple[int, ...]:
+    """Spawn key of a run: ``(experiment id, controller id, env id)``; the controller
+    id is its ``id`` in the config (:attr:`shcsnake.study.Controller.id`)."""
+    return spawn_key(env.seed_stage, controller_id, env.env_id)
 
 
 def run_environment(
@@ -95,18 +95,13 @@ def run_environment(
     )[0]
 
 
-def _spec(
-    env: Environment,
-    controller: str,
-    weights: np.ndarray | None,
-    order: Sequence[str] = ALL_CONTROLLERS,
-) -> RunSpec:
+def _spec(env: Environment, controller_id: int, weights: np.ndarray | None) -> RunSpec:
     return RunSpec(
         walls=env.walls,
         environment=env.label,
         start=env.start,
         steering=env.steering,
-        seed_key=seed_key(env, controller, order),
+        seed_key=seed_key(env, controller_id),
         weights=weights,
         path=env.path.steering_vertices() if env.steering else None,
     )
@@ -122,10 +117,17 @@ def run_environments(
     record: bool = True,
     threads: int = 1,
     setup: RunSetup | None = None,
+    study: Study | None = None,
 ) -> list[Run]:
     """:func:`run_environment` for each of ``envs``, ``threads`` runs at a time
-    (``setup``: the config's :class:`~shcsnake.sim.RunSetup`, when the caller has it)."""
-    specs = [_spec(env, controller, weights, controllers(cfg)) for env in envs]
+    (``setup``, ``study``: the config's :class:`~shcsnake.sim.RunSetup` and
+    :class:`~shcsnake.study.Study`, when the caller has them)."""
+    # the run's controller (its id: the seeds), from the study when the caller has it
+    if study is not None:
+        mine = study.controller(controller)
+    else:
+        mine = Controller.from_config(cfg, controller)
+    specs = [_spec(env, mine.id, weights) for env in envs]
     exps = [registry.EXPERIMENTS.get(env.experiment) for env in envs]
     series = record or any(e is not None and e.needs_series for e in exps)
     runs = simulate_many(
@@ -212,10 +214,12 @@ def run_experiment(
     weights: np.ndarray | None = None,
     progress: bool = True,
     threads: int = 1,
+    study: Study | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """All runs of one controller in one experiment (or shard): (run rows, kept series).
 
-    ``threads`` runs are simulated at a time (each exactly as alone).
+    ``threads`` runs are simulated at a time (each exactly as alone); ``study``: the
+    config's :class:`~shcsnake.study.Study`, when the caller has it.
     """
     import pandas as pd
     from tqdm import tqdm
@@ -233,7 +237,7 @@ def run_experiment(
         chunk = envs[i : i + threads]
         runs = run_environments(
             cfg, controller, chunk, duration, weights=weights, threads=threads,
-            setup=setup,
+            setup=setup, study=study,
         )  # fmt: skip
         for env, run in zip(chunk, runs, strict=True):
             rows.append(run_row(cfg, env, run))

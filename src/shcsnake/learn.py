@@ -571,32 +571,27 @@ def parallel_map(workers: int) -> Iterator[MapFn]:
         yield pool.map
 
 
-_HASH_EXCLUDED_LEARNING = ("max_iterations", "tolerance", "weights_file")
+#: The learning's fields that decide where the descent stops, not its course.
+_STOP_RULE = ("learning.max_iterations", "learning.tolerance")
 
 
 def learning_hash(cfg: Mapping[str, Any], lam0: Any) -> str:
-    """12-hex hash of everything that determines the descent trajectory.
-
-    The config sections that change a simulation (``shcsnake.config.
-    SIMULATION_SECTIONS``), the ``seed`` and the ``learning`` section without
-    ``learning.max_iterations``, ``learning.tolerance`` and ``learning.weights_file``
-    (they decide where the trajectory stops, not its course), plus ``lam0``.
+    """12-hex hash of everything that determines the descent trajectory: the fields
+    the learning reads (:func:`shcsnake.stages.reads`, whose key decides when the
+    workflow reruns the learning) but its stop rule's (``learning.max_iterations``,
+    ``learning.tolerance``), plus ``lam0``.
 
     The resume check of a checkpoint, stored in ``iterations.parquet`` and
-    ``weights.json``. It covers every field the learning reads
-    (``shcsnake.stages.READS["learning"]``, whose key decides when the workflow reruns
-    the learning) but the stop rule's, and more (the contact model, the metric
-    readings, the other families): a checkpoint is never resumed for another descent,
-    at worst started over. Its formula is kept so the stored values stay the same.
+    ``weights.json``: a checkpoint is resumed exactly when the descent it stopped is
+    the one asked for, whatever the cap or the tolerance.
     """
-    from shcsnake.config import SIMULATION_SECTIONS, config_hash
+    from shcsnake.config import config_hash
+    from shcsnake.stages import reads
 
-    keep = (*SIMULATION_SECTIONS, "seed", "learning")
-    c = copy.deepcopy({k: v for k, v in dict(cfg).items() if k in keep})
-    for key in _HASH_EXCLUDED_LEARNING:
-        c.get("learning", {}).pop(key, None)
-    c["__lam0__"] = np.asarray(lam0, dtype=np.float64).tolist()
-    return config_hash(c)
+    fields = {k: v for k, v in reads(cfg, "learning").items() if k not in _STOP_RULE}
+    return config_hash(
+        {"reads": fields, "__lam0__": np.asarray(lam0, dtype=np.float64).tolist()}
+    )
 
 
 def _write_iterations(

@@ -2,7 +2,7 @@
 
 The channels of :mod:`shcsnake.channels` are two walls over strictly increasing x, and
 :func:`shcsnake.contact.contact_forces` bisects on x. A channel with turns or branches
-(S and T channels, :mod:`shcsnake.channels_future`) has walls of any orientation: they
+(S and T channels, :mod:`shcsnake.bend_channels`) has walls of any orientation: they
 are *chains*, polylines each oriented so that the water lies on their left. A
 :class:`PolyWalls` holds every chain's segments and a uniform grid over them, built once
 per channel (:func:`build`); :func:`contact_forces` (the contact kernel of these walls,

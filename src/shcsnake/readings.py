@@ -57,10 +57,17 @@ def load_readings(directory: str | Path) -> dict[str, dict[str, Any]]:
 
 
 def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
-    """The shareable units of a config: the channels, the learning and every
-    (registered experiment, controller it runs)."""
-    units: list[tuple[str, str | None]] = [("channels", None), ("learning", None)]
-    exps = [e for e in environments.EXPERIMENTS.values() if e.in_study]
+    """The shareable units of a config: the channels of every channel experiment of
+    the study, the learning and every (experiment of the study, controller it runs)."""
+    exps = [
+        e
+        for e in environments.EXPERIMENTS.values()
+        if e.in_study and e.config_section in cfg
+    ]
+    units: list[tuple[str, str | None]] = [
+        (e.channels_stage, None) for e in exps if e.needs_channels
+    ]
+    units.append(("learning", None))
     return units + [(e.name, c) for e in exps for c in e.controllers(cfg)]
 
 
@@ -78,8 +85,9 @@ def tree_configs(
     channels, the learning, each simulated ``stage/controller``) whose :func:`stage_key`
     an earlier tree already has to the tree that makes it: the default tree ``root``
     first, then the readings in the order given. The learned controllers read the
-    weights of the tree their learning comes from (the workflow's rule input; the
-    reading's ``learning.weights_file`` names the same file, for standalone commands).
+    weights of the tree their learning comes from (the workflow's rule input). The
+    ``tree`` section is where the outputs go, not a model parameter: no stage key reads
+    it (:data:`shcsnake.layout.TREE_SCHEMA`).
     """
     makers = {(s, c, stage_key(base, s, c)): root for s, c in _units(base)}
     out = {}
@@ -93,8 +101,6 @@ def tree_configs(
             tree = makers.setdefault(key, results)
             if tree != results:
                 shared[f"{stage}/{c}" if c else stage] = tree
-        learning_tree = shared.get("learning", results)
-        cfg["learning"]["weights_file"] = f"{learning_tree}/learning/weights.json"
         cfg["tree"] = {"results": results, "from": shared}
         out[name] = cfg
     return out
@@ -114,7 +120,7 @@ def tree_source(cfg: dict[str, Any], stage: str, controller: str | None = None) 
     """
     tree = cfg.get("tree") or {}
     key = f"{stage}/{controller}" if controller else stage
-    return tree.get("from", {}).get(key, tree.get("results", "results"))
+    return tree.get("from", {}).get(key, tree.get("results", layout.ROOT))
 
 
 def tree_path(cfg: dict[str, Any], rel: str, root: str | None = None) -> str:
@@ -132,11 +138,8 @@ def tree_path(cfg: dict[str, Any], rel: str, root: str | None = None) -> str:
     ['r/replicates/2/uneven/a.parquet', 'r/x/replicates/2/uneven/b.parquet', 'r/x/replicates/2/claims.csv']
     """
     tree = cfg.get("tree") or {}
-    own = root if root is not None else tree.get("results", "results")
+    mine = tree.get("results", layout.ROOT)
+    own = root if root is not None else mine
     made_by = layout.owner(rel)
     src = tree_source(cfg, *made_by) if made_by else None
-    return (
-        f"{own}/{rel}"
-        if src in (None, tree.get("results", "results"))
-        else f"{src}/{rel}"
-    )
+    return f"{own}/{rel}" if src in (None, mine) else f"{src}/{rel}"

@@ -42,7 +42,8 @@ import numpy as np
 import pandas as pd
 
 import shcsnake
-from shcsnake import STUDY_CONTROLLERS, VALID_UNEVEN_QUERY
+from shcsnake import VALID_UNEVEN_QUERY
+from shcsnake.study import Study
 
 __all__ = [
     "CLAIM_COLUMNS",
@@ -377,20 +378,25 @@ def _judge_one(
 
 
 def judge(
-    card: pd.DataFrame, draws: pd.DataFrame, claims: Sequence[Any] | None = None
+    card: pd.DataFrame,
+    draws: pd.DataFrame,
+    claims: Sequence[Any] | None = None,
+    *,
+    study: Study,
 ) -> pd.DataFrame:
     """``card`` with the verdict over draws: columns ``sampling_verdict``,
     ``sampling_note`` (see the module docstring).
 
     ``card`` is the primary draw's scorecard (with ``reads_draw``), ``draws`` the
-    claims of every draw (:data:`CLAIM_COLUMNS`; draw 0 included).
+    claims of every draw (:data:`CLAIM_COLUMNS`; draw 0 included), ``study`` the run's
+    (its judged controllers are the groups of the tests).
     """
     from shcsnake.scorecard import CLAIMS
 
     claims = CLAIMS if claims is None else claims
     by_id = {c.id: c for c in claims}
     valid_paper, n_paper = paper_counts(claims)
-    n_groups = len(STUDY_CONTROLLERS)
+    n_groups = len(study.judged_controllers)
     out = []
     for r in card.itertuples(index=False):
         if r.verdict in ("n/a", "holds"):

@@ -201,9 +201,9 @@ EXCLUDED: tuple[tuple[str, str], ...] = (
         "with its own check",
     ),
     (
-        "future/",
-        "the future target's tables and figures, committed as reports/future "
-        "with its own check",
+        "bends/",
+        "the bends target's tables and figures (the paper's future work), "
+        "committed as reports/future with its own check",
     ),
     (
         "FINGERPRINT",

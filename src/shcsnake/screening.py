@@ -350,7 +350,6 @@ def point_configs(
     out = tree_configs(base, point_overlays(cfg), root, subdir=POINTS_DIR)
     for name, point in out.items():
         point["tree"]["from"]["learning"] = root
-        point["learning"]["weights_file"] = f"{root}/{layout.WEIGHTS}"
         try:  # a config that validates, with walls and channels that can be built
             validate_config(point)
             pack(point["contact"])

@@ -2,9 +2,12 @@
 
 Every stochastic stage draws from ``numpy.random.default_rng(SeedSequence(root,
 spawn_key=(NAMESPACES[stage], *ids)))``: ``root`` is the config's ``seed`` and ``ids`` are
-the job's stable identity (never list positions), so a draw is the same whichever job,
-shard or core count makes it. Each stage owns one namespace id and no module other than
-this one spells it:
+the job's stable identity (never list positions: a controller's id is its ``id`` in the
+config), so a draw is the same whichever job, shard or core count makes it. Each stage
+owns one namespace id. The stages that are not experiments have theirs here; an
+experiment declares its own (``Experiment.seed_namespace``, the ids 1, 2, 3 and 11 of
+the paper's and the bends experiments) and :func:`register_namespace` adds it when the
+experiment is registered, refusing an id or a name already taken:
 
 =============  ====  ====================================================  ============
 stage          id    spawn key                                             drawn by
@@ -19,7 +22,7 @@ channels       7     (7, c)  (uneven channel c)                            wall 
 replicate      8     (8, r)  (root seed of replicated draw r)              seeds
 channels_s     9     (9, c)  (S channel c, issue 22)                       bends, walls
 channels_t     10    (10, c)  (T channel c, issue 22)                      walls
-future         11    (11, controller id, env id)  (S: c, T: 10000 + c)     SHC noise
+bends          11    (11, controller id, env id)  (S: c, T: 10000 + c)     SHC noise
 screening      12    (12, 0) the Morris design; (12, 1) its bootstrap       design, CI
 =============  ====  ====================================================  ============
 
@@ -52,17 +55,17 @@ __all__ = [
     "NAMESPACES",
     "check_key",
     "key_rng",
+    "register_namespace",
     "replicate_seed",
     "rng",
     "seed_sequence",
     "spawn_key",
 ]
 
-#: Namespace id of each stage (the first word of its spawn keys); unique.
+#: Namespace id of each stage (the first word of its spawn keys); unique. The
+#: experiments' (open_water 1, straight 2, uneven 3, bends 11) are added as they are
+#: registered (:func:`register_namespace`).
 NAMESPACES: dict[str, int] = {
-    "open_water": 1,
-    "straight": 2,
-    "uneven": 3,
     "learning": 4,
     "single": 5,
     "bootstrap": 6,
@@ -70,7 +73,6 @@ NAMESPACES: dict[str, int] = {
     "replicate": 8,
     "channels_s": 9,
     "channels_t": 10,
-    "future": 11,
     "screening": 12,
 }
 
@@ -86,6 +88,22 @@ def _check_int(value: object, what: str, maximum: int) -> int:
     if not 0 <= int(value) <= maximum:
         raise ValueError(f"{what} must be in [0, {maximum}], got {value}")
     return int(value)
+
+
+def register_namespace(stage: str, namespace: int) -> None:
+    """Give ``stage`` the namespace id ``namespace`` (an experiment's, when it is
+    registered); ValueError when the id is another stage's or the stage has another."""
+    namespace = _check_int(namespace, f"seed namespace of '{stage}'", MAX_ID)
+    owner = {v: k for k, v in NAMESPACES.items()}.get(namespace)
+    if owner not in (None, stage):
+        raise ValueError(
+            f"seed namespace {namespace} of '{stage}' is already '{owner}''s"
+        )
+    if NAMESPACES.get(stage, namespace) != namespace:
+        raise ValueError(
+            f"seed stage '{stage}' already has the namespace {NAMESPACES[stage]}"
+        )
+    NAMESPACES[stage] = namespace
 
 
 def check_key(key: tuple[int, ...]) -> tuple[int, ...]:

@@ -32,7 +32,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from shcsnake import ALL_CONTROLLERS, __version__, control
+from shcsnake import __version__, control
 from shcsnake import contact as wall_contact
 from shcsnake._jit import kernel
 from shcsnake.channels import Walls
@@ -348,7 +348,8 @@ class RunSpec:
 def _check_run(cfg: dict[str, Any], controller: str, duration: float) -> SimParams:
     if controller not in cfg["controllers"]:
         raise SimulationError(
-            f"unknown controller '{controller}' (choose from {', '.join(ALL_CONTROLLERS)})"
+            f"unknown controller '{controller}' (choose from "
+            f"{', '.join(cfg['controllers'])})"
         )
     if not (np.isfinite(duration) and duration > 0):
         raise SimulationError(
@@ -456,7 +457,7 @@ def simulate(
     Parameters
     ----------
     cfg : validated config (``shcsnake.config.load_config``).
-    controller : a key of ``cfg["controllers"]`` (``shcsnake.ALL_CONTROLLERS``).
+    controller : a key of ``cfg["controllers"]``.
     duration : simulated time (s), > 0.
     record : keep the time series (every ``sim.decimation`` steps).
     **spec : the fields of :class:`RunSpec`:

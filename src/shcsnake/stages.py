@@ -2,14 +2,25 @@
 
 :func:`declared` gives, for every stage, the config fields its code reads (a section
 name stands for every field under it; ``{controller}`` is the stage's controller and
-``{family}`` that controller's family section). :func:`stage_key` hashes their values,
-with the keys of the stages it reads the outputs of (:func:`upstream`): the uneven
-runs read the channels, a learned controller reads the learning. Two configs with the
-same key for a stage give it byte-identical outputs. The same key decides
+``{family}`` that controller's family section): the learning's here, an experiment's
+and its channels stage's in its class (``Experiment.reads``,
+``ChannelExperiment.channel_reads``), a controller's from the
+:class:`~shcsnake.study.Study`. :func:`stage_key` hashes their values, with the keys
+of the stages it reads the outputs of (:func:`upstream`): the uneven runs read the
+channels, a learned controller reads the learning. Two configs with the same key for a
+stage give it byte-identical outputs. The same key decides
 
 - when Snakemake reruns a stage's jobs (each rule's ``stage=`` param, common.smk),
 - which results tree makes a stage's outputs for a reading of the sensitivity study
-  (:func:`shcsnake.readings.tree_configs`).
+  (:func:`shcsnake.readings.tree_configs`),
+- whether the learning resumes a checkpoint (:func:`shcsnake.learn.learning_hash`: the
+  learning's key without its stop rule).
+
+Every other job that reads the config beyond its input files (a *consumer*: the
+aggregation, the power analysis, the scorecard, a draw's claims, a report, a figure)
+declares the fields it reads too (:data:`CONSUMERS`, ``FIGURE_READS`` of the figures,
+the screening's), and reruns by :func:`fields_key` of them: one mechanism, declared
+reads and their hash, for every job.
 
 The declarations are derived from the code: tests/test_stages.py runs each stage's
 code on a config that records every field read and checks that a change of any field
@@ -26,10 +37,10 @@ test of tests/test_stages.py:
 - the contact model's fields other than ``contact.substeps`` in open water (and so in
   the learning): every run packs them, no wall uses them (``contact.stiction`` too:
   without a wall point the implicit step adds nothing to the mass matrix);
+- a controller's ``label`` (how it is shown), and its ``id`` in the learning (every
+  evaluation draws the key (4,));
 - a controller's tactile gain ``k_T`` without tactile sensing, and its own λ when its
   weights are learned (they are the learning's output);
-- ``learning.weights_file``, the learned weights' path for a standalone command: the
-  workflow passes the learned weights as a rule input.
 """
 
 from __future__ import annotations
@@ -39,16 +50,17 @@ from collections.abc import Mapping
 from typing import Any
 
 from shcsnake import environments
-from shcsnake.channels import CHANNEL_PARAM_KEYS
 from shcsnake.config import config_hash
 
 __all__ = [
+    "CONSUMERS",
     "METRIC_READING_KEYS",
     "READS",
-    "REPLICATED",
+    "consumer_reads",
     "declared",
     "fields_key",
     "reads",
+    "replicated",
     "simulated",
     "stage_key",
     "stage_names",
@@ -57,6 +69,7 @@ __all__ = [
 
 #: ``metrics`` keys applied to finished runs (``metrics.apply_readings``).
 METRIC_READING_KEYS = ("v_avg_divisor", "cot_distance", "window")
+_METRIC_READINGS = tuple(f"metrics.{k}" for k in METRIC_READING_KEYS)
 
 #: What every simulation reads: the seed, the plant (robot, fluid, motor), the
 #: integrator (``sim``, ``contact.substeps`` of every step, walls or not) and the
@@ -73,22 +86,11 @@ _SIMULATION = (
     "controllers.{controller}",
     "{family}",
 )
-#: The config fields of the stages that are not experiments; an experiment's are
-#: every simulation's (``_SIMULATION``) and its own (``Experiment.reads``,
-#: shcsnake.environments), so a new environment needs no entry here.
-#: The S and T channels' generator (shcsnake.channels_future), issue 22.
-_FUTURE_CHANNELS = tuple(
-    f"future.{k}"
-    for k in ("dx", "sigma", "width_min", "width_max", "lead_in_length",
-              "lead_in_width", "max_drift", "n_bends", "bend_angle", "bend_radius",
-              "straight_length", "exit_length", "stem_length", "junction_margin")
-)  # fmt: skip
+#: The config fields of the stages that are neither an experiment nor its channels:
+#: an experiment's are every simulation's (``_SIMULATION``) and its own
+#: (``Experiment.reads``), its channels stage's ``ChannelExperiment.channel_reads``, so
+#: a new experiment needs no entry here.
 READS: dict[str, tuple[str, ...]] = {
-    "channels": (
-        "seed",
-        "uneven.n_channels",
-        *(f"uneven.{k}" for k in CHANNEL_PARAM_KEYS),
-    ),
     "learning": (
         *_SIMULATION,
         "learning.duration",
@@ -101,22 +103,83 @@ READS: dict[str, tuple[str, ...]] = {
         "learning.cot_norm",
         "learning.controller",
     ),
-    # issue 22: the S and T channels (the future experiment reads them)
-    "future_channels": ("seed", "future.n_s", "future.n_t", *_FUTURE_CHANNELS),
 }
-#: The experiment whose runs a channel draw repeats (the ``replicate`` stage: one job
-#: per controller and draw, so without the experiment's ``shards``).
-REPLICATED = "uneven"
+
+#: The config fields each consumer job reads beyond its input files (its rerun param,
+#: :func:`fields_key`); ``*`` stands for every key of a mapping. tests/test_stages.py
+#: measures each one's reads. A figure's are ``FIGURE_READS``, the claims'
+#: ``claim_metrics.CONFIG_READS`` (the scorecard and a draw's claims add them).
+CONSUMERS: dict[str, tuple[str, ...]] = {
+    # the metric readings of Eqs. (19)-(20); the controllers' order (their ids)
+    "aggregate": (*_METRIC_READINGS, "controllers.*.id"),
+    # a sharded experiment's shards of one controller: the controllers' order
+    "merge": ("controllers.*.id",),
+    # one group per compared controller
+    "power": (
+        "stats.power_effect_size",
+        "stats.power_alpha",
+        "stats.power_target",
+        "uneven.n_channels",
+        "uneven.controllers",
+    ),  # fmt: skip
+    # a draw's claims: the statistics of the draw, its runs' readings, Table 5
+    "replicate_summary": (
+        *_METRIC_READINGS,
+        "controllers.*.id",
+        "seed",
+        "stats",
+        "uneven.controllers",
+        "uneven.n_channels",
+    ),  # fmt: skip
+    # the verdicts (the judged experiment's controllers, its draws)
+    "scorecard": ("uneven.controllers", "uneven.n_channels", "replicates"),
+    # an experiment's report: its controllers, the statistics, its groups
+    "report": (
+        "seed",
+        "stats.n_resamples",
+        "stats.confidence",
+        "{section}.controllers",
+    ),
+}
+
+
+def consumer_reads(consumer: str, **fields: str) -> tuple[str, ...]:
+    """The declared reads of ``consumer`` (:data:`CONSUMERS`), ``{field}`` filled in."""
+    return tuple(f.format(**fields) for f in CONSUMERS[consumer])
+
+
+def replicated() -> str:
+    """The experiment whose runs a channel draw repeats (``Experiment.replicated``:
+    the uneven channels; the ``replicate`` stage is one job per controller and draw,
+    so without the experiment's ``shards``)."""
+    names = [e.name for e in environments.EXPERIMENTS.values() if e.replicated]
+    if len(names) != 1:
+        raise ValueError(f"one experiment must be replicated, got {names}")
+    return names[0]
+
+
+def _channel_stages() -> dict[str, Any]:
+    """The registered channel experiments by the stage that makes their channels."""
+    return {
+        e.channels_stage: e
+        for e in environments.EXPERIMENTS.values()
+        if e.needs_channels and e.channels_stage
+    }
 
 
 def declared(stage: str) -> tuple[str, ...]:
     """The config fields ``stage``'s code reads (``{controller}``, ``{family}`` not yet
-    filled in): :data:`READS`, or a registered experiment's."""
+    filled in): :data:`READS`, a channel experiment's channels stage's, or a
+    registered experiment's."""
     if stage in READS:
         return READS[stage]
     if stage == "replicate":
-        shards = f"{REPLICATED}.shards"
-        return tuple(f for f in declared(REPLICATED) if f != shards)
+        name = replicated()
+        shards = f"{name}.shards"
+        return tuple(f for f in declared(name) if f != shards)
+    maker = _channel_stages().get(stage)
+    if maker is not None:
+        return tuple(maker.channel_reads)
     exp = environments.EXPERIMENTS.get(stage)
     if exp is None:
         raise ValueError(f"unknown stage {stage!r} (one of {', '.join(stage_names())})")
@@ -132,16 +195,16 @@ def simulated() -> tuple[str, ...]:
 
 def stage_names() -> tuple[str, ...]:
     """Every stage, in the order of the workflow."""
-    return (*READS, *simulated())
+    return (*_channel_stages(), *READS, *simulated())
 
 
 def upstream(cfg: Mapping[str, Any], stage: str, controller: str | None) -> list[str]:
     """The stages whose outputs ``stage``'s jobs (of ``controller``) read."""
-    exp = environments.EXPERIMENTS.get(REPLICATED if stage == "replicate" else stage)
+    from shcsnake.study import is_learned
+
+    exp = environments.EXPERIMENTS.get(replicated() if stage == "replicate" else stage)
     out = [exp.channels_stage] if exp is not None and exp.needs_channels else []
-    if stage in simulated() and cfg["controllers"][controller].get("weights") == (
-        "learned"
-    ):
+    if stage in simulated() and is_learned(cfg["controllers"][controller]):
         out.append("learning")
     return out
 
@@ -155,12 +218,16 @@ def _controller(cfg: Mapping[str, Any], stage: str, controller: str | None) -> s
 
 
 def _value(cfg: Mapping[str, Any], path: str) -> Any:
-    node: Any = cfg
-    for part in path.split("."):
-        if not isinstance(node, Mapping) or part not in node:
-            return None  # an optional field left out reads as its default
-        node = node[part]
-    return node
+    """The value at the dotted ``path``; ``*`` stands for every key of a mapping (a
+    mapping of their values)."""
+    head, _, rest = path.partition(".")
+    if head == "*":
+        if not isinstance(cfg, Mapping):
+            return None
+        return {k: _value(v, rest) if rest else v for k, v in cfg.items()}
+    if not isinstance(cfg, Mapping) or head not in cfg:
+        return None  # an optional field left out reads as its default
+    return _value(cfg[head], rest) if rest else cfg[head]
 
 
 def reads(
@@ -177,11 +244,18 @@ def reads(
     paths = [p.format(**fields) for p in declaration]
     out = {p: _value(cfg, p) for p in paths}
     if fields:
+        from shcsnake.study import is_learned
+
         spec = cfg["controllers"][fields["controller"]]
+        key = f"controllers.{fields['controller']}"
+        entry = out[key] = dict(out[key])
+        entry.pop("label", None)  # how it is shown: no run reads it
+        if stage == "learning":
+            entry.pop("id", None)  # every evaluation draws (4,): no controller id
         family = out[fields["family"]] = copy.deepcopy(out[fields["family"]]) or {}
         if not spec.get("tactile"):
             family.get("tactile", {}).pop("k_T", None)  # no sensing: k_T = 0
-        if spec.get("weights") == "learned":
+        if is_learned(spec):
             family.pop("lambda", None)  # λ are the learning's (its key has them)
     return out
 

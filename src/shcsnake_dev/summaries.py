@@ -2,7 +2,7 @@
 
 A *summary* is a small set of a run's files committed under ``reports/`` because the
 docs quote them (:data:`SUMMARIES`): the full reproduction (``reports/full``), the
-S/T-channel experiment (``reports/future``), and any study registered here. Each
+S/T-channel experiment (``bends``, the paper's future work: ``reports/future``), and any study registered here. Each
 holds a ``FINGERPRINT`` (:func:`write_fingerprint`) that binds together
 
 * ``code``: a SHA-256 over every tracked file of the checkout that can change its
@@ -149,9 +149,9 @@ SUMMARIES: dict[str, Summary] = {
             "future",
             "reports/future",
             ("table.csv", "table.md", "kruskal.txt", "stats/*/*/*.csv", "*.png"),
-            make="snakemake --cores 2 future && shcsnake docs --update results "
+            make="snakemake --cores 2 bends && shcsnake docs --update results "
             "--study future",
-            source="future",
+            source="bends",
         ),
     )
 }

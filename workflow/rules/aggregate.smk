@@ -7,9 +7,9 @@ rule aggregate_runs:
     input:
         runs=get_run_tables(),
     output:
-        runs=RUNS,
+        **outputs("aggregate_runs"),
     log:
-        f"{LOGS}/aggregate/runs.log",
+        logfile("aggregate_runs"),
     localrule: True
     conda:
         ENV
@@ -19,7 +19,7 @@ rule aggregate_runs:
         mem_mb=4000,
     params:
         config=get_effective_config,
-        readings=metric_readings(),
+        reads=reads("aggregate"),
         version=VERSION,
     shell:
         "shcsnake aggregate {input.runs} --config {params.config}"

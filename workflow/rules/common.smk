@@ -36,7 +36,8 @@ from shcsnake.readings import (
     tree_path,
     tree_source,
 )
-from shcsnake.stages import METRIC_READING_KEYS, fields_key, stage_key
+from shcsnake.stages import consumer_reads, fields_key, stage_key
+from shcsnake.study import Study
 
 # The config contract of the shcsnake commands (shcsnake.config.normalize_config: the
 # schema's types, bounds and the cross-field rules), for this tree's config (the
@@ -66,8 +67,10 @@ VERSION = shcsnake.__version__
 # (sensitivity.smk) runs these same rules as a module whose config's `tree` section
 # names its own tree and, stage by stage, the tree whose outputs it shares.
 TREE = config.get("tree") or {}
-RESULTS = TREE.get("results", "results")
-LOGS = os.path.normpath(os.path.join("logs", os.path.relpath(RESULTS, "results")))
+RESULTS = TREE.get("results", layout.ROOT)
+LOGS = os.path.normpath(os.path.join("logs", os.path.relpath(RESULTS, layout.ROOT)))
+# The study of this config (its controllers by id, the experiments and what each runs).
+STUDY = Study.from_config(config)
 
 
 def source(stage, controller=None):
@@ -82,7 +85,7 @@ def result(rel):
 
 def effective_config_path(cfg):
     """Where ``cfg``'s effective config is written: named by its hash, never changed."""
-    return f"results/config/{config_hash(cfg)}.yaml"
+    return layout.effective_config(config_hash(cfg))
 
 
 CONFIG_HASH = config_hash(config)
@@ -96,176 +99,19 @@ EFFECTIVE_CONFIG = effective_config_path(config)
 CONFIG_OVERLAY = config_overlay(config)
 ENV = "../envs/shcsnake.yaml"
 
-# Output paths (shcsnake.layout): what this tree's rules write, and what its jobs read
-# from the tree that makes it (result()).
-RUNS = f"{RESULTS}/{layout.RUNS}"
-REPLICATE_CLAIMS = f"{RESULTS}/{layout.REPLICATE_CLAIMS}"
-CHANNELS = f"{RESULTS}/{layout.CHANNELS}"  # what generate_channels writes
-CHANNELS_IN = result(layout.CHANNELS)  # what the simulations read
-ITERATIONS = f"{RESULTS}/{layout.ITERATIONS}"
-WEIGHTS = f"{RESULTS}/{layout.WEIGHTS}"  # what learn_weights writes
-WEIGHTS_IN = result(layout.WEIGHTS)  # what the learned controllers read
-
-# The config fields the claims read beyond their files (shcsnake.claim_metrics): the
-# rerun param of the scorecard and of a draw's claims, as FIGURE_READS is a figure's.
-# The simulations and the learning rerun by their stage key (stage_param).
-CLAIM_READS = fields_key(config, CLAIM_CONFIG_READS)
-
-STATS_METRICS = ("v_avg", "cot")
-STATS_FILES = ("kruskal", "dunn", "bca")
-STATS_QUERY = shcsnake.VALID_UNEVEN_QUERY
-TABLES = ("table4", "table5")
-TABLE_FORMATS = ("csv", "md", "tex")
-
-UNEVEN_CONTROLLERS = config["uneven"]["controllers"]
-UNEVEN_SHARDS = list(range(config["uneven"]["shards"]))
+# The registered experiments (shcsnake.environments, a plugin's too): the generic rule
+# `simulate` runs the unsharded ones as one job per controller, each channel
+# experiment has its channels rule and its sharded rule (experiments.smk).
+EXPERIMENTS = shcsnake.environments.EXPERIMENTS
+UNSHARDED_EXPERIMENTS = [name for name, e in EXPERIMENTS.items() if not e.sharded]
+# The experiment repeated over the channel draws (SPEC §11: the uneven channels).
+REPLICATED = STUDY.replicated
+REPLICATED_CONTROLLERS = list(STUDY.experiments[REPLICATED])
 # Channel draws (SPEC §11): 0 is the study's own, 1 ... replicates - 1 redraw them.
 DRAWS = list(range(config["replicates"]))
 
-# Supplementary videos: the format is a config choice (videos.format, default gif; mp4
-# needs ffmpeg), so the DAG does not depend on what the host has installed.
-VIDEO_FORMAT = lookup(dpath="videos/format", within=config, default="gif")
-
-
-wildcard_constraints:
-    video="|".join(VIDEOS),
-    controller="|".join(shcsnake.controllers(config)),
-    shard=r"\d+",
-    draw=r"\d+",
-    metric="|".join(STATS_METRICS),
-    point=r"base|p\d+",
-
-
-##### values for params: #####
-
-
-def get_effective_config(wildcards, input):
-    """params: the effective config file, EFFECTIVE_CONFIG, and CONFIG_OVERLAY to write
-    it from (``--config HASH.yaml --config-overlay JSON``).
-
-    A job finds its config whatever ran before it: rule effective_config is no job's
-    input (see config.smk), so a job run on its own (a single target after a config
-    change, a workflow used as a module) writes the file itself, atomically, and only
-    a config whose hash is its name (shcsnake.config.ensure_effective_config).
-
-    A function of the job's input, so Snakemake does not compare it between runs (it
-    takes such params as derived from the input): its name is the config's hash, and a
-    job reruns for a change of the config values it depends on (its other params), not
-    for a change elsewhere in the config.
-    """
-    return f"{EFFECTIVE_CONFIG} --config-overlay {shlex.quote(CONFIG_OVERLAY)}"
-
-
-def metric_readings():
-    """params: the readings of Eqs. (19)-(20) (metrics.v_avg_divisor, cot_distance)."""
-    m = config["metrics"]
-    return json.dumps({k: m.get(k) for k in METRIC_READING_KEYS}, sort_keys=True)
-
-
-def section_json(name, drop=("controllers",)):
-    """A config section as canonical JSON, without the keys in ``drop``."""
-    items = {k: v for k, v in config[name].items() if k not in drop}
-    return json.dumps(items, sort_keys=True)
-
-
-def stage_param(stage):
-    """params: the stage key of ``stage`` (of the job's controller), shcsnake.stages.
-
-    The one config-dependent param of a stage's jobs: a job reruns when a config
-    field its stage reads (or a stage it reads from) changes, and for no other.
-    """
-
-    def get(wildcards):
-        return stage_key(config, stage, wildcards.get("controller"))
-
-    return get
-
-
-def directory_of(name, kind="output", up=1):
-    """params: the directory ``up`` levels above the job's input or output ``name``.
-
-    For a list of files, the directory they share (e.g. results/stats above the
-    stats/{metric}/*.csv files with ``up=2``).
-    """
-
-    def get(wildcards, input, output):
-        files = (input if kind == "input" else output)[name]
-        dirs = set()
-        for path in [files] if isinstance(files, str) else files:
-            for _ in range(up):
-                path = os.path.dirname(path)
-            dirs.add(path)
-        (directory,) = dirs
-        return directory
-
-    return get
-
-
-##### input functions #####
-
-
-def is_learned(controller):
-    """True for the controllers that use the learned SHC weights."""
-    return config["controllers"][controller].get("weights") == "learned"
-
-
-def get_weights(wildcards):
-    """The learned-weights file (of the tree that makes the learning), for learned
-    controllers only."""
-    return [WEIGHTS_IN] if is_learned(wildcards.controller) else []
-
-
-def get_weights_arg(wildcards, input):
-    """``--weights FILE`` for learned controllers, nothing for the others."""
-    return f"--weights {input.weights}" if input.weights else ""
-
-
-def get_uneven_shards(wildcards):
-    """The shard tables of one controller in the uneven channels."""
-    c = wildcards.controller
-    return [f"{RESULTS}/{layout.shard(c, s)}" for s in UNEVEN_SHARDS]
-
-
-def get_run_tables():
-    """Every per-controller run table that goes into results/runs.parquet: each
-    registered experiment's (shcsnake.environments), in registration order."""
-    return [
-        result(layout.runs(name, c))
-        for name, exp in EXPERIMENTS.items()
-        if exp.in_study
-        for c in exp.controllers(config)
-    ]
-
-
-def get_draw_seed(wildcards):
-    """params: the root seed of channel draw ``wildcards.draw``."""
-    return draw_seed(config["seed"], int(wildcards.draw))
-
-
-def get_draw_inputs(wildcards):
-    """The channels and the uneven run tables of channel draw ``wildcards.draw``.
-
-    Draw 0 is the study's own (the uneven stage's merged tables); the others are
-    made by the replicate rules.
-    """
-    d = int(wildcards.draw)
-    uneven = [layout.draw(d, layout.runs("uneven", c)) for c in UNEVEN_CONTROLLERS]
-    return {
-        "channels": result(layout.draw(d, layout.CHANNELS)),
-        "uneven": [result(p) for p in uneven],
-    }
-
-
-def stats_files(metrics=STATS_METRICS, names=STATS_FILES):
-    return [f"{RESULTS}/{layout.stats_file(m, n)}" for m in metrics for n in names]
-
-
-def get_video_stage(wildcards):
-    """params: the stage keys of the runs a video simulates (its experiment, each of
-    its controllers): a video reruns when its runs would."""
-    spec = VIDEOS[wildcards.video]
-    keys = [stage_key(config, spec.experiment, c) for c in spec.controllers]
-    return json.dumps(keys)
+STATS_METRICS = ("v_avg", "cot")
+STATS_QUERY = shcsnake.VALID_UNEVEN_QUERY
 
 
 ##### figures #####
@@ -318,6 +164,281 @@ FIGURES = {
 }
 
 
+FIGURE_NAMES = tuple(FIGURES)
+
+
+##### the output contract (shcsnake.layout) #####
+
+# Every rule's outputs, log and benchmark, by the rule's name (the rules take them from
+# here with outputs(), logfile(), benchfile()), so no rule spells a results path.
+STAGES = layout.stage_table(EXPERIMENTS.values(), FIGURE_NAMES)
+
+# The rule outputs shown in the HTML report, (rule name, role) -> report() arguments.
+REPORTED = {
+    ("make_tables", "table4"): ("table4", "Tables", "Open water", {"table": "Table 4"}),
+    ("make_tables", "table5"): (
+        "table5", "Tables", "Uneven channels", {"table": "Table 5"},
+    ),
+    ("power_analysis", "power"): (
+        "power", "Tables", "Uneven channels", {"table": "Power analysis"},
+    ),
+    ("make_scorecard", "md"): ("fidelity", "Fidelity", None, {"table": "Scorecard"}),
+    ("collect_replicates", "table5"): (
+        "replicates", "Tables", "Uneven channels",
+        {"table": "Table 5 over channel draws"},
+    ),
+    ("sensitivity", "heatmap"): (
+        "sensitivity", "Sensitivity", None, {"figure": "Claims x readings"},
+    ),
+    ("screening_report", "figure"): (
+        "screening", "Screening", None,
+        {"figure": "mu* per parameter and quantity"},
+    ),
+}  # fmt: skip
+# An experiment's report (report_<name>): its table and figures, captioned by
+# workflow/report/<name>_<role>.rst where that exists.
+REPORT_ITEMS = {"table": "table", "trajectories": "trajectories",
+                "metrics": "velocity and COT"}  # fmt: skip
+for _name, _exp in EXPERIMENTS.items():
+    if _exp.reported:
+        for _role, _item in REPORT_ITEMS.items():
+            REPORTED[(f"report_{_name}", _role)] = (
+                f"{_name}_{_role}",
+                _exp.report_category or f"Experiment {_name}",
+                None,
+                {"item": _item},
+            )
+for _fig, _spec in FIGURES.items():
+    REPORTED[(f"plot_{_fig}", "png")] = (
+        _fig, "Figures", _spec["subcategory"], {"figure": _spec["label"]},
+    )  # fmt: skip
+
+
+def _fill(template, fixed):
+    for key, value in fixed.items():
+        template = template.replace(f"{{{key}}}", str(value))
+    return template
+
+
+# The captions of the report items (workflow/report/), found from this file.
+REPORT_CAPTIONS = os.path.normpath(
+    os.path.join(str(workflow.current_basedir), "..", "report")
+)
+
+
+def _report(rule_name, role, path):
+    """``path`` wrapped for the HTML report when (rule_name, role) is shown there,
+    with its caption (workflow/report/<name>.rst, where it exists)."""
+    item = REPORTED.get((rule_name, role))
+    if item is None:
+        return path
+    name, category, subcategory, labels = item
+    kw = {"subcategory": subcategory} if subcategory else {}
+    caption = os.path.join(REPORT_CAPTIONS, f"{name}.rst")
+    if os.path.exists(caption):
+        kw["caption"] = caption
+    return report(path, category=category, labels=labels, **kw)
+
+
+def outputs(rule_name, **fixed):
+    """output: rule ``rule_name``'s files by role (shcsnake.layout.stage_table), in
+    this tree (the effective config: in the default one), ``fixed`` fields filled in."""
+    stage = STAGES[rule_name]
+    root = RESULTS if stage.in_tree else "."
+    return {
+        role: _report(rule_name, role, os.path.normpath(f"{root}/{_fill(t, fixed)}"))
+        for role, t in stage.outputs.items()
+    }
+
+
+def output_path(rule_name, role, **fixed):
+    """One output file of rule ``rule_name`` (plain, for another rule's input)."""
+    path = STAGES[rule_name].outputs[role]
+    return os.path.normpath(f"{RESULTS}/{_fill(path, fixed)}")
+
+
+def logfile(rule_name, **fixed):
+    """log: rule ``rule_name``'s log in this tree's logs."""
+    return f"{LOGS}/{_fill(STAGES[rule_name].log, fixed)}"
+
+
+def benchfile(rule_name, **fixed):
+    """benchmark: rule ``rule_name``'s benchmark record in this tree's logs."""
+    return f"{LOGS}/{_fill(STAGES[rule_name].benchmark_path, fixed)}"
+
+
+# What the jobs read from the tree that makes it (result(), the sensitivity study's
+# sharing): the uneven channels, the learned weights.
+CHANNELS_IN = result(layout.CHANNELS)
+WEIGHTS_IN = result(layout.WEIGHTS)
+RUNS = output_path("aggregate_runs", "runs")
+REPLICATE_CLAIMS = output_path("collect_replicates", "claims")
+
+# Supplementary videos: the format is a config choice (videos.format, default gif; mp4
+# needs ffmpeg), so the DAG does not depend on what the host has installed.
+VIDEO_FORMAT = lookup(dpath="videos/format", within=config, default="gif")
+
+
+wildcard_constraints:
+    video="|".join(VIDEOS),
+    controller="|".join(shcsnake.controllers(config)),
+    shard=r"\d+",
+    draw=r"\d+",
+    metric="|".join(STATS_METRICS),
+    point=r"base|p\d+",
+
+
+##### values for params: #####
+
+
+def get_effective_config(wildcards, input):
+    """params: the effective config file, EFFECTIVE_CONFIG, and CONFIG_OVERLAY to write
+    it from (``--config HASH.yaml --config-overlay JSON``).
+
+    A job finds its config whatever ran before it: rule effective_config is no job's
+    input (see config.smk), so a job run on its own (a single target after a config
+    change, a workflow used as a module) writes the file itself, atomically, and only
+    a config whose hash is its name (shcsnake.config.ensure_effective_config).
+
+    A function of the job's input, so Snakemake does not compare it between runs (it
+    takes such params as derived from the input): its name is the config's hash, and a
+    job reruns for a change of the config values it depends on (its other params), not
+    for a change elsewhere in the config.
+    """
+    return f"{EFFECTIVE_CONFIG} --config-overlay {shlex.quote(CONFIG_OVERLAY)}"
+
+
+def reads(consumer, *more, **fields):
+    """params: the key of the config fields ``consumer`` reads beyond its input files
+    (shcsnake.stages.CONSUMERS, and ``more``): its one rerun param, as a stage's is
+    its stage key (stage_param) and a figure's its FIGURE_READS."""
+    return fields_key(config, (*consumer_reads(consumer, **fields), *more))
+
+
+def stage_param(stage):
+    """params: the stage key of ``stage`` (of the job's controller), shcsnake.stages.
+
+    The one config-dependent param of a stage's jobs: a job reruns when a config
+    field its stage reads (or a stage it reads from) changes, and for no other.
+    """
+
+    def get(wildcards):
+        return stage_key(config, stage, wildcards.get("controller"))
+
+    return get
+
+
+def directory_of(name, kind="output", up=1):
+    """params: the directory ``up`` levels above the job's input or output ``name``.
+
+    For a list of files, the directory they share (e.g. results/stats above the
+    stats/{metric}/*.csv files with ``up=2``).
+    """
+
+    def get(wildcards, input, output):
+        files = (input if kind == "input" else output)[name]
+        dirs = set()
+        for path in [files] if isinstance(files, str) else files:
+            for _ in range(up):
+                path = os.path.dirname(path)
+            dirs.add(path)
+        (directory,) = dirs
+        return directory
+
+    return get
+
+
+##### input functions #####
+
+
+def get_weights(wildcards):
+    """The learned-weights file (of the tree that makes the learning), for learned
+    controllers only (shcsnake.study.Controller.learned)."""
+    return [WEIGHTS_IN] if STUDY.learned(wildcards.controller) else []
+
+
+def get_weights_arg(wildcards, input):
+    """``--weights FILE`` for learned controllers, nothing for the others."""
+    return f"--weights {input.weights}" if input.weights else ""
+
+
+def shards(exp):
+    """The shards of sharded experiment ``exp``: 0 ... <section>.shards - 1."""
+    return list(range(config[exp.config_section]["shards"]))
+
+
+def get_shards(exp, role="runs"):
+    """input: the shard tables (``role`` runs or series) of one controller of
+    sharded experiment ``exp``."""
+    name = f"simulate_{exp.name}_shard"
+
+    def get(wildcards):
+        c = wildcards.controller
+        return [output_path(name, role, controller=c, shard=k) for k in shards(exp)]
+
+    return get
+
+
+def experiment_runs(exp, role="runs"):
+    """Every run table (``role`` runs or series) of experiment ``exp``: its shards' or
+    its per-controller tables, in this tree."""
+    if exp.sharded:
+        name = f"simulate_{exp.name}_shard"
+        return [
+            output_path(name, role, controller=c, shard=k)
+            for c in exp.controllers(config)
+            for k in shards(exp)
+        ]
+    return [
+        output_path("simulate", role, experiment=exp.name, controller=c)
+        for c in exp.controllers(config)
+    ]
+
+
+def get_run_tables():
+    """Every per-controller run table that goes into results/runs.parquet: each
+    registered experiment's of the study (shcsnake.environments), in registration
+    order, from the tree that makes it."""
+    return [
+        result(layout.runs(name, c))
+        for name, exp in EXPERIMENTS.items()
+        if exp.in_study
+        for c in exp.controllers(config)
+    ]
+
+
+def get_draw_seed(wildcards):
+    """params: the root seed of channel draw ``wildcards.draw``."""
+    return draw_seed(config["seed"], int(wildcards.draw))
+
+
+def get_draw_inputs(wildcards):
+    """The channels and the run tables of the replicated experiment (the uneven
+    channels) of channel draw ``wildcards.draw``.
+
+    Draw 0 is the study's own (the experiment's merged tables); the others are made
+    by the replicate rules.
+    """
+    d = int(wildcards.draw)
+    runs = [layout.draw(d, layout.runs(REPLICATED, c)) for c in REPLICATED_CONTROLLERS]
+    return {
+        "channels": result(layout.draw(d, layout.channels(REPLICATED))),
+        "uneven": [result(p) for p in runs],
+    }
+
+
+def stats_files(metrics=STATS_METRICS, names=layout.STATS_FILES):
+    return [output_path("compute_stats", n, metric=m) for m in metrics for n in names]
+
+
+def get_video_stage(wildcards):
+    """params: the stage keys of the runs a video simulates (its experiment, each of
+    its controllers): a video reruns when its runs would."""
+    spec = VIDEOS[wildcards.video]
+    keys = [stage_key(config, spec.experiment, c) for c in spec.controllers]
+    return json.dumps(keys)
+
+
 ##### the sensitivity study #####
 
 
@@ -331,13 +452,16 @@ def reading_trees(readings):
 
 def reading_inputs(readings):
     """What the claims matrix reads from each tree: the scorecard and Tables 4-5."""
-    files = ("fidelity.csv", "tables/table4.csv", "tables/table5.csv")
+    files = (
+        layout.FIDELITY_CSV,
+        layout.table("table4", "csv"),
+        layout.table("table5", "csv"),
+    )
     return [f"{t}/{f}" for t in reading_trees(readings).values() for f in files]
 
 
 ##### the screening study (rules/screening.smk) #####
 
-SCREENING = f"{RESULTS}/{layout.SCREENING}"
 # the config fields the design and the report read (their rerun param)
 SCREENING_READS = fields_key(config, screening_reads(config))
 
@@ -374,7 +498,7 @@ def screening_plan():
     others' runs come from the tree that makes them (equal stage keys)."""
     from shcsnake.screening import run_plan
 
-    return run_plan(screening_points(), UNEVEN_CONTROLLERS)
+    return run_plan(screening_points(), REPLICATED_CONTROLLERS)
 
 
 def screening_stage(stage):
@@ -410,7 +534,7 @@ def get_screening_weights(wildcards):
     """The learned weights (the base tree's: every point reuses the base's learned
     gait), where the point runs a learned controller itself."""
     mine = screening_plan()[wildcards.point]
-    return [WEIGHTS_IN] if any(is_learned(c) for c in mine) else []
+    return [WEIGHTS_IN] if any(STUDY.learned(c) for c in mine) else []
 
 
 def get_screening_runs(wildcards):
@@ -418,16 +542,11 @@ def get_screening_runs(wildcards):
     from shcsnake.screening import run_file
 
     points = screening_points()
-    files = [run_file(points, p, c) for p in points for c in UNEVEN_CONTROLLERS]
+    files = [run_file(points, p, c) for p in points for c in REPLICATED_CONTROLLERS]
     return list(dict.fromkeys(files))
 
 
 ##### the experiments (shcsnake.environments) #####
-
-# The registered experiments: the generic rule `simulate` (simulate.smk) runs those run
-# as one job per controller, the uneven channels have their own sharded rule.
-EXPERIMENTS = shcsnake.environments.EXPERIMENTS
-UNSHARDED_EXPERIMENTS = [name for name, e in EXPERIMENTS.items() if not e.sharded]
 
 
 def get_experiment_stage(wildcards):
@@ -440,50 +559,31 @@ def get_experiment_runtime(wildcards):
     return EXPERIMENTS[wildcards.experiment].runtime
 
 
-##### the S and T channels (issue 22, rules/future.smk) #####
-
-FUTURE = f"{RESULTS}/future"
-FUTURE_CONTROLLERS = list(config["future"]["controllers"])
-FUTURE_SHARDS = range(config["future"]["shards"])
-
-
-def get_future_shards(kind):
-    """input: every shard's run table (kind "runs") or kept series ("series")."""
-    suffix = "" if kind == "runs" else "_series"
-    return expand(
-        f"{FUTURE}/{{controller}}/shard{{shard}}{suffix}.parquet",
-        controller=FUTURE_CONTROLLERS,
-        shard=FUTURE_SHARDS,
-    )
+def channels_in(exp):
+    """The channels table experiment ``exp`` reads, from the tree that makes it."""
+    return result(layout.channels(exp.name))
 
 
 ##### targets #####
 
 
-def experiment_outputs():
-    """What every registered experiment makes: per controller its run table and
-    series, for a sharded one each shard's and the merged run table."""
+def experiment_outputs(exps):
+    """What the experiments ``exps`` make: per controller its run table and series,
+    for a sharded one each shard's and (in the study) the merged run table, and the
+    report of one that has its own."""
     out = []
-    study = {name: exp for name, exp in EXPERIMENTS.items() if exp.in_study}
-    for name, exp in study.items():
-        for c in exp.controllers(config):
-            if exp.sharded:
-                shards = range(config[exp.config_section]["shards"])
-                out += [
-                    f"{RESULTS}/{layout.shard(c, k, s, name)}"
-                    for k in shards
-                    for s in (False, True)
-                ]
-            else:
-                out += [
-                    f"{RESULTS}/{layout.runs(name, c)}",
-                    f"{RESULTS}/{layout.series(name, c)}",
-                ]
-    for name, exp in study.items():
-        if exp.sharded:
+    for exp in exps:
+        out += experiment_runs(exp) + experiment_runs(exp, "series")
+        if not exp.sharded:
+            continue
+        if exp.in_study:
+            name = f"merge_{exp.name}_shards"
             out += [
-                f"{RESULTS}/{layout.runs(name, c)}" for c in exp.controllers(config)
+                output_path(name, "runs", controller=c) for c in exp.controllers(config)
             ]
+    for exp in exps:
+        if exp.reported:
+            out += [str(p) for p in outputs(f"report_{exp.name}").values()]
     return out
 
 
@@ -494,20 +594,30 @@ def get_final_output():
     run rebuild it and what depends on it (Snakemake otherwise leaves a missing
     intermediate alone while its dependants are up to date).
     """
+    study = [e for e in EXPERIMENTS.values() if e.in_study]
+    unsharded = [e for e in study if not e.sharded]
+    sharded = [e for e in study if e.sharded]
+    channels = [
+        output_path(f"generate_{e.channels_stage}", "channels")
+        for e in study
+        if e.needs_channels
+    ]
+    learning = list(outputs("learn_weights").values())
+    figures = [p for f in FIGURES for p in outputs(f"plot_{f}").values()]
     return (
-        [EFFECTIVE_CONFIG, CHANNELS, ITERATIONS, WEIGHTS]
-        + experiment_outputs()
+        [EFFECTIVE_CONFIG, *channels, *learning]
+        + experiment_outputs(unsharded + sharded)
         + [RUNS]
         + stats_files()
-        + [f"{RESULTS}/stats/power.csv"]
-        + expand(f"{RESULTS}/tables/{{t}}.{{ext}}", t=TABLES, ext=TABLE_FORMATS)
-        + expand(f"{RESULTS}/figures/{{fig}}.{{ext}}", fig=FIGURES, ext=("png", "pdf"))
-        + expand(
-            f"{RESULTS}/replicates/{{draw}}/uneven/{{c}}.parquet",
-            draw=DRAWS[1:],
-            c=UNEVEN_CONTROLLERS,
-        )
-        + expand(f"{RESULTS}/replicates/{{draw}}/claims.csv", draw=DRAWS)
+        + list(outputs("power_analysis").values())
+        + list(outputs("make_tables").values())
+        + [str(p) for p in figures]
+        + [
+            output_path("simulate_replicate", "runs", draw=d, controller=c)
+            for d in DRAWS[1:]
+            for c in REPLICATED_CONTROLLERS
+        ]
+        + [output_path("summarise_replicate", "claims", draw=d) for d in DRAWS]
         + [REPLICATE_CLAIMS]
-        + [f"{RESULTS}/fidelity.md", f"{RESULTS}/fidelity.csv"]
+        + [str(p) for p in outputs("make_scorecard").values()]
     )

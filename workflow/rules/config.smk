@@ -22,11 +22,11 @@
 
 rule effective_config:
     output:
-        EFFECTIVE_CONFIG,
+        **outputs("effective_config", hash=CONFIG_HASH),
     log:
-        f"{LOGS}/config/{CONFIG_HASH}.log",
+        logfile("effective_config", hash=CONFIG_HASH),
     priority: 100
     localrule: True
     run:
-        write_text_atomic(output[0], effective_config_text(config))
-        write_text_atomic(log[0], f"wrote {output[0]}\n")
+        write_text_atomic(output.config, effective_config_text(config))
+        write_text_atomic(log[0], f"wrote {output.config}\n")

@@ -3,7 +3,7 @@
 # config fields each reads come from FIGURE_READS, its rerun param (figure_reads). shcsnake
 # figures writes the PDF beside the PNG.
 
-for fig, spec in FIGURES.items():
+for fig in FIGURES:
 
     rule:
         name:
@@ -11,16 +11,9 @@ for fig, spec in FIGURES.items():
         input:
             **figure_files(fig),
         output:
-            png=report(
-                f"{RESULTS}/figures/{fig}.png",
-                caption=f"../report/{fig}.rst",
-                category="Figures",
-                subcategory=spec["subcategory"],
-                labels={"figure": spec["label"]},
-            ),
-            pdf=f"{RESULTS}/figures/{fig}.pdf",
+            **outputs(f"plot_{fig}"),
         log:
-            f"{LOGS}/figures/{fig}.log",
+            logfile(f"plot_{fig}"),
         conda:
             ENV
         threads: 1

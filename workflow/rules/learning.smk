@@ -3,12 +3,11 @@
 
 rule learn_weights:
     output:
-        iterations=ITERATIONS,
-        weights=WEIGHTS,
+        **outputs("learn_weights"),
     log:
-        f"{LOGS}/learning/learn.log",
+        logfile("learn_weights"),
     benchmark:
-        f"{LOGS}/benchmarks/learning/learn.tsv"
+        benchfile("learn_weights")
     # the longest job, and the learned controllers wait for it: start it first
     priority: 10
     conda:

@@ -1,17 +1,17 @@
-# Stage 5b: replicated channel draws (SPEC §11). Draw 0 is the study's own channels and
-# uneven runs; draws 1 ... replicates - 1 redraw the channels and every uneven-channel
-# noise stream from their own root seed (shcsnake.replicates.draw_seed), one job per
-# draw and controller. Each draw's claims and Table 5 are evaluated beside the study's
+# Stage 5b: replicated channel draws (SPEC §11) of the replicated experiment (the
+# uneven channels, REPLICATED). Draw 0 is the study's own channels and runs; draws
+# 1 ... replicates - 1 redraw the channels and every noise stream of its runs from
+# their own root seed (shcsnake.replicates.draw_seed), one job per draw and controller. Each draw's claims and Table 5 are evaluated beside the study's
 # other runs, then stacked for the scorecard's verdicts over draws and Figure R1.
 
 
 rule generate_replicate_channels:
     output:
-        channels=f"{RESULTS}/{layout.draw('{draw}', layout.CHANNELS)}",
+        **outputs("generate_replicate_channels"),
     log:
-        f"{LOGS}/replicates/{{draw}}/channels.log",
+        logfile("generate_replicate_channels"),
     benchmark:
-        f"{LOGS}/benchmarks/replicates/{{draw}}/channels.tsv"
+        benchfile("generate_replicate_channels")
     wildcard_constraints:
         draw=r"[1-9]\d*",
     conda:
@@ -22,25 +22,25 @@ rule generate_replicate_channels:
         mem_mb=1000,
     params:
         config=get_effective_config,
-        n=lookup(dpath="uneven/n_channels", within=config),
+        experiment=REPLICATED,
         seed=get_draw_seed,
-        stage=stage_param("channels"),
+        stage=stage_param(EXPERIMENTS[REPLICATED].channels_stage),
         version=VERSION,
     shell:
-        "shcsnake channels --n {params.n} --seed {params.seed}"
-        " --config {params.config} --out {output.channels} > {log} 2>&1"
+        "shcsnake experiment {params.experiment} channels --config {params.config}"
+        " --seed {params.seed} --out {output.channels} > {log} 2>&1"
 
 
 rule simulate_replicate:
     input:
-        channels=result(layout.draw("{draw}", layout.CHANNELS)),
+        channels=result(layout.draw("{draw}", layout.channels(REPLICATED))),
         weights=get_weights,
     output:
-        runs=f"{RESULTS}/{layout.draw('{draw}', layout.runs('uneven', '{controller}'))}",
+        **outputs("simulate_replicate"),
     log:
-        f"{LOGS}/replicates/{{draw}}/{{controller}}.log",
+        logfile("simulate_replicate"),
     benchmark:
-        f"{LOGS}/benchmarks/replicates/{{draw}}/{{controller}}.tsv"
+        benchfile("simulate_replicate")
     wildcard_constraints:
         draw=r"[1-9]\d*",
     conda:
@@ -51,12 +51,13 @@ rule simulate_replicate:
         mem_mb=2000,
     params:
         config=get_effective_config,
+        experiment=REPLICATED,
         weights=get_weights_arg,
         seed=get_draw_seed,
         stage=stage_param("replicate"),
         version=VERSION,
     shell:
-        "shcsnake experiment uneven --controller {wildcards.controller}"
+        "shcsnake experiment {params.experiment} --controller {wildcards.controller}"
         " --config {params.config} --seed {params.seed} --channels {input.channels}"
         " --threads {threads} {params.weights} --out {output.runs} --quiet"
         " > {log} 2>&1"
@@ -68,12 +69,11 @@ rule summarise_replicate:
         runs=RUNS,
         weights=WEIGHTS_IN,
     output:
-        claims=f"{RESULTS}/replicates/{{draw}}/claims.csv",
-        table5=f"{RESULTS}/replicates/{{draw}}/table5.csv",
+        **outputs("summarise_replicate"),
     log:
-        f"{LOGS}/replicates/{{draw}}/summary.log",
+        logfile("summarise_replicate"),
     benchmark:
-        f"{LOGS}/benchmarks/replicates/{{draw}}/summary.tsv"
+        benchfile("summarise_replicate")
     conda:
         ENV
     threads: 1
@@ -83,9 +83,7 @@ rule summarise_replicate:
     params:
         config=get_effective_config,
         out=directory_of("claims"),
-        claims=CLAIM_READS,
-        readings=metric_readings(),
-        stats=section_json("stats", drop=()),
+        reads=reads("replicate_summary", *CLAIM_CONFIG_READS),
         version=VERSION,
     shell:
         "shcsnake replicates draw --draw {wildcards.draw} --config {params.config}"
@@ -95,20 +93,12 @@ rule summarise_replicate:
 
 rule collect_replicates:
     input:
-        claims=expand(f"{RESULTS}/replicates/{{draw}}/claims.csv", draw=DRAWS),
-        table5=expand(f"{RESULTS}/replicates/{{draw}}/table5.csv", draw=DRAWS),
+        claims=[output_path("summarise_replicate", "claims", draw=d) for d in DRAWS],
+        table5=[output_path("summarise_replicate", "table5", draw=d) for d in DRAWS],
     output:
-        claims=f"{RESULTS}/replicates/claims.csv",
-        table5=report(
-            f"{RESULTS}/replicates/table5.csv",
-            caption="../report/replicates.rst",
-            category="Tables",
-            subcategory="Uneven channels",
-            labels={"table": "Table 5 over channel draws"},
-        ),
-        spread=f"{RESULTS}/replicates/table5_spread.csv",
+        **outputs("collect_replicates"),
     log:
-        f"{LOGS}/replicates/collect.log",
+        logfile("collect_replicates"),
     conda:
         ENV
     threads: 1

@@ -17,9 +17,9 @@
 
 rule screening_design:
     output:
-        design=f"{SCREENING}/design.csv",
+        **outputs("screening_design"),
     log:
-        f"{LOGS}/screening/design.log",
+        logfile("screening_design"),
     group:
         "screening"
     conda:
@@ -39,9 +39,9 @@ rule screening_design:
 
 rule screening_channels:
     output:
-        channels=f"{SCREENING}/points/{{point}}/channels/uneven.parquet",
+        **outputs("screening_channels"),
     log:
-        f"{LOGS}/screening/{{point}}/channels.log",
+        logfile("screening_channels"),
     group:
         "screening"
     conda:
@@ -55,8 +55,8 @@ rule screening_channels:
         stage=screening_stage("channels"),
         version=VERSION,
     shell:
-        "shcsnake channels --config {params.config} --out {output.channels}"
-        " > {log} 2>&1"
+        "shcsnake experiment uneven channels --config {params.config}"
+        " --out {output.channels} > {log} 2>&1"
 
 
 rule screening_point:
@@ -64,11 +64,11 @@ rule screening_point:
         channels=get_screening_channels,
         weights=get_screening_weights,
     output:
-        runs=f"{SCREENING}/points/{{point}}/{layout.SCREENING_RUNS}",
+        **outputs("screening_point"),
     log:
-        f"{LOGS}/screening/{{point}}/runs.log",
+        logfile("screening_point"),
     benchmark:
-        f"{LOGS}/benchmarks/screening/{{point}}.tsv"
+        benchfile("screening_point")
     group:
         "screening"
     conda:
@@ -93,9 +93,9 @@ rule screening_collect:
     input:
         runs=get_screening_runs,
     output:
-        points=f"{SCREENING}/points.csv",
+        **outputs("screening_collect"),
     log:
-        f"{LOGS}/screening/collect.log",
+        logfile("screening_collect"),
     group:
         "screening"
     conda:
@@ -108,7 +108,7 @@ rule screening_collect:
         config=get_effective_config,
         root=directory_of("points", up=2),
         reads=SCREENING_READS,
-        readings=metric_readings(),
+        readings=reads("aggregate"),
         version=VERSION,
     shell:
         "shcsnake screening collect --config {params.config} --runs {input.runs}"
@@ -120,19 +120,9 @@ rule screening_report:
         design=rules.screening_design.output.design,
         points=rules.screening_collect.output.points,
     output:
-        morris=f"{SCREENING}/morris.csv",
-        robustness=f"{SCREENING}/robustness.csv",
-        robustness_md=f"{SCREENING}/robustness.md",
-        summary=f"{SCREENING}/summary.md",
-        figure=report(
-            f"{SCREENING}/mu_star.png",
-            caption="../report/screening.rst",
-            category="Screening",
-            labels={"figure": "mu* per parameter and quantity"},
-        ),
-        pdf=f"{SCREENING}/mu_star.pdf",
+        **outputs("screening_report"),
     log:
-        f"{LOGS}/screening/report.log",
+        logfile("screening_report"),
     group:
         "screening"
     conda:

@@ -36,18 +36,9 @@ rule sensitivity:
     input:
         reading_inputs(READINGS),
     output:
-        claims=f"{RESULTS}/sensitivity/claims.csv",
-        summary=f"{RESULTS}/sensitivity/summary.csv",
-        md=f"{RESULTS}/sensitivity/summary.md",
-        heatmap=report(
-            f"{RESULTS}/sensitivity/heatmap.png",
-            caption="../report/sensitivity.rst",
-            category="Sensitivity",
-            labels={"figure": "Claims x readings"},
-        ),
-        pdf=f"{RESULTS}/sensitivity/heatmap.pdf",
+        **outputs("sensitivity"),
     log:
-        f"{LOGS}/sensitivity.log",
+        logfile("sensitivity"),
     localrule: True
     conda:
         ENV

@@ -6,13 +6,11 @@ rule compute_stats:
     input:
         runs=RUNS,
     output:
-        kruskal=f"{RESULTS}/stats/{{metric}}/kruskal.csv",
-        dunn=f"{RESULTS}/stats/{{metric}}/dunn.csv",
-        bca=f"{RESULTS}/stats/{{metric}}/bca.csv",
+        **outputs("compute_stats"),
     log:
-        f"{LOGS}/stats/{{metric}}.log",
+        logfile("compute_stats"),
     benchmark:
-        f"{LOGS}/benchmarks/stats/{{metric}}.tsv"
+        benchfile("compute_stats")
     conda:
         ENV
     threads: 1
@@ -38,17 +36,11 @@ rule compute_stats:
 # config's stats.power_* keys, one group per uneven-channel controller.
 rule power_analysis:
     output:
-        report(
-            f"{RESULTS}/stats/power.csv",
-            caption="../report/power.rst",
-            category="Tables",
-            subcategory="Uneven channels",
-            labels={"table": "Power analysis"},
-        ),
+        **outputs("power_analysis"),
     log:
-        f"{LOGS}/stats/power.log",
+        logfile("power_analysis"),
     benchmark:
-        f"{LOGS}/benchmarks/stats/power.tsv"
+        benchfile("power_analysis")
     conda:
         ENV
     threads: 1
@@ -57,11 +49,7 @@ rule power_analysis:
         mem_mb=1000,
     params:
         config=get_effective_config,
-        effect_size=lookup(dpath="stats/power_effect_size", within=config),
-        alpha=lookup(dpath="stats/power_alpha", within=config),
-        power=lookup(dpath="stats/power_target", within=config),
-        controllers=lookup(dpath="uneven/controllers", within=config),
-        n_channels=lookup(dpath="uneven/n_channels", within=config),
+        reads=reads("power"),
         version=VERSION,
     shell:
-        "shcsnake power --config {params.config} --out {output} > {log} 2>&1"
+        "shcsnake power --config {params.config} --out {output.power} > {log} 2>&1"

@@ -7,26 +7,9 @@ rule make_tables:
         bca_v=stats_files(metrics=("v_avg",), names=("bca",)),
         bca_cot=stats_files(metrics=("cot",), names=("bca",)),
     output:
-        table4=report(
-            f"{RESULTS}/tables/table4.csv",
-            caption="../report/table4.rst",
-            category="Tables",
-            subcategory="Open water",
-            labels={"table": "Table 4"},
-        ),
-        table4_md=f"{RESULTS}/tables/table4.md",
-        table4_tex=f"{RESULTS}/tables/table4.tex",
-        table5=report(
-            f"{RESULTS}/tables/table5.csv",
-            caption="../report/table5.rst",
-            category="Tables",
-            subcategory="Uneven channels",
-            labels={"table": "Table 5"},
-        ),
-        table5_md=f"{RESULTS}/tables/table5.md",
-        table5_tex=f"{RESULTS}/tables/table5.tex",
+        **outputs("make_tables"),
     log:
-        f"{LOGS}/tables/tables.log",
+        logfile("make_tables"),
     conda:
         ENV
     threads: 1
@@ -50,15 +33,9 @@ rule make_scorecard:
         channels=CHANNELS_IN,
         replicates=REPLICATE_CLAIMS,
     output:
-        md=report(
-            f"{RESULTS}/fidelity.md",
-            caption="../report/fidelity.rst",
-            category="Fidelity",
-            labels={"table": "Scorecard"},
-        ),
-        csv=f"{RESULTS}/fidelity.csv",
+        **outputs("make_scorecard"),
     log:
-        f"{LOGS}/tables/scorecard.log",
+        logfile("make_scorecard"),
     conda:
         ENV
     threads: 1
@@ -68,8 +45,7 @@ rule make_scorecard:
     params:
         config=get_effective_config,
         stats=directory_of("stats", kind="input", up=2),
-        claims=CLAIM_READS,
-        uneven=section_json("uneven"),
+        reads=reads("scorecard", *CLAIM_CONFIG_READS),
         version=VERSION,
     shell:
         "shcsnake scorecard --runs {input.runs} --stats {params.stats}"

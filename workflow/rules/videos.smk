@@ -7,9 +7,9 @@ rule animate_video:
     input:
         channels=CHANNELS_IN,
     output:
-        f"{RESULTS}/videos/{{video}}.{VIDEO_FORMAT}",
+        **outputs("animate_video", format=VIDEO_FORMAT),
     log:
-        f"{LOGS}/videos/{{video}}.log",
+        logfile("animate_video"),
     conda:
         ENV
     threads: 1
@@ -28,10 +28,13 @@ rule animate_video:
         ),
     shell:
         "shcsnake animate {wildcards.video} --config {params.config}"
-        " {params.channels} --out {output} --quiet > {log} 2>&1"
+        " {params.channels} --out {output.video} --quiet > {log} 2>&1"
 
 
 rule videos:
     input:
-        expand(f"{RESULTS}/videos/{{video}}.{VIDEO_FORMAT}", video=VIDEOS),
+        [
+            output_path("animate_video", "video", video=v, format=VIDEO_FORMAT)
+            for v in VIDEOS
+        ],
     localrule: True

@@ -32,7 +32,6 @@ COMMANDS = (
     "report_diff",
     "docs",
     "animate",
-    "future",
 )
 
 

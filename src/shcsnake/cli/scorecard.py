@@ -154,9 +154,11 @@ def run(args: argparse.Namespace) -> int:
     n_draws = None
     if args.replicates:
         from shcsnake.replicates import CLAIM_COLUMNS, judge
+        from shcsnake.study import Study
 
         draws = read_csv_table(args.replicates, "--replicates", CLAIM_COLUMNS)
-        card, n_draws = judge(card, draws), int(draws["draw"].nunique())
+        card = judge(card, draws, study=Study.from_config(cfg))
+        n_draws = int(draws["draw"].nunique())
     with output_set(*outputs) as temps:
         write_scorecard(card, temps[0], draws=n_draws)
     n = summary_counts(card)

@@ -18,8 +18,19 @@ A controller *family* is one module that defines
   kernels are tested against (``init_state`` and ``observe``, which set up and log
   but hold no law, run as the kernel's own ``.py_func`` there).
 
-Optionally ``SECTION``, the config section holding the family's parameters and its
-``steering`` (default: the family's name).
+Optionally
+
+* ``SECTION``, the config section holding the family's parameters and its
+  ``steering`` (default: the family's name);
+* ``SCHEMA``, that section's JSON schema, when the family brings a section of its own
+  (a plugin's): merged into the validated schema as a required section
+  (:func:`shcsnake.config.full_schema`), so its config is checked like the paper's;
+* ``CONTROLLER_SCHEMA``, the JSON schemas of the keys its controllers' entries add
+  (``{key: schema}``; every entry has ``id``, ``family``, ``tactile``, ``label``).
+
+What a controller of the family reads (its stage key, :mod:`shcsnake.stages`) is its
+entry and the family's section (:attr:`shcsnake.study.Controller.reads`); whether it
+needs the learned weights is :func:`shcsnake.study.is_learned`.
 
 ``register(name, module)`` is the one registration a new family needs: the loop
 dispatches on the type of ``Params`` at compile time, so the family's kernels are
@@ -34,6 +45,7 @@ from typing import Any
 from numba import types
 from numba.extending import overload
 
+from shcsnake import config
 from shcsnake.control import serpenoid, shc
 
 __all__ = [
@@ -63,8 +75,19 @@ def register(name: str, module: ModuleType) -> None:
     for attr in ("Params", "State", "pack", "init_state", *_LAWS, *TWINS.values()):
         if not hasattr(module, attr):
             raise TypeError(f"controller family {name!r} lacks {attr!r}")
+    for attr in ("SCHEMA", "CONTROLLER_SCHEMA"):
+        if not isinstance(getattr(module, attr, None), dict | None):
+            raise TypeError(f"controller family {name!r}: {attr} must be a mapping")
     FAMILIES[name] = module
     _BY_PARAMS[module.Params] = module
+    schema = getattr(module, "SCHEMA", None)
+    config.extend(
+        config.Extension(
+            f"family {name}", module.__name__, section(name) if schema else None,
+            schema, family=name,
+            controller_keys=dict(getattr(module, "CONTROLLER_SCHEMA", None) or {}),
+        )
+    )  # fmt: skip
 
 
 def section(family: str) -> str:

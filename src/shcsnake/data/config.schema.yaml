@@ -10,6 +10,21 @@ $defs:
     type: object
     additionalProperties: false
     properties:
+      id:
+        type: integer
+        description: >-
+          The controller's stable id, unique among the controllers: the controller id
+          of its runs' spawn keys (seeds) and its place in every table, plot and
+          categorical (by id). The paper's keep theirs (0-6), so reordering or adding
+          controllers changes none of their runs
+        minimum: 0
+        maximum: 4294967295
+      label:
+        type: string
+        description: >-
+          Its name in tables and figures (default: the paper's wording, or its key)
+        minLength: 1
+        maxLength: 60
       family:
         type: string
         description: >-
@@ -36,6 +51,7 @@ $defs:
           SHC one rate per kernel (Eq. 18, kernel k from the joints whose Eq. 12 row
           reads it); false is none
     required:
+    - id
     - family
     - tactile
 properties:
@@ -547,9 +563,9 @@ properties:
   controllers:
     type: object
     description: >-
-      Controller parameter sets, by name: the one list of controllers (their order is
-      the order of every table, plot and categorical); each names its family, a
-      module registered in shcsnake.control (checked by shcsnake.config)
+      Controller parameter sets, by name: the one list of controllers (the order of
+      their ids is the order of every table, plot and categorical); each names its
+      family, a module registered in shcsnake.control (checked by shcsnake.config)
     minProperties: 1
     propertyNames:
       pattern: ^[A-Za-z][A-Za-z0-9_]*$
@@ -699,9 +715,9 @@ properties:
     - width_step
     - controllers
     - series_width
-  future:
+  bends:
     type: object
-    description: "S and T channels (issue 22; the paper, section 4: environments with abrupt directional changes or multiple paths, such as S or T-shaped channels)"
+    description: "Bend and junction (S and T) channels, the experiment `bends` (issue 22; the paper's future work, section 4: environments with abrupt directional changes or multiple paths, such as S or T-shaped channels)"
     additionalProperties: false
     properties:
       duration:
@@ -1035,9 +1051,10 @@ properties:
       max_iterations:
         type: integer
         description: >-
-          Iteration cap; at most 10,000 (the paper: 300); 0 keeps the starting
-          weights (evaluated, not learned)
-        default: 300
+          Iteration cap; at most 10,000 (the paper: 300; a cap only, the stop rule
+          ends the descent, SPEC §6); 0 keeps the starting weights (evaluated, not
+          learned)
+        default: 1000
         maximum: 10000
         minimum: 0
       cost_cot_weight:
@@ -1066,10 +1083,6 @@ properties:
         type: string
         description: Controller whose weights are learned
         default: shc_lu_T
-      weights_file:
-        type: string
-        description: Learned weights (JSON) read by the learned controllers
-        default: results/learning/weights.json
     required:
     - duration
     - learning_rate
@@ -1079,7 +1092,6 @@ properties:
     - cost_cot_weight
     - cost_velocity_weight
     - controller
-    - weights_file
   stats:
     type: object
     description: "Statistics, \xA72.3.3"
@@ -1236,21 +1248,6 @@ properties:
         - mp4
         description: Video file format; mp4 needs ffmpeg on PATH
         default: gif
-  tree:
-    type: object
-    description: >-
-      Set by the sensitivity study for each reading (do not set by hand): the reading's
-      results tree and, for each stage it cannot change, the tree its outputs come from.
-    additionalProperties: false
-    properties:
-      results:
-        type: string
-        description: This configuration's results tree
-      from:
-        type: object
-        description: Stage (or stage/controller) -> results tree that makes it
-        additionalProperties:
-          type: string
 required:
 - seed
 - replicates

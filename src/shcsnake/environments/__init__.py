@@ -1,43 +1,40 @@
 """The study's environments as plugins: one module per experiment, registered once.
 
 An *experiment* (§2.3: open water, straight channels, uneven channels; and, beyond the
-paper, issue 22's S and T channels, ``future``) is an object of
-a subclass of :class:`Experiment`, defined in one module of this package (or of any
-installed package) and registered once, with :func:`register` at the end of its module. A plugin's module
-is named by the config's ``plugins`` key, the one plugin mechanism of the package
-(controller families use it too): :func:`shcsnake.config.load_plugins` imports it
-when the config is loaded, in every process the workflow starts::
+paper, issue 22's bend and junction channels, ``bends``) is an object of a subclass of
+:class:`Experiment` (a channel experiment: of :class:`ChannelExperiment`), defined in
+one module of this package (or of any installed package) and registered once, with
+:func:`register` at the end of its module. A plugin's module is named by the config's
+``plugins`` key, the one plugin mechanism of the package (controller families use it
+too): :func:`shcsnake.config.load_plugins` imports it when the config is loaded, in
+every process the workflow starts::
 
-    plugins: [one_wall]            # one_wall.py ends with register(ONE_WALL)
+    plugins: [my_experiment]       # my_experiment.py ends with register(MINE)
 
-It owns everything that differs between experiments:
-
-* its name (the config section it reads, the results directory
-  ``results/<name>/``, the ``experiment`` column of its run rows);
-* its environments (:meth:`Experiment.environments`): the walls (or none) of each run,
-  its start, whether steering is on, its reference path (:class:`Line`) and its seed
-  identity (``env_id``; the spawn key is ``(NAMESPACES[stage], controller id, env_id)``,
-  :func:`shcsnake.seeds.spawn_key`);
-* its one-line syntax for ``shcsnake simulate --environment`` (:meth:`Experiment.parse`);
-* how a run is finished (:meth:`Experiment.finish`) and which series are kept
-  (:meth:`Experiment.keep_series`);
-* how the workflow runs it: one job per controller, or per controller and shard
-  (``sharded``), and the job's run time.
+It owns everything that differs between experiments (:class:`Experiment`): its name,
+its config section and that section's schema, its seed namespace and id, what its runs
+read, its environments and their one-line syntax, how a run is finished and which
+series are kept, whether it is in the paper's study, replicated over the channel
+draws, judged by the claims or reported on its own, and how the workflow runs it (one
+job per controller, or per controller and shard, and the job's run time).
 
 Everything else (``shcsnake.experiments``, the ``shcsnake experiment`` command, the
-workflow's generic ``simulate`` rule, the run tables' categories) iterates
-:data:`EXPERIMENTS`.
+validated schema, the seed namespaces, the workflow's rules, the run tables'
+categories, the output layout) iterates :data:`EXPERIMENTS` when it needs it, never at
+import.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from shcsnake.environments import future, open_water, straight, uneven
+from shcsnake import config
 from shcsnake.environments.base import Environment, Experiment, Line
+from shcsnake.environments.channel import ChannelExperiment
 
 __all__ = [
     "EXPERIMENTS",
+    "ChannelExperiment",
     "Environment",
     "Experiment",
     "Line",
@@ -60,13 +57,25 @@ def register(exp: Experiment) -> Experiment:
             raise TypeError(f"experiment {exp!r} lacks a {attr!r} string")
     if exp.name in EXPERIMENTS:
         raise ValueError(f"experiment '{exp.name}' is already registered")
+    if exp.schema is not None and not isinstance(exp.schema, dict):
+        raise TypeError(f"experiment '{exp.name}': its schema must be a mapping")
     taken = {e.token: e.name for e in EXPERIMENTS.values()}
     if exp.token in taken:
         raise ValueError(
             f"experiment '{exp.name}': token '{exp.token}' is already "
             f"experiment '{taken[exp.token]}''s"
         )
+    if exp.seed_namespace is not None:
+        from shcsnake.seeds import register_namespace
+
+        register_namespace(exp.seed_stage, exp.seed_namespace)
     EXPERIMENTS[exp.name] = exp
+    config.extend(
+        config.Extension(
+            f"experiment {exp.name}", type(exp).__module__, exp.config_section,
+            exp.schema, controllers=True, check=exp.check_config,
+        )
+    )  # fmt: skip
     return exp
 
 
@@ -95,5 +104,11 @@ def parse(cfg: dict[str, Any], text: str) -> Environment:
     raise ValueError(f"unknown environment '{text}' ({syntaxes})")
 
 
-for _exp in (open_water.OPEN_WATER, straight.STRAIGHT, uneven.UNEVEN, future.FUTURE):
-    register(_exp)
+def _register_the_papers() -> None:
+    from shcsnake.environments import bends, open_water, straight, uneven
+
+    for exp in (open_water.OPEN_WATER, straight.STRAIGHT, uneven.UNEVEN, bends.BENDS):
+        register(exp)
+
+
+_register_the_papers()

@@ -1,16 +1,17 @@
-"""The records of :mod:`shcsnake.environments`: an experiment (:class:`Experiment`), the
-environment of one run (:class:`Environment`) and its reference path (:class:`Line`)."""
+"""The records of :mod:`shcsnake.environments`: an experiment (:class:`Experiment`) and
+the environment of one run (:class:`Environment`). Its reference path is one of
+:mod:`shcsnake.paths` (re-exported here)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar, Protocol
+from typing import TYPE_CHECKING, Any, ClassVar
 
-import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from shcsnake.paths import BranchPath, Line, Path, PolylinePath
 
 if TYPE_CHECKING:
     import pandas as pd
+    from matplotlib.figure import Figure
 
     from shcsnake.sim import Run
 
@@ -18,182 +19,11 @@ __all__ = ["BranchPath", "Environment", "Experiment", "Line", "Path", "PolylineP
 
 
 @dataclass(frozen=True)
-class Line:
-    """A straight reference path along +x through y = ``y0`` (every experiment's today).
-
-    Progress along it is X_CM (:meth:`arc_length`, SPEC §5) and the heading control of
-    Eq. (3) steers the CM's offset from it (:meth:`offset`) to zero. The compiled
-    steering kernel reads Y_CM itself, so a steered environment needs ``y0 = 0``.
-    """
-
-    y0: float = 0.0
-
-    def arc_length(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        """Distance travelled along the path at the CM positions (x, y): X_CM itself."""
-        return np.asarray(x)
-
-    def offset(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        """Signed lateral offset of the CM from the path (m), the error steering removes."""
-        return np.asarray(y) - self.y0
-
-    def heading(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        """The path's direction: +x everywhere."""
-        return np.zeros(np.shape(x))
-
-    def steering_vertices(self) -> None:
-        """The vertices the heading control steers along: None, the line y = 0 itself
-        (the steering kernel's Eq. (3) on Y_CM, SPEC §3)."""
-        if self.y0 != 0.0:
-            raise ValueError("steering along a line needs y0 = 0 (Eq. 3 reads Y_CM)")
-
-
-class Path(Protocol):
-    """A run's reference path: progress along it and the CM's offset from it.
-
-    ``arc_length`` is the distance along the path of the CM's nearest point on it
-    (progress, SPEC §5, measured along the channel), ``offset`` the CM's signed
-    lateral distance from it (left positive: the error the heading control of
-    Eq. (3) removes) and ``heading`` the path's direction there (rad).
-    """
-
-    def arc_length(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]: ...
-
-    def offset(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]: ...
-
-    def heading(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]: ...
-
-    def steering_vertices(self) -> NDArray[np.float64] | None: ...
-
-
-@dataclass(frozen=True, eq=False)
-class PolylinePath:
-    """A centre line through vertices ``xy`` ((m, 2), m): arc length from ``xy[0]``.
-
-    A point's arc length is that of its nearest point on the polyline (first
-    segment on ties); before the first vertex and past the last the end segments
-    continue as rays (``rays``: at the start, at the end), so the arc length keeps
-    growing (or falls below 0). Along a straight line y = 0 from (x0, 0) it is
-    X_CM − x0.
-    """
-
-    xy: NDArray[np.float64]
-    rays: tuple[bool, bool] = (True, True)
-
-    def __post_init__(self) -> None:
-        xy = np.ascontiguousarray(self.xy, dtype=np.float64)
-        if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) < 2:
-            raise ValueError(f"a path needs (m >= 2, 2) vertices, got {xy.shape}")
-        seg = np.diff(xy, axis=0)
-        length = np.hypot(seg[:, 0], seg[:, 1])
-        if not (length > 0).all():
-            raise ValueError("a path's segments must have positive length")
-        object.__setattr__(self, "xy", xy)
-        object.__setattr__(self, "_t", seg / length[:, None])
-        object.__setattr__(self, "_cum", np.concatenate([[0.0], np.cumsum(length)]))
-
-    @property
-    def length(self) -> float:
-        """The path's total arc length (m)."""
-        return float(self._cum[-1])
-
-    def project(self, x: ArrayLike, y: ArrayLike):
-        """(arc length, offset, segment, distance²) of the nearest points."""
-        x = np.asarray(x, dtype=np.float64)[..., None]
-        y = np.asarray(y, dtype=np.float64)[..., None]
-        a, t, L = self.xy[:-1], self._t, np.diff(self._cum)
-        along = (x - a[:, 0]) * t[:, 0] + (y - a[:, 1]) * t[:, 1]
-        k = np.arange(len(L))
-        lo = np.where((k == 0) & self.rays[0], -np.inf, 0.0)
-        hi = np.where((k == len(L) - 1) & self.rays[1], np.inf, L)
-        s = np.clip(along, lo, hi)
-        ex = x - a[:, 0] - s * t[:, 0]
-        ey = y - a[:, 1] - s * t[:, 1]
-        d2 = ex * ex + ey * ey
-        j = np.argmin(d2, axis=-1)
-        pick = np.take_along_axis
-        jj = j[..., None]
-        arc = self._cum[j] + pick(s, jj, -1)[..., 0]
-        off = pick(t[:, 0] * ey - t[:, 1] * ex, jj, -1)[..., 0]
-        return arc, off, j, pick(d2, jj, -1)[..., 0]
-
-    def arc_length(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        return self.project(x, y)[0]
-
-    def offset(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        return self.project(x, y)[1]
-
-    def heading(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        from shcsnake import _libm  # NumPy's arctan2 is CPU-dispatched
-
-        j = self.project(x, y)[2]
-        return _libm.arctan2(self._t[j, 1], self._t[j, 0])
-
-    def steering_vertices(self) -> NDArray[np.float64]:
-        """The vertices the heading control steers along (``control.steering``)."""
-        return self.xy
-
-
-@dataclass(frozen=True, eq=False)
-class BranchPath:
-    """A stem and the exits leaving from its end (a T channel): the arc length of an
-    exit's point continues the stem's (the exits start where the stem ends).
-
-    An exit has no ray before its start (``PolylinePath.rays``). A point belongs to
-    the branch it is nearest to (the stem on ties);
-    :meth:`branch` says which (−1 the stem, k exit k).
-    """
-
-    stem: PolylinePath
-    exits: tuple[PolylinePath, ...]
-
-    def __post_init__(self) -> None:
-        exits = tuple(PolylinePath(e.xy, (False, e.rays[1])) for e in self.exits)
-        object.__setattr__(self, "exits", exits)
-
-    def _all(self, x: ArrayLike, y: ArrayLike):
-        from shcsnake import _libm  # NumPy's arctan2 is CPU-dispatched
-
-        parts = [self.stem.project(x, y)]
-        parts += [e.project(x, y) for e in self.exits]
-        d2 = np.stack([p[3] for p in parts])
-        k = np.argmin(d2, axis=0)
-        arc = np.stack([p[0] for p in parts])
-        arc[1:] += self.stem.length
-        off = np.stack([p[1] for p in parts])
-        head = np.stack(
-            [_libm.arctan2(b._t[p[2], 1], b._t[p[2], 0])
-             for b, p in zip([self.stem, *self.exits], parts, strict=True)]
-        )  # fmt: skip
-        pick = lambda a: np.take_along_axis(a, k[None], 0)[0]  # noqa: E731
-        return pick(arc), pick(off), pick(head), k - 1
-
-    def arc_length(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        return self._all(x, y)[0]
-
-    def offset(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        return self._all(x, y)[1]
-
-    def heading(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
-        return self._all(x, y)[2]
-
-    def steering_vertices(self) -> NDArray[np.float64]:
-        """Steering along a branching path is undefined (which exit?): refused."""
-        raise ValueError(
-            "steering along a branching path (a T channel) is undefined: run it with "
-            "steering off"
-        )
-
-    def branch(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.int64]:
-        """−1 where the CM is nearest the stem, k where it is nearest exit k."""
-        return self._all(x, y)[3]
-
-
-@dataclass(frozen=True)
 class Environment:
     """Where one run takes place: walls (or None), start, steering, path and identity."""
 
     experiment: str  # the registered experiment ("single" for `shcsnake simulate`)
-    label: str  # "open", "straight:0.30", "uneven:17"
+    label: str  # "open", "straight:0.30", "uneven:17", "s:3"
     env_id: int  # 0, width in mm, channel number
     walls: Any = None
     start: tuple[float, float] = (0.0, 0.0)
@@ -202,6 +32,7 @@ class Environment:
     channel: int = -1
     path: Path = field(default_factory=Line)
     stage: str = ""  # seed namespace (shcsnake.seeds); empty: the experiment's name
+    kind: str = ""  # the kind of channel of a channel experiment ("s", "t"), if any
 
     @property
     def seed_stage(self) -> str:
@@ -212,36 +43,73 @@ class Environment:
 class Experiment:
     """One experiment of the study; subclass it, make one object, :func:`register` it.
 
-    Class attributes: ``name`` (config section, results directory, run rows),
-    ``token`` (the prefix of :meth:`parse`'s syntax), ``syntax`` (that syntax, for
-    error messages), ``section`` (the config section with ``duration`` and
-    ``controllers``; default ``name``), ``stage`` (seed namespace; default ``name``),
-    ``sharded`` (one workflow job per shard of environments), ``needs_channels`` (the
-    environments come from a channels table), ``needs_series`` (:meth:`finish` reads the
-    time series), ``runtime`` (minutes, a workflow job's limit) and ``reads`` (the
-    config fields its runs read beyond every simulation's, for its stage key,
-    :mod:`shcsnake.stages`; default: its whole config section and ``contact``);
-    ``channels_stage`` names the stage whose table it reads (``channels``);
-    ``in_study`` False keeps an experiment out of the paper's study (the default
-    target, ``results/runs.parquet``, the readings' trees): it has its own target.
+    What it is:
+
+    * ``name`` (its results directory ``results/<name>/``, the ``experiment`` column
+      of its run rows), ``token`` and ``syntax`` (the prefix and the syntax of
+      :meth:`parse`, ``shcsnake simulate --environment``);
+    * ``section``: the config section with its ``duration`` and ``controllers``
+      (default ``name``), and ``schema``: that section's JSON schema, merged into the
+      validated schema when the experiment is registered (None: another experiment's
+      section, or the paper's own, which the packaged schema holds);
+    * ``stage`` (default ``name``) and ``seed_namespace``: the seed namespace of its
+      runs' spawn keys and its id (:func:`shcsnake.seeds.register_namespace`; None:
+      ``stage`` names a namespace already registered);
+    * ``reads``: the config fields its runs read beyond every simulation's (its stage
+      key, :mod:`shcsnake.stages`; default: its whole section and ``contact``).
+
+    How the study uses it:
+
+    * ``in_study``: in the default target, ``results/runs.parquet`` and the readings'
+      trees (False: its own target, ``snakemake <name>``);
+    * ``replicated``: its runs are repeated over the channel draws (SPEC §11);
+      ``judged``: the paper's claims are judged on them (the scorecard's verdict over
+      draws reads its controllers);
+    * ``reported``: it has a report of its own (statistics, table and figures under
+      ``results/<name>/``, :mod:`shcsnake.experiment_report`), grouped by
+      ``group_column`` (one group, ``all``, without) into ``report_groups`` (group ->
+      panel title), under ``report_title`` (the table's) and ``report_category`` (the
+      HTML report's);
+    * ``sharded`` (one workflow job per shard of environments), ``needs_channels``
+      (the environments come from a channels table, made by the stage
+      ``channels_stage``), ``needs_series`` (:meth:`finish` reads the time series),
+      ``runtime`` (minutes, a workflow job's limit).
     """
 
     name: ClassVar[str]
     token: ClassVar[str]
     syntax: ClassVar[str]
     section: ClassVar[str] = ""
+    schema: ClassVar[dict[str, Any] | None] = None
     stage: ClassVar[str] = ""
+    seed_namespace: ClassVar[int | None] = None
     sharded: ClassVar[bool] = False
     needs_channels: ClassVar[bool] = False
     needs_series: ClassVar[bool] = False
     runtime: ClassVar[int] = 30
     reads: ClassVar[tuple[str, ...] | None] = None
-    channels_stage: ClassVar[str] = "channels"  # the stage making its channels table
-    in_study: ClassVar[bool] = True  # in the default target, runs.parquet, the readings
+    channels_stage: ClassVar[str] = ""  # the stage making its channels table
+    in_study: ClassVar[bool] = True
+    replicated: ClassVar[bool] = False
+    judged: ClassVar[bool] = False
+    reported: ClassVar[bool] = False
+    report_title: ClassVar[str] = ""
+    report_category: ClassVar[str] = ""  # its category in the workflow's report
+    group_column: ClassVar[str | None] = None
+    report_groups: ClassVar[dict[str, str]] = {"all": ""}
 
     @property
     def config_section(self) -> str:
         return self.section or self.name
+
+    @property
+    def seed_stage(self) -> str:
+        """The seed namespace of its runs (``stage``, default its name)."""
+        return self.stage or self.name
+
+    def check_config(self, cfg: dict[str, Any]) -> None:
+        """The rules between the keys of its section (and the model's) that the
+        schema cannot say; a ``ValueError`` (a ConfigError) naming the key."""
 
     def duration(self, cfg: dict[str, Any]) -> float:
         """Simulated time of each run (s)."""
@@ -270,3 +138,28 @@ class Experiment:
     ) -> pd.DataFrame | None:
         """The part of a run's series the experiment keeps (default: all of it)."""
         return series
+
+    # ------------------------------------------------ its report (``reported``)
+
+    def report_figures(self, with_series: bool = True) -> tuple[str, ...]:
+        """The figures of its report (``figures/<name>.png``, with a PDF); those
+        drawn from the kept series only ``with_series``."""
+        return ("metrics",)
+
+    def report_row(self, group: str, runs: pd.DataFrame) -> dict[str, Any]:
+        """Columns of its own in the report's table, for one group and controller
+        (``runs``: that controller's runs of the group); default none."""
+        return {}
+
+    def report_shown(self, group: str, row: dict[str, Any]) -> dict[str, str]:
+        """Those columns as the table's Markdown and LaTeX show them."""
+        return {}
+
+    def plot_report(
+        self, figure: str, runs: pd.DataFrame, series: pd.DataFrame, channels: Any,
+        stats_dir: Any, order: list[str],
+    ) -> Figure:  # fmt: skip
+        """Figure ``figure`` of its report, one of :meth:`report_figures` that is not
+        among the report's own (``shcsnake.experiment_report.FIGURES``: the velocity
+        and COT panels, the trajectories over a channels table)."""
+        raise ValueError(f"{self.name} has no report figure {figure!r}")

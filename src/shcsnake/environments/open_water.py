@@ -18,6 +18,7 @@ class OpenWater(Experiment):
     name = "open_water"
     token = "open"
     syntax = "open"
+    seed_namespace = 1
     runtime = 30
     reads = ("open_water.duration",)  # no walls: of contact only the substeps
 

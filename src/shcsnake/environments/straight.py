@@ -3,6 +3,7 @@ spawn key (2, c, W in mm). The kept series is the one of ``straight.series_width
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -57,6 +58,7 @@ class Straight(Experiment):
     name = "straight"
     token = "straight"
     syntax = "straight:WIDTH"
+    seed_namespace = 2
     runtime = 60
     reads = (
         "contact",
@@ -66,6 +68,24 @@ class Straight(Experiment):
         "straight.width_step",
         "straight.series_width",
     )
+
+    def check_config(self, cfg: dict[str, Any]) -> None:
+        """Walls wider than the robot; ``series_width`` one of the widths (Fig. 8)."""
+        from shcsnake.config import ConfigError, check_robot_width
+
+        s = cfg["straight"]
+        check_robot_width(cfg, "straight.width_min")
+        if s["width_max"] < s["width_min"]:
+            raise ConfigError("straight.width_max must be >= straight.width_min")
+        k = (s["series_width"] - s["width_min"]) / s["width_step"]
+        n = math.floor((s["width_max"] - s["width_min"]) / s["width_step"] + 1e-9)
+        if not (-1e-6 < k < n + 1e-6 and abs(k - round(k)) < 1e-6):
+            raise ConfigError(
+                f"straight.series_width ({s['series_width']}) must be one of the "
+                f"widths straight.width_min + k straight.width_step up to "
+                f"straight.width_max ({s['width_min']} ... {s['width_max']} in steps "
+                f"of {s['width_step']})"
+            )
 
     def environments(self, cfg: dict[str, Any], **_: Any) -> list[Environment]:
         return [straight_environment(w) for w in straight_widths(cfg)]

@@ -1,27 +1,24 @@
-"""Uneven channels (§2.3.3): the seeded channels of a channels table, steering off, the
-robot starting straight in the lead-in; spawn key (3, c, channel). A run is finished by
-its t_start, exclusion and progress category (SPEC §5); the workflow shards the
-channels of each controller over ``uneven.shards`` jobs."""
+"""Uneven channels (§2.3.3): the seeded channels of a channels table
+(:mod:`shcsnake.channels`), steering off, the robot starting straight in the lead-in;
+spawn key (3, c, channel). A run is finished by its t_start, exclusion and progress
+category (SPEC §5, :class:`~shcsnake.environments.channel.ChannelExperiment`); the
+workflow shards the channels of each controller over ``uneven.shards`` jobs. Its runs
+are the ones the paper's claims are judged on, over replicated channel draws."""
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from shcsnake.environments.base import Environment, Experiment
+from shcsnake.channels import CHANNEL_PARAM_KEYS
+from shcsnake.environments.base import Environment
+from shcsnake.environments.channel import SERIES_COLUMNS, ChannelExperiment
 
 if TYPE_CHECKING:
     import pandas as pd
 
     from shcsnake.robot import Robot
-    from shcsnake.sim import Run
 
-__all__ = ["SERIES_COLUMNS", "UNEVEN", "Uneven", "uneven_environment", "uneven_summary"]
-
-#: The columns of the kept series (every ``uneven.series_every``-th row).
-SERIES_COLUMNS = ["t", "x_cm", "y_cm", "theta_1", "theta_2", "theta_3", "theta_4",
-                  "theta_5", "theta_6", "z_T", "x_tail", "x_head", "energy"]  # fmt: skip
+__all__ = ["SERIES_COLUMNS", "UNEVEN", "Uneven", "uneven_environment"]
 
 
 def uneven_environment(
@@ -34,69 +31,27 @@ def uneven_environment(
 
     walls = read_channel(channels, channel)
     robot = Robot.from_config(cfg) if robot is None else robot
-    tail = robot.straight_offsets()[0] - robot.half_length[0]  # tail tip relative to CM
-    start = (cfg["uneven"]["tail_start"] - tail, 0.0)
     return Environment(
-        "uneven", f"uneven:{channel}", int(channel), walls=walls, start=start,
-        steering=False, channel=int(channel),
+        "uneven", f"uneven:{channel}", int(channel), walls=walls,
+        start=UNEVEN.start(cfg, robot), steering=False, channel=int(channel),
     )  # fmt: skip
 
 
-def uneven_summary(cfg: dict[str, Any], env: Environment, run: Run) -> dict[str, Any]:
-    """t_start, exclusion and progress for an uneven-channel run (SPEC §5).
-
-    Progress is measured along the environment's reference path (X_CM for the
-    channels' straight path); the channel ends at its walls' last x. The robot and
-    the readings are the run's (:attr:`shcsnake.sim.Run.setup`).
-    """
-    from shcsnake.metrics import integral_columns, integrals, performance
-    from shcsnake.progress import progress_category
-
-    s = run.series
-    u = cfg["uneven"]
-    out: dict[str, Any] = {"t_start": float("nan"), "progress": None}
-    if run.status != "ok":
-        return out
-    t = s["t"].to_numpy()
-    inside = s["x_tail"].to_numpy() > u["lead_in_length"]
-    if not inside.any():
-        out.update(status="excluded", reason="never entered the uneven section")
-        return out
-    i0 = int(np.argmax(inside))
-    channel_end = float(env.walls.x[-1])
-    x = env.path.arc_length(s["x_cm"].to_numpy(), s["y_cm"].to_numpy())
-    # "remain within the uneven portion": the CM must not fall back into the lead-in
-    # (the tail tip may swing back a few cm while the body undulates, SPEC §5)
-    if (x[i0:] <= u["lead_in_length"]).any():
-        out.update(status="excluded", reason="fell back into the lead-in")
-    elif (s["x_head"].to_numpy()[i0:] > channel_end).any():
-        out.update(status="excluded", reason="reached the end of the channel")
-    t0 = float(t[i0])
-    e = s["energy"].to_numpy()
-    robot, readings = run.setup.robot, run.setup.readings
-    out["t_start"] = t0
-    # COT and "COT after 1 s" both from t_start (> 1 s: the robot starts in the lead-in)
-    first = integrals(t, x, e, t0)
-    late = integrals(t, x, e, max(t0, cfg["metrics"]["cot_late_start"]))
-    out.update(
-        performance(first, late, readings, robot.total_mass,
-                    cfg["sim"]["gravity"])
-    )  # fmt: skip
-    out["integrals"] = integral_columns(first, late)
-    out["progress"] = progress_category(
-        t[i0:], x[i0:], stall_distance=u["stall_distance"], stall_time=u["stall_time"]
-    )
-    return out
-
-
-class Uneven(Experiment):
+class Uneven(ChannelExperiment):
     name = "uneven"
     token = "uneven"
     syntax = "uneven:FILE#CHANNEL"
-    sharded = True
-    needs_channels = True
-    needs_series = True
-    runtime = 120
+    seed_namespace = 3
+    channels_stage = "channels"
+    replicated = True
+    judged = True
+    never_entered = "never entered the uneven section"
+    #: The generator's fields (the ``channels`` stage reads them and the seed).
+    channel_reads = (
+        "seed",
+        "uneven.n_channels",
+        *(f"uneven.{k}" for k in CHANNEL_PARAM_KEYS),
+    )
     # one job per shard of the channels: uneven.shards decides which are in a shard
     reads = (
         "contact",
@@ -110,27 +65,56 @@ class Uneven(Experiment):
         "uneven.shards",
     )
 
-    def environments(
-        self, cfg: dict[str, Any], *, channels: Any = None, shard: int = 0,
-        n_shards: int = 1,
-    ) -> list[Environment]:  # fmt: skip
-        import pandas as pd
+    def check_config(self, cfg: dict[str, Any]) -> None:
+        """Walls wider than the robot, a width range, a channel past its lead-in, a
+        channel for every shard, a bounded number of wall vertices."""
+        from shcsnake.config import ConfigError, check_robot_width, check_wall_vertices
 
-        if channels is None:
-            raise ValueError(
-                "the uneven experiment needs a channels table (--channels)"
+        u = cfg["uneven"]
+        for key in ("uneven.width_min", "uneven.lead_in_width"):
+            check_robot_width(cfg, key)
+        if u["width_max"] <= u["width_min"]:
+            raise ConfigError("uneven.width_max must exceed uneven.width_min")
+        if not u["length"] > u["lead_in_length"]:
+            raise ConfigError(
+                f"uneven.length ({u['length']}) must exceed uneven.lead_in_length "
+                f"({u['lead_in_length']})"
             )
-        table = (
-            pd.read_parquet(channels)
-            if not isinstance(channels, pd.DataFrame)
-            else channels
-        )
-        ids = sorted(int(c) for c in table["channel"].unique())
-        ids = [c for c in ids if c < cfg["uneven"]["n_channels"]]
-        from shcsnake.robot import Robot
+        if u["shards"] > u["n_channels"]:
+            raise ConfigError(
+                f"uneven.shards ({u['shards']}) must not exceed uneven.n_channels "
+                f"({u['n_channels']}): every shard needs a channel"
+            )
+        check_wall_vertices(u["n_channels"], u)
 
-        robot = Robot.from_config(cfg)  # once for every channel
-        return [uneven_environment(cfg, table, c, robot) for c in ids[shard::n_shards]]
+    def generate_channels(self, cfg: dict[str, Any]) -> pd.DataFrame:
+        from shcsnake.channels import generate_uneven_channels
+
+        n = cfg["uneven"]["n_channels"]
+        params = {k: cfg["uneven"][k] for k in cfg["uneven"]}
+        return generate_uneven_channels(n, cfg["seed"], params, progress=n >= 10)
+
+    def write_channels(
+        self, table: pd.DataFrame, path: Any, cfg: dict[str, Any]
+    ) -> None:
+        from shcsnake.channels import write_channels
+
+        write_channels(table, path)
+
+    def channel_ids(self, cfg: dict[str, Any], table: pd.DataFrame) -> list[int]:
+        ids = sorted(int(c) for c in table["channel"].unique())
+        return [c for c in ids if c < cfg["uneven"]["n_channels"]]
+
+    def environment(
+        self, cfg: dict[str, Any], table: pd.DataFrame, channel: int, robot: Robot
+    ) -> Environment:
+        return uneven_environment(cfg, table, channel, robot)
+
+    def reached_end(
+        self, env: Environment, series: pd.DataFrame, arc: Any, robot: Robot
+    ) -> bool:
+        """The head past the walls' last x."""
+        return bool((series["x_head"].to_numpy() > float(env.walls.x[-1])).any())
 
     def parse(self, cfg: dict[str, Any], arg: str) -> Environment:
         text = f"uneven:{arg}"
@@ -146,15 +130,6 @@ class Uneven(Experiment):
                 f"malformed environment '{text}': channel must be an integer"
             ) from None
         return uneven_environment(cfg, path, channel)
-
-    def finish(self, cfg: dict[str, Any], env: Environment, run: Run) -> None:
-        run.summary.update(uneven_summary(cfg, env, run))
-        run.status = run.summary["status"]
-
-    def keep_series(
-        self, cfg: dict[str, Any], env: Environment, series: pd.DataFrame
-    ) -> pd.DataFrame | None:
-        return series[SERIES_COLUMNS].iloc[:: cfg["uneven"]["series_every"]]
 
 
 UNEVEN = Uneven()

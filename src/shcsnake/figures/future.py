@@ -1,9 +1,11 @@
-"""Figures of the S and T channels (issue 22): trajectories over the channels (like
-Figure 10A) and velocity and COT per controller and channel type (like Fig. 10C-D)."""
+"""Figures of an experiment's own report (:mod:`shcsnake.experiment_report`): velocity
+and COT per controller and group (like Fig. 10C-D; the bend and junction channels'
+groups are the channel types S and T, issue 22), and the trajectories over the S and T
+channels (like Figure 10A)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -60,24 +62,27 @@ def plot_future_trajectories(
 
 
 def plot_future_metrics(
-    runs: pd.DataFrame, stats_dir: str | Path, order: Sequence[str]
-) -> Figure:
-    """v_avg and COT of the valid runs per controller (dots) with the BCa mean and
-    interval (bars), one column per channel type."""
-    from shcsnake.future_report import CHANNEL_TYPES, METRICS, valid_runs
-
-    ok = valid_runs(runs)
+    runs: pd.DataFrame, stats_dir: str | Path, order: Sequence[str],
+    groups: Mapping[str, str] | None = None, column: str | None = "channel_type",
+    metrics: Sequence[str] = ("v_avg", "cot"),
+) -> Figure:  # fmt: skip
+    """v_avg and COT (``metrics``) of the valid runs (status ``ok``) per controller
+    (dots) with the BCa mean and interval of ``stats_dir/<group>/<metric>/bca.csv``
+    (bars), one column per group (``groups``: value of ``column`` -> panel title; the
+    S and T channel types by default; ``column`` None: one group, all runs)."""
+    groups = {"S": "S channels", "T": "T channels"} if groups is None else groups
+    ok = runs[runs["status"] == "ok"]
     jitter = np.random.default_rng(0)  # a plotting detail, as Fig. 10's dots
     with style_context():
-        fig = new_figure(6.5, 5.0)
-        axes = fig.subplots(2, 2, squeeze=False)
-        for j, kind in enumerate(CHANNEL_TYPES):
-            for i, m in enumerate(METRICS):
+        fig = new_figure(3.25 * len(groups), 5.0)
+        axes = fig.subplots(2, len(groups), squeeze=False)
+        for j, (kind, title) in enumerate(groups.items()):
+            mine = ok if column is None else ok[ok[column] == kind]
+            for i, m in enumerate(metrics):
                 ax = axes[i, j]
                 bca = pd.read_csv(Path(stats_dir) / kind / m / "bca.csv")
                 for g, c in enumerate(order):
-                    v = ok[(ok["channel_type"] == kind)
-                           & (ok["controller"].astype(str) == c)][m].to_numpy()  # fmt: skip
+                    v = mine[mine["controller"].astype(str) == c][m].to_numpy()
                     x = g + jitter.uniform(-0.15, 0.15, v.size)
                     ax.plot(x, v, ls="none", marker=controller_marker(c), ms=3,
                             color=controller_color(c), alpha=0.6)  # fmt: skip
@@ -92,6 +97,6 @@ def plot_future_metrics(
                 ax.set_xticklabels([controller_label(c) for c in order], rotation=30,
                                    ha="right", fontsize=6)  # fmt: skip
                 ax.set_ylabel("v_avg (m/s)" if m == "v_avg" else "COT")
-                ax.set_title(f"{kind} channels")
+                ax.set_title(title)
         panel_label(axes[0, 0], "A")
     return fig

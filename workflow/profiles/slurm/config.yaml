@@ -37,7 +37,7 @@ __definitions__:
             "generate_replicate_channels", "simulate_replicate",
             "plot_fig04", "plot_fig05", "plot_fig07", "plot_fig08", "plot_figS1",
             "power_analysis",
-            "future_channels", "simulate_future_shard", "report_future",
+            "generate_bends_channels", "simulate_bends_shard", "report_bends",
         ],
         "summarise": [
             "compute_stats", "make_tables", "make_scorecard",

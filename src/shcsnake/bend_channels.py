@@ -1,5 +1,6 @@
-"""Seeded S- and T-shaped channels (issue 22; the paper's §4: "environments with abrupt
-directional changes or multiple paths, such as S or T-shaped channels").
+"""Seeded bend (S) and junction (T) channels of the ``bends`` experiment (issue 22; the
+paper's §4 future work: "environments with abrupt directional changes or multiple
+paths, such as S or T-shaped channels").
 
 Both kinds are built around a centre line sampled every ``dx`` of arc length, with
 the walls offset from it along its normal n = (−sin h, cos h) (h: the centre line's
@@ -27,8 +28,8 @@ T channel ``c`` (``seeds.rng(seed, "channels_t", c)``)
 
 The walls are :class:`shcsnake.polyline.PolyWalls` chains (water on their left), the
 stem's start extended 1 m back along −x; the path is the centre line
-(:class:`shcsnake.environments.base.PolylinePath`; for T a
-:class:`~shcsnake.environments.base.BranchPath`, the stem and its two exits), arc
+(:class:`shcsnake.paths.PolylinePath`; for T a
+:class:`~shcsnake.paths.BranchPath`, the stem and its two exits), arc
 length 0 at x = 0. A table (:func:`generate_table`) has one row per vertex:
 ``kind, channel, part (wall | path), index (chain or branch), x, y``.
 """
@@ -44,11 +45,11 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from shcsnake import _libm, polyline, seeds
-from shcsnake.environments.base import BranchPath, PolylinePath
+from shcsnake.paths import BranchPath, PolylinePath
 
 __all__ = [
     "KINDS",
-    "FutureChannel",
+    "BendChannel",
     "generate",
     "generate_table",
     "read_channel",
@@ -60,7 +61,7 @@ BACK = 1.0  # m, the stem's walls extend this far behind x = 0
 MAX_REDRAWS = 200
 
 
-class FutureChannel(NamedTuple):
+class BendChannel(NamedTuple):
     """One S or T channel: its kind and number, wall chains and their grid, path."""
 
     kind: str
@@ -75,7 +76,7 @@ def _range(p: Mapping[str, Any], key: str) -> tuple[float, float]:
     lo, hi = (float(v) for v in p[key])
     if not (0 <= lo <= hi and math.isfinite(hi)):
         raise ValueError(
-            f"future.{key} must be [lo, hi] with 0 <= lo <= hi, got {p[key]}"
+            f"bends.{key} must be [lo, hi] with 0 <= lo <= hi, got {p[key]}"
         )
     return lo, hi
 
@@ -157,18 +158,18 @@ def _check(p: Mapping[str, Any]) -> dict[str, Any]:
     for k in ("n_bends", "bend_angle", "bend_radius", "straight_length"):
         q[k] = _range(p, k)
     if not 0 < q["width_min"] < q["width_max"]:
-        raise ValueError("future: need 0 < width_min < width_max")
+        raise ValueError("bends: need 0 < width_min < width_max")
     if not q["width_min"] <= q["lead_in_width"] <= q["width_max"]:
-        raise ValueError("future.lead_in_width must lie in [width_min, width_max]")
+        raise ValueError("bends.lead_in_width must lie in [width_min, width_max]")
     if not q["bend_radius"][0] > 0.5 * q["width_max"] + q["max_drift"]:
         raise ValueError(
-            "future.bend_radius must exceed width_max / 2 + max_drift (the inner wall "
+            "bends.bend_radius must exceed width_max / 2 + max_drift (the inner wall "
             "of a bend would cross its centre)"
         )
     if q["n_bends"][0] < 2:
-        raise ValueError("future.n_bends: an S channel has at least two bends")
+        raise ValueError("bends.n_bends: an S channel has at least two bends")
     if not q["dx"] > 0:
-        raise ValueError("future.dx must be positive")
+        raise ValueError("bends.dx must be positive")
     return q
 
 
@@ -236,20 +237,20 @@ def _t_channel(rng, p):
 
 def generate(
     kind: str, channel: int, seed: int, params: Mapping[str, Any]
-) -> FutureChannel:
+) -> BendChannel:
     """Channel ``channel`` of ``kind`` ("s" or "t") for root ``seed`` and
-    ``config["future"]`` (module docstring)."""
+    ``config["bends"]`` (module docstring)."""
     if kind not in KINDS:
         raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
     p = _check(params)
     rng = seeds.rng(seed, _STAGE[kind], channel)
     chains, path = (_s_channel if kind == "s" else _t_channel)(rng, p)
     walls = polyline.build(chains)
-    return FutureChannel(kind, int(channel), chains, walls, path, p["lead_in_length"])
+    return BendChannel(kind, int(channel), chains, walls, path, p["lead_in_length"])
 
 
 def generate_table(seed: int, params: Mapping[str, Any]) -> pd.DataFrame:
-    """Every S and T channel of ``config["future"]`` (``n_s``, ``n_t``) as one table:
+    """Every S and T channel of ``config["bends"]`` (``n_s``, ``n_t``) as one table:
     one row per vertex, ``kind, channel, part, index, x, y``."""
     frames = []
     for kind, n in (("s", params["n_s"]), ("t", params["n_t"])):
@@ -271,7 +272,7 @@ def generate_table(seed: int, params: Mapping[str, Any]) -> pd.DataFrame:
 
 
 def read_channel(table: pd.DataFrame, kind: str, channel: int,
-                 lead_in_length: float) -> FutureChannel:  # fmt: skip
+                 lead_in_length: float) -> BendChannel:  # fmt: skip
     """Channel (``kind``, ``channel``) of a table of :func:`generate_table`."""
     rows = table[(table["kind"] == kind) & (table["channel"] == channel)]
     if rows.empty:
@@ -285,5 +286,5 @@ def read_channel(table: pd.DataFrame, kind: str, channel: int,
     chains = parts("wall")
     branches = [PolylinePath(xy) for xy in parts("path")]
     path = branches[0] if kind == "s" else BranchPath(branches[0], tuple(branches[1:]))
-    return FutureChannel(kind, int(channel), chains, polyline.build(chains), path,
+    return BendChannel(kind, int(channel), chains, polyline.build(chains), path,
                          float(lead_in_length))  # fmt: skip

@@ -1,18 +1,18 @@
-"""S and T channels (shcsnake.channels_future) and the centre-line paths
-(environments.base.PolylinePath, BranchPath)."""
+"""S and T channels (shcsnake.bend_channels) and the centre-line paths
+(shcsnake.paths: PolylinePath, BranchPath)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from shcsnake import channels_future as cf
+from shcsnake import bend_channels as cf
 from shcsnake.channels import straight_channel, uneven_channel
 from shcsnake.config import load_config
-from shcsnake.environments.base import BranchPath, Line, PolylinePath
+from shcsnake.paths import BranchPath, Line, PolylinePath
 
 CFG = load_config()
-P = CFG["future"]
+P = CFG["bends"]
 SEED = CFG["seed"]
 
 

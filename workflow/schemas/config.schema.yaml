@@ -1,1 +1,0 @@
-../../src/shcsnake/data/config.schema.yaml
