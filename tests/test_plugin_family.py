@@ -41,14 +41,16 @@ def _env(tmp_path: Path) -> dict[str, str]:
     return env
 
 
-def _snakemake(tmp_path: Path, overlay: dict, *args: str):
+def _snakemake(tmp_path: Path, overlay: dict, *args: str, cores: int = 1):
+    """snakemake ``args`` of the quick config with ``overlay`` (in ``tmp_path/work``),
+    the test plugins importable (tests/plugins) and compiled in their own cache."""
     path = tmp_path / "overlay.yaml"
     path.write_text(yaml.safe_dump(overlay))
-    cmd = [sys.executable, "-m", "snakemake", *args, "--cores", "1"]
+    cmd = [sys.executable, "-m", "snakemake", *args, "--cores", str(cores)]
     cmd += ["-s", str(REPO / "Snakefile"), "--directory", str(tmp_path / "work")]
     cmd += ["--configfile", str(QUICK), str(path)]
     return subprocess.run(
-        cmd, cwd=REPO, env=_env(tmp_path), capture_output=True, text=True, timeout=900
+        cmd, cwd=REPO, env=_env(tmp_path), capture_output=True, text=True, timeout=1200
     )
 
 

@@ -14,7 +14,6 @@ table, figure).
 from __future__ import annotations
 
 import copy
-import os
 import re
 import subprocess
 import sys
@@ -22,13 +21,13 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import test_plugin_family
 import yaml
 
 from shcsnake.config import ConfigError, load_config
 
 REPO = Path(__file__).resolve().parents[1]
 PLUGINS = Path(__file__).parent / "plugins"
-QUICK = REPO / "config" / "quick.yaml"
 
 #: The plugins and their sections: what a user adds.
 OVERLAY = {
@@ -138,7 +137,7 @@ class TestThePluginsOwnTheirConfig:
         overlay.write_text(yaml.safe_dump({**OVERLAY, "plugins": ["wave_family"]}))
         code = "from shcsnake.config import load_config; load_config({!r})"
         res = subprocess.run(
-            [sys.executable, "-c", code.format(str(overlay))], env=_env(tmp_path),
+            [sys.executable, "-c", code.format(str(overlay))], env=test_plugin_family._env(tmp_path),
             capture_output=True, text=True, timeout=120,
         )  # fmt: skip
         assert res.returncode != 0
@@ -179,25 +178,8 @@ class TestThePluginsOwnTheirConfig:
         assert hits == []
 
 
-def _env(tmp_path: Path) -> dict[str, str]:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(PLUGINS), env.get("PYTHONPATH", "")])
-    # the loop specialised for the test family stays out of the project's numba cache
-    env["NUMBA_CACHE_DIR"] = str(tmp_path / "numba")
-    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
-    env.pop("SNAKEMAKE_PROFILE", None)
-    return env
-
-
 def _snakemake(tmp_path: Path, overlay: dict, *args: str):
-    path = tmp_path / "overlay.yaml"
-    path.write_text(yaml.safe_dump(overlay))
-    cmd = [sys.executable, "-m", "snakemake", *args, "--cores", "2"]
-    cmd += ["-s", str(REPO / "Snakefile"), "--directory", str(tmp_path / "work")]
-    cmd += ["--configfile", str(QUICK), str(path)]
-    return subprocess.run(
-        cmd, cwd=REPO, env=_env(tmp_path), capture_output=True, text=True, timeout=1200
-    )
+    return test_plugin_family._snakemake(tmp_path, overlay, *args, cores=2)
 
 
 #: What the tank's jobs make: its runs, aggregated with the study's, and its report.

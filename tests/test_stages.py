@@ -9,6 +9,7 @@ on a config that records every field it is asked for.
 from __future__ import annotations
 
 import copy
+import re
 from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
@@ -473,3 +474,115 @@ class TestFigureAndClaimReads:
         assert stages.fields_key(cfg, FIGURE_READS["fig08"]) != stages.fields_key(
             CONFIG, FIGURE_READS["fig08"]
         )
+
+
+# ----------------------------------- the consumers: every job's reads, declared
+
+
+def _consumer_runs() -> Any:
+    """Run rows of every experiment, with the integrals apply_readings reads."""
+    import pandas as pd
+    from test_scorecard import _open_water_rows, _straight_rows, _uneven_rows
+
+    from shcsnake.metrics import INTEGRAL_COLUMNS
+
+    runs = pd.DataFrame(_open_water_rows() + _straight_rows() + _uneven_rows())
+    integrals = {c: 1.0 + k for k, c in enumerate(INTEGRAL_COLUMNS)}
+    return runs.assign(config_hash="x", version="0", **integrals)
+
+
+def _measured_consumer(consumer: str, tmp: Path) -> set[str]:
+    """The config fields the code of ``consumer`` reads (its files stubbed)."""
+    import pandas as pd
+
+    from shcsnake import controllers
+    from shcsnake.aggregate import aggregate_frames
+    from shcsnake.environments.bends import BENDS
+    from shcsnake.experiment_report import write_report
+    from shcsnake.stats import power_analysis
+
+    cfg = load_config()
+    cfg["stats"]["n_resamples"] = 50
+    rec = _recording(cfg)
+    runs = _consumer_runs()
+    bends = pd.DataFrame({
+        "controller": [c for c in cfg["bends"]["controllers"] for _ in range(4)],
+        "status": "ok", "v_avg": np.linspace(0.01, 0.1, 20), "cot": 2.0,
+        "progress": "continual", "channel_type": ["S", "T"] * 10, "exit": "none",
+        "t_exit": np.nan,
+    })  # fmt: skip
+    _READ.clear()
+    if consumer == "aggregate":
+        aggregate_frames([runs], tmp / "runs.parquet", rec)
+    elif consumer == "merge":  # shcsnake experiment NAME merge: the order
+        controllers(rec)
+    elif consumer == "power":
+        power_analysis(rec)
+    elif consumer == "report":
+        write_report(BENDS, rec, bends, pd.DataFrame(), None, tmp / "bends")
+    return set(_READ) & set(LEAVES)
+
+
+class TestConsumerReads:
+    """Every job that reads the config beyond its files declares its reads
+    (stages.CONSUMERS): the one rerun mechanism, measured as the stages' are."""
+
+    @pytest.mark.parametrize("consumer", ["aggregate", "merge", "power", "report"])
+    def test_each_consumer_declares_exactly_what_it_reads(self, consumer, tmp_path):
+        fields = {"section": "bends"} if consumer == "report" else {}
+        declared = stages.consumer_reads(consumer, **fields)
+        read = _measured_consumer(consumer, tmp_path)
+        assert _mismatch(declared, _starred(read)) == []
+
+    def test_the_claims_consumers_declare_what_they_read(self, tmp_path):
+        """The scorecard and a draw's claims: their declared reads and the claims'
+        (claim_metrics.CONFIG_READS) cover every field they read (the claims' data
+        here does not take every branch: no unused-field check)."""
+        import pandas as pd
+        from test_scorecard import _write_all
+
+        from shcsnake.channels import generate_uneven_channels
+        from shcsnake.claim_metrics import CONFIG_READS, Inputs
+        from shcsnake.replicates import CLAIM_COLUMNS, judge, summarise_draw
+        from shcsnake.scorecard import scorecard
+        from shcsnake.study import Study
+
+        cfg = load_config()
+        cfg["stats"]["n_resamples"] = 50
+        _write_all(tmp_path)
+        rec = _recording(cfg)
+        _READ.clear()
+        card = scorecard(Inputs(tmp_path, cfg=rec)).assign(reads_draw=False)
+        judge(card, pd.DataFrame(columns=CLAIM_COLUMNS), study=Study.from_config(rec))
+        read = set(_READ) & set(LEAVES)
+        declared = (*stages.consumer_reads("scorecard"), *CONFIG_READS)
+        assert [m for m in _mismatch(declared, read) if "undeclared" in m] == []
+        runs = _consumer_runs()
+        channels = generate_uneven_channels(2, cfg["seed"], cfg["uneven"])
+        rec = _recording(cfg)
+        _READ.clear()
+        uneven = [runs[runs["experiment"] == "uneven"]]
+        summarise_draw(rec, 1, runs, uneven, channels, np.ones((5, 4)))
+        read = _starred(set(_READ) & set(LEAVES))
+        declared = (*stages.consumer_reads("replicate_summary"), *CONFIG_READS)
+        assert [m for m in _mismatch(declared, read) if "undeclared" in m] == []
+        assert {"stats.n_resamples", "sim.gravity", "controllers.*.id"} <= read
+
+    def test_a_consumer_reading_less_is_caught(self, tmp_path):
+        narrow = tuple(f for f in stages.consumer_reads("power") if "target" not in f)
+        read = _measured_consumer("power", tmp_path)
+        assert "reads stats.power_target, undeclared" in _mismatch(narrow, read)
+
+    def test_the_rules_rerun_params_are_the_declared_reads(self):
+        cfg = _perturbed("controllers.shc_lu.id")
+        key = stages.fields_key(cfg, stages.consumer_reads("aggregate"))
+        assert key != stages.fields_key(CONFIG, stages.consumer_reads("aggregate"))
+        cfg = _perturbed("controllers.shc_lu.tactile")  # no order moves
+        assert stages.fields_key(cfg, stages.consumer_reads("merge")) == (
+            stages.fields_key(CONFIG, stages.consumer_reads("merge"))
+        )
+
+
+def _starred(read: set[str]) -> set[str]:
+    """``controllers.<name>.id`` reads as the declared ``controllers.*.id``."""
+    return {re.sub(r"^controllers\.[^.]+\.id$", "controllers.*.id", r) for r in read}

@@ -317,11 +317,12 @@ def aggregate_frames(
     reading of Eqs. (19)–(20). The controllers' order is ``cfg``'s study's (without
     one, the default config's, as every command without ``--config``).
     """
+    from shcsnake import controllers
     from shcsnake.config import load_config
-    from shcsnake.study import Study
 
-    # without a config, the config every command runs under without --config
-    order = Study.from_config(load_config() if cfg is None else cfg).order
+    # the order of the ids (Study.order); without a config, the config every command
+    # runs under without --config
+    order = controllers(load_config() if cfg is None else cfg)
     df = aggregate_runs(frames, order)
     if cfg is not None:
         from shcsnake.metrics import apply_readings

@@ -110,8 +110,9 @@ READS: dict[str, tuple[str, ...]] = {
 #: measures each one's reads. A figure's are ``FIGURE_READS``, the claims'
 #: ``claim_metrics.CONFIG_READS`` (the scorecard and a draw's claims add them).
 CONSUMERS: dict[str, tuple[str, ...]] = {
-    # the metric readings of Eqs. (19)-(20); the controllers' order (their ids)
-    "aggregate": (*_METRIC_READINGS, "controllers.*.id"),
+    # v_avg and the COTs again under the metric readings of Eqs. (19)-(20) (the
+    # robot's mass and gravity in Eq. 20); the controllers' order (their ids)
+    "aggregate": (*_METRIC_READINGS, "robot", "sim.gravity", "controllers.*.id"),
     # a sharded experiment's shards of one controller: the controllers' order
     "merge": ("controllers.*.id",),
     # one group per compared controller
@@ -122,17 +123,15 @@ CONSUMERS: dict[str, tuple[str, ...]] = {
         "uneven.n_channels",
         "uneven.controllers",
     ),  # fmt: skip
-    # a draw's claims: the statistics of the draw, its runs' readings, Table 5
-    "replicate_summary": (
-        *_METRIC_READINGS,
-        "controllers.*.id",
-        "seed",
-        "stats",
-        "uneven.controllers",
-        "uneven.n_channels",
-    ),  # fmt: skip
-    # the verdicts (the judged experiment's controllers, its draws)
-    "scorecard": ("uneven.controllers", "uneven.n_channels", "replicates"),
+    # a draw's claims (beyond the claims' own reads, claim_metrics.CONFIG_READS): its
+    # runs aggregated as `aggregate` does, its statistics, its channels' width rule
+    "replicate_summary": (*_METRIC_READINGS, "robot", "sim.gravity",
+                          "controllers.*.id", "seed", "stats.n_resamples",
+                          "stats.confidence", "stats.alpha",
+                          "uneven.width_min_rule"),  # fmt: skip
+    # the scorecard (beyond the claims' own reads): the verdicts over draws (one
+    # group per judged controller), the channels' width rule
+    "scorecard": ("uneven.controllers", "uneven.width_min_rule"),
     # an experiment's report: its controllers, the statistics, its groups
     "report": (
         "seed",

@@ -16,8 +16,9 @@ so no module reads the packaged config's lists at run time. It holds
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 __all__ = ["Controller", "Study", "is_learned", "study"]
@@ -80,46 +81,66 @@ class Controller:
 
 @dataclass(frozen=True)
 class Study:
-    """The controllers and experiments of one config (module docstring)."""
+    """The controllers and experiments of one config (module docstring).
 
-    controllers: Mapping[str, Controller]
-    experiments: Mapping[str, tuple[str, ...]]
-    judged: str | None = None
-    replicated: str | None = None
+    Built once from the config (:meth:`from_config`) and passed down; each part is
+    read from the config when first asked for, so a job that needs only the order of
+    the controllers, or the judged experiment's, reads only those fields (its declared
+    reads, :mod:`shcsnake.stages`).
+    """
+
+    config: Mapping[str, Any] = field(repr=False)
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any]) -> Study:
         """The study of ``cfg`` (a validated config)."""
-        from shcsnake import controllers as by_id
-        from shcsnake import environments
+        return cls(cfg)
 
-        controllers = {n: Controller.from_config(cfg, n) for n in by_id(dict(cfg))}
-        exps = {
-            e.name: e
-            for e in environments.EXPERIMENTS.values()
-            if e.config_section in cfg
-        }
-        return cls(
-            controllers,
-            {n: tuple(e.controllers(dict(cfg))) for n, e in exps.items()},
-            judged=next((n for n, e in exps.items() if e.judged), None),
-            replicated=next((n for n, e in exps.items() if e.replicated), None),
-        )
-
-    @property
+    @functools.cached_property
     def order(self) -> tuple[str, ...]:
         """Every controller's name, in the order of the ids (tables, plots,
         categories)."""
-        return tuple(self.controllers)
+        from shcsnake import controllers
+
+        return controllers(dict(self.config))
+
+    @functools.cached_property
+    def controllers(self) -> dict[str, Controller]:
+        """Every controller, in the order of the ids."""
+        return {n: Controller.from_config(self.config, n) for n in self.order}
+
+    @functools.cached_property
+    def _experiments(self) -> dict[str, Any]:
+        """The registered experiments the config has a section for."""
+        from shcsnake import environments
+
+        return {
+            e.name: e
+            for e in environments.EXPERIMENTS.values()
+            if e.config_section in self.config
+        }
+
+    @property
+    def experiments(self) -> dict[str, tuple[str, ...]]:
+        """Each experiment of the config and the controllers it runs."""
+        return {
+            n: tuple(e.controllers(dict(self.config)))
+            for n, e in self._experiments.items()
+        }
+
+    @property
+    def judged(self) -> str | None:
+        """The experiment whose runs the claims judge (``Experiment.judged``)."""
+        return next((n for n, e in self._experiments.items() if e.judged), None)
+
+    @property
+    def replicated(self) -> str | None:
+        """The experiment repeated over the channel draws (``Experiment.replicated``)."""
+        return next((n for n, e in self._experiments.items() if e.replicated), None)
 
     def controller(self, name: str) -> Controller:
         """Controller ``name`` (ValueError naming the choices otherwise)."""
-        try:
-            return self.controllers[name]
-        except KeyError:
-            raise ValueError(
-                f"unknown controller '{name}' (choose from {', '.join(self.order)})"
-            ) from None
+        return Controller.from_config(self.config, name)
 
     def learned(self, name: str) -> bool:
         """Whether controller ``name`` reads the learned weights."""
@@ -129,11 +150,9 @@ class Study:
     def judged_controllers(self) -> tuple[str, ...]:
         """The controllers the claims compare: the judged experiment's (the paper's
         five in the uneven channels)."""
-        return self.experiments.get(self.judged, ()) if self.judged else ()
-
-    def runs_learned(self) -> bool:
-        """Whether any experiment runs a learned controller (the learning is needed)."""
-        return any(self.learned(c) for cs in self.experiments.values() for c in cs)
+        if self.judged is None:
+            return ()
+        return tuple(self._experiments[self.judged].controllers(dict(self.config)))
 
 
 def study(cfg: Mapping[str, Any]) -> Study:

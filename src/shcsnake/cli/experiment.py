@@ -169,16 +169,16 @@ def _channels(args: argparse.Namespace, cfg: dict[str, Any], exp: Any) -> int:
 
 
 def _merge(args: argparse.Namespace, cfg: dict[str, Any], exp: Any) -> int:
+    from shcsnake import controllers
     from shcsnake.aggregate import aggregate_runs, make_provenance, write_runs
     from shcsnake.io import check_output
-    from shcsnake.study import Study
 
     if not args.runs:
         raise UsageError("merge needs --runs SHARD.parquet ...")
     check_output(args.out)
     frames = [read_parquet_table(p, "--runs") for p in args.runs]
     try:
-        df = aggregate_runs(frames, Study.from_config(cfg).order)
+        df = aggregate_runs(frames, controllers(cfg))  # in the order of the ids
     except ValueError as exc:  # a label outside its categories, no controller column
         raise UsageError(f"--runs {', '.join(args.runs)}: {exc}") from None
     write_runs(df, args.out, make_provenance(df))
