@@ -16,6 +16,13 @@
 # two cores give the same outputs (tests/test_workflow.py's one-core test, which CI
 # then deselects).
 #
+# With MODULE=1 the switched run is also the workflow deployed as a Snakemake module
+# (issue 29): a project directory holding the Snakefile that docs/workflow.md documents
+# ("Using shcsnake as a module", this clone's path in it) and this clone's config/, run
+# with config/quick.yaml as its only configfile. Its results/ must then equal the plain
+# run's byte for byte too; CI sets it, so one run checks both (and deselects the slow
+# module test, tests/test_workflow.py::test_module_quick_run_matches_the_plain_run).
+#
 # The scratch directory is removed on success and kept (its path printed) when files
 # differ or with KEEP_SCRATCH=1, so the two result trees can be compared.
 #
@@ -48,6 +55,23 @@ run() {  # run CORES DIR [VAR=VALUE ...]: the quick pipeline with results under 
     --configfile "$repo/config/quick.yaml" --profile workflow/profiles/default \
     --quiet rules > "$dir.log" 2>&1 || { tail -n 40 "$dir.log"; exit 2; }
 }
+run_module() {  # run_module CORES DIR [VAR=VALUE ...]: the same, as a module of DIR
+  local cores=$1 dir=$2
+  shift 2
+  mkdir -p "$dir/workflow"
+  cp -r "$repo/config" "$dir/config"
+  python - "$repo" "$dir/workflow/Snakefile" <<'PY'
+import sys
+from pathlib import Path
+repo, out = Path(sys.argv[1]), Path(sys.argv[2])
+doc = (repo / "docs" / "workflow.md").read_text()
+text = doc.split("## Using shcsnake as a module", 1)[1].split("```python\n", 1)[1]
+text = text.split("```", 1)[0].replace("/path/to/shcsnake/Snakefile", str(repo / "Snakefile"))
+out.write_text(text.replace('"config/config.yaml"', '"config/quick.yaml"'))
+PY
+  (cd "$dir" && env "$@" snakemake --cores "$cores" --profile "$repo/workflow/profiles/default" \
+    --quiet rules > "$dir.log" 2>&1) || { tail -n 40 "$dir.log"; exit 2; }
+}
 
 if [ "${1:-}" = --plain ]; then
   plain=$(cd "${2:?--plain needs a directory}" && pwd)
@@ -65,8 +89,13 @@ if [ -n "$features" ]; then
 fi
 switched+=("$@")
 cores=${SWITCHED_CORES:-2}
-echo "switched run (--cores $cores): ${switched[*]}"
-run "$cores" "$scratch/switched" "${switched[@]}"
+if [ "${MODULE:-0}" = 1 ]; then
+  echo "switched run, deployed as a module (--cores $cores): ${switched[*]}"
+  run_module "$cores" "$scratch/switched" "${switched[@]}"
+else
+  echo "switched run (--cores $cores): ${switched[*]}"
+  run "$cores" "$scratch/switched" "${switched[@]}"
+fi
 echo "both runs: $(( $(date +%s) - t0 )) s"
 
 # every output file (benchmarks/ holds timings, not results)
