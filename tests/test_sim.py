@@ -172,7 +172,7 @@ def test_compiled_loop_matches_numpy_twin_step_by_step(cfg, controller, case):
     packed = pack_run(c, controller, 0.3, walls=walls, start=start, weights=weights)
     n_rec = packed.sim.n_steps + 1
     rec = np.full((n_rec, len(series_columns())), np.nan)
-    status, _, contact_steps, r, _ = _run(*packed, np.random.default_rng(5), rec)
+    status, _, contact_steps, r, *_ = _run(*packed, np.random.default_rng(5), rec)
     ref = run_numpy(packed, np.random.default_rng(5))
     assert status == 0 and r == n_rec == ref.shape[0]
     if case == "contact":

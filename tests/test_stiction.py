@@ -189,7 +189,7 @@ class TestTwins:
                           start=(0.0, 0.015))  # fmt: skip
         assert packed.sim.stiction == 1
         rec = np.full((packed.sim.n_steps + 1, len(series_columns())), np.nan)
-        status, _, contact_steps, r, _ = _run(*packed, np.random.default_rng(5), rec)
+        status, _, contact_steps, r, *_ = _run(*packed, np.random.default_rng(5), rec)
         ref = run_numpy(packed, np.random.default_rng(5))
         assert status == 0 and r == ref.shape[0] and contact_steps > 100
         scale = np.maximum(np.abs(ref).max(axis=0), 1e-3)

@@ -235,7 +235,7 @@ class TestRuns:
         packed = pack_run(c, controller, 0.3, walls=walls, start=start)
         n_rec = packed.sim.n_steps + 1
         rec = np.full((n_rec, len(series_columns())), np.nan)
-        status, _, contact_steps, r, _ = _run(*packed, np.random.default_rng(5), rec)
+        status, _, contact_steps, r, *_ = _run(*packed, np.random.default_rng(5), rec)
         ref = run_numpy(packed, np.random.default_rng(5))
         assert status == 0 and r == n_rec == ref.shape[0] and contact_steps > 100
         # rounding only (the twin's xρ is a matrix product): a touch sensed on a

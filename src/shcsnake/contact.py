@@ -108,6 +108,7 @@ __all__ = [
     "ContactForces",
     "ContactParams",
     "Sensors",
+    "add_point_energy",
     "add_ramp_damping",
     "add_stiction_damping",
     "clear_outputs",
@@ -125,6 +126,7 @@ __all__ = [
     "wall_forces",
     "wall_forces_numpy",
     "pack",
+    "point_energy_numpy",
     "register_walls",
     "sense",
     "sense_numpy",
@@ -344,15 +346,16 @@ def _point_force(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv):
 
     F_N = max(0, k_wall d_N + c_wall v_N) · ds along n, and friction along t opposing
     v_T. The reciprocals 1/v0 and 1/(v1 − v0) are hoisted by the caller.
-    Returns (F_x, F_y); :func:`_point_load` also returns F_N and v_T.
+    Returns (F_x, F_y); :func:`_point_load` also returns F_N, v_T and F_t.
     """
-    f_x, f_y, _, _ = _point_load(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv)
+    f_x, f_y, _, _, _ = _point_load(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv)
     return f_x, f_y
 
 
 @kernel
 def _point_load(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv):
-    """:func:`_point_force` and the point's F_N (N) and v_T (m/s)."""
+    """:func:`_point_force` and the point's F_N (N), v_T (m/s) and signed friction
+    F_t (N, along t)."""
     nx = -side * ty
     ny = side * tx
     v_n = -(vx * nx + vy * ny)
@@ -367,7 +370,42 @@ def _point_load(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv):
         f_t = -f_t
     elif v_t == 0.0:
         f_t = 0.0
-    return f_n * nx + f_t * tx, f_n * ny + f_t * ty, f_n, v_t
+    return f_n * nx + f_t * tx, f_n * ny + f_t * ty, f_n, v_t, f_t
+
+
+@kernel
+def add_point_energy(load, i, d_n, tx, ty, side, ds, f_n, f_t, v_t, p, rx, ry):
+    """Split one touching point's load into the energy accounts' parts (load[i]).
+
+    ``load`` (n, 13), per link: the spring part k_wall d_N Δs n, the damping part
+    (F_N − k_wall d_N Δs) n, the friction F_t t on Eq. (23)'s stiction ramp
+    (|v_T| ≤ v0) and off it (blend and Coulomb), each as (F_x, F_y, τ) about the link
+    CM (columns 0–2, 3–5, 6–8, 9–11), and column 12 the elastic energy ½ k_wall d_N² Δs
+    (J). Where the damping clips F_N to 0 the damping part is −k_wall d_N Δs: the wall
+    cannot pull, so the spring stays ideal and the damping absorbs what it would
+    return. :mod:`shcsnake.energy` pairs the parts with the step's velocities.
+    """
+    nx = -side * ty
+    ny = side * tx
+    f_s = p.k_wall * d_n * ds
+    f_d = f_n - f_s
+    fx = f_s * nx
+    fy = f_s * ny
+    load[i, 0] += fx
+    load[i, 1] += fy
+    load[i, 2] += rx * fy - ry * fx
+    fx = f_d * nx
+    fy = f_d * ny
+    load[i, 3] += fx
+    load[i, 4] += fy
+    load[i, 5] += rx * fy - ry * fx
+    k = 6 if abs(v_t) <= p.v0 else 9
+    fx = f_t * tx
+    fy = f_t * ty
+    load[i, k] += fx
+    load[i, k + 1] += fy
+    load[i, k + 2] += rx * fy - ry * fx
+    load[i, 12] += 0.5 * f_s * d_n
 
 
 @kernel
@@ -447,6 +485,7 @@ def contact_forces(
     tau,
     counts,
     damp=None,
+    load=None,
 ):
     """Wall contact force and moment on every link (§2.3.2, Eq. (23), SPEC §4).
 
@@ -480,6 +519,9 @@ def contact_forces(
         points (module docstring), entries (xx, xy, xω, yy, yω, ωω) in N s/m, N s,
         N m s. Omitted (None, the ``explicit`` step), this kernel is compiled
         without it.
+    load : (n, 13) float64, out, optional
+        Each link's contact load split for the energy accounts
+        (:func:`add_point_energy`); omitted (None), compiled without it.
 
     Returns
     -------
@@ -487,7 +529,7 @@ def contact_forces(
         Number of outline points in contact (d_N > 0).
     """
     n = xc.size
-    clear_outputs(fx, fy, tau, counts, damp)
+    clear_outputs(fx, fy, tau, counts, damp, load)
     if wall_x.size == 0:
         return 0
     inv_v0 = 1.0 / params.v0
@@ -509,14 +551,14 @@ def contact_forces(
             f_x, f_y, t_z, cnt = _wall_contact(
                 xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
                 wall_x, wall_lo, 1.0, lo_max, k0, k1, params, inv_v0, inv_dv,
-                f_x, f_y, t_z, damp, i,
+                f_x, f_y, t_z, damp, i, load,
             )  # fmt: skip
             n_i += cnt
         if yc[i] + ey > hi_min:  # the upper wall
             f_x, f_y, t_z, cnt = _wall_contact(
                 xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
                 wall_x, wall_hi, -1.0, hi_min, k0, k1, params, inv_v0, inv_dv,
-                f_x, f_y, t_z, damp, i,
+                f_x, f_y, t_z, damp, i, load,
             )  # fmt: skip
             n_i += cnt
         fx[i] = f_x
@@ -601,13 +643,14 @@ def _nearest(px, py, kc, m, xa, ya, xb, yb, tx, ty, s0, s1, sgn, wall_x, wy):
 @kernel
 def _wall_contact(  # noqa: PLR0913
     xc, yc, vxc, vyc, om, l, e1, c, s, wall_x, wy, sgn, bound, k0, k1, p,
-    inv_v0, inv_dv, f_x, f_y, t_z, damp, i,
+    inv_v0, inv_dv, f_x, f_y, t_z, damp, i, load,
 ):  # fmt: skip
     """One link's outline points against one wall (sgn +1 lower, −1 upper).
 
     Adds each touching point's force and moment to (f_x, f_y, t_z) in outline order;
     returns them and the number of points touching. With ``damp`` (not None), adds
-    each ramp point's c a aᵀ to row i (the ``implicit`` stiction step).
+    each ramp point's c a aᵀ to row i (the ``implicit`` stiction step); with ``load``
+    (not None), each point's parts for the energy accounts (:func:`add_point_energy`).
     """
     m = wall_x.size
     n_l = _n_intervals(2.0 * l, p.dx_segment)
@@ -657,7 +700,7 @@ def _wall_contact(  # noqa: PLR0913
                 ds = p.force_factor
             else:
                 ds = h_c if j == 0 else h
-            fpx, fpy, f_n, v_t = _point_load(
+            fpx, fpy, f_n, v_t, f_t = _point_load(
                 d_n, ntx, nty, vx, vy, ds, sgn, p, inv_v0, inv_dv
             )
             count += 1
@@ -666,12 +709,17 @@ def _wall_contact(  # noqa: PLR0913
             t_z += rx * fpy - ry * fpx
             if damp is not None:
                 add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, ntx, nty, rx, ry)
+            if load is not None:
+                add_point_energy(
+                    load, i, d_n, ntx, nty, sgn, ds, f_n, f_t, v_t, p, rx, ry
+                )
     return f_x, f_y, t_z, count
 
 
 @kernel
-def clear_outputs(fx, fy, tau, counts, damp):
-    """Zero a contact kernel's per-link outputs (``damp``'s rows too, when given)."""
+def clear_outputs(fx, fy, tau, counts, damp, load=None):
+    """Zero a contact kernel's per-link outputs (``damp``'s and ``load``'s rows too,
+    when given)."""
     for i in range(fx.size):
         fx[i] = 0.0
         fy[i] = 0.0
@@ -680,6 +728,9 @@ def clear_outputs(fx, fy, tau, counts, damp):
         if damp is not None:
             for k in range(6):
                 damp[i, k] = 0.0
+        if load is not None:
+            for k in range(load.shape[1]):
+                load[i, k] = 0.0
 
 
 @kernel
@@ -748,59 +799,61 @@ _WALL_KINDS: dict[type, Any] = {}
 
 def register_walls(walls_type: type, kernel_fn: Any, twin: Any) -> None:
     """Make ``kernel_fn(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
-    walls, params, fx, fy, tau, counts)`` the contact kernel of walls of
-    ``walls_type`` (a NamedTuple; ``twin`` its NumPy reference, same arguments):
-    :func:`wall_forces` dispatches on the type at compile time
+    walls, params, fx, fy, tau, counts, damp=None, load=None)`` the contact kernel of
+    walls of ``walls_type`` (a NamedTuple; ``twin`` its NumPy reference, same
+    arguments): :func:`wall_forces` dispatches on the type at compile time
     (:mod:`shcsnake.polyline` registers its :class:`~shcsnake.polyline.PolyWalls`)."""
     _WALL_KINDS[walls_type] = (kernel_fn, twin)
 
 
 def wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
-                params, fx, fy, tau, counts, damp=None):  # fmt: skip
+                params, fx, fy, tau, counts, damp=None, load=None):  # fmt: skip
     """Contact forces on every link from walls of any registered kind (the overload
     below dispatches on the walls' type in compiled code; the x-monotone
     :class:`shcsnake.channels.Walls` go to :func:`contact_forces`). ``damp``: the
-    ``implicit`` stiction step's matrices (:func:`contact_forces`); a registered
-    kind's kernel takes it as its last argument."""
+    ``implicit`` stiction step's matrices, ``load``: the energy accounts' split of the
+    load (:func:`contact_forces`); a registered kind's kernel takes them as its last
+    arguments."""
     kind = _WALL_KINDS.get(type(walls))
     if kind is not None:
         return kind[0](xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
-                       walls, params, fx, fy, tau, counts, damp)  # fmt: skip
+                       walls, params, fx, fy, tau, counts, damp, load)  # fmt: skip
     return contact_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
                           walls.x, walls.y_lower, walls.y_upper, params, fx, fy, tau,
-                          counts, damp)  # fmt: skip
+                          counts, damp, load)  # fmt: skip
 
 
 def wall_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
                       walls, params, fx=None, fy=None, tau=None, counts=None,
-                      damp=None):  # fmt: skip
+                      damp=None, load=None):  # fmt: skip
     """NumPy twin of :func:`wall_forces`: the reference of the walls' kind."""
     kind = _WALL_KINDS.get(type(walls))
     if kind is not None:
         return kind[1](xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
-                       walls, params, fx, fy, tau, counts, damp)  # fmt: skip
+                       walls, params, fx, fy, tau, counts, damp, load)  # fmt: skip
     return contact_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length,
                                 half_width, walls.x, walls.y_lower, walls.y_upper,
-                                params, fx, fy, tau, counts, damp)  # fmt: skip
+                                params, fx, fy, tau, counts, damp, load)  # fmt: skip
 
 
 @overload(wall_forces, jit_options={"cache": True, "_nrt": False})
 def _wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
-                 params, fx, fy, tau, counts, damp=None):  # fmt: skip
+                 params, fx, fy, tau, counts, damp=None, load=None):  # fmt: skip
     kind = None
     if isinstance(walls, types.BaseNamedTuple):
         kind = _WALL_KINDS.get(walls.instance_class)
     if kind is not None:
         fn = kind[0]
         return lambda xc, yc, theta, vxc, vyc, thetad, half_length, half_width, \
-            walls, params, fx, fy, tau, counts, damp=None: fn(
+            walls, params, fx, fy, tau, counts, damp=None, load=None: fn(
                 xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls,
-                params, fx, fy, tau, counts, damp)  # fmt: skip
+                params, fx, fy, tau, counts, damp, load)  # fmt: skip
     # the x-monotone Walls (x, y_lower, y_upper): today's kernel, bit for bit
     return lambda xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, \
-        params, fx, fy, tau, counts, damp=None: contact_forces(
+        params, fx, fy, tau, counts, damp=None, load=None: contact_forces(
             xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls.x,
-            walls.y_lower, walls.y_upper, params, fx, fy, tau, counts, damp)  # fmt: skip
+            walls.y_lower, walls.y_upper, params, fx, fy, tau, counts, damp,
+            load)  # fmt: skip
 
 
 # --------------------------------------------------------------------------- wrapper
@@ -969,7 +1022,27 @@ def _wall_forces_numpy(px, py, vx, vy, ds, wx, wy, side, params):
         np.abs(v_t), mu_s * f_n, mu_k * f_n, v0, v1
     )
     slope = friction_slope_eq23_numpy(np.abs(v_t), mu_s * f_n, v0) * (f_n > 0)
-    return f_n * nx + f_t * tx, f_n * ny + f_t * ty, hit, tx, ty, slope
+    parts = (nx, ny, d_n * hit, f_n, f_t, v_t, ds * hit)
+    return f_n * nx + f_t * tx, f_n * ny + f_t * ty, hit, tx, ty, slope, parts
+
+
+def point_energy_numpy(rx, ry, tx, ty, parts, params):
+    """Reference of :func:`add_point_energy`, summed over one link's points: the
+    (13,) row of ``load``. ``parts`` = (nx, ny, d_N, F_N, F_t, v_T, Δs) per point
+    (0 where a point does not touch)."""
+    nx, ny, d_n, f_n, f_t, v_t, ds = parts
+    f_s = params.k_wall * d_n * ds
+    ramp = np.abs(v_t) <= params.v0
+    rows = []
+    for mag, ex, ey in (
+        (f_s, nx, ny),
+        (f_n - f_s, nx, ny),
+        (f_t * ramp, tx, ty),
+        (f_t * ~ramp, tx, ty),
+    ):
+        gx, gy = mag * ex, mag * ey
+        rows += [gx.sum(), gy.sum(), (rx * gy - ry * gx).sum()]
+    return np.array(rows + [(0.5 * f_s * d_n).sum()])
 
 
 def contact_forces_numpy(
@@ -990,11 +1063,12 @@ def contact_forces_numpy(
     tau=None,
     counts=None,
     damp=None,
+    load=None,
 ):
     """Plain NumPy reference of :func:`contact_forces` (no bounds, no early exits).
 
-    Same arguments; ``fx``, ``fy``, ``tau``, ``counts``, ``damp`` are optional and
-    filled when given.
+    Same arguments; ``fx``, ``fy``, ``tau``, ``counts``, ``damp``, ``load`` are
+    optional and filled when given.
     Returns ``(fx, fy, tau, count)``. §2.3.2, Eq. (23).
     """
     xc, yc, theta, vxc, vyc, thetad, half_length = (
@@ -1007,6 +1081,7 @@ def contact_forces_numpy(
     n = xc.size
     out_x, out_y, out_t, out_n = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
     out_d = np.zeros((n, 6))
+    out_e = np.zeros((n, 13))
     count = 0
     if wall_x.size > 0:
         m = wall_x.size
@@ -1035,11 +1110,14 @@ def contact_forces_numpy(
             for mask, wy, side in ((in_lo, wall_lo, 1.0), (in_hi, wall_hi, -1.0)):
                 if not mask.any():
                     continue
-                gx, gy, hit, tx, ty, cp = _wall_forces_numpy(
+                gx, gy, hit, tx, ty, cp, parts = _wall_forces_numpy(
                     px[mask], py[mask], vx[mask], vy[mask], ds[mask],
                     wall_x, wy, side, params,
                 )  # fmt: skip
                 f_px[mask], f_py[mask] = gx, gy
+                out_e[i] += point_energy_numpy(
+                    rx[mask], ry[mask], tx, ty, parts, params
+                )
                 cp = cp * hit
                 aw = rx[mask] * ty - ry[mask] * tx
                 for k, (u, w) in enumerate(
@@ -1051,7 +1129,8 @@ def contact_forces_numpy(
             out_x[i] = f_px.sum()
             out_y[i] = f_py.sum()
             out_t[i] = (rx * f_py - ry * f_px).sum()
-    pairs = ((fx, out_x), (fy, out_y), (tau, out_t), (counts, out_n), (damp, out_d))
+    pairs = ((fx, out_x), (fy, out_y), (tau, out_t), (counts, out_n), (damp, out_d),
+             (load, out_e))  # fmt: skip
     for dst, src in pairs:
         if dst is not None:
             dst[:] = src

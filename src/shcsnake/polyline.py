@@ -58,6 +58,7 @@ from shcsnake.contact import (
     _point_load,
     _seg_d2_dn,
     _side,
+    add_point_energy,
     add_ramp_damping,
     clear_outputs,
 )
@@ -284,7 +285,7 @@ def _link_near(w, xc, yc, ex, ey):
 @kernel
 def contact_forces(
     xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params,
-    fx, fy, tau, counts, damp=None,
+    fx, fy, tau, counts, damp=None, load=None,
 ):  # fmt: skip
     """Wall contact force and moment on every link against polyline walls.
 
@@ -293,11 +294,12 @@ def contact_forces(
     each outline point is ``contact._point_load`` (§2.3.2, Eq. (23)) along the
     nearest segment (module docstring). With ``damp`` (not None), each stiction-ramp
     point's c a aᵀ is added to its link's row, as in the x-monotone kernel (the
-    ``implicit`` stiction step, :mod:`shcsnake.contact`). Returns the number of
-    points in contact.
+    ``implicit`` stiction step, :mod:`shcsnake.contact`); with ``load``, each
+    point's parts for the energy accounts (``contact.add_point_energy``). Returns the
+    number of points in contact.
     """
     n = xc.size
-    clear_outputs(fx, fy, tau, counts, damp)
+    clear_outputs(fx, fy, tau, counts, damp, load)
     if walls.ax.size == 0:
         return 0
     p = params
@@ -343,7 +345,7 @@ def contact_forces(
                     ds = h_c if j == 0 else h
                 tx = walls.tx[k]
                 ty = walls.ty[k]
-                fpx, fpy, f_n, v_t = _point_load(
+                fpx, fpy, f_n, v_t, f_t = _point_load(
                     d_n, tx, ty, vx, vy, ds, 1.0, p, inv_v0, inv_dv
                 )
                 n_i += 1
@@ -352,6 +354,10 @@ def contact_forces(
                 t_z += rx * fpy - ry * fpx
                 if damp is not None:
                     add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, tx, ty, rx, ry)
+                if load is not None:
+                    add_point_energy(
+                        load, i, d_n, tx, ty, 1.0, ds, f_n, f_t, v_t, p, rx, ry
+                    )
         fx[i] = f_x
         fy[i] = f_y
         tau[i] = t_z
@@ -395,11 +401,11 @@ def nearest_segment_numpy(w: PolyWalls, px, py):
 
 def contact_forces_numpy(
     xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params,
-    fx=None, fy=None, tau=None, counts=None, damp=None,
+    fx=None, fy=None, tau=None, counts=None, damp=None, load=None,
 ):  # fmt: skip
     """Plain NumPy reference of :func:`contact_forces`: every outline point against
     every segment (no grid, no bound). Returns ``(fx, fy, tau, count)``; fills
-    ``damp`` (n, 6) when given."""
+    ``damp`` (n, 6) and ``load`` (n, 13) when given."""
     xc, yc, theta, vxc, vyc, thetad, half_length = (
         np.asarray(a, dtype=np.float64)
         for a in (xc, yc, theta, vxc, vyc, thetad, half_length)
@@ -407,6 +413,7 @@ def contact_forces_numpy(
     n = xc.size
     out = np.zeros((4, n))
     out_d = np.zeros((n, 6))
+    out_e = np.zeros((n, 13))
     k_wall, c_wall, mu_s, mu_k, v0, v1 = params[:6]
     for i in range(n):
         a, b, ds = contact.link_outline(
@@ -429,6 +436,8 @@ def contact_forces_numpy(
         )
         gx, gy = f_n * nx + f_t * tx, f_n * ny + f_t * ty
         out[:, i] = gx.sum(), gy.sum(), (rx * gy - ry * gx).sum(), hit.sum()
+        parts = (nx, ny, d_n * hit, f_n, f_t, v_t, ds * hit)
+        out_e[i] = contact.point_energy_numpy(rx, ry, tx, ty, parts, params)
         cp = contact.friction_slope_eq23_numpy(np.abs(v_t), mu_s * f_n, v0) * hit
         aw = rx * ty - ry * tx
         for k, (u, w) in enumerate(
@@ -440,6 +449,8 @@ def contact_forces_numpy(
             dst[:] = src
     if damp is not None:
         damp[:] = out_d
+    if load is not None:
+        load[:] = out_e
     return out[0], out[1], out[2], int(out[3].sum())
 
 

@@ -34,6 +34,7 @@ from numpy.typing import NDArray
 
 from shcsnake import ALL_CONTROLLERS, __version__, control
 from shcsnake import contact as wall_contact
+from shcsnake import energy as budget  # the energy accounts (`energy` is Eq. 20's sum)
 from shcsnake._jit import kernel
 from shcsnake.channels import Walls
 from shcsnake.config import config_hash
@@ -94,6 +95,8 @@ class SimParams(NamedTuple):
     max_speed: float  # |q̇| above this is divergence
     x0: float  # initial CM (m)
     y0: float
+    vx0: float  # initial CM velocity (m/s; 0 in every experiment: they start at rest)
+    vy0: float
 
 
 class Workspace(NamedTuple):
@@ -190,7 +193,8 @@ def _record(rec, r, t, q, ref, ws, z_t, power, energy, half_length):
 
 @numba.njit(cache=True, nogil=True)
 def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
-    """The time loop. Returns (status, last step, steps in contact, rows, joint energy).
+    """The time loop. Returns (status, last step, steps in contact, rows, joint energy,
+    energy accounts (:data:`shcsnake.energy.ACCOUNTS`)).
 
     rec : (n_steps // decimation + 1, len(series_columns)) NaN-filled output.
     The records' arrays are unpacked once, here: taking an array out of a record
@@ -205,6 +209,8 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     qdd = np.zeros(n + 2)
     q[n] = sp.x0
     q[n + 1] = sp.y0
+    qd[n] = sp.vx0
+    qd[n + 1] = sp.vy0
     theta = q[:n]
     thetad = qd[:n]
     ws = _workspace(n)
@@ -212,6 +218,8 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     fx, fy, tau, fcx, fcy, tauc = ws.fx, ws.fy, ws.tau, ws.fcx, ws.fcy, ws.tauc
     phi, phid, u, power, joint_energy = ws.phi, ws.phid, ws.u, ws.power, ws.joint_energy
     counts, touch, damp = ws.counts, ws.touch, ws.damp
+    led = budget.init_ledger(n)  # the energy accounts, apart from the state
+    acc, load = led.acc, led.load
     implicit = sp.stiction == 1
     l, kl, e1 = body.half_length, body.kl, body.half_width
     cst = control.init_state(ctrl, nj)
@@ -237,15 +245,16 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
             if implicit:  # the ramp's damping matrices too (contact.stiction)
                 wall_contact.wall_forces(
                     xc, yc, theta, vx, vy, thetad, l, e1, walls, contact, fcx, fcy,
-                    tauc, counts, damp,
+                    tauc, counts, damp, load,
                 )  # fmt: skip
             else:
                 wall_contact.wall_forces(
                     xc, yc, theta, vx, vy, thetad, l, e1, walls, contact, fcx, fcy,
-                    tauc, counts,
+                    tauc, counts, None, load,
                 )  # fmt: skip
             wall_contact.feel(counts, touch)
             drag_forces(cs, vx, vy, thetad, body, fx, fy, tau)
+            budget.keep_fluid(fx, fy, tau, led)
             for i in range(n):
                 fx[i] += fcx[i]
                 fy[i] += fcy[i]
@@ -258,10 +267,15 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
                 control.observe(ctrl, cst, ws.obs_x, ws.obs_f)
                 _record(rec, r, t, q, ref, ws, z_t[0], p_sub, energy - p_sub * h, l)
                 r += 1
+            if step == 0 and sub == 0:
+                budget.kinetic(vx, vy, thetad, cs, body, load, acc, 0)
             if step == sp.n_steps:
+                budget.kinetic(vx, vy, thetad, cs, body, load, acc, 1)
                 break
             for i in range(nj):
                 joint_energy[i] += power[i] * h
+            budget.motor_work(u, phid, h, acc)
+            budget.begin_step(qd, led)
             if implicit:  # (M + h D) q̈ = f: linearised backward Euler of the ramp
                 mass_system(cs, thetad, body, fx, fy, tau, u, ws)
                 wall_contact.add_stiction_damping(ws.mm, cs, kl, damp, h)
@@ -271,6 +285,7 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
             if not integrate(q, qd, qdd, h, sp.max_speed):
                 status = STATUS_DIVERGED
                 break
+            budget.step_work(cs, vx, vy, qd, qdd, u, body, damp, h, led)
         if status != STATUS_OK or step == sp.n_steps:
             break
         # 3. controller state: steering memory, the family's own state, the sensors
@@ -279,7 +294,7 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
         wall_contact.sense(sensors, touch, fcx, fcy)
         if z_t[0] > 0.0:
             contact_steps += 1
-    return status, step, contact_steps, r, ws.joint_energy_rec
+    return status, step, contact_steps, r, ws.joint_energy_rec, acc
 
 
 # ---- Python side ---------------------------------------------------------------------
@@ -338,6 +353,7 @@ class RunSpec:
     walls: Walls | PolyWalls | None = None
     environment: str = "open"
     start: tuple[float, float] = (0.0, 0.0)
+    velocity: tuple[float, float] = (0.0, 0.0)  # initial CM velocity, body translating
     steering: bool = True
     seed_key: tuple[int, ...] = ()
     weights: NDArray[np.float64] | None = None
@@ -367,6 +383,8 @@ def _check_run(cfg: dict[str, Any], controller: str, duration: float) -> SimPara
         max_speed=float(cfg["sim"]["max_speed"]),
         x0=0.0,
         y0=0.0,
+        vx0=0.0,
+        vy0=0.0,
     )
     rec_bytes = (sp.n_steps // sp.decimation + 1) * len(series_columns()) * 8
     if rec_bytes > MAX_RECORD_BYTES:
@@ -399,7 +417,12 @@ def _pack_spec(
     ):  # those are built contiguous, once per channel
         walls = Walls(*(np.ascontiguousarray(a, dtype=float) for a in walls))
     return base._replace(
-        sim=base.sim._replace(x0=float(spec.start[0]), y0=float(spec.start[1])),
+        sim=base.sim._replace(
+            x0=float(spec.start[0]),
+            y0=float(spec.start[1]),
+            vx0=float(spec.velocity[0]),
+            vy0=float(spec.velocity[1]),
+        ),
         controller=ctrl,
         steering=steering.pack(cfg, family, spec.steering, spec.path),
         walls=walls,
@@ -462,7 +485,8 @@ def simulate(
     **spec : the fields of :class:`RunSpec`:
         walls (``shcsnake.channels.Walls`` or None: open water); environment (label
         stored with the run: ``open``, ``straight:0.30``, ``uneven:17``); start (initial
-        CM, m; the robot starts straight along +x and at rest); steering (heading
+        CM, m; the robot starts straight along +x); velocity (initial CM velocity,
+        m/s, every link translating with it; default at rest); steering (heading
         control, off in uneven channels, SPEC §3); seed_key (spawn key of the run's
         ``SeedSequence(cfg["seed"], spawn_key=seed_key)``, made by
         ``shcsnake.seeds.spawn_key``); weights (λ 5 × 4 of an SHC
@@ -521,7 +545,7 @@ def _finish(
     cfg, setup, controller, duration, spec, packed, rec, out, cols, record
 ) -> Run:
     """The :class:`Run` of one finished loop: status, SPEC §5 summary, series."""
-    status, last, contact_steps, r, joint_energy = out
+    status, last, contact_steps, r, joint_energy, accounts = out
     rows = rec[:r]
     series = None
     if record:
@@ -540,6 +564,7 @@ def _finish(
         readings=setup.readings,
     )
     summary["joint_energy"] = [float(e) for e in joint_energy]
+    summary["energy"] = budget.accounts(accounts if status_s == "ok" else None)
     if status_s == "diverged":
         summary["reason"] = (
             f"diverged at t = {last * packed.sim.dt:.3f} s (controller {controller}, "
@@ -565,11 +590,17 @@ def _finish(
 # ---- the same loop from the NumPy twins (test reference) ------------------------------
 
 
-def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
+def run_numpy(
+    packed: Packed,
+    rng: np.random.Generator,
+    accounts: NDArray[np.float64] | None = None,
+) -> NDArray[np.float64]:
     """Every step of :func:`_run` from the kernels' plain-NumPy twins; returns ``rec``.
 
     Slow (~1 ms per step): for tests over a few hundred steps. Records every step
     whatever ``sim.decimation`` says; the row layout is :func:`series_columns`.
+    ``accounts`` ((len(shcsnake.energy.ACCOUNTS),), zeros), if given, receives the
+    energy accounts from their twins.
     """
     sp, body, mot, ctrl, steer, contact, walls = packed
     n = body.kl.shape[0]
@@ -577,12 +608,15 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
     h = sp.dt / sp.substeps
     q, qd = np.zeros(n + 2), np.zeros(n + 2)
     q[n], q[n + 1] = sp.x0, sp.y0
+    qd[n], qd[n + 1] = sp.vx0, sp.vy0
     cst = control.twin(ctrl, "init_state")(ctrl, nj)
     sst = steering.init_state.py_func()
     ref, ref_d = np.zeros(nj), np.zeros(nj)
     obs_x, obs_f = np.zeros(N_KERNELS), np.zeros(nj)
     sensors = wall_contact.init_sensors_numpy(n)
     counts, touch, damp = np.zeros(n), np.zeros(n), np.zeros((n, 6))
+    load = np.zeros((n, 13))
+    acc = np.zeros(len(budget.ACCOUNTS)) if accounts is None else accounts
     rows, energy = [], 0.0
     for step in range(sp.n_steps + 1):
         t = step * sp.dt
@@ -594,7 +628,7 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
             xc, yc, vx, vy = link_states_numpy(q[:n], qd, q[n:], body.kl)
             fcx, fcy, tauc, _ = wall_contact.wall_forces_numpy(
                 xc, yc, q[:n], vx, vy, qd[:n], body.half_length, body.half_width,
-                walls, contact, counts=counts, damp=damp,
+                walls, contact, counts=counts, damp=damp, load=load,
             )  # fmt: skip
             touch[counts > 0] = 1.0
             fx, fy, tau = drag_forces_numpy(q[:n], vx, vy, qd[:n], body)
@@ -608,8 +642,17 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
                     [sensors.z_t[0], power, energy, np.min(xc - half), np.max(xc + half)],
                 ]))  # fmt: skip
             energy += power * h
+            if (step == 0 and sub == 0) or step == sp.n_steps:
+                end = int(step == sp.n_steps)
+                t_body, t_fluid, pe = budget.kinetic_numpy(q[:n], qd, body, load)
+                acc[budget.KE + end] = t_body
+                acc[budget.KE_FLUID + end] = t_fluid
+                acc[budget.PE_WALL + end] = pe
             if step == sp.n_steps:
                 break
+            pos, neg = budget.motor_work_numpy(u, np.diff(qd[:n]), h)
+            acc[budget.E_MOTOR_POS] += pos
+            acc[budget.E_MOTOR_NEG] += neg
             extra = None
             if sp.stiction == 1:
                 extra = wall_contact.stiction_damping_numpy(q[:n], body.kl, damp, h)
@@ -617,8 +660,12 @@ def run_numpy(packed: Packed, rng: np.random.Generator) -> NDArray[np.float64]:
                 q[:n], qd[:n], body.kl, body.mass, body.mu_n, body.j_total,
                 fx + fcx, fy + fcy, tau + tauc, u, damping=extra,
             )  # fmt: skip
+            theta0, qd0 = q[:n].copy(), qd.copy()
             if not integrate_numpy(q, qd, qdd, h, sp.max_speed):
                 return np.array(rows)
+            budget.add_numpy(acc, budget.step_work_numpy(
+                theta0, qd0, qd, qdd, u, body, load, h, stiction_damping=extra,
+            ))  # fmt: skip
         if step == sp.n_steps:
             break
         steering.advance_numpy(sst, err, qdd, n, sp.dt)
