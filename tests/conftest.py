@@ -36,7 +36,6 @@ def make_body(
         half_length=np.asarray(half_length if half_length is not None else z, float),
         mass=np.asarray(mass, float),
         j_total=np.asarray(j_total, float),
-        lambda1=z if c is None else c.lambda1,
         c_t=z if c is None else c.c_t,
         c_n=z if c is None else c.c_n,
         mu_n=np.asarray(mu_n, float),

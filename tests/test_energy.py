@@ -18,7 +18,12 @@ import pytest
 from shcsnake import energy
 from shcsnake.channels import generate_uneven_channels, read_channel, straight_channel
 from shcsnake.config import load_config
-from shcsnake.contact import ContactParams, contact_forces, contact_forces_numpy
+from shcsnake.contact import (
+    N_PARTS,
+    ContactParams,
+    contact_forces,
+    contact_forces_numpy,
+)
 from shcsnake.experiments import open_environment, run_row
 from shcsnake.polyline import from_walls
 from shcsnake.sim import _run, pack_run, run_numpy, series_columns, simulate
@@ -195,35 +200,37 @@ class TestHandWorked:
 
     def _pressed(self, vx, vy):
         """One link 1 mm into the lower wall of a 0.30 m channel: 19 points of its
-        lower side touch (the doctest of contact.link_contact_forces)."""
+        lower side touch (the doctest of contact.link_contact_forces). Returns the
+        link's load parts and its contact force (F_x, F_y)."""
         z = np.zeros(1)
         args = (z, np.array([-0.061]), z, np.array([vx]), np.array([vy]), z,
                 np.array([0.09]), 0.09, *straight_channel(0.3), self.P)  # fmt: skip
         out = [np.zeros(1) for _ in range(4)]
-        load = np.zeros((1, 13))
+        load = np.zeros((1, N_PARTS))
         contact_forces(*args, *out, None, load)
-        ref = np.zeros((1, 13))
+        ref = np.zeros((1, N_PARTS))
         contact_forces_numpy(*args, load=ref)
         np.testing.assert_allclose(load, ref, rtol=1e-12, atol=1e-15)
-        return load[0], out[1][0]
+        return load[0], out[0][0], out[1][0]
 
     def test_point_loads_split_into_spring_damping_and_friction(self):
         k, c, d, ds, n = 3e4, 500.0, 1e-3, 0.01, 19
-        load, fy = self._pressed(0.0, -0.01)  # moving 1 cm/s into the wall
+        load, _, fy = self._pressed(0.0, -0.01)  # moving 1 cm/s into the wall
         assert load[1] == pytest.approx(n * k * d * ds)  # spring, up
-        assert load[4] == pytest.approx(n * c * 0.01 * ds)  # damping, up
-        assert load[1] + load[4] == pytest.approx(fy)
-        assert load[12] == pytest.approx(n * 0.5 * k * d**2 * ds)  # ½ k d² Δs
-        assert not load[6:12].any()  # no tangential speed, no friction
+        assert fy - load[1] == pytest.approx(n * c * 0.01 * ds)  # damping, up
+        assert load[9] == pytest.approx(n * 0.5 * k * d**2 * ds)  # ½ k d² Δs
+        assert not load[3:9].any()  # no tangential speed, no friction
         # leaving fast: F_N clips to 0; the damping part cancels the spring's
-        load, fy = self._pressed(0.0, 1.0)
-        assert fy == 0.0 and load[4] == pytest.approx(-load[1])
+        load, _, fy = self._pressed(0.0, 1.0)
+        assert fy == 0.0 and load[1] > 0
         # sliding at 0.5 mm/s (the stiction ramp) and at 1 cm/s (Coulomb)
         f_n = n * k * d * ds
-        load, _ = self._pressed(5e-4, 0.0)
-        assert load[6] == pytest.approx(-0.5 * 0.8 * f_n) and load[9] == 0.0
-        load, _ = self._pressed(1e-2, 0.0)
-        assert load[9] == pytest.approx(-0.6 * f_n) and load[6] == 0.0
+        load, fx, _ = self._pressed(5e-4, 0.0)
+        assert load[3] == pytest.approx(-0.5 * 0.8 * f_n) == pytest.approx(fx)
+        assert load[6] == 0.0
+        load, fx, _ = self._pressed(1e-2, 0.0)
+        assert load[6] == pytest.approx(-0.6 * f_n) == pytest.approx(fx)
+        assert load[3] == 0.0
 
 
 _TWIN_CASES = {

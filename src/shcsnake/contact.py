@@ -108,6 +108,8 @@ __all__ = [
     "ContactForces",
     "ContactParams",
     "Sensors",
+    "NO_PARTS",
+    "N_PARTS",
     "add_point_energy",
     "add_ramp_damping",
     "add_stiction_damping",
@@ -131,6 +133,7 @@ __all__ = [
     "sense",
     "sense_numpy",
     "stiction_damping_numpy",
+    "store_point_energy",
     "stiction_mode",
 ]
 
@@ -373,39 +376,50 @@ def _point_load(d_n, tx, ty, vx, vy, ds, side, p, inv_v0, inv_dv):
     return f_n * nx + f_t * tx, f_n * ny + f_t * ty, f_n, v_t, f_t
 
 
-@kernel
-def add_point_energy(load, i, d_n, tx, ty, side, ds, f_n, f_t, v_t, p, rx, ry):
-    """Split one touching point's load into the energy accounts' parts (load[i]).
+#: The columns of a link's row of ``load`` (:func:`add_point_energy`).
+N_PARTS = 10
+#: A link's contact load parts before any point touches (:func:`add_point_energy`).
+NO_PARTS = (0.0,) * N_PARTS
 
-    ``load`` (n, 13), per link: the spring part k_wall d_N Δs n, the damping part
-    (F_N − k_wall d_N Δs) n, the friction F_t t on Eq. (23)'s stiction ramp
-    (|v_T| ≤ v0) and off it (blend and Coulomb), each as (F_x, F_y, τ) about the link
-    CM (columns 0–2, 3–5, 6–8, 9–11), and column 12 the elastic energy ½ k_wall d_N² Δs
-    (J). Where the damping clips F_N to 0 the damping part is −k_wall d_N Δs: the wall
-    cannot pull, so the spring stays ideal and the damping absorbs what it would
-    return. :mod:`shcsnake.energy` pairs the parts with the step's velocities.
+
+@kernel
+def add_point_energy(parts, d_n, tx, ty, side, ds, f_t, v_t, p, rx, ry):
+    """``parts`` plus one touching point's load, split for the energy accounts.
+
+    ``parts`` (10-tuple, from :data:`NO_PARTS`), per link, each as (F_x, F_y, τ)
+    about the link CM: 0–2 the spring part k_wall d_N Δs n of F_N, 3–5 the friction
+    F_t t on Eq. (23)'s stiction ramp (|v_T| ≤ v0), 6–8 the friction off it (blend
+    and Coulomb); 9 the elastic energy ½ k_wall d_N² Δs (J). The rest of the link's
+    contact load is the walls' damping, (F_N − k_wall d_N Δs) n, which is
+    −k_wall d_N Δs n where the damping clips F_N to 0 (the wall cannot pull: the
+    spring stays ideal and the damping absorbs what it would return);
+    :func:`shcsnake.energy.step_work` takes it as the contact load less these parts.
+    The kernels keep the tuple in registers over a link's points and write it to the
+    link's ``load`` row once (:func:`store_point_energy`).
     """
-    nx = -side * ty
-    ny = side * tx
     f_s = p.k_wall * d_n * ds
-    f_d = f_n - f_s
-    fx = f_s * nx
-    fy = f_s * ny
-    load[i, 0] += fx
-    load[i, 1] += fy
-    load[i, 2] += rx * fy - ry * fx
-    fx = f_d * nx
-    fy = f_d * ny
-    load[i, 3] += fx
-    load[i, 4] += fy
-    load[i, 5] += rx * fy - ry * fx
-    k = 6 if abs(v_t) <= p.v0 else 9
+    sx = -side * ty * f_s  # f_s n, n = side (−t_y, t_x)
+    sy = side * tx * f_s
     fx = f_t * tx
     fy = f_t * ty
-    load[i, k] += fx
-    load[i, k + 1] += fy
-    load[i, k + 2] += rx * fy - ry * fx
-    load[i, 12] += 0.5 * f_s * d_n
+    ft = rx * fy - ry * fx
+    # on the ramp or off it, without a branch (which way a point goes is not
+    # predictable)
+    r = 1.0 if abs(v_t) <= p.v0 else 0.0
+    k = 1.0 - r
+    return (
+        parts[0] + sx, parts[1] + sy, parts[2] + (rx * sy - ry * sx),
+        parts[3] + r * fx, parts[4] + r * fy, parts[5] + r * ft,
+        parts[6] + k * fx, parts[7] + k * fy, parts[8] + k * ft,
+        parts[9] + 0.5 * f_s * d_n,
+    )  # fmt: skip
+
+
+@kernel
+def store_point_energy(load, i, parts):
+    """Write a link's accumulated parts (:func:`add_point_energy`) into ``load[i]``."""
+    for k in range(N_PARTS):
+        load[i, k] = parts[k]
 
 
 @kernel
@@ -519,9 +533,11 @@ def contact_forces(
         points (module docstring), entries (xx, xy, xω, yy, yω, ωω) in N s/m, N s,
         N m s. Omitted (None, the ``explicit`` step), this kernel is compiled
         without it.
-    load : (n, 13) float64, out, optional
+    load : (n, N_PARTS) float64, out, optional
         Each link's contact load split for the energy accounts
-        (:func:`add_point_energy`); omitted (None), compiled without it.
+        (:func:`add_point_energy`), written for the links with points in contact
+        (``counts`` > 0) and left as it was for the others (so open water costs
+        nothing); omitted (None), compiled without it.
 
     Returns
     -------
@@ -529,7 +545,7 @@ def contact_forces(
         Number of outline points in contact (d_N > 0).
     """
     n = xc.size
-    clear_outputs(fx, fy, tau, counts, damp, load)
+    clear_outputs(fx, fy, tau, counts, damp)
     if wall_x.size == 0:
         return 0
     inv_v0 = 1.0 / params.v0
@@ -547,20 +563,23 @@ def contact_forces(
         f_y = 0.0
         t_z = 0.0
         n_i = 0
+        parts = NO_PARTS  # the energy accounts' split, with ``load``
         if yc[i] - ey < lo_max:  # the lower wall is within reach
-            f_x, f_y, t_z, cnt = _wall_contact(
+            f_x, f_y, t_z, cnt, parts = _wall_contact(
                 xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
                 wall_x, wall_lo, 1.0, lo_max, k0, k1, params, inv_v0, inv_dv,
-                f_x, f_y, t_z, damp, i, load,
+                f_x, f_y, t_z, damp, i, load, parts,
             )  # fmt: skip
             n_i += cnt
         if yc[i] + ey > hi_min:  # the upper wall
-            f_x, f_y, t_z, cnt = _wall_contact(
+            f_x, f_y, t_z, cnt, parts = _wall_contact(
                 xc[i], yc[i], vxc[i], vyc[i], thetad[i], l, half_width, c, s,
                 wall_x, wall_hi, -1.0, hi_min, k0, k1, params, inv_v0, inv_dv,
-                f_x, f_y, t_z, damp, i, load,
+                f_x, f_y, t_z, damp, i, load, parts,
             )  # fmt: skip
             n_i += cnt
+        if load is not None and n_i > 0:
+            store_point_energy(load, i, parts)
         fx[i] = f_x
         fy[i] = f_y
         tau[i] = t_z
@@ -643,14 +662,15 @@ def _nearest(px, py, kc, m, xa, ya, xb, yb, tx, ty, s0, s1, sgn, wall_x, wy):
 @kernel
 def _wall_contact(  # noqa: PLR0913
     xc, yc, vxc, vyc, om, l, e1, c, s, wall_x, wy, sgn, bound, k0, k1, p,
-    inv_v0, inv_dv, f_x, f_y, t_z, damp, i, load,
+    inv_v0, inv_dv, f_x, f_y, t_z, damp, i, load, parts,
 ):  # fmt: skip
     """One link's outline points against one wall (sgn +1 lower, −1 upper).
 
     Adds each touching point's force and moment to (f_x, f_y, t_z) in outline order;
-    returns them and the number of points touching. With ``damp`` (not None), adds
-    each ramp point's c a aᵀ to row i (the ``implicit`` stiction step); with ``load``
-    (not None), each point's parts for the energy accounts (:func:`add_point_energy`).
+    returns them, the number of points touching and ``parts``. With ``damp`` (not
+    None), adds each ramp point's c a aᵀ to row i (the ``implicit`` stiction step);
+    with ``load`` (not None), each point's parts for the energy accounts to ``parts``
+    (:func:`add_point_energy`).
     """
     m = wall_x.size
     n_l = _n_intervals(2.0 * l, p.dx_segment)
@@ -710,16 +730,15 @@ def _wall_contact(  # noqa: PLR0913
             if damp is not None:
                 add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, ntx, nty, rx, ry)
             if load is not None:
-                add_point_energy(
-                    load, i, d_n, ntx, nty, sgn, ds, f_n, f_t, v_t, p, rx, ry
+                parts = add_point_energy(
+                    parts, d_n, ntx, nty, sgn, ds, f_t, v_t, p, rx, ry
                 )
-    return f_x, f_y, t_z, count
+    return f_x, f_y, t_z, count, parts
 
 
 @kernel
-def clear_outputs(fx, fy, tau, counts, damp, load=None):
-    """Zero a contact kernel's per-link outputs (``damp``'s and ``load``'s rows too,
-    when given)."""
+def clear_outputs(fx, fy, tau, counts, damp):
+    """Zero a contact kernel's per-link outputs (``damp``'s rows too, when given)."""
     for i in range(fx.size):
         fx[i] = 0.0
         fy[i] = 0.0
@@ -728,9 +747,6 @@ def clear_outputs(fx, fy, tau, counts, damp, load=None):
         if damp is not None:
             for k in range(6):
                 damp[i, k] = 0.0
-        if load is not None:
-            for k in range(load.shape[1]):
-                load[i, k] = 0.0
 
 
 @kernel
@@ -1028,18 +1044,13 @@ def _wall_forces_numpy(px, py, vx, vy, ds, wx, wy, side, params):
 
 def point_energy_numpy(rx, ry, tx, ty, parts, params):
     """Reference of :func:`add_point_energy`, summed over one link's points: the
-    (13,) row of ``load``. ``parts`` = (nx, ny, d_N, F_N, F_t, v_T, Δs) per point
-    (0 where a point does not touch)."""
+    (N_PARTS,) row of ``load``. ``parts`` = (nx, ny, d_N, F_N, F_t, v_T, Δs) per
+    point (0 where a point does not touch)."""
     nx, ny, d_n, f_n, f_t, v_t, ds = parts
     f_s = params.k_wall * d_n * ds
     ramp = np.abs(v_t) <= params.v0
     rows = []
-    for mag, ex, ey in (
-        (f_s, nx, ny),
-        (f_n - f_s, nx, ny),
-        (f_t * ramp, tx, ty),
-        (f_t * ~ramp, tx, ty),
-    ):
+    for mag, ex, ey in ((f_s, nx, ny), (f_t * ramp, tx, ty), (f_t * ~ramp, tx, ty)):
         gx, gy = mag * ex, mag * ey
         rows += [gx.sum(), gy.sum(), (rx * gy - ry * gx).sum()]
     return np.array(rows + [(0.5 * f_s * d_n).sum()])
@@ -1081,7 +1092,7 @@ def contact_forces_numpy(
     n = xc.size
     out_x, out_y, out_t, out_n = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
     out_d = np.zeros((n, 6))
-    out_e = np.zeros((n, 13))
+    out_e = np.zeros((n, N_PARTS))
     count = 0
     if wall_x.size > 0:
         m = wall_x.size

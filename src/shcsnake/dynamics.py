@@ -68,7 +68,6 @@ class Body(NamedTuple):
     half_length: NDArray[np.float64]  # l_i (m)
     mass: NDArray[np.float64]  # m_i (kg)
     j_total: NDArray[np.float64]  # J_i + λ1,i (kg m²), rotational inertia with added
-    lambda1: NDArray[np.float64]  # λ1,i (kg m²), the added inertia (energy accounts)
     c_t: NDArray[np.float64]  # tangential drag
     c_n: NDArray[np.float64]  # normal drag
     mu_n: NDArray[np.float64]  # normal added mass (kg)
@@ -107,7 +106,6 @@ def pack_body(cfg: dict[str, Any], robot: Robot | None = None) -> Body:
         half_length=robot.half_length,
         mass=robot.mass,
         j_total=robot.inertia + fc.lambda1,
-        lambda1=fc.lambda1,
         c_t=fc.c_t,
         c_n=fc.c_n,
         mu_n=fc.mu_n,

@@ -61,7 +61,7 @@ other's: with it in the balance the residual is ~100× larger (0.1 J of 18 J for
 serpenoid's first 2 s at dt = 1 ms, from its start transient), still first order.
 
 The accounts are accumulated inside the compiled loop (:func:`shcsnake.sim._run`) in
-the :class:`Ledger`, apart from the state, so they change no bit of the motion; the
+accumulators of their own, apart from the state, so they change no bit of the motion; the
 NumPy twins (``*_numpy``) rebuild them from the matrix form for
 :func:`shcsnake.sim.run_numpy`. NaN for a run that diverged.
 """
@@ -70,38 +70,34 @@ from __future__ import annotations
 
 from typing import Any, NamedTuple
 
-import numba
 import numpy as np
 from numpy.typing import NDArray
 
 from shcsnake._fixed import fixed_matmul as mm
 from shcsnake._jit import kernel
-from shcsnake.dynamics import link_states, link_states_numpy
+from shcsnake.dynamics import link_states_numpy
 from shcsnake.fluid import (
-    added_mass_rotation,
     added_mass_rotation_numpy,
     drag_forces_numpy,
+    kirchhoff_terms,
 )
 
 __all__ = [
     "ACCOUNTS",
     "BALANCE_WORKS",
     "COLUMNS",
-    "Ledger",
+    "EnergyParams",
     "accounts",
     "add_numpy",
-    "begin_step",
-    "init_ledger",
-    "keep_fluid",
     "kinetic",
     "kinetic_numpy",
-    "motor_work",
     "motor_work_numpy",
+    "pack",
     "step_work",
     "step_work_numpy",
 ]
 
-#: The accumulators of :attr:`Ledger.acc`, in order (J). The ``*_start``/``*_end``
+#: The accumulators (the loop's ``acc``), in order (J). The ``*_start``/``*_end``
 #: pairs are states, the others integrals over the run.
 ACCOUNTS = (
     "e_motor_pos",
@@ -143,81 +139,55 @@ BALANCE_WORKS = (
 COLUMNS = (*ACCOUNTS[:10], "e_friction", *ACCOUNTS[10:], "e_residual")
 
 
-class Ledger(NamedTuple):
-    """The energy accounts' accumulators and scratch of one run (allocated once)."""
+class EnergyParams(NamedTuple):
+    """What the accounts need of the robot beyond :class:`shcsnake.dynamics.Body`,
+    (n,) per link (a record of its own: a bigger ``Body`` slows every kernel that
+    takes it, 8 % of the open-water step for one more array)."""
 
-    acc: NDArray[np.float64]  # (N_ACCOUNTS,) the accounts, ACCOUNTS order
-    load: NDArray[np.float64]  # (n, 13) contact load parts (contact.add_point_energy)
-    qd0: NDArray[np.float64]  # (n+2,) q̇ at the start of the sub-step
-    fluid: NDArray[np.float64]  # (3, n) fluid force and torque per link (drag + K.)
-    kir: NDArray[np.float64]  # (3, n) its Kirchhoff terms
-    acc_lin: NDArray[np.float64]  # (2, n) G q̈: link accelerations without γ
-    pos: NDArray[np.float64]  # (2, n) scratch
+    inertia: NDArray[np.float64]  # J_i (kg m²), the link's own
+    lambda1: NDArray[np.float64]  # λ1,i (kg m²), the water's added inertia
 
 
-@numba.njit(cache=True)
-def init_ledger(n):
-    """A zeroed :class:`Ledger` for ``n`` links."""
-    z = np.zeros
-    return Ledger(z(N_ACCOUNTS), z((n, 13)), z(n + 2), z((3, n)), z((3, n)),
-                  z((2, n)), z((2, n)))  # fmt: skip
+def pack(cfg: dict[str, Any], robot: Any = None) -> EnergyParams:
+    """:class:`EnergyParams` of the config's robot (``robot``, when the caller has
+    built it) in the config's fluid."""
+    from shcsnake.fluid import coefficients_from_config
+    from shcsnake.robot import Robot
+
+    robot = Robot.from_config(cfg) if robot is None else robot
+    lam = coefficients_from_config(cfg).lambda1
+    return EnergyParams(np.ascontiguousarray(robot.inertia, dtype=np.float64),
+                        np.ascontiguousarray(lam, dtype=np.float64))  # fmt: skip
 
 
-@kernel
-def keep_fluid(fx, fy, tau, led):
-    """Keep the fluid loads of the sub-step (before the contact loads are added)."""
-    for i in range(fx.size):
-        led.fluid[0, i] = fx[i]
-        led.fluid[1, i] = fy[i]
-        led.fluid[2, i] = tau[i]
+# The kernels take arrays, not records (the loop unpacks its records once), and the
+# loop calls one of them per sub-step: every call site added to the step loop slows
+# its code beyond the call's own cost (measured: three calls of ~150 ns together
+# cost 0.4 µs per step of the serpenoid in open water, one call 0.1 µs).
 
 
 @kernel
-def motor_work(u, phid, h, acc):
-    """Add the joints' positive and negative work u_i φ̇_i h (the sub-step's start)."""
-    for i in range(u.size):
-        p = u[i] * phid[i]
-        if p > 0.0:
-            acc[E_MOTOR_POS] += p * h
-        else:
-            acc[E_MOTOR_NEG] += p * h
+def step_work(cs, vx, vy, qd, qdd, u, fx, fy, tau, fcx, fcy, tauc, kl, mu_n, lambda1,
+              kirchhoff_links, load, counts, damp, h, acc):  # fmt: skip
+    """Add one sub-step's works (:data:`ACCOUNTS`), called after
+    :func:`shcsnake.dynamics.integrate`.
 
+    cs (2, n), vx, vy (n,): the sub-step's start (the loads' state); qd (n+2,) its
+    end and qdd the q̈ it took, so q̇ at the start is qd − h qdd; u (n−1,) the joint
+    torques; fx, fy, tau (n,) the loads on the links (fluid plus contact), fcx, fcy,
+    tauc their contact part; kl (n, n), mu_n, lambda1 (n,): KL, μ_n, λ1;
+    ``kirchhoff_links``: :attr:`shcsnake.dynamics.Body.kirchhoff_links` (its length
+    a compile-time constant); load (n, N_PARTS) the contact parts
+    (:func:`shcsnake.contact.add_point_energy`, read for the links with ``counts`` >
+    0), damp (n, 6) the implicit stiction step's C_i (zeros under ``explicit``).
 
-@kernel
-def begin_step(qd, led):
-    """Keep q̇ at the start of the sub-step."""
-    for k in range(qd.size):
-        led.qd0[k] = qd[k]
-
-
-@kernel
-def step_work(cs, vx, vy, qd, qdd, u, body, damp, h, led):
-    """Add one sub-step's works, every load paired with the midpoint velocity.
-
-    Called after :func:`shcsnake.dynamics.integrate`: cs (2, n), vx, vy (n,) are the
-    sub-step's start (the loads' state), qd (n+2,) its end, qdd the q̈ it took, u
-    (n−1,) the joint torques; ``damp`` (n, 6) the implicit stiction step's C_i (zeros
-    under ``explicit``).
+    The motors' positive and negative work pair u with the start's φ̇ (Eq. 20's
+    pairing); every other load, and ``e_motor``, with the midpoint velocity: link i's
+    is ṙ_i + h/2 G_i q̈ (G at the start) and ω_i + h/2 θ̈_i; its acceleration is
+    r̈_i = G_i q̈ + γ_i (γ_i = −Σ_j KL_ij θ̇_j² (cos θ_j, sin θ_j), as in
+    :func:`shcsnake.dynamics.mass_system`).
     """
-    n = len(body.links)
-    kl = body.kl
-    mu_n = body.mu_n
-    lambda1 = body.lambda1
-    qd0 = led.qd0
-    fl = led.fluid
-    kir = led.kir
-    load = led.load
-    ax = led.acc_lin[0]
-    ay = led.acc_lin[1]
-    # G q̈ (the link accelerations but γ); the midpoint link velocity is ṙ + h/2 G q̈
-    link_states(cs, qdd[:n], 0.0, 0.0, qdd[n], qdd[n + 1], kl, led.pos[0],
-                led.pos[1], ax, ay)  # fmt: skip
-    for i in range(n):
-        kir[0, i] = 0.0
-        kir[1, i] = 0.0
-        kir[2, i] = 0.0
-    if len(body.kirchhoff_links) > 0:  # a compile-time constant
-        added_mass_rotation(cs, vx, vy, qd0[:n], mu_n, kir[0], kir[1], kir[2])
+    n = vx.size
     half = 0.5 * h
     w_drag = 0.0
     w_am = 0.0
@@ -229,44 +199,71 @@ def step_work(cs, vx, vy, qd, qdd, u, body, damp, h, led):
     for i in range(n):
         c = cs[0, i]
         s = cs[1, i]
-        mx = vx[i] + half * ax[i]
-        my = vy[i] + half * ay[i]
-        mw = 0.5 * (qd0[i] + qd[i])
-        kx = kir[0, i]
-        ky = kir[1, i]
-        kt = kir[2, i]
-        w_drag += (fl[0, i] - kx) * mx + (fl[1, i] - ky) * my + (fl[2, i] - kt) * mw
-        # added mass: −μ_n (n·r̈) n − λ1 θ̈ (+ Kirchhoff's terms), r̈ = G q̈ + γ
+        w0 = qd[i] - h * qdd[i]  # θ̇_i at the start
+        ax = 0.0  # G_i q̈ and γ_i
+        ay = 0.0
         gx = 0.0
         gy = 0.0
         for j in range(n):
-            w2 = kl[i, j] * qd0[j] * qd0[j]
+            k = kl[i, j]
+            a = k * qdd[j]
+            wj = qd[j] - h * qdd[j]
+            w2 = k * wj * wj
+            ax -= a * cs[1, j]
+            ay += a * cs[0, j]
             gx -= w2 * cs[0, j]
             gy -= w2 * cs[1, j]
-        n_acc = -s * (ax[i] + gx) + c * (ay[i] + gy)
+        ax += qdd[n]
+        ay += qdd[n + 1]
+        mx = vx[i] + half * ax
+        my = vy[i] + half * ay
+        mw = w0 + half * qdd[i]
+        kx = 0.0
+        ky = 0.0
+        kt = 0.0
+        if len(kirchhoff_links) > 0:  # a compile-time constant
+            kx, ky, kt = kirchhoff_terms(c, s, vx[i], vy[i], w0, mu_n[i])
+        # the fluid loads (all but the contact's) less Kirchhoff's terms: the drag
+        w_drag += (fx[i] - fcx[i] - kx) * mx + (fy[i] - fcy[i] - ky) * my
+        w_drag += (tau[i] - tauc[i] - kt) * mw
+        # added mass: −μ_n (n·r̈) n − λ1 θ̈ and Kirchhoff's terms
+        n_acc = -s * (ax + gx) + c * (ay + gy)
         n_vel = -s * mx + c * my
         w_am += -mu_n[i] * n_acc * n_vel - lambda1[i] * qdd[i] * mw
         w_am += kx * mx + ky * my + kt * mw
+        if counts[i] == 0.0:
+            continue  # no contact load, no ramp damping
         w_spring += load[i, 0] * mx + load[i, 1] * my + load[i, 2] * mw
-        w_damping += load[i, 3] * mx + load[i, 4] * my + load[i, 5] * mw
-        w_stiction += load[i, 6] * mx + load[i, 7] * my + load[i, 8] * mw
-        w_kinetic += load[i, 9] * mx + load[i, 10] * my + load[i, 11] * mw
+        w_stiction += load[i, 3] * mx + load[i, 4] * my + load[i, 5] * mw
+        w_kinetic += load[i, 6] * mx + load[i, 7] * my + load[i, 8] * mw
+        # the walls' damping: the contact load less the spring and the friction
+        dx = fcx[i] - load[i, 0] - load[i, 3] - load[i, 6]
+        dy = fcy[i] - load[i, 1] - load[i, 4] - load[i, 7]
+        dt = tauc[i] - load[i, 2] - load[i, 5] - load[i, 8]
+        w_damping += dx * mx + dy * my + dt * mw
         cxx = damp[i, 0]
-        cxy = damp[i, 1]
-        cxw = damp[i, 2]
         cyy = damp[i, 3]
-        cyw = damp[i, 4]
         cww = damp[i, 5]
         if cxx != 0.0 or cyy != 0.0 or cww != 0.0:
-            # the implicit step's load on link i, −h C_i A_i q̈
-            bx = cxx * ax[i] + cxy * ay[i] + cxw * qdd[i]
-            by = cxy * ax[i] + cyy * ay[i] + cyw * qdd[i]
-            bw = cxw * ax[i] + cyw * ay[i] + cww * qdd[i]
+            # the implicit step's load on link i, −h C_i A_i q̈ (A_i q̈ = ax, ay, θ̈_i)
+            cxy = damp[i, 1]
+            cxw = damp[i, 2]
+            cyw = damp[i, 4]
+            bx = cxx * ax + cxy * ay + cxw * qdd[i]
+            by = cxy * ax + cyy * ay + cyw * qdd[i]
+            bw = cxw * ax + cyw * ay + cww * qdd[i]
             w_implicit -= h * (bx * mx + by * my + bw * mw)
+    pos = 0.0
+    neg = 0.0
     w_motor = 0.0
     for i in range(n - 1):
-        w_motor += u[i] * (0.5 * ((qd0[i + 1] - qd0[i]) + (qd[i + 1] - qd[i])))
-    acc = led.acc
+        rate0 = (qd[i + 1] - h * qdd[i + 1]) - (qd[i] - h * qdd[i])  # φ̇ at the start
+        p = u[i] * rate0
+        pos += max(p, 0.0)  # branch-free: the sign of u φ̇ is not predictable
+        neg += min(p, 0.0)
+        w_motor += u[i] * (rate0 + half * (qdd[i + 1] - qdd[i]))
+    acc[E_MOTOR_POS] += pos * h
+    acc[E_MOTOR_NEG] += neg * h
     acc[E_MOTOR] += w_motor * h
     acc[E_DRAG] += w_drag * h
     acc[E_ADDED_MASS] += w_am * h
@@ -278,19 +275,20 @@ def step_work(cs, vx, vy, qd, qdd, u, body, damp, h, led):
 
 
 @kernel
-def kinetic(vx, vy, thetad, cs, body, load, acc, end):
+def kinetic(vx, vy, thetad, cs, mass, inertia, mu_n, lambda1, load, counts, acc, end):
     """Write the body's and the water's kinetic energy and the walls' elastic energy
-    (``load`` column 12) into the start (``end`` = 0) or end (1) accounts."""
+    (``load`` column 9 of the links in contact, ``counts`` > 0) into the start
+    (``end`` = 0) or end (1) accounts."""
     t_body = 0.0
     t_fluid = 0.0
     pe = 0.0
     for i in range(thetad.size):
         w = thetad[i]
-        t_body += body.mass[i] * (vx[i] * vx[i] + vy[i] * vy[i])
-        t_body += (body.j_total[i] - body.lambda1[i]) * w * w
+        t_body += mass[i] * (vx[i] * vx[i] + vy[i] * vy[i]) + inertia[i] * w * w
         vn = -cs[1, i] * vx[i] + cs[0, i] * vy[i]
-        t_fluid += body.mu_n[i] * vn * vn + body.lambda1[i] * w * w
-        pe += load[i, 12]
+        t_fluid += mu_n[i] * vn * vn + lambda1[i] * w * w
+        if counts[i] > 0.0:
+            pe += load[i, 9]
     acc[KE + end] = 0.5 * t_body
     acc[KE_FLUID + end] = 0.5 * t_fluid
     acc[PE_WALL + end] = pe
@@ -342,11 +340,12 @@ def motor_work_numpy(u, phid, h) -> tuple[float, float]:
 
 
 def step_work_numpy(
-    theta, qd0, qd1, qdd, u, body, load, h, *, stiction_damping=None
+    theta, qd0, qd1, qdd, u, body, epar, contact, load, h, *, stiction_damping=None
 ) -> dict[str, float]:
     """Reference of :func:`step_work` from the matrix form: each load as a
     generalised force Q on the midpoint q̇ (q̇0 + q̇1)/2, works h Qᵀ q̇_mid.
 
+    ``contact``: (fx, fy, tau) the contact load; ``load`` its parts;
     ``stiction_damping``: h Σ A_iᵀ C_i A_i (n+2, n+2) under ``implicit``
     (:func:`shcsnake.contact.stiction_damping_numpy`), else None.
     """
@@ -371,14 +370,16 @@ def step_work_numpy(
     nrm = np.stack([-np.sin(theta), np.cos(theta)])
     acc = (mm(g, qdd) + gamma).reshape(n, 2).T
     f_am = -body.mu_n * np.sum(nrm * acc, axis=0) * nrm
-    tau_am = -body.lambda1 * qdd[:n]
+    tau_am = -epar.lambda1 * qdd[:n]
     if body.kirchhoff:
         dfx, dfy, dtau = added_mass_rotation_numpy(theta, vx, vy, qd0[:n], body.mu_n)
         f_am, tau_am = f_am + np.stack([dfx, dfy]), tau_am + dtau
     out["e_added_mass"] = work(f_am[0], f_am[1], tau_am)
-    names = ("e_wall_spring", "e_wall_damping", "e_stiction", "e_kinetic_friction")
-    for k, name in enumerate(names):
-        out[name] = work(load[:, 3 * k], load[:, 3 * k + 1], load[:, 3 * k + 2])
+    spring, ramp, kinetic = load[:, 0:3].T, load[:, 3:6].T, load[:, 6:9].T
+    out["e_wall_spring"] = work(*spring)
+    out["e_wall_damping"] = work(*(np.asarray(contact) - spring - ramp - kinetic))
+    out["e_stiction"] = work(*ramp)
+    out["e_kinetic_friction"] = work(*kinetic)
     implicit = 0.0
     if stiction_damping is not None:
         implicit = -float(h * np.sum(mm(stiction_damping, qdd) * mid))
@@ -386,17 +387,18 @@ def step_work_numpy(
     return out
 
 
-def kinetic_numpy(theta, qd, body, load) -> tuple[float, float, float]:
+def kinetic_numpy(theta, qd, body, epar, load) -> tuple[float, float, float]:
     """Reference of :func:`kinetic`: (body T, water T_f, walls' elastic energy)."""
     n = theta.size
     g, _ = _g_gamma_numpy(theta, qd[:n], body.kl)
     r = mm(g, qd).reshape(n, 2)
     w = qd[:n]
-    inertia = body.j_total - body.lambda1
-    t_body = 0.5 * float(np.sum(body.mass * np.sum(r * r, axis=1) + inertia * w**2))
+    t_body = 0.5 * float(
+        np.sum(body.mass * np.sum(r * r, axis=1) + epar.inertia * w**2)
+    )
     vn = -np.sin(theta) * r[:, 0] + np.cos(theta) * r[:, 1]
-    t_fluid = 0.5 * float(np.sum(body.mu_n * vn**2 + body.lambda1 * w**2))
-    return t_body, t_fluid, float(np.sum(load[:, 12]))
+    t_fluid = 0.5 * float(np.sum(body.mu_n * vn**2 + epar.lambda1 * w**2))
+    return t_body, t_fluid, float(np.sum(load[:, 9]))
 
 
 def add_numpy(acc: NDArray[np.float64], works: dict[str, Any]) -> None:

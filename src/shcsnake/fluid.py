@@ -47,6 +47,7 @@ __all__ = [
     "added_mass_rotation",
     "added_mass_rotation_numpy",
     "drag_forces",
+    "kirchhoff_terms",
     "drag_forces_numpy",
 ]
 
@@ -148,15 +149,23 @@ def added_mass_rotation(cs, vx, vy, thetad, mu_n, fx, fy, tau):
     Adds to fx, fy, tau (n,).
     """
     for i in range(thetad.size):
-        c = cs[0, i]
-        s = cs[1, i]
-        u = c * vx[i] + s * vy[i]
-        v = -s * vx[i] + c * vy[i]
-        mw = mu_n[i] * thetad[i]
-        # μ_n ω (u n + v t), n = (−s, c), t = (c, s)
-        fx[i] += mw * (v * c - u * s)
-        fy[i] += mw * (v * s + u * c)
-        tau[i] -= mu_n[i] * u * v
+        kx, ky, kt = kirchhoff_terms(cs[0, i], cs[1, i], vx[i], vy[i], thetad[i],
+                                     mu_n[i])  # fmt: skip
+        fx[i] += kx
+        fy[i] += ky
+        tau[i] += kt
+
+
+@kernel
+def kirchhoff_terms(c, s, vx, vy, w, mu):
+    """One link's terms of :func:`added_mass_rotation`: (F_x, F_y, M) of
+    μ_n ω (u n + v t) and −μ_n u v (cos θ, sin θ = c, s; CM velocity vx, vy; ω = w;
+    μ_n = mu)."""
+    u = c * vx + s * vy
+    v = -s * vx + c * vy
+    mw = mu * w
+    # μ_n ω (u n + v t), n = (−s, c), t = (c, s)
+    return mw * (v * c - u * s), mw * (v * s + u * c), -(mu * u * v)
 
 
 def drag_forces_numpy(

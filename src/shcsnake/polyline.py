@@ -54,6 +54,7 @@ from numpy.typing import ArrayLike, NDArray
 from shcsnake import contact
 from shcsnake._jit import kernel
 from shcsnake.contact import (
+    NO_PARTS,
     _n_intervals,
     _point_load,
     _seg_d2_dn,
@@ -61,6 +62,7 @@ from shcsnake.contact import (
     add_point_energy,
     add_ramp_damping,
     clear_outputs,
+    store_point_energy,
 )
 
 __all__ = [
@@ -294,12 +296,12 @@ def contact_forces(
     each outline point is ``contact._point_load`` (§2.3.2, Eq. (23)) along the
     nearest segment (module docstring). With ``damp`` (not None), each stiction-ramp
     point's c a aᵀ is added to its link's row, as in the x-monotone kernel (the
-    ``implicit`` stiction step, :mod:`shcsnake.contact`); with ``load``, each
-    point's parts for the energy accounts (``contact.add_point_energy``). Returns the
-    number of points in contact.
+    ``implicit`` stiction step, :mod:`shcsnake.contact`); with ``load``, the rows of
+    the links in contact take their points' parts for the energy accounts
+    (``contact.add_point_energy``). Returns the number of points in contact.
     """
     n = xc.size
-    clear_outputs(fx, fy, tau, counts, damp, load)
+    clear_outputs(fx, fy, tau, counts, damp)
     if walls.ax.size == 0:
         return 0
     p = params
@@ -325,6 +327,7 @@ def contact_forces(
         t_z = 0.0
         n_i = 0
         om = thetad[i]
+        parts = NO_PARTS  # the energy accounts' split, with ``load``
         for side in range(4):
             a1, b1, sa, sb, ns, h = _side(side, l, e1, n_l, n_s, h_l, h_s)
             for j in range(ns):
@@ -355,9 +358,11 @@ def contact_forces(
                 if damp is not None:
                     add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, tx, ty, rx, ry)
                 if load is not None:
-                    add_point_energy(
-                        load, i, d_n, tx, ty, 1.0, ds, f_n, f_t, v_t, p, rx, ry
+                    parts = add_point_energy(
+                        parts, d_n, tx, ty, 1.0, ds, f_t, v_t, p, rx, ry
                     )
+        if load is not None and n_i > 0:
+            store_point_energy(load, i, parts)
         fx[i] = f_x
         fy[i] = f_y
         tau[i] = t_z
@@ -405,7 +410,7 @@ def contact_forces_numpy(
 ):  # fmt: skip
     """Plain NumPy reference of :func:`contact_forces`: every outline point against
     every segment (no grid, no bound). Returns ``(fx, fy, tau, count)``; fills
-    ``damp`` (n, 6) and ``load`` (n, 13) when given."""
+    ``damp`` (n, 6) and ``load`` (n, N_PARTS) when given."""
     xc, yc, theta, vxc, vyc, thetad, half_length = (
         np.asarray(a, dtype=np.float64)
         for a in (xc, yc, theta, vxc, vyc, thetad, half_length)
@@ -413,7 +418,7 @@ def contact_forces_numpy(
     n = xc.size
     out = np.zeros((4, n))
     out_d = np.zeros((n, 6))
-    out_e = np.zeros((n, 13))
+    out_e = np.zeros((n, contact.N_PARTS))
     k_wall, c_wall, mu_s, mu_k, v0, v1 = params[:6]
     for i in range(n):
         a, b, ds = contact.link_outline(

@@ -192,7 +192,7 @@ def _record(rec, r, t, q, ref, ws, z_t, power, energy, half_length):
 
 
 @numba.njit(cache=True, nogil=True)
-def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
+def _run(sp, body, mot, ctrl, steer, contact, walls, epar, rng, rec):
     """The time loop. Returns (status, last step, steps in contact, rows, joint energy,
     energy accounts (:data:`shcsnake.energy.ACCOUNTS`)).
 
@@ -218,8 +218,11 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     fx, fy, tau, fcx, fcy, tauc = ws.fx, ws.fy, ws.tau, ws.fcx, ws.fcy, ws.tauc
     phi, phid, u, power, joint_energy = ws.phi, ws.phid, ws.u, ws.power, ws.joint_energy
     counts, touch, damp = ws.counts, ws.touch, ws.damp
-    led = budget.init_ledger(n)  # the energy accounts, apart from the state
-    acc, load = led.acc, led.load
+    # the energy accounts (shcsnake.energy), apart from the state
+    acc = np.zeros(len(budget.ACCOUNTS))
+    load = np.zeros((n, wall_contact.N_PARTS))  # contact load parts
+    mass, mu_n, kirchhoff = body.mass, body.mu_n, body.kirchhoff_links
+    inertia, lambda1 = epar.inertia, epar.lambda1
     implicit = sp.stiction == 1
     l, kl, e1 = body.half_length, body.kl, body.half_width
     cst = control.init_state(ctrl, nj)
@@ -234,6 +237,13 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
     status = STATUS_OK
     r = 0
     step = 0
+    # the energies at the start: kinematics and contact of the initial state (the
+    # first step computes them again; the contact kernel has no other effect)
+    kinematics(kl, q, qd, cs, xc, yc, vx, vy)
+    wall_contact.wall_forces(xc, yc, theta, vx, vy, thetad, l, e1, walls, contact, fcx,
+                             fcy, tauc, counts, None, load)  # fmt: skip
+    budget.kinetic(vx, vy, thetad, cs, mass, inertia, mu_n, lambda1, load, counts, acc,
+                   0)  # fmt: skip
     for step in range(sp.n_steps + 1):
         t = step * dt
         # 1. controller output: heading error (Eqs. 2-3), joint reference
@@ -254,7 +264,6 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
                 )  # fmt: skip
             wall_contact.feel(counts, touch)
             drag_forces(cs, vx, vy, thetad, body, fx, fy, tau)
-            budget.keep_fluid(fx, fy, tau, led)
             for i in range(n):
                 fx[i] += fcx[i]
                 fy[i] += fcy[i]
@@ -267,15 +276,10 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
                 control.observe(ctrl, cst, ws.obs_x, ws.obs_f)
                 _record(rec, r, t, q, ref, ws, z_t[0], p_sub, energy - p_sub * h, l)
                 r += 1
-            if step == 0 and sub == 0:
-                budget.kinetic(vx, vy, thetad, cs, body, load, acc, 0)
             if step == sp.n_steps:
-                budget.kinetic(vx, vy, thetad, cs, body, load, acc, 1)
                 break
             for i in range(nj):
                 joint_energy[i] += power[i] * h
-            budget.motor_work(u, phid, h, acc)
-            budget.begin_step(qd, led)
             if implicit:  # (M + h D) q̈ = f: linearised backward Euler of the ramp
                 mass_system(cs, thetad, body, fx, fy, tau, u, ws)
                 wall_contact.add_stiction_damping(ws.mm, cs, kl, damp, h)
@@ -285,7 +289,9 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
             if not integrate(q, qd, qdd, h, sp.max_speed):
                 status = STATUS_DIVERGED
                 break
-            budget.step_work(cs, vx, vy, qd, qdd, u, body, damp, h, led)
+            budget.step_work(cs, vx, vy, qd, qdd, u, fx, fy, tau, fcx, fcy, tauc, kl,
+                             mu_n, lambda1, kirchhoff, load, counts, damp, h,
+                             acc)  # fmt: skip
         if status != STATUS_OK or step == sp.n_steps:
             break
         # 3. controller state: steering memory, the family's own state, the sensors
@@ -294,6 +300,9 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, rng, rec):
         wall_contact.sense(sensors, touch, fcx, fcy)
         if z_t[0] > 0.0:
             contact_steps += 1
+    if status == STATUS_OK:  # the last step's kinematics and contact: the end
+        budget.kinetic(vx, vy, thetad, cs, mass, inertia, mu_n, lambda1, load, counts,
+                       acc, 1)  # fmt: skip
     return status, step, contact_steps, r, ws.joint_energy_rec, acc
 
 
@@ -341,6 +350,7 @@ class Packed(NamedTuple):
     steering: steering.SteeringParams
     contact: wall_contact.ContactParams
     walls: Walls | PolyWalls
+    energy: budget.EnergyParams
 
 
 _OPEN_WATER = Walls(np.zeros(0), np.zeros(0), np.zeros(0))
@@ -457,6 +467,7 @@ def _pack_many(
         steering=None,
         contact=wall_contact.pack(cfg["contact"]),
         walls=_OPEN_WATER,
+        energy=budget.pack(cfg, robot),
     )
     return [_pack_spec(cfg, controller, base, s) for s in specs]
 
@@ -602,7 +613,7 @@ def run_numpy(
     ``accounts`` ((len(shcsnake.energy.ACCOUNTS),), zeros), if given, receives the
     energy accounts from their twins.
     """
-    sp, body, mot, ctrl, steer, contact, walls = packed
+    sp, body, mot, ctrl, steer, contact, walls, epar = packed
     n = body.kl.shape[0]
     nj = n - 1
     h = sp.dt / sp.substeps
@@ -615,7 +626,7 @@ def run_numpy(
     obs_x, obs_f = np.zeros(N_KERNELS), np.zeros(nj)
     sensors = wall_contact.init_sensors_numpy(n)
     counts, touch, damp = np.zeros(n), np.zeros(n), np.zeros((n, 6))
-    load = np.zeros((n, 13))
+    load = np.zeros((n, wall_contact.N_PARTS))
     acc = np.zeros(len(budget.ACCOUNTS)) if accounts is None else accounts
     rows, energy = [], 0.0
     for step in range(sp.n_steps + 1):
@@ -644,7 +655,7 @@ def run_numpy(
             energy += power * h
             if (step == 0 and sub == 0) or step == sp.n_steps:
                 end = int(step == sp.n_steps)
-                t_body, t_fluid, pe = budget.kinetic_numpy(q[:n], qd, body, load)
+                t_body, t_fluid, pe = budget.kinetic_numpy(q[:n], qd, body, epar, load)
                 acc[budget.KE + end] = t_body
                 acc[budget.KE_FLUID + end] = t_fluid
                 acc[budget.PE_WALL + end] = pe
@@ -664,7 +675,8 @@ def run_numpy(
             if not integrate_numpy(q, qd, qdd, h, sp.max_speed):
                 return np.array(rows)
             budget.add_numpy(acc, budget.step_work_numpy(
-                theta0, qd0, qd, qdd, u, body, load, h, stiction_damping=extra,
+                theta0, qd0, qd, qdd, u, body, epar, (fcx, fcy, tauc), load, h,
+                stiction_damping=extra,
             ))  # fmt: skip
         if step == sp.n_steps:
             break
