@@ -15,7 +15,8 @@ negative:
   Σ_t Σ_i min(u_i φ̇_i, 0) dt (Eq. 5's torques on the joint rates at each sub-step's
   start; the generalised torque Dᵀu has the power uᵀφ̇). ``e_motor_pos −
   e_motor_neg`` is Eq. (20)'s numerator Σ |u φ̇| dt from t = 0: the same products at
-  the same samples, summed in another order. ``e_motor``: the motors' net work with
+  the same samples (φ̇ rebuilt from the sub-step's end as φ̇' − h φ̈), equal within
+  rounding. ``e_motor``: the motors' net work with
   the pairing of the other loads (below), the one the balance takes; it differs from
   ``e_motor_pos + e_motor_neg`` by h Σ u (φ̇_mid − φ̇), first order in dt.
 * ``e_drag``: the linear and quadratic drag forces and the fluid torques λ2, λ3
@@ -60,8 +61,9 @@ Coriolis terms, O(h²) per sub-step. Eq. (20)'s pairing (the sub-step's start) i
 other's: with it in the balance the residual is ~100× larger (0.1 J of 18 J for the
 serpenoid's first 2 s at dt = 1 ms, from its start transient), still first order.
 
-The accounts are accumulated inside the compiled loop (:func:`shcsnake.sim._run`) in
-accumulators of their own, apart from the state, so they change no bit of the motion; the
+The accounts are accumulated inside the compiled loop (:func:`shcsnake.sim._run`,
+one call of :func:`step_work` per sub-step, :func:`kinetic` before and after the loop)
+in arrays of their own, apart from the state, so they change no bit of the motion; the
 NumPy twins (``*_numpy``) rebuild them from the matrix form for
 :func:`shcsnake.sim.run_numpy`. NaN for a run that diverged.
 """
