@@ -31,6 +31,7 @@ from shcsnake.figures.fig07 import plot_fig07  # noqa: E402
 from shcsnake.figures.fig08 import plot_fig08  # noqa: E402
 from shcsnake.figures.fig09 import plot_fig09  # noqa: E402
 from shcsnake.figures.fig10 import plot_fig10, progress_table  # noqa: E402
+from shcsnake.figures.figE1 import SINKS, plot_figE1  # noqa: E402
 from shcsnake.figures.figS1 import plot_figS1  # noqa: E402
 from shcsnake.figures.figS2 import convergence_by_group, plot_figS2  # noqa: E402
 from shcsnake.figures.figS3 import plot_figS3  # noqa: E402
@@ -460,6 +461,50 @@ class TestSupplementary:
         assert "bound stable from this B on" in legend
 
 
+def _with_accounts(runs: pd.DataFrame) -> pd.DataFrame:
+    """The run rows with energy accounts: a run's motor work goes 60 % to drag,
+    10 % to wall damping, 5 % each to stiction and kinetic friction, 15 % back into
+    the motors, 5 % left (kinetic and elastic energy)."""
+    from shcsnake.energy import COLUMNS
+
+    df = runs.copy()
+    df["duration"] = 20.0
+    df["energy_first"], df["energy_end"] = 0.0, 12.0
+    df["t_first"], df["t_end"] = 0.0, 20.0
+    for c in COLUMNS:
+        df[c] = 0.0
+    pos = 10.0 + np.arange(len(df)) % 3
+    df["e_motor_pos"] = pos
+    for col, share in (("e_drag", 0.6), ("e_wall_damping", 0.1), ("e_stiction", 0.05),
+                       ("e_kinetic_friction", 0.05), ("e_motor_neg", 0.15)):  # fmt: skip
+        df[col] = -share * pos
+    return df
+
+
+class TestFigE1:
+    def test_bars_stack_the_positive_motor_work_by_sink(self, runs):
+        df = _with_accounts(runs)
+        fig = plot_figE1(df)
+        axes = fig.get_axes()
+        assert [a.get_title(loc="left") for a in axes] == [
+            "Open water", "Straight channels", "Uneven channels"]  # fmt: skip
+        ok = df[(df["experiment"] == "uneven") & (df["status"] == "ok")]
+        want = ok.groupby("controller", observed=True)["e_motor_pos"].mean() / 20.0
+        bars = [p for p in axes[2].patches]  # sink by sink, controller by controller
+        n = len(want)
+        assert len(bars) == n * (len(SINKS) + 1)
+        tops = [max(b.get_y() + b.get_height() for b in bars[k::n]) for k in range(n)]
+        np.testing.assert_allclose(tops, want.to_numpy(), rtol=1e-12)
+        drag = [b.get_height() for b in bars[:n]]
+        np.testing.assert_allclose(drag, 0.6 * want.to_numpy(), rtol=1e-12)
+        legend = {t.get_text() for t in fig.legends[0].get_texts()}
+        assert {"drag", "wall damping", "paper COT·G·m·v", "Σ|uφ̇| (Eq. 20)"} <= legend
+
+    def test_runs_without_accounts_are_refused(self, runs):
+        with pytest.raises(ValueError, match="energy accounts"):
+            plot_figE1(runs)
+
+
 # --------------------------------------------------------------------------- CLI
 
 
@@ -516,6 +561,18 @@ class TestCli:
         assert rc == 0
         assert out.is_file() and out.with_suffix(".pdf").is_file()
         assert '"figure": "fig09"' in capsys.readouterr().out
+
+    def test_figE1_writes_png_and_refuses_runs_without_accounts(
+        self, tmp_path, capsys, runs
+    ):
+        _with_accounts(runs).to_parquet(tmp_path / "runs.parquet")
+        out = tmp_path / "figE1.png"
+        argv = ["figures", "figE1", "--results", str(tmp_path), "--out", str(out)]
+        assert cli.main(argv) == 0 and out.with_suffix(".pdf").is_file()
+        runs.to_parquet(tmp_path / "runs.parquet")
+        out.unlink()
+        assert cli.main(argv) == 2 and not out.exists()
+        assert "energy accounts" in capsys.readouterr().err
 
     def test_unknown_figure_is_a_usage_error(self, tmp_path):
         with pytest.raises(SystemExit) as exc:

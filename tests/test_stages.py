@@ -403,7 +403,7 @@ def _figure_reads(fig: str, monkeypatch) -> set[str]:
         monkeypatch.setattr(F, name, lambda *a, **k: frame)
     monkeypatch.setattr(F, "_learned_lambda", lambda path: lu_lambda(cfg))
     for mod in ("fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
-                "figS1", "figS2", "figS3", "figR1"):  # fmt: skip
+                "figS1", "figS2", "figS3", "figR1", "figE1"):  # fmt: skip
         module = importlib.import_module(f"shcsnake.figures.{mod}")
         for attr in dir(module):
             if attr.startswith("plot_") or attr == "convergence_by_group":
@@ -421,7 +421,8 @@ class TestFigureAndClaimReads:
     every model edit (the PHYSICS_HASH they had, issue 21)."""
 
     @pytest.mark.parametrize("fig", ["fig05", "fig06", "fig07", "fig08", "fig10",
-                                     "figS2", "fig04", "fig09", "figS1", "figR1"])  # fmt: skip
+                                     "figS2", "fig04", "fig09", "figS1", "figR1",
+                                     "figE1"])  # fmt: skip
     def test_each_figure_declares_exactly_what_it_reads(self, fig, monkeypatch):
         from shcsnake.cli.figures import FIGURE_READS
 

@@ -77,3 +77,78 @@ def test_a_controller_without_paper_values_is_left_out_of_the_tables():
     ]  # fmt: skip
     tab = table4(pd.DataFrame(rows))
     assert list(tab["controller"]) == list(PAPER_TABLE4)
+
+
+# ---- the energy accounts -------------------------------------------------------------
+
+
+def _energy_runs() -> pd.DataFrame:
+    """Two ok runs (and one diverged) per experiment and controller with chosen
+    accounts: run k of controller c has e_motor_pos = 10 (k + 1) + c's index, …"""
+    from shcsnake.energy import COLUMNS
+
+    rows = []
+    for exp, dur in (("open_water", 10.0), ("uneven", 20.0)):
+        for i, c in enumerate(("serpenoid_T", "shc_lu")):
+            for k, status in enumerate(("ok", "ok", "diverged")):
+                acc = dict.fromkeys(COLUMNS, float(k + 1))
+                acc |= {
+                    "e_motor_pos": 10.0 * (k + 1) + i,
+                    "e_motor_neg": -2.0 * (k + 1),
+                }
+                rows.append({
+                    "experiment": exp, "controller": c, "status": status,
+                    "duration": dur, "v_avg": 0.05 * (k + 1), "cot": 2.0 * (k + 1),
+                    "energy_first": 1.0, "energy_end": 1.0 + 6.0 * (k + 1),
+                    "t_first": 5.0, "t_end": dur, **acc,
+                })  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+class TestEnergyTable:
+    def test_means_and_powers_of_the_ok_runs(self):
+        from shcsnake.tables import PAPER_GRAVITY, PAPER_MASS, energy_table
+
+        t = energy_table(_energy_runs()).set_index(["experiment", "controller"])
+        r = t.loc[("uneven", "shc_lu")]
+        assert r["n_runs"] == 2 and r["duration"] == 20.0
+        assert r["e_motor_pos"] == (11.0 + 21.0) / 2  # the diverged run left out
+        assert r["e_motor_pos_w"] == pytest.approx(16.0 / 20.0)
+        assert r["e_drag"] == 1.5 and r["e_drag_w"] == pytest.approx(1.5 / 20)
+        assert r["e_eq20"] == (13.0 + 25.0) / 2  # e_motor_pos − e_motor_neg
+        assert r["e_eq20_window"] == 9.0  # energy_end − energy_first
+        assert r["e_eq20_window_w"] == pytest.approx((6 / 15 + 12 / 15) / 2)
+        g_m = PAPER_GRAVITY * PAPER_MASS
+        assert r["eq20_implied_w"] == pytest.approx(3.0 * g_m * 0.075)
+        # Table 5's LU: COT 4.86–7.17, v 0.040–0.050 (interval midpoints)
+        assert r["paper_eq20_implied_w"] == pytest.approx(6.015 * g_m * 0.045)
+        assert r["paper_eq20_implied"] == pytest.approx(r["paper_eq20_implied_w"] * 20)
+        # Table 4's serpenoid in open water; none for a controller it lacks
+        assert np.isnan(t.loc[("open_water", "serpenoid_T"), "paper_cot"])
+        assert list(t.index.get_level_values(0)) == ["open_water"] * 2 + ["uneven"] * 2
+
+    def test_runs_without_the_accounts_are_refused(self):
+        from shcsnake.tables import energy_table
+
+        with pytest.raises(ValueError, match="lack the energy accounts' columns"):
+            energy_table(_energy_runs().drop(columns=["e_drag"]))
+
+    def test_cli_writes_csv_md_tex_and_refuses_old_runs(self, tmp_path, capsys):
+        from shcsnake import cli
+
+        runs = tmp_path / "runs.parquet"
+        _energy_runs().to_parquet(runs)
+        out = tmp_path / "t"
+        argv = ["tables", "--runs", str(runs), "--only", "energy", "--out", str(out)]
+        assert cli.main(argv) == 0
+        assert {p.name for p in out.iterdir()} == {
+            "energy.csv",
+            "energy.md",
+            "energy.tex",
+        }
+        md = (out / "energy.md").read_text()
+        assert "| experiment | controller | n | motor + |" in md
+        _energy_runs().drop(columns=["e_stiction"]).to_parquet(runs)
+        assert cli.main([*argv[:-1], str(tmp_path / "u")]) == 2
+        assert "e_stiction" in capsys.readouterr().err
+        assert not (tmp_path / "u").exists()

@@ -34,7 +34,8 @@ SIMULATION_RULES = {
     "simulate:straight",
     "simulate_uneven_shard",
 }
-FIGURES = [f"fig{n:02d}" for n in range(4, 11)] + ["figS1", "figS2", "figS3", "figR1"]
+FIGURES = [f"fig{n:02d}" for n in range(4, 11)]
+FIGURES += ["figS1", "figS2", "figS3", "figR1", "figE1"]
 
 
 def _env(bin_dir: Path = BIN) -> dict[str, str]:
@@ -144,6 +145,7 @@ class TestDag:
             assert counts[rule] == 1
         assert counts["compute_stats"] == 2
         assert counts["make_tables"] == 1
+        assert counts["make_energy_table"] == 1
         # replicated channel draws: draw 0 is the study's; the others, one job each
         # for the channels, per controller, and the claims
         draws = cfg["replicates"]

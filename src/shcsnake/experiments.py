@@ -166,11 +166,11 @@ def run_row(cfg: dict[str, Any], env: Environment, run: Run) -> dict[str, Any]:
         row[f"phase_{i + 1}"] = a
     for c in INTEGRAL_COLUMNS:
         row[c] = s["integrals"][c]
-    row.update(s["energy"])  # the energy accounts (shcsnake.energy.COLUMNS, J)
     row.update(s.get("extra", {}))  # an experiment's own columns (its finish)
     # the run's setup hashed the config once for every run of its batch
     row["config_hash"] = run.setup.config_hash if run.setup else config_hash(cfg)
     row["version"] = __version__
+    row.update(s["energy"])  # the energy accounts (shcsnake.energy.COLUMNS, J), last
     return row
 
 

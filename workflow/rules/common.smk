@@ -112,7 +112,7 @@ CLAIM_READS = fields_key(config, CLAIM_CONFIG_READS)
 STATS_METRICS = ("v_avg", "cot")
 STATS_FILES = ("kruskal", "dunn", "bca")
 STATS_QUERY = shcsnake.VALID_UNEVEN_QUERY
-TABLES = ("table4", "table5")
+TABLES = ("table4", "table5", "energy")
 TABLE_FORMATS = ("csv", "md", "tex")
 
 UNEVEN_CONTROLLERS = config["uneven"]["controllers"]
@@ -324,6 +324,7 @@ FIGURES = {
     "figS2": figure("Supplementary", "Figure S2"),
     "figS3": figure("Supplementary", "Figure S3"),
     "figR1": figure("Uneven channels", "Figure R1"),
+    "figE1": figure("Energy accounts", "Figure E1"),
 }
 
 

@@ -1,4 +1,5 @@
-# Stage 8: Tables 4 (open water) and 5 (uneven channels), ours beside the paper's.
+# Stage 8: Tables 4 (open water) and 5 (uneven channels), ours beside the paper's, and
+# the energy accounts per experiment and controller (from the run rows alone).
 
 
 rule make_tables:
@@ -39,6 +40,35 @@ rule make_tables:
         version=VERSION,
     shell:
         "shcsnake tables --runs {input.runs} --stats {params.stats}"
+        " --out {params.out} > {log} 2>&1"
+
+
+rule make_energy_table:
+    input:
+        runs=RUNS,
+    output:
+        csv=report(
+            f"{RESULTS}/tables/energy.csv",
+            caption="../report/energy.rst",
+            category="Tables",
+            subcategory="Energy accounts",
+            labels={"table": "Energy accounts"},
+        ),
+        md=f"{RESULTS}/tables/energy.md",
+        tex=f"{RESULTS}/tables/energy.tex",
+    log:
+        f"{LOGS}/tables/energy.log",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        out=directory_of("csv"),
+        version=VERSION,
+    shell:
+        "shcsnake tables --runs {input.runs} --only energy"
         " --out {params.out} > {log} 2>&1"
 
 

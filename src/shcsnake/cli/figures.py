@@ -4,7 +4,7 @@
 
     shcsnake figures FIG --results DIR --out PATH.png [--config FILE] [--set KEY=VALUE]
 
-FIG is one of ``fig04 … fig10, figS1, figS2, figS3``. The files each figure reads are
+FIG is one of ``fig04 … fig10, figS1, figS2, figS3, figR1, figE1``. The files each figure reads are
 listed once, in :data:`FIGURE_INPUTS` (paths relative to DIR; the workflow's rules take
 their inputs from the same table, and ``shcsnake figures --help`` prints it). The PNG is
 written to PATH.png and the PDF beside it (same stem), both atomically and with
@@ -80,6 +80,7 @@ FIGURE_INPUTS: dict[str, dict[str, tuple[str, ...]]] = {
         "table5": (layout.REPLICATE_TABLE5,),
         "spread": (layout.REPLICATE_SPREAD,),
     },
+    "figE1": {"runs": _RUNS},
 }
 FIGURES = tuple(FIGURE_INPUTS)
 
@@ -106,6 +107,7 @@ FIGURE_READS: dict[str, tuple[str, ...]] = {
     "figS2": ("seed", "stats.n_resamples", "stats.confidence"),
     "figS3": ("seed", "stats.n_resamples", "stats.confidence"),
     "figR1": (),
+    "figE1": (),
 }
 
 
@@ -139,7 +141,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``figures`` parser to the ``shcsnake`` sub-commands."""
     p = subparsers.add_parser(
         "figures",
-        help="draw one of Figures 4-10, S1-S3 and R1 (Table 5 over channel draws; PNG + PDF)",
+        help="draw one of Figures 4-10, S1-S3, R1 (Table 5 over channel draws) and E1 "
+        "(energy accounts; PNG + PDF)",
         description=textwrap.fill(
             "Draw one figure of the paper from a results directory and write it as "
             "PNG and, beside it with the same stem, PDF (deterministic metadata), "
@@ -366,6 +369,16 @@ def _figR1(cfg, files):
     return plot_figR1(_csv(_one(files, "table5")), _csv(_one(files, "spread")))
 
 
+def _figE1(cfg, files):
+    from shcsnake.figures.figE1 import plot_figE1
+
+    path = _one(files, "runs")
+    try:
+        return plot_figE1(_parquet(path))
+    except ValueError as exc:
+        raise UsageError(f"{path}: {exc}") from None
+
+
 _DRAW: dict[str, Callable[[dict[str, Any], Files], Any]] = {
     "fig04": _fig04,
     "fig05": _fig05,
@@ -378,6 +391,7 @@ _DRAW: dict[str, Callable[[dict[str, Any], Files], Any]] = {
     "figS2": _figS2,
     "figS3": _figS3,
     "figR1": _figR1,
+    "figE1": _figE1,
 }
 
 

@@ -1,4 +1,5 @@
-"""``shcsnake tables`` (Tables 4 and 5 from results) and ``shcsnake table4`` (standalone)."""
+"""``shcsnake tables`` (Tables 4 and 5 and the energy accounts from results) and
+``shcsnake table4`` (standalone)."""
 
 from __future__ import annotations
 
@@ -23,9 +24,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "tables",
         help="write Tables 4 and 5 (CSV, Markdown, LaTeX) from pipeline results",
-        description="Tables 4 and 5 with the paper's values in adjacent columns. "
-        "Reads no config (so takes no --config or --set): every number comes from "
-        "--runs and --stats, which were made under one.",
+        description="Tables 4 and 5 with the paper's values in adjacent columns "
+        "(default), or with --only energy the energy accounts per experiment and "
+        "controller (from --runs alone). Reads no config (so takes no --config or "
+        "--set): every number comes from --runs and --stats, which were made under "
+        "one.",
     )
     p.add_argument(
         "--runs", required=True, metavar="RUNS.parquet", help="aggregated runs"
@@ -36,7 +39,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--out", required=True, metavar="DIR", help="directory of the table files"
     )
-    p.add_argument("--only", choices=["4", "5"], help="write just one table")
+    p.add_argument(
+        "--only",
+        choices=["4", "5", "energy"],
+        help="write just one table (energy: not among the default two)",
+    )
     add_force_option(p)
     p.set_defaults(func=run_tables)
 
@@ -67,12 +74,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 READS = {
     "table4": ("experiment", "controller", "status", "v_avg", "cot", "cot_after_1s"),
     "table5": ("experiment", "controller", "status", "progress"),
+    "energy": ("experiment", "controller", "status", "duration", "v_avg", "cot")
+    + ("energy_first", "energy_end", "t_first", "t_end"),
 }
 BCA_COLUMNS = ("group", "lower", "upper")
 TABLE_FORMATS = ("csv", "md", "tex")
 TITLES = {
     "table4": "Table 4: obstacle-free swimming",
     "table5": "Table 5: uneven channels (BCa bounds ± Monte-Carlo error)",
+    "energy": "Energy accounts: mean power per run (W; work on the robot, sinks < 0)",
 }
 
 
@@ -90,9 +100,9 @@ def _files(names: list[str], out_dir: str, force: bool = True) -> list[Path]:
 def _write_tables(tables: dict[str, object], out_dir: str) -> None:
     """Write every table of ``tables`` (name -> frame) as one set of files."""
     from shcsnake.io import output_set
-    from shcsnake.tables import table5_display, write_table
+    from shcsnake.tables import energy_display, table5_display, write_table
 
-    display = {"table5": table5_display}
+    display = {"table5": table5_display, "energy": energy_display}
     with output_set(*_files(list(tables), out_dir)) as temps:
         for name, df in tables.items():
             shown = display[name](df) if name in display else None
@@ -104,9 +114,11 @@ def _runs(path: str, names: list[str]):
 
 
 def run_tables(args: argparse.Namespace) -> int:
-    from shcsnake.tables import table4, table5
+    from shcsnake.tables import energy_table, table4, table5
 
-    names = {"4": ["table4"], "5": ["table5"], None: ["table4", "table5"]}[args.only]
+    names = {"4": ["table4"], "5": ["table5"], "energy": ["energy"]}.get(
+        args.only, ["table4", "table5"]
+    )
     if "table5" in names and not args.stats:
         raise UsageError(
             "Table 5 needs --stats DIR (with v_avg/bca.csv and cot/bca.csv)"
@@ -125,6 +137,11 @@ def run_tables(args: argparse.Namespace) -> int:
             for m in ("cot", "v_avg")
         }
         tables["table5"] = table5(runs, bca["cot"], bca["v_avg"])
+    if "energy" in names:
+        try:
+            tables["energy"] = energy_table(runs)
+        except ValueError as exc:
+            raise UsageError(f"--runs {args.runs}: {exc}") from None
     _write_tables(tables, args.out)
     return 0
 

@@ -1,5 +1,5 @@
-"""Shared look of Figures 4–10 and S1–S3: controller colours and labels, panel letters,
-a local rc context and :func:`save_figure`.
+"""Shared look of Figures 4–10, S1–S3, R1 and E1: controller colours and labels, panel
+letters, the energy sinks' colours, a local rc context and :func:`save_figure`.
 
 The figure modules never touch the global ``matplotlib.rcParams``: they build a
 :class:`matplotlib.figure.Figure` (no pyplot state) inside :func:`style_context`, a
@@ -33,6 +33,7 @@ __all__ = [
     "CONTROLLER_COLORS",
     "CONTROLLER_LABELS",
     "CONTROLLER_SHORT_LABELS",
+    "ENERGY_SINK_COLORS",
     "KERNEL_NEGATIVE",
     "KERNEL_POSITIVE",
     "N_KERNELS",
@@ -74,6 +75,16 @@ CONTROLLER_COLORS: dict[str, str] = {c: k.color for c, k in LOOKS.items()}
 #: Kernel colours of Figs. 6A and 8C: positive (counter-clockwise) and negative cycle.
 KERNEL_POSITIVE = "#00BCD4"  # cyan
 KERNEL_NEGATIVE = "#E0119D"  # magenta
+
+#: Where the motors' positive work goes (Fig. E1): sink → colour, stacked in order.
+ENERGY_SINK_COLORS: dict[str, str] = {
+    "drag": "#0072B2",  # blue
+    "wall damping": "#D55E00",  # vermillion
+    "stiction": "#E69F00",  # orange
+    "kinetic friction": "#F0E442",  # yellow
+    "motors' negative work": "#CC79A7",  # reddish purple
+    "kinetic and elastic energy, quadrature": "#BBBBBB",  # grey
+}
 
 #: Progress categories of Fig. 10B (Table 5 order) and their colours.
 PROGRESS_ORDER: tuple[str, ...] = ("continual", "intermittent", "ceased")
