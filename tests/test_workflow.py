@@ -462,7 +462,8 @@ elif cmd == "stats":
 elif cmd == "power":
     write(out, "a,b\\n1,2\\n")
 elif cmd == "tables":
-    for name in ("table4", "table5"):
+    names = ("energy",) if "energy" in args else ("table4", "table5")
+    for name in names:
         for ext in ("csv", "md", "tex"):
             write(out / f"{{name}}.{{ext}}", "a,b\\n1,2\\n")
 elif cmd == "figures":
@@ -487,6 +488,8 @@ RUNS_DEPENDANTS = {
     "summarise_replicate",
     "collect_replicates",
     "plot_figR1",
+    "make_energy_table",
+    "plot_figE1",
 }
 
 

@@ -40,10 +40,10 @@ __definitions__:
             "future_channels", "simulate_future_shard", "report_future",
         ],
         "summarise": [
-            "compute_stats", "make_tables", "make_scorecard",
+            "compute_stats", "make_tables", "make_energy_table", "make_scorecard",
             "summarise_replicate", "collect_replicates",
             "plot_fig06", "plot_fig09", "plot_fig10", "plot_figS2", "plot_figS3",
-            "plot_figR1",
+            "plot_figR1", "plot_figE1",
         ],
     }
     GROUPS, GROUP_COMPONENTS = cluster.group_settings(
