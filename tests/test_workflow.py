@@ -34,7 +34,8 @@ SIMULATION_RULES = {
     "simulate:straight",
     "simulate_uneven_shard",
 }
-FIGURES = [f"fig{n:02d}" for n in range(4, 11)] + ["figS1", "figS2", "figS3", "figR1"]
+FIGURES = [f"fig{n:02d}" for n in range(4, 11)]
+FIGURES += ["figS1", "figS2", "figS3", "figR1", "figE1"]
 
 
 def _env(bin_dir: Path = BIN) -> dict[str, str]:
@@ -152,6 +153,7 @@ class TestDag:
             assert counts[rule] == 1
         assert counts["compute_stats"] == 2
         assert counts["make_tables"] == 1
+        assert counts["make_energy_table"] == 1
         # replicated channel draws: draw 0 is the study's; the others, one job each
         # for the channels, per controller, and the claims
         draws = cfg["replicates"]
@@ -543,7 +545,8 @@ elif cmd == "stats":
 elif cmd == "power":
     write(out, "a,b\\n1,2\\n")
 elif cmd == "tables":
-    for name in ("table4", "table5"):
+    names = ("energy",) if "energy" in args else ("table4", "table5")
+    for name in names:
         for ext in ("csv", "md", "tex"):
             write(out / f"{{name}}.{{ext}}", "a,b\\n1,2\\n")
 elif cmd == "figures":
@@ -568,6 +571,8 @@ RUNS_DEPENDANTS = {
     "summarise_replicate",
     "collect_replicates",
     "plot_figR1",
+    "make_energy_table",
+    "plot_figE1",
 }
 
 

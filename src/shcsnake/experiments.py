@@ -170,6 +170,7 @@ def run_row(cfg: dict[str, Any], env: Environment, run: Run) -> dict[str, Any]:
     # the run's setup hashed the config once for every run of its batch
     row["config_hash"] = run.setup.config_hash if run.setup else config_hash(cfg)
     row["version"] = __version__
+    row.update(s["energy"])  # the energy accounts (shcsnake.energy.COLUMNS, J), last
     return row
 
 

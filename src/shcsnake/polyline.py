@@ -54,12 +54,15 @@ from numpy.typing import ArrayLike, NDArray
 from shcsnake import contact
 from shcsnake._jit import kernel
 from shcsnake.contact import (
+    NO_PARTS,
     _n_intervals,
     _point_load,
     _seg_d2_dn,
     _side,
+    add_point_energy,
     add_ramp_damping,
     clear_outputs,
+    store_point_energy,
 )
 
 __all__ = [
@@ -284,7 +287,7 @@ def _link_near(w, xc, yc, ex, ey):
 @kernel
 def contact_forces(
     xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params,
-    fx, fy, tau, counts, damp=None,
+    fx, fy, tau, counts, damp=None, load=None,
 ):  # fmt: skip
     """Wall contact force and moment on every link against polyline walls.
 
@@ -293,8 +296,9 @@ def contact_forces(
     each outline point is ``contact._point_load`` (§2.3.2, Eq. (23)) along the
     nearest segment (module docstring). With ``damp`` (not None), each stiction-ramp
     point's c a aᵀ is added to its link's row, as in the x-monotone kernel (the
-    ``implicit`` stiction step, :mod:`shcsnake.contact`). Returns the number of
-    points in contact.
+    ``implicit`` stiction step, :mod:`shcsnake.contact`); with ``load``, the rows of
+    the links in contact take their points' parts for the energy accounts
+    (``contact.add_point_energy``). Returns the number of points in contact.
     """
     n = xc.size
     clear_outputs(fx, fy, tau, counts, damp)
@@ -323,6 +327,7 @@ def contact_forces(
         t_z = 0.0
         n_i = 0
         om = thetad[i]
+        parts = NO_PARTS  # the energy accounts' split, with ``load``
         for side in range(4):
             a1, b1, sa, sb, ns, h = _side(side, l, e1, n_l, n_s, h_l, h_s)
             for j in range(ns):
@@ -343,7 +348,7 @@ def contact_forces(
                     ds = h_c if j == 0 else h
                 tx = walls.tx[k]
                 ty = walls.ty[k]
-                fpx, fpy, f_n, v_t = _point_load(
+                fpx, fpy, f_n, v_t, f_t = _point_load(
                     d_n, tx, ty, vx, vy, ds, 1.0, p, inv_v0, inv_dv
                 )
                 n_i += 1
@@ -352,6 +357,12 @@ def contact_forces(
                 t_z += rx * fpy - ry * fpx
                 if damp is not None:
                     add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, tx, ty, rx, ry)
+                if load is not None:
+                    parts = add_point_energy(
+                        parts, d_n, tx, ty, 1.0, ds, f_t, v_t, p, rx, ry
+                    )
+        if load is not None and n_i > 0:
+            store_point_energy(load, i, parts)
         fx[i] = f_x
         fy[i] = f_y
         tau[i] = t_z
@@ -395,11 +406,11 @@ def nearest_segment_numpy(w: PolyWalls, px, py):
 
 def contact_forces_numpy(
     xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params,
-    fx=None, fy=None, tau=None, counts=None, damp=None,
+    fx=None, fy=None, tau=None, counts=None, damp=None, load=None,
 ):  # fmt: skip
     """Plain NumPy reference of :func:`contact_forces`: every outline point against
     every segment (no grid, no bound). Returns ``(fx, fy, tau, count)``; fills
-    ``damp`` (n, 6) when given."""
+    ``damp`` (n, 6) and ``load`` (n, N_PARTS) when given."""
     xc, yc, theta, vxc, vyc, thetad, half_length = (
         np.asarray(a, dtype=np.float64)
         for a in (xc, yc, theta, vxc, vyc, thetad, half_length)
@@ -407,6 +418,7 @@ def contact_forces_numpy(
     n = xc.size
     out = np.zeros((4, n))
     out_d = np.zeros((n, 6))
+    out_e = np.zeros((n, contact.N_PARTS))
     k_wall, c_wall, mu_s, mu_k, v0, v1 = params[:6]
     for i in range(n):
         a, b, ds = contact.link_outline(
@@ -429,6 +441,8 @@ def contact_forces_numpy(
         )
         gx, gy = f_n * nx + f_t * tx, f_n * ny + f_t * ty
         out[:, i] = gx.sum(), gy.sum(), (rx * gy - ry * gx).sum(), hit.sum()
+        parts = (nx, ny, d_n * hit, f_n, f_t, v_t, ds * hit)
+        out_e[i] = contact.point_energy_numpy(rx, ry, tx, ty, parts, params)
         cp = contact.friction_slope_eq23_numpy(np.abs(v_t), mu_s * f_n, v0) * hit
         aw = rx * ty - ry * tx
         for k, (u, w) in enumerate(
@@ -440,6 +454,8 @@ def contact_forces_numpy(
             dst[:] = src
     if damp is not None:
         damp[:] = out_d
+    if load is not None:
+        load[:] = out_e
     return out[0], out[1], out[2], int(out[3].sum())
 
 
