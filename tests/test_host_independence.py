@@ -395,7 +395,7 @@ _COMPILED = ("kernel", "njit", "jit", "overload", "vectorize", "_ufunc", "_ufunc
 
 #: (file, function) -> why a banned operation there cannot reach an output.
 ALLOWED_UFUNC: dict[tuple[str, str], str] = {
-    ("stats.py", "_acceleration"): "a Python float ** 1.5: libm's pow, not NumPy's",
+    ("stats/bca.py", "_acceleration"): "a Python float ** 1.5: libm's pow, not NumPy's",
     ("figures/fig10.py", "gaussian_kde"): "a Python int ** -0.2: libm's pow",
 }
 

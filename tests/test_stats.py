@@ -13,6 +13,9 @@ from scipy import special
 from scipy import stats as ss
 
 from shcsnake import stats as st
+from shcsnake.stats.bca import _acceleration
+from shcsnake.stats.kruskal import _kruskal_h
+from shcsnake.stats.writers import _write_csv_atomic
 
 
 @pytest.fixture
@@ -231,7 +234,7 @@ class TestBCaFromDistribution:
     TB = np.array([2.0, 2.6, 3.0, 3.4, 3.8, 4.0, 4.4, 5.0, 5.6, 7.0])
 
     def test_acceleration_hand_computed(self):
-        assert st._acceleration(self.X) == pytest.approx(self.A, rel=1e-12)
+        assert _acceleration(self.X) == pytest.approx(self.A, rel=1e-12)
         assert self.A == pytest.approx(0.0848528137, rel=1e-9)
 
     def test_bca_from_distribution_hand_computed(self):
@@ -504,7 +507,7 @@ class TestRunStats:
     def test_write_csv_atomic_replaces_existing(self, tmp_path):
         path = tmp_path / "x.csv"
         path.write_text("old\n")
-        st._write_csv_atomic(pd.DataFrame({"a": [1]}), path)
+        _write_csv_atomic(pd.DataFrame({"a": [1]}), path)
         assert path.read_text() == "a\n1\n"
         assert os.listdir(tmp_path) == ["x.csv"]
 
@@ -686,10 +689,10 @@ def library_at_baseline(at_numpy_baseline) -> dict:
 
 
 def test_kruskal_h_is_scipys_at_numpy_baseline(library_at_baseline):
-    """stats._kruskal_h mirrors scipy.stats.kruskal (with ties) to the last bit, as
+    """stats.kruskal._kruskal_h mirrors scipy.stats.kruskal (with ties) to the last bit, as
     scipy computes it with NumPy's baseline loops, on any host."""
     for groups, h, p in library_at_baseline["kw"]:
-        assert st._kruskal_h([np.asarray(g) for g in groups]) == (h, p)
+        assert _kruskal_h([np.asarray(g) for g in groups]) == (h, p)
 
 
 def test_bca_interval_is_scipys_at_numpy_baseline(library_at_baseline):
