@@ -97,3 +97,29 @@ def test_tactile_cot_lower_counts_only_widths_with_contact(cfg):
         Inputs(cfg=cfg, frames={"runs": runs}), base="serpenoid"
     )
     assert got.value == 50.0
+
+
+def test_metrics_registered_by_their_section_module():
+    """Every metric is registered under its function's name by the module of its paper
+    section; a second module registering the same name is refused."""
+    from shcsnake.claim_metrics import core, metric
+
+    sections = {
+        "shcsnake.claim_metrics.swimming": {"open_water", "amplitude_slope"},
+        "shcsnake.claim_metrics.straight": {"first_forward_width", "fastest_share"},
+        "shcsnake.claim_metrics.uneven": {"bca_bound", "dunn_p", "kruskal_p"},
+        "shcsnake.claim_metrics.discussion": {"width_ratio", "lateral_wander"},
+    }
+    assert all(fn.__name__ == name for name, fn in METRICS.items())
+    for module, names in sections.items():
+        assert all(METRICS[n].__module__ == module for n in names)
+    assert {fn.__module__ for fn in METRICS.values()} == set(sections)
+
+    def dunn_p(inp):  # the name of an uneven metric, from another module
+        return 0.0
+
+    before = dict(core.METRICS)
+    with pytest.raises(TypeError, match="dunn_p .* already registered by "
+                       "shcsnake.claim_metrics.uneven"):  # fmt: skip
+        metric(dunn_p)
+    assert core.METRICS == before
