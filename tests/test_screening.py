@@ -29,6 +29,7 @@ from shcsnake.channels import channel_params
 from shcsnake.cli import main as cli_main
 from shcsnake.cli.screening import REPORT_FILES as S_REPORT_FILES
 from shcsnake.config import load_config, validate_config
+from shcsnake.screening.orderings import _FIVE
 from shcsnake.stages import stage_key
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -256,7 +257,7 @@ def _points_table(
     unless ``values[point]`` sets ``"<controller>.<column>"``."""
     rows = []
     for name in names:
-        for c in S._FIVE:
+        for c in _FIVE:
             row = {col: 1.0 for col in S.POINT_COLUMNS}
             row |= {"point": name, "controller": c, "n_runs": 10, "n_valid": 10,
                     "n_cot": 10, "continual_pct": 50.0, "intermittent_pct": 25.0,

@@ -200,7 +200,8 @@ def as_str(s: pd.Series) -> pd.Series:
 
 
 def experiment_runs(inp: Inputs, name: str) -> pd.DataFrame:
-    """The run rows of experiment ``name`` (recorded in ``inp.reads``; Missing if none)."""
+    """The run rows of experiment ``name``, recorded in ``inp.reads`` (Missing if
+    there are none)."""
     inp.reads.add(name)
     runs = inp.run_rows()
     for col in ("experiment", "controller"):

@@ -1,6 +1,7 @@
 """The claims' metrics of the uneven channels (paper §3.3, Table 5): valid runs,
 progress classes, velocities and costs of transport, and the statistics of
-``shcsnake stats`` (Kruskal–Wallis, Dunn–Šidák, BCa bounds with their Monte-Carlo error).
+``shcsnake stats`` (Kruskal–Wallis, Dunn–Šidák, BCa bounds with their Monte-Carlo
+error).
 """
 
 from __future__ import annotations
