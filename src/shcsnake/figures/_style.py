@@ -1,5 +1,10 @@
 """Shared look of Figures 4–10 and S1–S3: controller colours and labels, panel letters,
-a local rc context and :func:`save_figure`.
+a local rc context and :func:`save_figure`, and the pieces several panels draw (the
+zero line, legend headroom, an empty panel's note, the kernel-activity panel, robot
+snapshots and channel walls).
+
+Each figure module is one ``_panel_*`` function per panel (or group of axes) and a short
+``plot_figNN`` that makes the axes and calls them.
 
 The figure modules never touch the global ``matplotlib.rcParams``: they build a
 :class:`matplotlib.figure.Figure` (no pyplot state) inside :func:`style_context`, a
@@ -40,23 +45,28 @@ __all__ = [
     "plot_kernels",
     "PROGRESS_COLORS",
     "PROGRESS_ORDER",
+    "add_headroom",
     "controller_color",
     "controller_label",
     "controller_linestyle",
+    "controller_look",
     "controller_marker",
     "controllers_present",
     "draw_robot",
     "draw_walls",
+    "kernel_panel",
     "joint_colors",
     "joint_label",
     "n_joints",
     "n_links",
     "new_figure",
+    "no_data",
     "panel_label",
     "require_columns",
     "save_figure",
     "shade_contact",
     "style_context",
+    "zero_line",
 ]
 
 #: The paper's controllers in the order used in every table and plot (the default
@@ -143,6 +153,15 @@ def controller_linestyle(controller: str) -> str:
     return "-" if str(controller).endswith("_T") else "--"
 
 
+def controller_look(controller: str) -> dict[str, str]:
+    """``ax.plot`` keywords of a controller's marked line: its colour, marker and label."""
+    return {
+        "color": controller_color(controller),
+        "marker": controller_marker(controller),
+        "label": controller_label(controller),
+    }
+
+
 def controllers_present(values: Iterable[Any]) -> list[str]:
     """The distinct controllers in ``values``, in the study's order (unknown ones last,
     in order of appearance)."""
@@ -169,6 +188,23 @@ def panel_label(ax: Axes, letter: str, *, x: float = -0.12, y: float = 1.04) -> 
         va="bottom",
         ha="right",
     )
+
+
+def zero_line(ax: Axes) -> None:
+    """The y = 0 reference line: thin, grey, behind the data."""
+    ax.axhline(0.0, color="0.6", lw=0.5, zorder=0)
+
+
+def add_headroom(ax: Axes, fraction: float) -> None:
+    """Raise the top of the y axis by ``fraction`` of its autoscaled span (room for a
+    legend above the curves)."""
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + fraction * (hi - lo))
+
+
+def no_data(ax: Axes, text: str) -> None:
+    """Say in the middle of an empty panel why it is empty."""
+    ax.text(0.5, 0.5, text, ha="center", transform=ax.transAxes)
 
 
 def shade_contact(
@@ -287,6 +323,21 @@ def plot_kernels(
             label=label,
             color=KERNEL_POSITIVE if positive else KERNEL_NEGATIVE,
         )
+
+
+def kernel_panel(
+    ax: Axes, frame: pd.DataFrame, kernels: Iterable[int], *, lw: float, title: str
+) -> None:
+    """A kernel-activity panel (Figs. 6A, 8C): :func:`plot_kernels` on the fixed
+    activity axis, with its legend above and no time labels (the panel below has
+    them)."""
+    plot_kernels(ax, frame, kernels, lw)
+    ax.set_ylim(-0.05, 1.45)
+    ax.set_yticks([0.0, 0.5, 1.0])
+    ax.set_ylabel("Kernel activity $x$")
+    ax.set_title(title)
+    ax.legend(loc="upper center", ncol=2, fontsize=6)
+    ax.tick_params(labelbottom=False)
 
 
 def n_joints(frame: pd.DataFrame) -> int:

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from shcsnake.figures._style import (
@@ -20,10 +21,12 @@ from shcsnake.figures._style import (
     controllers_present,
     n_joints,
     new_figure,
+    no_data,
     panel_label,
     plot_joint_angles,
     require_columns,
     style_context,
+    zero_line,
 )
 from shcsnake.metrics import COT_DISTANCES, average_velocity, cost_of_transport
 
@@ -70,7 +73,14 @@ def cot_vs_t_start(
     return pd.DataFrame(rows, columns=["controller", "t_start", "cot"])
 
 
-def _joints_panel(ax, s: pd.DataFrame, t_max: float, title: str) -> None:
+def _panel_joints(ax: Axes, s: pd.DataFrame, t_max: float, controller: str) -> None:
+    """A, B: the joint angles of ``controller``'s run from rest to ``t_max`` and the
+    anterior joint's reference φ_n*."""
+    if s.empty:
+        no_data(ax, f"no series for {controller}")
+        ax.set_xlabel("Time (s)")
+        ax.set_ylabel(r"Joint angle $\phi_i$ (°)")
+        return
     s = s[s["t"] <= t_max + 1e-9]
     n = n_joints(s)
     plot_joint_angles(ax, s, lw=1.0)
@@ -84,11 +94,11 @@ def _joints_panel(ax, s: pd.DataFrame, t_max: float, title: str) -> None:
         if n > 9
         else rf"$\phi_{n}^*$ (reference)",
     )
-    ax.axhline(0.0, color="0.6", lw=0.5, zorder=0)
+    zero_line(ax)
     ax.set_xlim(0.0, t_max)
     ax.set_xlabel("Time (s)")
     ax.set_ylabel(r"Joint angle $\phi_i$ (°)")
-    ax.set_title(title)
+    ax.set_title(controller_label(controller))
 
 
 def plot_fig05(
@@ -143,15 +153,7 @@ def plot_fig05(
         ax_d = fig.add_subplot(gs[1, 1])
 
         for ax, c in zip((ax_a, ax_b), trajectory_controllers, strict=True):
-            s = series[ctrl == c].sort_values("t")
-            if s.empty:
-                ax.text(
-                    0.5, 0.5, f"no series for {c}", ha="center", transform=ax.transAxes
-                )
-                ax.set_xlabel("Time (s)")
-                ax.set_ylabel(r"Joint angle $\phi_i$ (°)")
-                continue
-            _joints_panel(ax, s, t_max, controller_label(c))
+            _panel_joints(ax, series[ctrl == c].sort_values("t"), t_max, c)
         handles, labels = ax_a.get_legend_handles_labels()
         if handles:
             ax_b.legend(
@@ -161,46 +163,55 @@ def plot_fig05(
                 bbox_to_anchor=(1.01, 1.0),
                 fontsize=6,
             )
-
-        for c in present:
-            s = series[ctrl == c].sort_values("t")
-            t, x = s["t"].to_numpy(float), s["x_cm"].to_numpy(float)
-            v = average_velocity(t, x)
-            ax_c.plot(
-                x,
-                s["y_cm"].to_numpy(float),
-                color=controller_color(c),
-                label=f"{controller_label(c)} ({v:.3f} m/s)",
-            )
-            ax_c.plot(x[-1], s["y_cm"].iloc[-1], "o", color=controller_color(c), ms=3)
-        ax_c.plot(0.0, 0.0, "k+", ms=6)
-        ax_c.set_xlabel(r"$X_{CM}$ (m)")
-        ax_c.set_ylabel(r"$Y_{CM}$ (m)")
-        ax_c.set_title("Centre-of-mass paths")
-        ax_c.legend(loc="upper left", fontsize=6)
-        ylo, yhi = ax_c.get_ylim()
-        half = max(abs(ylo), abs(yhi), 0.25)
-        ax_c.set_ylim(-half, 1.6 * half)
-
+        by_controller = {c: series[ctrl == c].sort_values("t") for c in present}
+        _panel_paths(ax_c, by_controller)
         cot = cot_vs_t_start(
             series, t_starts, m_total=m_total, gravity=gravity, distance=distance
         )
-        for c in present:
-            d = cot[cot["controller"] == c]
-            ax_d.plot(
-                d["t_start"],
-                d["cot"],
-                color=controller_color(c),
-                marker=".",
-                ms=3,
-                label=controller_label(c),
-            )
-        ax_d.set_xlabel(r"$t_{start}$ (s)")
-        ax_d.set_ylabel("Cost of transport")
-        ax_d.set_title(r"COT from $t_{start}$ to the end of the run")
-        ax_d.set_xlim(min(t_starts), max(t_starts))
-        ax_d.legend(loc="upper right", fontsize=6)
-
+        _panel_cot(ax_d, cot, present, t_starts)
         for ax, letter in zip((ax_a, ax_b, ax_c, ax_d), "ABCD", strict=True):
             panel_label(ax, letter)
     return fig
+
+
+def _panel_paths(ax: Axes, by_controller: dict[str, pd.DataFrame]) -> None:
+    """C: each controller's centre-of-mass path, labelled with its v_avg (Eq. 19)."""
+    for c, s in by_controller.items():
+        t, x = s["t"].to_numpy(float), s["x_cm"].to_numpy(float)
+        v = average_velocity(t, x)
+        ax.plot(
+            x,
+            s["y_cm"].to_numpy(float),
+            color=controller_color(c),
+            label=f"{controller_label(c)} ({v:.3f} m/s)",
+        )
+        ax.plot(x[-1], s["y_cm"].iloc[-1], "o", color=controller_color(c), ms=3)
+    ax.plot(0.0, 0.0, "k+", ms=6)
+    ax.set_xlabel(r"$X_{CM}$ (m)")
+    ax.set_ylabel(r"$Y_{CM}$ (m)")
+    ax.set_title("Centre-of-mass paths")
+    ax.legend(loc="upper left", fontsize=6)
+    ylo, yhi = ax.get_ylim()
+    half = max(abs(ylo), abs(yhi), 0.25)
+    ax.set_ylim(-half, 1.6 * half)
+
+
+def _panel_cot(
+    ax: Axes, cot: pd.DataFrame, present: list[str], t_starts: Sequence[float]
+) -> None:
+    """D: each controller's COT (Eq. 20) against t_start (:func:`cot_vs_t_start`)."""
+    for c in present:
+        d = cot[cot["controller"] == c]
+        ax.plot(
+            d["t_start"],
+            d["cot"],
+            color=controller_color(c),
+            marker=".",
+            ms=3,
+            label=controller_label(c),
+        )
+    ax.set_xlabel(r"$t_{start}$ (s)")
+    ax.set_ylabel("Cost of transport")
+    ax.set_title(r"COT from $t_{start}$ to the end of the run")
+    ax.set_xlim(min(t_starts), max(t_starts))
+    ax.legend(loc="upper right", fontsize=6)

@@ -10,25 +10,28 @@ against the joint phase offsets of the trajectories.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 import pandas as pd
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from shcsnake.control.weight_phases import weight_amplitude, weight_phase_offsets_deg
 from shcsnake.figures._style import (
     N_KERNELS,
+    add_headroom,
     controller_color,
     controller_label,
-    controller_marker,
+    controller_look,
     controllers_present,
+    kernel_panel,
     n_joints,
     new_figure,
     panel_label,
-    plot_kernels,
     require_columns,
     style_context,
+    zero_line,
 )
 
 __all__ = ["plot_fig06"]
@@ -98,168 +101,184 @@ def plot_fig06(
         runs = runs[runs["experiment"].astype(str) == "open_water"]
     ctrl = series["controller"].astype(str)
     w_sets = {str(k): np.asarray(v, dtype=float) for k, v in weights.items()}
+    windows = [  # (controller, its series in t_window) of panels A-B
+        (c, _window(series[ctrl == c].sort_values("t"), t_window))
+        for c in forcing_controllers
+    ]
 
     with style_context():
         fig = new_figure(7.2, 8.2)
-        gs = fig.add_gridspec(3, 2, height_ratios=[1.25, 1.0, 1.0])
-        gs_a = gs[0, 0].subgridspec(2, 1, hspace=0.05)
-        ax_ak = fig.add_subplot(gs_a[0])
-        ax_af = fig.add_subplot(gs_a[1], sharex=ax_ak)
-        ax_b = fig.add_subplot(gs[0, 1], sharex=ax_ak)
-        ax_c = fig.add_subplot(gs[1, 0])
-        ax_d = fig.add_subplot(gs[1, 1])
-        ax_e = fig.add_subplot(gs[2, 0])
-        ax_f = fig.add_subplot(gs[2, 1])
-
-        # --- A: kernels of the anterior joint and f_5(x)
-        c0 = forcing_controllers[0]
-        s0 = _window(series[ctrl == c0].sort_values("t"), t_window)
-        w0 = w_sets.get(c0)
-        if w0 is not None:
-            row = w0[jn - 1]
-            kernels = [k + 1 for k in range(row.size) if row[k] != 0]
-        else:
-            kernels = list(range(1, N_KERNELS + 1))
-        plot_kernels(ax_ak, s0, kernels, lw=0.9)
-        ax_ak.set_ylabel("Kernel activity $x$")
-        ax_ak.set_ylim(-0.05, 1.45)
-        ax_ak.set_yticks([0.0, 0.5, 1.0])
-        ax_ak.set_title(f"Kernels of joint {jn} ({controller_label(c0)})")
-        ax_ak.legend(loc="upper center", ncol=2, fontsize=6)
-        ax_ak.tick_params(labelbottom=False)
-
-        for c, ls in zip(forcing_controllers, ("-", "--"), strict=True):
-            s = _window(series[ctrl == c].sort_values("t"), t_window)
-            ax_af.plot(
-                s["t"],
-                s[f"f_{jn}"],
-                color=controller_color(c),
-                ls=ls,
-                label=controller_label(c),
-            )
-            ax_b.plot(
-                s["t"],
-                np.degrees(s[f"phi_{jn}"]),
-                color=controller_color(c),
-                ls=ls,
-                label=controller_label(c),
-            )
-        ax_af.axhline(0.0, color="0.6", lw=0.5, zorder=0)
-        ax_af.set_ylabel(f"$f_{jn}(x)$ (rad/s²)")
-        ax_af.set_xlabel("Time (s)")
-        lo, hi = ax_af.get_ylim()
-        ax_af.set_ylim(lo, hi + 0.45 * (hi - lo))
-        ax_af.legend(loc="upper center", ncol=2, fontsize=6)
-        ax_af.set_xlim(*t_window)
-        ax_b.axhline(0.0, color="0.6", lw=0.5, zorder=0)
-        ax_b.set_xlabel("Time (s)")
-        ax_b.set_ylabel(rf"Anterior joint angle $\phi_{jn}$ (°)")
-        ax_b.set_title("Anterior joint trajectory")
-        lo, hi = ax_b.get_ylim()
-        ax_b.set_ylim(lo, hi + 0.3 * (hi - lo))
-        ax_b.legend(loc="upper center", ncol=2, fontsize=6)
-        ax_b.tick_params(labelbottom=True)
-
-        # --- C: weight amplitudes
-        joints = np.arange(1, jn + 1)
-        for name, w in w_sets.items():
-            ax_c.plot(
-                joints,
-                weight_amplitude(w),
-                color=controller_color(name),
-                marker=controller_marker(name),
-                label=controller_label(name),
-            )
-        _joint_axis(ax_c, jn)
-        ax_c.set_ylabel("Weight amplitude (max of row $j$ of $w$)")
-        ax_c.set_ylim(bottom=0.0)
-        ax_c.legend(loc="lower right", fontsize=6)
-
-        # --- D: joint amplitudes
-        rc = runs["controller"].astype(str)
-        for c in controllers_present(rc):
-            r = runs[rc == c].iloc[0]
-            amp = [float(r[f"amp_{j}"]) for j in joints]
-            ax_d.plot(
-                joints,
-                amp,
-                color=controller_color(c),
-                marker=controller_marker(c),
-                label=controller_label(c),
-            )
-        ax_d.axhline(
-            alpha_h_deg,
-            color="k",
-            ls="--",
-            lw=0.8,
-            label=rf"$\alpha_h$ = {alpha_h_deg:g}°",
-        )
-        g = (n_links - joints) / (n_links + 1.0)
-        ax_d.plot(
-            joints,
-            alpha_h_deg * g,
-            color="k",
-            ls=":",
-            lw=0.8,
-            label=r"$\alpha_h\,g(i, n)$",
-        )
-        _joint_axis(ax_d, jn)
-        ax_d.set_ylabel("Joint amplitude (°)")
-        ax_d.set_ylim(bottom=0.0)
-        ax_d.legend(loc="lower left", fontsize=6, ncol=2)
-
-        # --- E: weight phase offsets
-        pairs = np.arange(2, jn + 1)
-        w_offsets = {}
-        dodge = 0.08 * (np.arange(len(w_sets)) - 0.5 * (len(w_sets) - 1))
-        for (name, w), dx in zip(w_sets.items(), dodge, strict=True):
-            w_offsets[name] = weight_phase_offsets_deg(w)
-            ax_e.plot(
-                pairs + dx,
-                w_offsets[name],
-                color=controller_color(name),
-                marker=controller_marker(name),
-                label=controller_label(name),
-            )
-        ax_e.axhline(40.0, color="k", ls="--", lw=0.8, label=r"$\delta_h$ = 40°")
-        _joint_axis(ax_e, jn, pairs=True)
-        ax_e.set_ylabel(r"Weight phase offset $\Delta\delta^w_j$ (°)")
-        ax_e.legend(loc="upper left", fontsize=6)
-
-        # --- F: weight vs joint phase offsets
-        lims = [np.inf, -np.inf]
-        for name, off_w in w_offsets.items():
-            r = runs[rc == name]
-            if r.empty:
-                continue
-            off_j = np.array([float(r.iloc[0][f"phase_{j}"]) for j in range(1, jn)])
-            ax_f.plot(
-                off_w,
-                off_j,
-                ls="none",
-                color=controller_color(name),
-                marker=controller_marker(name),
-                label=controller_label(name),
-            )
-            both = np.concatenate([off_w, off_j])
-            both = both[np.isfinite(both)]
-            if both.size:
-                lims = [min(lims[0], both.min()), max(lims[1], both.max())]
-        if np.isfinite(lims[0]):
-            pad = 0.1 * max(lims[1] - lims[0], 10.0)
-            lo, hi = lims[0] - pad, lims[1] + pad
-            ax_f.plot(
-                [lo, hi], [lo, hi], color="0.5", lw=0.8, ls="--", label="equal offsets"
-            )
-            ax_f.set_xlim(lo, hi)
-            ax_f.set_ylim(lo, hi)
-        ax_f.set_aspect("equal", adjustable="box")
-        ax_f.set_xlabel(r"Weight phase offset $\Delta\delta^w_j$ (°)")
-        ax_f.set_ylabel(r"Joint phase offset $\Delta\delta_j$ (°)")
-        ax_f.legend(loc="upper left", fontsize=6)
-
+        ax_ak, ax_af, ax_b, ax_c, ax_d, ax_e, ax_f = _axes(fig)
+        c0, s0 = windows[0]
+        _panel_kernels(ax_ak, s0, w_sets.get(c0), jn, c0)
+        _panel_forcing(ax_af, windows, jn, t_window)
+        _panel_trajectory(ax_b, windows, jn)
+        _panel_weight_amplitudes(ax_c, w_sets, jn)
+        _panel_joint_amplitudes(ax_d, runs, jn, alpha_h_deg, n_links)
+        w_offsets = _panel_weight_phases(ax_e, w_sets, jn)
+        _panel_phase_match(ax_f, w_offsets, runs, jn)
         for ax, letter in zip(
             (ax_ak, ax_b, ax_c, ax_d, ax_e, ax_f), "ABCDEF", strict=True
         ):
             panel_label(ax, letter)
     return fig
+
+
+def _axes(fig: Figure) -> tuple[Axes, ...]:
+    """A (kernels over forcing), B; C, D; E, F."""
+    gs = fig.add_gridspec(3, 2, height_ratios=[1.25, 1.0, 1.0])
+    gs_a = gs[0, 0].subgridspec(2, 1, hspace=0.05)
+    ax_ak = fig.add_subplot(gs_a[0])
+    ax_af = fig.add_subplot(gs_a[1], sharex=ax_ak)
+    ax_b = fig.add_subplot(gs[0, 1], sharex=ax_ak)
+    ax_c = fig.add_subplot(gs[1, 0])
+    ax_d = fig.add_subplot(gs[1, 1])
+    ax_e = fig.add_subplot(gs[2, 0])
+    ax_f = fig.add_subplot(gs[2, 1])
+    return ax_ak, ax_af, ax_b, ax_c, ax_d, ax_e, ax_f
+
+
+def _panel_kernels(
+    ax: Axes, s0: pd.DataFrame, w0: np.ndarray | None, jn: int, c0: str
+) -> None:
+    """A, top: activity of the kernels ``c0``'s weights give joint ``jn``."""
+    if w0 is not None:
+        row = w0[jn - 1]
+        kernels = [k + 1 for k in range(row.size) if row[k] != 0]
+    else:
+        kernels = list(range(1, N_KERNELS + 1))
+    title = f"Kernels of joint {jn} ({controller_label(c0)})"
+    kernel_panel(ax, s0, kernels, lw=0.9, title=title)
+
+
+Windows = list[tuple[str, pd.DataFrame]]  # panels A-B: (controller, series in t_window)
+
+
+def _pair_lines(ax: Axes, windows: Windows, column: str, scale: Callable) -> None:
+    """``scale(column)`` over time of the two controllers, solid then dashed."""
+    for (c, s), ls in zip(windows, ("-", "--"), strict=True):
+        ax.plot(
+            s["t"],
+            scale(s[column]),
+            color=controller_color(c),
+            ls=ls,
+            label=controller_label(c),
+        )
+
+
+def _panel_forcing(
+    ax: Axes,
+    windows: Windows,
+    jn: int,
+    t_window: tuple[float, float],
+) -> None:
+    """A, bottom: the forcing term f_jn(x) (Eq. 12) of the two controllers."""
+    _pair_lines(ax, windows, f"f_{jn}", lambda v: v)
+    zero_line(ax)
+    ax.set_ylabel(f"$f_{jn}(x)$ (rad/s²)")
+    ax.set_xlabel("Time (s)")
+    add_headroom(ax, 0.45)
+    ax.legend(loc="upper center", ncol=2, fontsize=6)
+    ax.set_xlim(*t_window)
+
+
+def _panel_trajectory(ax: Axes, windows: Windows, jn: int) -> None:
+    """B: the anterior joint angle φ_jn the two controllers produce."""
+    _pair_lines(ax, windows, f"phi_{jn}", np.degrees)
+    zero_line(ax)
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel(rf"Anterior joint angle $\phi_{jn}$ (°)")
+    ax.set_title("Anterior joint trajectory")
+    add_headroom(ax, 0.3)
+    ax.legend(loc="upper center", ncol=2, fontsize=6)
+    ax.tick_params(labelbottom=True)
+
+
+def _panel_weight_amplitudes(
+    ax: Axes, w_sets: Mapping[str, np.ndarray], jn: int
+) -> None:
+    """C: the weight amplitude of each joint (max of row j of w)."""
+    joints = np.arange(1, jn + 1)
+    for name, w in w_sets.items():
+        ax.plot(joints, weight_amplitude(w), **controller_look(name))
+    _joint_axis(ax, jn)
+    ax.set_ylabel("Weight amplitude (max of row $j$ of $w$)")
+    ax.set_ylim(bottom=0.0)
+    ax.legend(loc="lower right", fontsize=6)
+
+
+def _panel_joint_amplitudes(
+    ax: Axes, runs: pd.DataFrame, jn: int, alpha_h_deg: float, n_links: int
+) -> None:
+    """D: the joint amplitudes of the runs against α_h and α_h g(i, n) (Eq. 15)."""
+    joints = np.arange(1, jn + 1)
+    rc = runs["controller"].astype(str)
+    for c in controllers_present(rc):
+        r = runs[rc == c].iloc[0]
+        amp = [float(r[f"amp_{j}"]) for j in joints]
+        ax.plot(joints, amp, **controller_look(c))
+    ax.axhline(
+        alpha_h_deg,
+        color="k",
+        ls="--",
+        lw=0.8,
+        label=rf"$\alpha_h$ = {alpha_h_deg:g}°",
+    )
+    g = (n_links - joints) / (n_links + 1.0)
+    ax.plot(
+        joints,
+        alpha_h_deg * g,
+        color="k",
+        ls=":",
+        lw=0.8,
+        label=r"$\alpha_h\,g(i, n)$",
+    )
+    _joint_axis(ax, jn)
+    ax.set_ylabel("Joint amplitude (°)")
+    ax.set_ylim(bottom=0.0)
+    ax.legend(loc="lower left", fontsize=6, ncol=2)
+
+
+def _panel_weight_phases(
+    ax: Axes, w_sets: Mapping[str, np.ndarray], jn: int
+) -> dict[str, np.ndarray]:
+    """E: the weight phase offsets Δδ^w_j (Eqs. 24–27); returns them by controller."""
+    pairs = np.arange(2, jn + 1)
+    w_offsets = {}
+    dodge = 0.08 * (np.arange(len(w_sets)) - 0.5 * (len(w_sets) - 1))
+    for (name, w), dx in zip(w_sets.items(), dodge, strict=True):
+        w_offsets[name] = weight_phase_offsets_deg(w)
+        ax.plot(pairs + dx, w_offsets[name], **controller_look(name))
+    ax.axhline(40.0, color="k", ls="--", lw=0.8, label=r"$\delta_h$ = 40°")
+    _joint_axis(ax, jn, pairs=True)
+    ax.set_ylabel(r"Weight phase offset $\Delta\delta^w_j$ (°)")
+    ax.legend(loc="upper left", fontsize=6)
+    return w_offsets
+
+
+def _panel_phase_match(
+    ax: Axes, w_offsets: Mapping[str, np.ndarray], runs: pd.DataFrame, jn: int
+) -> None:
+    """F: each controller's weight phase offsets against its joint phase offsets."""
+    rc = runs["controller"].astype(str)
+    lims = [np.inf, -np.inf]
+    for name, off_w in w_offsets.items():
+        r = runs[rc == name]
+        if r.empty:
+            continue
+        off_j = np.array([float(r.iloc[0][f"phase_{j}"]) for j in range(1, jn)])
+        ax.plot(off_w, off_j, ls="none", **controller_look(name))
+        both = np.concatenate([off_w, off_j])
+        both = both[np.isfinite(both)]
+        if both.size:
+            lims = [min(lims[0], both.min()), max(lims[1], both.max())]
+    if np.isfinite(lims[0]):
+        pad = 0.1 * max(lims[1] - lims[0], 10.0)
+        lo, hi = lims[0] - pad, lims[1] + pad
+        ax.plot([lo, hi], [lo, hi], color="0.5", lw=0.8, ls="--", label="equal offsets")
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(lo, hi)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel(r"Weight phase offset $\Delta\delta^w_j$ (°)")
+    ax.set_ylabel(r"Joint phase offset $\Delta\delta_j$ (°)")
+    ax.legend(loc="upper left", fontsize=6)

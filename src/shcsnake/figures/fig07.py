@@ -9,8 +9,10 @@ amplitude of each joint, the maximum of row j of w.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 
@@ -56,74 +58,92 @@ def plot_fig07(weights: Mapping[str, np.ndarray], *, annotate: bool = True) -> F
                 f"got shape {arr.shape}"
             )
         w_sets[str(name)] = arr
-    vmax = max(float(np.nanmax(np.abs(w))) for w in w_sets.values()) or 1.0
-    norm = TwoSlopeNorm(vcenter=0.0, vmin=-vmax, vmax=vmax)
-    n = len(w_sets)
 
     with style_context():
-        fig = new_figure(7.2, 1.35 * n + 1.4)
-        gs = fig.add_gridspec(n, 2, width_ratios=[2.3, 1.0])
-        heat_axes = []
-        im = None
-        for i, (name, w) in enumerate(w_sets.items()):
-            ax = fig.add_subplot(gs[i, 0])
-            nj, k = w.shape
-            im = ax.imshow(
-                w,
-                origin="lower",
-                cmap="RdBu_r",
-                norm=norm,
-                aspect="auto",
-                extent=(0.5, k + 0.5, 0.5, nj + 0.5),
-                interpolation="nearest",
-            )
-            ax.axvline(k / 2 + 0.5, color="k", lw=0.8)
-            if annotate:
-                for j in range(nj):
-                    for kk in range(k):
-                        v = w[j, kk]
-                        if v == 0 or not np.isfinite(v):
-                            continue
-                        ax.text(
-                            kk + 1,
-                            j + 1,
-                            f"{v:.1f}",
-                            ha="center",
-                            va="center",
-                            fontsize=4.5,
-                            color="white" if abs(v) > 0.6 * vmax else "black",
-                        )
-            ax.set_xticks(np.arange(1, k + 1))
-            ax.set_yticks(np.arange(1, nj + 1))
-            ax.tick_params(axis="x", labelsize=6)
-            ax.set_ylabel("Joint $j$")
-            ax.set_title(controller_label(name), loc="left")
-            for side in ("top", "right"):
-                ax.spines[side].set_visible(True)
-            if i == n - 1:
-                ax.set_xlabel("Kernel $k$ (1–9 positive cycle, 10–18 negative cycle)")
-            heat_axes.append(ax)
-        cbar = fig.colorbar(im, ax=heat_axes, location="right", shrink=0.9, pad=0.02)
-        cbar.set_label("Weight $w_{jk}$")
-
+        fig = new_figure(7.2, 1.35 * len(w_sets) + 1.4)
+        gs = fig.add_gridspec(len(w_sets), 2, width_ratios=[2.3, 1.0])
+        heat_axes = _panel_heatmaps(fig, gs, w_sets, annotate)
         ax_b = fig.add_subplot(gs[:, 1])
-        for i, (name, w) in enumerate(w_sets.items()):
-            amp = weight_amplitude(w)
-            ax_b.plot(
-                np.arange(1, amp.size + 1),
-                amp,
-                color=controller_color(name),
-                marker=_MARKERS[i % len(_MARKERS)],
-                label=controller_label(name),
-            )
-        nj = next(iter(w_sets.values())).shape[0]
-        ax_b.set_xticks(np.arange(1, nj + 1))
-        ax_b.set_xlabel("Joint $j$ (1 = tail, 5 = head)")
-        ax_b.set_ylabel("Weight amplitude $\\max_k w_{jk}$")
-        ax_b.set_ylim(bottom=0.0)
-        ax_b.legend(loc="lower left", fontsize=6)
-        ax_b.set_title("Weight amplitude per joint", loc="left")
-
+        _panel_amplitudes(ax_b, w_sets)
         panel_label(heat_axes[0], "A", x=-0.06)
         panel_label(ax_b, "B")
     return fig
+
+
+def _panel_heatmaps(
+    fig: Figure, gs: Any, w_sets: Mapping[str, np.ndarray], annotate: bool
+) -> list[Axes]:
+    """A: one heatmap per weight matrix on one diverging scale, and its colour bar;
+    returns the heatmap axes."""
+    vmax = max(float(np.nanmax(np.abs(w))) for w in w_sets.values()) or 1.0
+    norm = TwoSlopeNorm(vcenter=0.0, vmin=-vmax, vmax=vmax)
+    n = len(w_sets)
+    heat_axes = []
+    im = None
+    for i, (name, w) in enumerate(w_sets.items()):
+        ax = fig.add_subplot(gs[i, 0])
+        nj, k = w.shape
+        im = ax.imshow(
+            w,
+            origin="lower",
+            cmap="RdBu_r",
+            norm=norm,
+            aspect="auto",
+            extent=(0.5, k + 0.5, 0.5, nj + 0.5),
+            interpolation="nearest",
+        )
+        ax.axvline(k / 2 + 0.5, color="k", lw=0.8)
+        if annotate:
+            _annotate(ax, w, vmax)
+        ax.set_xticks(np.arange(1, k + 1))
+        ax.set_yticks(np.arange(1, nj + 1))
+        ax.tick_params(axis="x", labelsize=6)
+        ax.set_ylabel("Joint $j$")
+        ax.set_title(controller_label(name), loc="left")
+        for side in ("top", "right"):
+            ax.spines[side].set_visible(True)
+        if i == n - 1:
+            ax.set_xlabel("Kernel $k$ (1–9 positive cycle, 10–18 negative cycle)")
+        heat_axes.append(ax)
+    cbar = fig.colorbar(im, ax=heat_axes, location="right", shrink=0.9, pad=0.02)
+    cbar.set_label("Weight $w_{jk}$")
+    return heat_axes
+
+
+def _annotate(ax: Axes, w: np.ndarray, vmax: float) -> None:
+    """Each non-zero weight printed in its cell (white on the dark ones)."""
+    nj, k = w.shape
+    for j in range(nj):
+        for kk in range(k):
+            v = w[j, kk]
+            if v == 0 or not np.isfinite(v):
+                continue
+            ax.text(
+                kk + 1,
+                j + 1,
+                f"{v:.1f}",
+                ha="center",
+                va="center",
+                fontsize=4.5,
+                color="white" if abs(v) > 0.6 * vmax else "black",
+            )
+
+
+def _panel_amplitudes(ax: Axes, w_sets: Mapping[str, np.ndarray]) -> None:
+    """B: the weight amplitude of each joint, max_k w_jk, one line per matrix."""
+    for i, (name, w) in enumerate(w_sets.items()):
+        amp = weight_amplitude(w)
+        ax.plot(
+            np.arange(1, amp.size + 1),
+            amp,
+            color=controller_color(name),
+            marker=_MARKERS[i % len(_MARKERS)],
+            label=controller_label(name),
+        )
+    nj = next(iter(w_sets.values())).shape[0]
+    ax.set_xticks(np.arange(1, nj + 1))
+    ax.set_xlabel("Joint $j$ (1 = tail, 5 = head)")
+    ax.set_ylabel("Weight amplitude $\\max_k w_{jk}$")
+    ax.set_ylim(bottom=0.0)
+    ax.legend(loc="lower left", fontsize=6)
+    ax.set_title("Weight amplitude per joint", loc="left")

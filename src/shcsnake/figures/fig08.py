@@ -14,23 +14,27 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from shcsnake.figures._style import (
+    add_headroom,
     controller_color,
     controller_label,
     controller_linestyle,
     controllers_present,
     draw_robot,
     draw_walls,
+    kernel_panel,
     n_joints,
     new_figure,
+    no_data,
     panel_label,
     plot_joint_angles,
-    plot_kernels,
     require_columns,
     shade_contact,
     style_context,
+    zero_line,
 )
 from shcsnake.metrics import average_velocity
 
@@ -111,153 +115,153 @@ def plot_fig08(
         ax_cf = fig.add_subplot(gs_low[1, 1], sharex=ax_ck)
         ax_d = fig.add_subplot(gs_low[2, 1], sharex=ax_ck)
 
-        # --- A: snapshots, one strip per time
         s_a = of(snapshot_controller)
         if s_a.empty:
-            ax_a.text(
-                0.5,
-                0.5,
-                f"no series for {snapshot_controller}",
-                ha="center",
-                transform=ax_a.transAxes,
-            )
+            no_data(ax_a, f"no series for {snapshot_controller}")
         else:
-            t_end = float(s_a["t"].iloc[-1])
-            times = (
-                np.linspace(0.0, t_end, 4)
-                if snapshot_times is None
-                else np.asarray(snapshot_times, dtype=float)
+            _panel_snapshots(
+                ax_a, s_a, snapshot_controller, snapshot_times, robot, width
             )
-            rows = _nearest_rows(s_a, times)
-            half_len = 0.5 * robot.length + 0.05
-            x_lo = float(s_a["x_cm"].min()) - half_len
-            x_hi = float(s_a["x_cm"].max()) + half_len
-            depth = 0.04
-            gap = width + 2 * depth + 0.04
-            x_wall = np.array([x_lo, x_hi])
-            yticks = []
-            for k, r in enumerate(rows):
-                off = -k * gap
-                draw_walls(
-                    ax_a,
-                    x_wall,
-                    [-width / 2] * 2,
-                    [width / 2] * 2,
-                    y_offset=off,
-                    depth=depth,
-                )
-                theta = [float(r[f"theta_{i + 1}"]) for i in range(jn + 1)]
-                contact = float(r["z_T"]) > 0.5
-                draw_robot(
-                    ax_a,
-                    theta,
-                    float(r["x_cm"]),
-                    float(r["y_cm"]) + off,
-                    robot,
-                    color=controller_color(snapshot_controller),
-                    edgecolor="#D62728" if contact else "k",
-                    lw=0.9 if contact else 0.5,
-                )
-                ax_a.plot(
-                    float(r["x_cm"]),
-                    float(r["y_cm"]) + off,
-                    "+",
-                    color="k",
-                    ms=4,
-                    zorder=5,
-                )
-                yticks.append((off, f"t = {float(r['t']):.1f} s"))
-            ax_a.set_xlim(x_lo, x_hi)
-            ax_a.set_ylim(-(len(rows) - 0.5) * gap, 0.5 * gap)
-            ax_a.set_aspect("equal", adjustable="box")
-            ax_a.set_yticks([y for y, _ in yticks], [lab for _, lab in yticks])
-            ax_a.spines["left"].set_visible(False)
-            ax_a.tick_params(axis="y", length=0)
-            ax_a.set_xlabel("x (m)")
-            ax_a.set_title(
-                f"{controller_label(snapshot_controller)} in a {width:.2f} m channel "
-                "(red outline: wall contact, +: centre of mass)"
-            )
-
-        # --- B: forward position over time
-        for c in present:
-            s = of(c)
-            t, x = s["t"].to_numpy(float), s["x_cm"].to_numpy(float)
-            v = average_velocity(t, x)
-            ax_b.plot(
-                t,
-                x,
-                color=controller_color(c),
-                ls=controller_linestyle(c),
-                label=f"{controller_label(c)} ({v:.3f} m/s)",
-            )
-        ax_b.axhline(0.0, color="0.6", lw=0.5, zorder=0)
-        ax_b.set_xlabel("Time (s)")
-        ax_b.set_ylabel(r"Forward position $X_{CM}$ (m)")
-        ax_b.set_title(f"W = {width:.2f} m")
-        ax_b.legend(loc="upper left", fontsize=6)
-
-        # --- C: kernels and forcing term during contact
+        _panel_progress(ax_b, {c: of(c) for c in present}, width)
         s_c = of(detail_controller)
         win = s_c[(s_c["t"] >= t_window[0]) & (s_c["t"] <= t_window[1])]
         ref = of(reference_controller) if reference_controller else s_c.iloc[:0]
         ref = ref[(ref["t"] >= t_window[0]) & (ref["t"] <= t_window[1])]
-        plot_kernels(ax_ck, win, kernels, lw=0.8)
-        ax_ck.set_ylim(-0.05, 1.45)
-        ax_ck.set_yticks([0.0, 0.5, 1.0])
-        ax_ck.set_ylabel("Kernel activity $x$")
-        ax_ck.set_title(
-            f"{controller_label(detail_controller)} (grey: contact, $z_T$ = 1)"
-        )
-        ax_ck.legend(loc="upper center", ncol=2, fontsize=6)
-        ax_ck.tick_params(labelbottom=False)
-
-        fcol = f"f_{jn}"
-        if fcol in win.columns:
-            ax_cf.plot(
-                win["t"],
-                win[fcol],
-                color=controller_color(detail_controller),
-                label=f"{controller_label(detail_controller)}",
-            )
-        if fcol in ref.columns and not ref.empty:
-            ax_cf.plot(
-                ref["t"],
-                ref[fcol],
-                color="0.45",
-                ls="--",
-                lw=0.8,
-                label=f"{controller_label(reference_controller)}",
-            )
-        ax_cf.axhline(0.0, color="0.6", lw=0.5, zorder=0)
-        ax_cf.set_ylabel(f"$f_{jn}(x)$ (rad/s²)")
-        lo, hi = ax_cf.get_ylim()
-        ax_cf.set_ylim(lo, hi + 0.4 * (hi - lo))
-        ax_cf.legend(loc="upper center", ncol=2, fontsize=6)
-        ax_cf.tick_params(labelbottom=False)
-
-        # --- D: joint trajectories
-        plot_joint_angles(ax_d, win, lw=0.9)
-        if not ref.empty:
-            ax_d.plot(
-                ref["t"],
-                np.degrees(ref[f"phi_{jn}"]),
-                color="0.45",
-                ls="--",
-                lw=0.8,
-                label=f"joint {jn}, {controller_label(reference_controller)}",
-            )
-        ax_d.axhline(0.0, color="0.6", lw=0.5, zorder=0)
-        ax_d.set_xlabel("Time (s)")
-        ax_d.set_ylabel(r"Joint angle $\phi_i$ (°)")
-        ax_d.set_xlim(*t_window)
-        lo, hi = ax_d.get_ylim()
-        ax_d.set_ylim(lo, hi + 0.45 * (hi - lo))
-        ax_d.legend(loc="upper center", ncol=3, fontsize=5.5)
-
+        title = f"{controller_label(detail_controller)} (grey: contact, $z_T$ = 1)"
+        kernel_panel(ax_ck, win, kernels, lw=0.8, title=title)
+        _panel_forcing(ax_cf, win, ref, detail_controller, reference_controller)
+        _panel_joints(ax_d, win, ref, reference_controller, t_window)
         for ax in (ax_ck, ax_cf, ax_d):
             shade_contact(ax, win["t"], win["z_T"])
 
         for ax, letter in zip((ax_a, ax_b, ax_ck, ax_d), "ABCD", strict=True):
             panel_label(ax, letter, x=-0.06 if ax is ax_a else -0.12)
     return fig
+
+
+def _panel_snapshots(
+    ax: Axes,
+    s_a: pd.DataFrame,
+    controller: str,
+    snapshot_times: Sequence[float] | None,
+    robot: Any,
+    width: float,
+) -> None:
+    """A: the robot at the snapshot times, one channel strip below the other."""
+    t_end = float(s_a["t"].iloc[-1])
+    times = (
+        np.linspace(0.0, t_end, 4)
+        if snapshot_times is None
+        else np.asarray(snapshot_times, dtype=float)
+    )
+    rows = _nearest_rows(s_a, times)
+    half_len = 0.5 * robot.length + 0.05
+    x_lo = float(s_a["x_cm"].min()) - half_len
+    x_hi = float(s_a["x_cm"].max()) + half_len
+    depth = 0.04
+    gap = width + 2 * depth + 0.04
+    yticks = []
+    for k, r in enumerate(rows):
+        off = -k * gap
+        walls = ([-width / 2] * 2, [width / 2] * 2)
+        draw_walls(ax, np.array([x_lo, x_hi]), *walls, y_offset=off, depth=depth)
+        _draw_snapshot(ax, r, off, controller, robot, n_joints(s_a) + 1)
+        yticks.append((off, f"t = {float(r['t']):.1f} s"))
+    ax.set_xlim(x_lo, x_hi)
+    ax.set_ylim(-(len(rows) - 0.5) * gap, 0.5 * gap)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_yticks([y for y, _ in yticks], [lab for _, lab in yticks])
+    ax.spines["left"].set_visible(False)
+    ax.tick_params(axis="y", length=0)
+    ax.set_xlabel("x (m)")
+    ax.set_title(
+        f"{controller_label(controller)} in a {width:.2f} m channel "
+        "(red outline: wall contact, +: centre of mass)"
+    )
+
+
+def _draw_snapshot(
+    ax: Axes, r: pd.Series, off: float, controller: str, robot: Any, links: int
+) -> None:
+    """One snapshot (series row ``r``), shifted by ``off`` in y: outlined red in wall
+    contact, + at the centre of mass."""
+    theta = [float(r[f"theta_{i + 1}"]) for i in range(links)]
+    contact = float(r["z_T"]) > 0.5
+    draw_robot(
+        ax,
+        theta,
+        float(r["x_cm"]),
+        float(r["y_cm"]) + off,
+        robot,
+        color=controller_color(controller),
+        edgecolor="#D62728" if contact else "k",
+        lw=0.9 if contact else 0.5,
+    )
+    ax.plot(float(r["x_cm"]), float(r["y_cm"]) + off, "+", color="k", ms=4, zorder=5)
+
+
+def _panel_progress(ax: Axes, by_controller: dict[str, pd.DataFrame], width) -> None:
+    """B: forward position X_CM over time, labelled with each run's v_avg."""
+    for c, s in by_controller.items():
+        t, x = s["t"].to_numpy(float), s["x_cm"].to_numpy(float)
+        v = average_velocity(t, x)
+        ax.plot(
+            t,
+            x,
+            color=controller_color(c),
+            ls=controller_linestyle(c),
+            label=f"{controller_label(c)} ({v:.3f} m/s)",
+        )
+    zero_line(ax)
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel(r"Forward position $X_{CM}$ (m)")
+    ax.set_title(f"W = {width:.2f} m")
+    ax.legend(loc="upper left", fontsize=6)
+
+
+def _reference_line(ax: Axes, ref: pd.DataFrame, y: Any, label: str) -> None:
+    """The reference controller's run (no sensing), dashed grey."""
+    ax.plot(ref["t"], y, color="0.45", ls="--", lw=0.8, label=label)
+
+
+def _panel_forcing(
+    ax: Axes, win: pd.DataFrame, ref: pd.DataFrame, detail: str, reference: str | None
+) -> None:
+    """C, bottom: the anterior joint's forcing term f(x) during contact."""
+    jn = n_joints(win)
+    fcol = f"f_{jn}"
+    if fcol in win.columns:
+        ax.plot(
+            win["t"],
+            win[fcol],
+            color=controller_color(detail),
+            label=f"{controller_label(detail)}",
+        )
+    if fcol in ref.columns and not ref.empty:
+        _reference_line(ax, ref, ref[fcol], f"{controller_label(reference)}")
+    zero_line(ax)
+    ax.set_ylabel(f"$f_{jn}(x)$ (rad/s²)")
+    add_headroom(ax, 0.4)
+    ax.legend(loc="upper center", ncol=2, fontsize=6)
+    ax.tick_params(labelbottom=False)
+
+
+def _panel_joints(
+    ax: Axes,
+    win: pd.DataFrame,
+    ref: pd.DataFrame,
+    reference: str | None,
+    t_window: tuple[float, float],
+) -> None:
+    """D: the joint trajectories, the reference's anterior joint dashed."""
+    jn = n_joints(win)
+    plot_joint_angles(ax, win, lw=0.9)
+    if not ref.empty:
+        label = f"joint {jn}, {controller_label(reference)}"
+        _reference_line(ax, ref, np.degrees(ref[f"phi_{jn}"]), label)
+    zero_line(ax)
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel(r"Joint angle $\phi_i$ (°)")
+    ax.set_xlim(*t_window)
+    add_headroom(ax, 0.45)
+    ax.legend(loc="upper center", ncol=3, fontsize=5.5)

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from matplotlib import cbook
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from shcsnake import _libm
@@ -28,6 +29,7 @@ from shcsnake.figures._style import (
     draw_walls,
     n_links,
     new_figure,
+    no_data,
     panel_label,
     require_columns,
     style_context,
@@ -222,6 +224,9 @@ def plot_fig10(
     walls = channels[channels["channel"] == channel].sort_values("x")
     if walls.empty:
         raise ValueError(f"channel {channel} not in the channels table")
+    examples = {
+        c: series[(s_ctrl == c) & (s_ch == channel)].sort_values("t") for c in example
+    }
 
     with style_context():
         n_a = max(len(example), 1)
@@ -229,125 +234,15 @@ def plot_fig10(
         gs = fig.add_gridspec(2, 1, height_ratios=[1.05 * n_a, 3.0])
         gs_a = gs[0].subgridspec(n_a, 1)
         gs_b = gs[1].subgridspec(1, 3, width_ratios=[1.0, 1.1, 1.1])
-
-        # --- A: example runs
-        x_hi = 0.0
-        for c in example:
-            s = series[(s_ctrl == c) & (s_ch == channel)]
-            x_hi = max(x_hi, float(s["x_cm"].max()) + 0.5 * robot.length + 0.3)
-        x_lo = -0.1
-        sel = (walls["x"] >= x_lo - 0.1) & (walls["x"] <= x_hi + 0.1)
-        wx = walls.loc[sel, "x"].to_numpy(float)
-        wlo = walls.loc[sel, "y_lower"].to_numpy(float)
-        whi = walls.loc[sel, "y_upper"].to_numpy(float)
-        axes_a = []
-        for k, c in enumerate(example):
-            ax = fig.add_subplot(gs_a[k], sharex=axes_a[0] if axes_a else None)
-            axes_a.append(ax)
-            s = series[(s_ctrl == c) & (s_ch == channel)].sort_values("t")
-            draw_walls(ax, wx, wlo, whi, depth=0.05)
-            t = s["t"].to_numpy(float)
-            snaps = np.arange(0.0, t[-1] + 1e-9, snapshot_every) if t.size else []
-            for j, tk in enumerate(snaps):
-                i = int(np.argmin(np.abs(t - tk)))
-                r = s.iloc[i]
-                theta = [float(r[f"theta_{m + 1}"]) for m in range(links)]
-                alpha = 0.25 + 0.6 * (j + 1) / len(snaps)
-                draw_robot(
-                    ax,
-                    theta,
-                    float(r["x_cm"]),
-                    float(r["y_cm"]),
-                    robot,
-                    color=controller_color(c),
-                    alpha=alpha,
-                    lw=0.3,
-                )
-            ax.plot(s["x_cm"], s["y_cm"], color="k", lw=0.7, zorder=6)
-            row = (
-                ok[(ok_ctrl == c) & (ok["channel"] == channel)]
-                if "channel" in ok
-                else ok.iloc[:0]
-            )
-            if not row.empty:
-                r0 = row.iloc[0]
-                info = f"{r0['progress']}, {float(r0['v_avg']):.3f} m/s"
-            else:
-                full = runs[(runs["controller"].astype(str) == c)]
-                if "channel" in full.columns:
-                    full = full[full["channel"] == channel]
-                info = f"{full.iloc[0]['status']}" if not full.empty else ""
-            ax.set_title(
-                f"{controller_label(c)}: {info}", loc="left", fontsize=7, pad=2
-            )
-            ax.set_aspect("equal", adjustable="datalim")
-            ax.set_ylabel("y (m)")
-            if k < len(example) - 1:
-                ax.tick_params(labelbottom=False)
-        if axes_a:
-            axes_a[0].set_xlim(x_lo, x_hi)
-            axes_a[-1].set_xlabel(
-                f"x (m); channel {channel}, snapshots every {snapshot_every:g} s, "
-                "line: centre-of-mass path"
-            )
-            panel_label(axes_a[0], "A", x=-0.05)
+        if examples:
+            axes_a = _panel_examples(fig, gs_a, examples, walls, robot, snapshot_every)
+            _label_examples(axes_a, list(examples), runs, ok, channel, snapshot_every)
         else:
             ax = fig.add_subplot(gs_a[0])
-            ax.text(
-                0.5,
-                0.5,
-                f"no series for channel {channel}",
-                ha="center",
-                transform=ax.transAxes,
-            )
+            no_data(ax, f"no series for channel {channel}")
             panel_label(ax, "A", x=-0.05)
-
-        # --- B: progress categories
         ax_b = fig.add_subplot(gs_b[0])
-        table = progress_table(runs)
-        groups_b = [c for c in groups if c in table.index]
-        bottom = np.zeros(len(groups_b))
-        for cat in PROGRESS_ORDER:
-            vals = table.loc[groups_b, cat].fillna(0.0).to_numpy(float)
-            ax_b.bar(
-                np.arange(len(groups_b)),
-                vals,
-                bottom=bottom,
-                width=0.7,
-                color=PROGRESS_COLORS[cat],
-                label=cat,
-                edgecolor="white",
-                lw=0.4,
-            )
-            bottom += vals
-        ax_b.set_xticks(
-            np.arange(len(groups_b)),
-            [CONTROLLER_SHORT_LABELS.get(c, c) for c in groups_b],
-        )
-        ax_b.tick_params(axis="x", labelsize=6)
-        for i, c in enumerate(groups_b):
-            ax_b.text(
-                i,
-                101,
-                f"n={int(table.loc[c, 'n'])}",
-                ha="center",
-                va="bottom",
-                fontsize=5.5,
-            )
-        ax_b.set_ylim(0, 118)
-        ax_b.set_yticks([0, 25, 50, 75, 100])
-        ax_b.set_ylabel("Runs (%)")
-        ax_b.legend(
-            loc="upper center",
-            bbox_to_anchor=(0.5, -0.2),
-            ncol=3,
-            fontsize=6,
-            handlelength=1.0,
-            columnspacing=0.8,
-        )
-        ax_b.set_title("Progress", loc="left")
-
-        # --- C, D: distributions and BCa intervals
+        _panel_progress(ax_b, runs, groups)
         ax_c = fig.add_subplot(gs_b[1])
         ax_d = fig.add_subplot(gs_b[2])
         for ax, col, bca, log, lab in (
@@ -362,3 +257,129 @@ def plot_fig10(
         for ax, letter in zip((ax_b, ax_c, ax_d), "BCD", strict=True):
             panel_label(ax, letter)
     return fig
+
+
+def _panel_examples(
+    fig: Figure,
+    gs_a: Any,
+    examples: dict[str, pd.DataFrame],
+    walls: pd.DataFrame,
+    robot: Any,
+    snapshot_every: float,
+) -> list[Axes]:
+    """A: one axis per controller, each its run in the example channel (walls, robot
+    snapshots every ``snapshot_every`` s, centre-of-mass path); returns the axes."""
+    x_hi = 0.0
+    for s in examples.values():
+        x_hi = max(x_hi, float(s["x_cm"].max()) + 0.5 * robot.length + 0.3)
+    x_lo = -0.1
+    sel = (walls["x"] >= x_lo - 0.1) & (walls["x"] <= x_hi + 0.1)
+    wx = walls.loc[sel, "x"].to_numpy(float)
+    wlo = walls.loc[sel, "y_lower"].to_numpy(float)
+    whi = walls.loc[sel, "y_upper"].to_numpy(float)
+    axes_a: list[Axes] = []
+    for c, s in examples.items():
+        ax = fig.add_subplot(gs_a[len(axes_a)], sharex=axes_a[0] if axes_a else None)
+        axes_a.append(ax)
+        draw_walls(ax, wx, wlo, whi, depth=0.05)
+        t, links = s["t"].to_numpy(float), n_links(s)
+        snaps = np.arange(0.0, t[-1] + 1e-9, snapshot_every) if t.size else []
+        for j, tk in enumerate(snaps):
+            r = s.iloc[int(np.argmin(np.abs(t - tk)))]
+            theta = [float(r[f"theta_{m + 1}"]) for m in range(links)]
+            alpha = 0.25 + 0.6 * (j + 1) / len(snaps)
+            draw_robot(
+                ax,
+                theta,
+                float(r["x_cm"]),
+                float(r["y_cm"]),
+                robot,
+                color=controller_color(c),
+                alpha=alpha,
+                lw=0.3,
+            )
+        ax.plot(s["x_cm"], s["y_cm"], color="k", lw=0.7, zorder=6)
+    axes_a[0].set_xlim(x_lo, x_hi)
+    return axes_a
+
+
+def _label_examples(
+    axes_a: list[Axes],
+    controllers: list[str],
+    runs: pd.DataFrame,
+    ok: pd.DataFrame,
+    channel: int,
+    snapshot_every: float,
+) -> None:
+    """A: each axis titled with its run's progress and velocity (or status)."""
+    ok_ctrl = ok["controller"].astype(str)
+    for k, (ax, c) in enumerate(zip(axes_a, controllers, strict=True)):
+        row = (
+            ok[(ok_ctrl == c) & (ok["channel"] == channel)]
+            if "channel" in ok
+            else ok.iloc[:0]
+        )
+        if not row.empty:
+            r0 = row.iloc[0]
+            info = f"{r0['progress']}, {float(r0['v_avg']):.3f} m/s"
+        else:
+            full = runs[(runs["controller"].astype(str) == c)]
+            if "channel" in full.columns:
+                full = full[full["channel"] == channel]
+            info = f"{full.iloc[0]['status']}" if not full.empty else ""
+        ax.set_title(f"{controller_label(c)}: {info}", loc="left", fontsize=7, pad=2)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_ylabel("y (m)")
+        if k < len(axes_a) - 1:
+            ax.tick_params(labelbottom=False)
+    axes_a[-1].set_xlabel(
+        f"x (m); channel {channel}, snapshots every {snapshot_every:g} s, "
+        "line: centre-of-mass path"
+    )
+    panel_label(axes_a[0], "A", x=-0.05)
+
+
+def _panel_progress(ax: Axes, runs: pd.DataFrame, groups: list[str]) -> None:
+    """B: the progress categories of each controller's runs (Table 5), stacked."""
+    table = progress_table(runs)
+    groups_b = [c for c in groups if c in table.index]
+    bottom = np.zeros(len(groups_b))
+    for cat in PROGRESS_ORDER:
+        vals = table.loc[groups_b, cat].fillna(0.0).to_numpy(float)
+        ax.bar(
+            np.arange(len(groups_b)),
+            vals,
+            bottom=bottom,
+            width=0.7,
+            color=PROGRESS_COLORS[cat],
+            label=cat,
+            edgecolor="white",
+            lw=0.4,
+        )
+        bottom += vals
+    ax.set_xticks(
+        np.arange(len(groups_b)),
+        [CONTROLLER_SHORT_LABELS.get(c, c) for c in groups_b],
+    )
+    ax.tick_params(axis="x", labelsize=6)
+    for i, c in enumerate(groups_b):
+        ax.text(
+            i,
+            101,
+            f"n={int(table.loc[c, 'n'])}",
+            ha="center",
+            va="bottom",
+            fontsize=5.5,
+        )
+    ax.set_ylim(0, 118)
+    ax.set_yticks([0, 25, 50, 75, 100])
+    ax.set_ylabel("Runs (%)")
+    ax.legend(
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.2),
+        ncol=3,
+        fontsize=6,
+        handlelength=1.0,
+        columnspacing=0.8,
+    )
+    ax.set_title("Progress", loc="left")
