@@ -21,6 +21,7 @@ from shcsnake import environments, stages
 from shcsnake.channels import generate_uneven_channels
 from shcsnake.channels_future import generate_table
 from shcsnake.config import load_config, validate_config
+from shcsnake.figures.registry import FIGURES
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
@@ -393,13 +394,14 @@ def _mismatch(declared: tuple[str, ...], read: set[str]) -> list[str]:
 
 
 def _figure_reads(fig: str, monkeypatch) -> set[str]:
-    """The config fields ``shcsnake figures FIG``'s code reads: its files and its plot
-    function stubbed, what is left reading the config is the figure's own code."""
+    """The config fields figure FIG's ``draw`` (shcsnake.figures.registry) reads: its
+    files and its plot function stubbed, what is left reading the config is the
+    figure's own code."""
     import importlib
 
     import pandas as pd
 
-    import shcsnake.cli.figures as F
+    import shcsnake.figures.registry as F
     from shcsnake.control.shc import lu_lambda
 
     cfg = _tiny()
@@ -407,16 +409,15 @@ def _figure_reads(fig: str, monkeypatch) -> set[str]:
     for name in ("_parquet", "_concat", "_csv", "_optional_csv"):
         monkeypatch.setattr(F, name, lambda *a, **k: frame)
     monkeypatch.setattr(F, "_learned_lambda", lambda path: lu_lambda(cfg))
-    for mod in ("fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
-                "figS1", "figS2", "figS3", "figR1"):  # fmt: skip
+    for mod in FIGURES:  # each figure's module is named by it
         module = importlib.import_module(f"shcsnake.figures.{mod}")
         for attr in dir(module):
             if attr.startswith("plot_") or attr == "convergence_by_group":
                 monkeypatch.setattr(module, attr, lambda *a, **k: None)
     rec = _recording(cfg)
-    files = {role: [Path("x")] for role in F.FIGURE_INPUTS[fig]}
+    files = {role: [Path("x")] for role in F.FIGURES[fig].inputs}
     _READ.clear()
-    F._DRAW[fig](rec, files)
+    F.FIGURES[fig].draw(rec, files)
     return set(_READ) & set(LEAVES)
 
 
@@ -425,17 +426,12 @@ class TestFigureAndClaimReads:
     the config fields they read (their declared reads, stages.fields_key), not for
     every model edit (the PHYSICS_HASH they had, issue 21)."""
 
-    @pytest.mark.parametrize("fig", ["fig05", "fig06", "fig07", "fig08", "fig10",
-                                     "figS2", "fig04", "fig09", "figS1", "figR1"])  # fmt: skip
+    @pytest.mark.parametrize("fig", list(FIGURES))
     def test_each_figure_declares_exactly_what_it_reads(self, fig, monkeypatch):
-        from shcsnake.cli.figures import FIGURE_READS
-
-        assert _mismatch(FIGURE_READS[fig], _figure_reads(fig, monkeypatch)) == []
+        assert _mismatch(FIGURES[fig].reads, _figure_reads(fig, monkeypatch)) == []
 
     def test_a_figure_reading_less_is_caught(self, monkeypatch):
-        from shcsnake.cli.figures import FIGURE_READS
-
-        narrow = tuple(f for f in FIGURE_READS["fig08"] if f != "robot")
+        narrow = tuple(f for f in FIGURES["fig08"].reads if f != "robot")
         assert "reads robot.e1, undeclared" in _mismatch(
             narrow, _figure_reads("fig08", monkeypatch)
         )
@@ -457,17 +453,16 @@ class TestFigureAndClaimReads:
 
     def test_a_model_edit_no_figure_reads_keeps_their_keys(self):
         from shcsnake.claim_metrics import CONFIG_READS
-        from shcsnake.cli.figures import FIGURE_READS
 
         for leaf in ("contact.dx_segment", "fluid.c_t", "motor.kp", "learning.fd_step"):
             if leaf not in LEAVES:
                 continue
             cfg = _perturbed(leaf)
-            for fields in (*FIGURE_READS.values(), CONFIG_READS):
+            for fields in (*(f.reads for f in FIGURES.values()), CONFIG_READS):
                 assert stages.fields_key(cfg, fields) == stages.fields_key(
                     CONFIG, fields
                 ), (leaf, fields)
         cfg = _perturbed("straight.series_width")
-        assert stages.fields_key(cfg, FIGURE_READS["fig08"]) != stages.fields_key(
-            CONFIG, FIGURE_READS["fig08"]
+        assert stages.fields_key(cfg, FIGURES["fig08"].reads) != stages.fields_key(
+            CONFIG, FIGURES["fig08"].reads
         )

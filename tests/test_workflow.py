@@ -452,6 +452,28 @@ class TestLint:
         )
         assert res.returncode == 0, res.stderr
 
+    def test_the_workflow_imports_no_cli_module(self):
+        """The rules read the package's own tables (layout, figures.registry, ...),
+        never a command's module: the CLI sits above what the workflow imports."""
+        cli_import = re.compile(
+            r"^\s*(?:from\s+shcsnake\.cli\b|import\s+shcsnake\.cli\b"
+            r"|from\s+shcsnake\s+import\s+(?:[^\n]*[\s,(])?cli\b)",
+            re.MULTILINE,
+        )
+        for old in (
+            "from shcsnake.cli.figures import FIGURE_READS, figure_inputs",
+            "import shcsnake.cli._common as common",
+            "from shcsnake import layout, cli",
+        ):
+            assert cli_import.search(old), old
+        assert not cli_import.search("from shcsnake.figures.registry import FIGURES")
+        files = [SNAKEFILE, *sorted((REPO / "workflow").rglob("*.smk"))]
+        assert len(files) > 10
+        importing = [
+            str(p.relative_to(REPO)) for p in files if cli_import.search(p.read_text())
+        ]
+        assert importing == []
+
     def test_conda_env_pins_the_lock_files_versions(self):
         """workflow/envs/shcsnake.yaml is requirements.lock's stack (issue 23): every
         package pinned to the locked version, and every dependency of the package."""
@@ -655,7 +677,7 @@ class TestMechanics:
         )
         walls = {"simulate:straight", "simulate_uneven_shard", "simulate_replicate"}
         assert walls <= planned
-        # a figure reruns for its inputs and the fields it reads (FIGURE_READS), not
+        # a figure reruns for its inputs and the fields it reads (its spec.reads), not
         # for every model edit: Figs. 5 and 7 read open water and the weights only
         assert planned.isdisjoint({"plot_fig05", "plot_fig07"})
         assert {"plot_fig08", "plot_fig10", "make_scorecard"} & planned

@@ -1,7 +1,7 @@
 """Where each stage writes its outputs, relative to a results tree (docs/interfaces.md).
 
 One module owns the layout: the workflow's rules (``workflow/rules/common.smk``), the
-files a figure reads (``shcsnake.cli.figures.FIGURE_INPUTS``), the scorecard's default
+files a figure reads (``shcsnake.figures.registry.FIGURES``), the scorecard's default
 inputs (``shcsnake.claim_metrics.Inputs``) and the sensitivity study's tree sharing
 (``shcsnake.readings.tree_path``, through :func:`owner`) take their paths from here.
 

@@ -18,7 +18,6 @@ import shcsnake.environments
 from shcsnake import layout
 from shcsnake.animate import VIDEOS
 from shcsnake.claim_metrics import CONFIG_READS as CLAIM_CONFIG_READS
-from shcsnake.cli.figures import FIGURE_READS, figure_inputs
 from shcsnake.config import (
     ConfigError,
     config_hash,
@@ -26,6 +25,7 @@ from shcsnake.config import (
     effective_config_text,
     normalize_config,
 )
+from shcsnake.figures.registry import FIGURES, figure_inputs
 from shcsnake.io import write_text_atomic
 from shcsnake.replicates import draw_seed
 from shcsnake.screening import config_reads as screening_reads
@@ -107,7 +107,7 @@ WEIGHTS = f"{RESULTS}/{layout.WEIGHTS}"  # what learn_weights writes
 WEIGHTS_IN = result(layout.WEIGHTS)  # what the learned controllers read
 
 # The config fields the claims read beyond their files (shcsnake.claim_metrics): the
-# rerun param of the scorecard and of a draw's claims, as FIGURE_READS is a figure's.
+# rerun param of the scorecard and of a draw's claims, as a figure's reads are its own.
 # The simulations and the learning rerun by their stage key (stage_param).
 CLAIM_READS = fields_key(config, CLAIM_CONFIG_READS)
 
@@ -271,18 +271,13 @@ def get_video_stage(wildcards):
 ##### figures #####
 
 
-def figure(subcategory, label):
-    """One figure: its report grouping.
-
-    The files it reads come from shcsnake.cli.figures.FIGURE_INPUTS (figure_files), the
-    config fields it reads from FIGURE_READS (its rerun param, figure_reads).
-    """
-    return {"subcategory": subcategory, "label": label}
+# The figures (shcsnake.figures.registry.FIGURES): the files each reads (figure_files),
+# the config fields (its rerun param, figure_reads), its report grouping.
 
 
 def figure_reads(fig):
-    """params: the key of the config fields figure ``fig`` reads (FIGURE_READS)."""
-    return fields_key(config, FIGURE_READS[fig])
+    """params: the key of the config fields figure ``fig`` reads (its spec's reads)."""
+    return fields_key(config, FIGURES[fig].reads)
 
 
 def figure_files(fig):
@@ -301,21 +296,6 @@ def figure_results(fig):
         return input[role][0][: -len(paths[0])].rstrip("/")
 
     return get
-
-
-FIGURES = {
-    "fig04": figure("Uneven channels", "Figure 4"),
-    "fig05": figure("Open water", "Figure 5"),
-    "fig06": figure("Open water", "Figure 6"),
-    "fig07": figure("Open water", "Figure 7"),
-    "fig08": figure("Straight channels", "Figure 8"),
-    "fig09": figure("Straight channels", "Figure 9"),
-    "fig10": figure("Uneven channels", "Figure 10"),
-    "figS1": figure("Supplementary", "Figure S1"),
-    "figS2": figure("Supplementary", "Figure S2"),
-    "figS3": figure("Supplementary", "Figure S3"),
-    "figR1": figure("Uneven channels", "Figure R1"),
-}
 
 
 ##### the sensitivity study #####

@@ -1,7 +1,7 @@
-# Stage 9: Figures 4-10 and S1-S3, one job per figure. The files each reads come from
-# shcsnake.cli.figures.FIGURE_INPUTS, the table the command itself reads them by; the
-# config fields each reads come from FIGURE_READS, its rerun param (figure_reads). shcsnake
-# figures writes the PDF beside the PNG.
+# Stage 9: the figures, one job per figure of shcsnake.figures.registry.FIGURES, the
+# table the command itself reads: the files each reads (figure_files), the config fields
+# (its rerun param, figure_reads) and its report grouping. shcsnake figures writes the
+# PDF beside the PNG.
 
 for fig, spec in FIGURES.items():
 
@@ -15,8 +15,8 @@ for fig, spec in FIGURES.items():
                 f"{RESULTS}/figures/{fig}.png",
                 caption=f"../report/{fig}.rst",
                 category="Figures",
-                subcategory=spec["subcategory"],
-                labels={"figure": spec["label"]},
+                subcategory=spec.subcategory,
+                labels={"figure": spec.label},
             ),
             pdf=f"{RESULTS}/figures/{fig}.pdf",
         log:
