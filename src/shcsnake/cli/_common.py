@@ -1,4 +1,5 @@
-"""Helpers shared by the sub-commands: config options, checked inputs, JSON output.
+"""Helpers shared by the sub-commands: the options several take (config, output
+directory, force), checked inputs and outputs, errors as usage errors, JSON output.
 
 Every reader here turns an unusable input into a :class:`~shcsnake.cli.UsageError` whose
 one-line message names the option, the file and the problem (exit code 2).
@@ -7,10 +8,11 @@ one-line message names the option, the file and the problem (exit code 2).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -24,14 +26,19 @@ if TYPE_CHECKING:  # numpy and pandas load where they are used (start-up)
 
 __all__ = [
     "MAX_SEED",
+    "add_config_file_option",
     "add_config_options",
     "add_config_overlay_option",
     "add_force_option",
+    "add_out_dir_option",
     "check_duration",
     "check_seed",
     "check_workers",
+    "checked_outputs",
     "config_from_args",
     "config_of",
+    "csv_text",
+    "out_dir",
     "read_weights_file",
     "read_channels_table",
     "read_csv_table",
@@ -39,6 +46,7 @@ __all__ = [
     "refuse_workflow_outputs",
     "run_memory_bytes",
     "to_json",
+    "usage_errors",
     "weights_for",
 ]
 
@@ -48,12 +56,19 @@ MAX_WORKERS = 256
 CHANNEL_COLUMNS = ("channel", "x", "y_lower", "y_upper")
 
 
-def add_config_options(p: argparse.ArgumentParser) -> None:
+def add_config_file_option(p: argparse.ArgumentParser) -> None:
+    """``--config FILE``, the config YAML merged over the packaged one."""
     p.add_argument(
         "--config",
         metavar="FILE",
         help="config YAML merged over the paper's (e.g. config/quick.yaml)",
     )
+
+
+def add_config_options(p: argparse.ArgumentParser) -> None:
+    """``--config``, ``--set``, ``--seed`` and ``--config-overlay``
+    (:func:`config_from_args` reads them)."""
+    add_config_file_option(p)
     p.add_argument(
         "--set",
         metavar="KEY=VALUE",
@@ -250,6 +265,44 @@ def read_weights_file(path: str | Path, option: str) -> np.ndarray:
 
 
 # ----------------------------------------------------------------- output
+
+
+def add_out_dir_option(p: argparse.ArgumentParser) -> None:
+    """``--out DIR``, a command's output directory (:func:`out_dir` checks it)."""
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+
+
+def out_dir(path: str | Path, option: str = "--out") -> Path:
+    """``path`` as an output directory: refused when it exists as something else."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"{option} {out} exists and is not a directory")
+    return out
+
+
+def checked_outputs(paths: Iterable[str | Path], force: bool) -> list[Path]:
+    """``paths``, refused without ``force`` when a Snakemake workflow made them
+    (:func:`refuse_workflow_outputs`), each checked writable (``io.check_output``)."""
+    from shcsnake.io import check_output
+
+    paths = list(paths)
+    refuse_workflow_outputs(paths, force)
+    return [check_output(p) for p in paths]
+
+
+def csv_text(frame: pd.DataFrame) -> str:
+    """A table as the commands write CSV: no index, 10 significant digits, ``\\n``."""
+    return frame.to_csv(index=False, float_format="%.10g", lineterminator="\n")
+
+
+@contextlib.contextmanager
+def usage_errors(*errors: type[Exception], prefix: str = "") -> Iterator[None]:
+    """Re-raise ``errors`` raised inside as a :class:`~shcsnake.cli.UsageError` with
+    their message after ``prefix`` (exit code 2)."""
+    try:
+        yield
+    except errors as exc:
+        raise UsageError(f"{prefix}{exc}") from None
 
 
 def add_force_option(p: argparse.ArgumentParser) -> None:

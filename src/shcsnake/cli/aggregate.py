@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 
-from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_overlay_option,
     config_of,
     read_parquet_table,
+    usage_errors,
 )
 
 
@@ -41,9 +41,8 @@ def run(args: argparse.Namespace) -> int:
     check_output(args.out)
     cfg = config_of(args) if args.config else None
     frames = [read_parquet_table(p, "IN.parquet") for p in args.inputs]
-    try:
+    # a label outside its categories, no controller column
+    with usage_errors(ValueError, prefix=f"run tables {', '.join(args.inputs)}: "):
         df = aggregate_frames(frames, args.out, cfg)
-    except ValueError as exc:  # a label outside its categories, no controller column
-        raise UsageError(f"run tables {', '.join(args.inputs)}: {exc}") from None
     print(f"wrote {len(df)} rows from {len(args.inputs)} tables to {args.out}")
     return 0

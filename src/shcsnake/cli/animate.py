@@ -15,6 +15,7 @@ from shcsnake.cli._common import (
     check_duration,
     config_from_args,
     read_channels_table,
+    usage_errors,
 )
 
 __all__ = ["MAX_FPS", "MAX_FRAMES", "register", "run"]
@@ -82,10 +83,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(
             f"--channel must be a non-negative integer, got {args.channel}"
         )
-    try:
+    with usage_errors(ValueError, prefix="--out: "):
         written, _, _ = choose_output(args.out)
-    except ValueError as exc:
-        raise UsageError(f"--out: {exc}") from None
     check_output(written)
     controllers = None
     if args.controllers:
@@ -120,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
             f"--duration {duration:g} s at --fps {args.fps} is {frames:,.0f} frames; "
             f"a video has at most {MAX_FRAMES:,}"
         )
-    try:
+    with usage_errors(ValueError, FileNotFoundError):
         path = animate(
             cfg,
             args.video,
@@ -132,7 +131,5 @@ def run(args: argparse.Namespace) -> int:
             controllers=controllers,
             progress=not args.quiet,
         )
-    except (ValueError, FileNotFoundError) as exc:
-        raise UsageError(str(exc)) from None
     print(f"wrote {path}")
     return 0

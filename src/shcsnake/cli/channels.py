@@ -14,7 +14,7 @@ import json
 import sys
 
 from shcsnake.cli import UsageError
-from shcsnake.cli._common import add_config_options, config_from_args
+from shcsnake.cli._common import add_config_options, config_from_args, usage_errors
 
 # The schema's bound on uneven.n_channels: about 20 kB of vertices and 10 ms a channel.
 MAX_CHANNELS = 10_000
@@ -55,10 +55,8 @@ def run(args: argparse.Namespace) -> int:
     if args.n is not None:
         check_wall_vertices(n, cfg["uneven"], f"--n {n}")
     params = {k: cfg["uneven"][k] for k in cfg["uneven"]}
-    try:
+    with usage_errors(ValueError):
         df = generate_uneven_channels(n, seed, params, progress=n >= 10)
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
     path = write_channels(df, args.out)
     print(
         json.dumps({"out": str(path), "n": int(n), "seed": int(seed), "rows": len(df)})

@@ -13,21 +13,18 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from pathlib import Path
-from typing import TYPE_CHECKING
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
+    add_config_file_option,
     add_config_overlay_option,
     add_force_option,
     check_duration,
     check_workers,
+    checked_outputs,
     config_of,
-    refuse_workflow_outputs,
+    out_dir,
 )
-
-if TYPE_CHECKING:  # loaded where used: start-up
-    pass
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -53,12 +50,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="DIR",
         help="output directory for iterations.parquet and weights.json",
     )
-    p.add_argument(
-        "--config",
-        default=None,
-        metavar="FILE",
-        help="config YAML merged over the paper's (e.g. config/quick.yaml)",
-    )
+    add_config_file_option(p)
     p.add_argument(
         "--set",
         dest="overrides",
@@ -109,20 +101,14 @@ def _check_start(cfg: dict) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.io import check_output
     from shcsnake.learn import learn
 
     if args.iterations is not None and args.iterations < 0:
         raise UsageError(f"--iterations must be >= 0, got {args.iterations}")
     check_workers("--workers", args.workers)
     cfg = config_of(args, args.overrides)
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} exists and is not a directory")
-    outputs = [out / "iterations.parquet", out / "weights.json"]
-    refuse_workflow_outputs(outputs, args.force)
-    for path in outputs:
-        check_output(path)
+    out = out_dir(args.out)
+    checked_outputs([out / "iterations.parquet", out / "weights.json"], args.force)
     lc = cfg["learning"]
     check_duration("learning.duration", lc["duration"], cfg)
     _check_start(cfg)

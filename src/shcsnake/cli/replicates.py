@@ -16,7 +16,10 @@ from pathlib import Path
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
+    add_out_dir_option,
     config_from_args,
+    csv_text,
+    out_dir,
     read_channels_table,
     read_csv_table,
     read_parquet_table,
@@ -59,7 +62,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--channels", required=True, metavar="FILE", help="the draw's channels"
     )
     d.add_argument("--weights", metavar="JSON", help="learned weights (weights.json)")
-    d.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    add_out_dir_option(d)
     d.set_defaults(func=run_draw)
     c = sub.add_parser(
         "collect",
@@ -68,23 +71,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "OUT/claims.csv, OUT/table5.csv and OUT/table5_spread.csv.",
     )
     c.add_argument("draws", nargs="+", metavar="DIR", help="one directory per draw")
-    c.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    add_out_dir_option(c)
     c.set_defaults(func=run_collect)
-
-
-def _csv_text(frame) -> str:
-    return frame.to_csv(index=False, float_format="%.10g", lineterminator="\n")
 
 
 def _write(out: Path, tables: dict) -> list[Path]:
     from shcsnake.io import check_output, output_set, write_text_atomic
 
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} exists and is not a directory")
+    out = out_dir(out)
     paths = [check_output(out / f"{name}.csv") for name in tables]
     with output_set(*paths) as temps:
         for tmp, frame in zip(temps, tables.values(), strict=True):
-            write_text_atomic(tmp, _csv_text(frame))
+            write_text_atomic(tmp, csv_text(frame))
     return paths
 
 

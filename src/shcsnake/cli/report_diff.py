@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 
-from shcsnake.cli import UsageError
+from shcsnake.cli._common import usage_errors
 
 
 def _tolerance(text: str) -> float:
@@ -109,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
         update_reference,
     )
 
-    try:
+    with usage_errors(ReportDiffError):
         if args.update:
             for line in update_reference(args.reference, args.new):
                 print(line)
@@ -126,7 +126,5 @@ def run(args: argparse.Namespace) -> int:
             image_tol=args.image_tol,
             p_tol=args.p_tol,
         )
-    except ReportDiffError as exc:
-        raise UsageError(str(exc)) from None
     print(format_markdown(result), end="")
     return 1 if result.changed else 0

@@ -16,14 +16,15 @@ from pathlib import Path
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
+    add_config_file_option,
     add_config_overlay_option,
     add_force_option,
+    checked_outputs,
     config_of,
     read_channels_table,
     read_csv_table,
     read_parquet_table,
     read_weights_file,
-    refuse_workflow_outputs,
 )
 
 __all__ = ["register", "run"]
@@ -66,11 +67,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="uneven channels (default: DIR/channels/uneven.parquet)",
     )
-    p.add_argument(
-        "--config",
-        metavar="FILE",
-        help="config YAML merged over the paper's (e.g. config/quick.yaml)",
-    )
+    add_config_file_option(p)
     p.add_argument(
         "--replicates",
         metavar="CLAIMS.csv",
@@ -132,14 +129,13 @@ def _check_inputs(args: argparse.Namespace, inp) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from shcsnake.io import check_output, output_set
+    from shcsnake.io import output_set
     from shcsnake.scorecard import Inputs, scorecard, summary_counts, write_scorecard
 
     out = Path(args.out)
     if out.suffix.lower() != ".md":
         raise UsageError(f"--out must name a .md file, got {out}")
-    refuse_workflow_outputs([out, out.with_suffix(".csv")], args.force)
-    outputs = [check_output(out), check_output(out.with_suffix(".csv"))]
+    outputs = checked_outputs([out, out.with_suffix(".csv")], args.force)
     cfg = config_of(args)
     inp = Inputs(
         results=Path(args.results),

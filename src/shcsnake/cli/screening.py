@@ -21,16 +21,19 @@ written.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
+    add_out_dir_option,
     config_from_args,
+    csv_text,
+    out_dir,
     read_channels_table,
     read_csv_table,
     read_parquet_table,
     to_json,
+    usage_errors,
     weights_for,
 )
 
@@ -50,6 +53,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "ordering claims. 'snakemake --cores 2 screening' runs all four steps.",
     )
     sub = p.add_subparsers(dest="action", metavar="ACTION", required=True)
+    for add in (_register_design, _register_point, _register_collect, _register_report):
+        add(sub)
+
+
+def _register_design(sub: argparse._SubParsersAction) -> None:
     d = sub.add_parser(
         "design",
         help="write the Morris design (design.csv)",
@@ -60,6 +68,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_config_options(d)
     d.add_argument("--out", required=True, metavar="design.csv", help="output CSV")
     d.set_defaults(func=run_design)
+
+
+def _register_point(sub: argparse._SubParsersAction) -> None:
     q = sub.add_parser(
         "point",
         help="run one point: its controllers in its channels",
@@ -87,6 +98,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--threads", type=int, default=1, help="runs simulated at a time, in threads"
     )
     q.set_defaults(func=run_point)
+
+
+def _register_collect(sub: argparse._SubParsersAction) -> None:
     c = sub.add_parser(
         "collect",
         help="the Table 5 quantities of every point (points.csv)",
@@ -110,6 +124,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     c.add_argument("--out", required=True, metavar="points.csv", help="output CSV")
     c.set_defaults(func=run_collect)
+
+
+def _register_report(sub: argparse._SubParsersAction) -> None:
     r = sub.add_parser(
         "report",
         help="Morris indices, robustness of the ordering claims, summary, figure",
@@ -120,7 +137,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_config_options(r)
     r.add_argument("--design", required=True, metavar="design.csv", help="the design")
     r.add_argument("--points", required=True, metavar="points.csv", help="quantities")
-    r.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    add_out_dir_option(r)
     r.set_defaults(func=run_report)
 
 
@@ -128,15 +145,9 @@ def _screening_config(args: argparse.Namespace) -> dict:
     from shcsnake.screening import ScreeningError, parameters
 
     cfg = config_from_args(args)
-    try:
+    with usage_errors(ScreeningError):
         parameters(cfg)
-    except ScreeningError as exc:
-        raise UsageError(str(exc)) from None
     return cfg
-
-
-def _csv(frame) -> str:
-    return frame.to_csv(index=False, float_format="%.10g", lineterminator="\n")
 
 
 def run_design(args: argparse.Namespace) -> int:
@@ -145,12 +156,10 @@ def run_design(args: argparse.Namespace) -> int:
 
     cfg = _screening_config(args)
     check_output(args.out)
-    try:
+    with usage_errors(ScreeningError):
         table = design(cfg)
         point_configs(cfg)  # every point must be a valid config
-    except ScreeningError as exc:
-        raise UsageError(str(exc)) from None
-    write_text_atomic(args.out, _csv(table))
+    write_text_atomic(args.out, csv_text(table))
     print(to_json({"out": args.out, "points": len(table)}))
     return 0
 
@@ -216,10 +225,8 @@ def run_collect(args: argparse.Namespace) -> int:
     cfg = _screening_config(args)
     check_output(args.out)
     study = list(shcsnake.study_controllers(cfg))
-    try:
+    with usage_errors(ScreeningError):
         points = point_configs(cfg, args.root)
-    except ScreeningError as exc:
-        raise UsageError(str(exc)) from None
     given = {os.path.normpath(p): p for p in args.runs}
     read: dict[str, object] = {}
     tables = {}
@@ -244,11 +251,9 @@ def run_collect(args: argparse.Namespace) -> int:
                 raise UsageError(f"--runs {given[path]} holds no runs of {c}")
             frames.append(mine)
         tables[name] = frames
-    try:
+    with usage_errors(ScreeningError):
         result = collect(cfg, tables)
-    except ScreeningError as exc:
-        raise UsageError(str(exc)) from None
-    write_text_atomic(args.out, _csv(result))
+    write_text_atomic(args.out, csv_text(result))
     print(to_json({"out": args.out, "points": len(tables), "files": len(read)}))
     return 0
 
@@ -278,17 +283,13 @@ def run_report(args: argparse.Namespace) -> int:
             f"--design {args.design} is not the design of this config's screening "
             "section (rerun shcsnake screening design)"
         )
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} exists and is not a directory")
-    try:
+    out = out_dir(args.out)
+    with usage_errors(ScreeningError):
         morris = morris_indices(cfg, table, points)
         rob = robustness(points)
-    except ScreeningError as exc:
-        raise UsageError(str(exc)) from None
     texts = {
-        "morris.csv": _csv(morris),
-        "robustness.csv": _csv(rob),
+        "morris.csv": csv_text(morris),
+        "robustness.csv": csv_text(rob),
         "robustness.md": format_robustness(rob, cfg),
         "summary.md": format_summary(cfg, points, morris, rob),
     }

@@ -16,8 +16,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shcsnake.cli import UsageError
-from shcsnake.cli._common import to_json
+from shcsnake.cli._common import out_dir, to_json, usage_errors
 
 if TYPE_CHECKING:
     from shcsnake.sensitivity import Reading
@@ -67,18 +66,14 @@ def run(args: argparse.Namespace) -> int:
         summary,
     )
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} exists and is not a directory")
+    out = out_dir(args.out)
     files = [out / name for name in OUTPUTS]
-    try:
+    with usage_errors(SensitivityError):
         readings = parse_readings(args.readings)
         if args.reference and args.reference not in {r.name for r in readings}:
             raise SensitivityError(f"--reference {args.reference!r} is not a reading")
         with output_set(*files) as temps:  # all of them or none
             written = write_sensitivity(readings, temps[0].parent, args.reference)
-    except SensitivityError as exc:
-        raise UsageError(str(exc)) from None
     paths = {key: out / path.name for key, path in written.items()}
     summ = summary(readings, claims_matrix(readings), args.reference)
     print(

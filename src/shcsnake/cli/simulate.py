@@ -13,6 +13,7 @@ from shcsnake.cli._common import (
     config_from_args,
     read_channels_table,
     to_json,
+    usage_errors,
     weights_for,
 )
 
@@ -61,10 +62,8 @@ def _environment(cfg: dict, text: str):
                 f"--environment {text}: {path} has no channel {channel} "
                 f"(channels {table['channel'].min()}..{table['channel'].max()})"
             )
-    try:
+    with usage_errors(ValueError, KeyError, prefix=f"--environment {text}: "):
         return parse_environment(cfg, text)
-    except (ValueError, KeyError) as exc:
-        raise UsageError(f"--environment {text}: {exc}") from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -88,13 +87,11 @@ def run(args: argparse.Namespace) -> int:
     env = _environment(cfg, args.environment)
     if env.experiment == "open_water":  # a single run gets its own seed identity
         env = dataclasses.replace(env, experiment="single")
-    try:
+    with usage_errors(SimulationError):
         result = run_environment(  # the series only where it is written
             cfg, args.controller, env, args.duration, weights=weights,
             record=bool(args.series),
         )  # fmt: skip
-    except SimulationError as exc:
-        raise UsageError(str(exc)) from None
     s = result.summary
     out = {
         "controller": args.controller,

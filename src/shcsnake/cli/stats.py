@@ -27,9 +27,12 @@ from typing import TYPE_CHECKING, Any
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
+    add_out_dir_option,
     config_from_args,
+    out_dir,
     read_parquet_table,
     to_json,
+    usage_errors,
 )
 
 if TYPE_CHECKING:  # loaded where used: start-up
@@ -55,7 +58,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("runs", metavar="RUNS.parquet", help="run table (parquet)")
     p.add_argument("--value", required=True, metavar="COLUMN", help="numeric metric")
     p.add_argument("--group", required=True, metavar="COLUMN", help="grouping column")
-    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    add_out_dir_option(p)
     p.add_argument(
         "--n-resamples",
         type=int,
@@ -175,9 +178,7 @@ def run(args: argparse.Namespace) -> int:
     if args.order:
         order = _parse_order(args.order, df[args.group])
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} exists and is not a directory")
+    out = out_dir(args.out)
     files = [out / f"{name}.csv" for name in STATS_FILES]
     with output_set(*files) as temps:  # all three or none
         res = run_stats(
@@ -217,10 +218,8 @@ def run_power(args: argparse.Namespace) -> int:
 
     cfg = config_from_args(args)
     check_output(args.out)
-    try:
+    with usage_errors(ValueError):
         result = power_analysis(cfg)
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
     path = write_power(result, args.out)
     print(to_json(result | {"out": str(path)}))
     return 0

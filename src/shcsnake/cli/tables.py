@@ -11,11 +11,11 @@ from shcsnake.cli._common import (
     add_config_options,
     add_force_option,
     check_duration,
+    checked_outputs,
     config_from_args,
     read_csv_table,
     read_parquet_table,
     read_weights_file,
-    refuse_workflow_outputs,
 )
 
 
@@ -79,12 +79,10 @@ TITLES = {
 def _files(names: list[str], out_dir: str, force: bool = True) -> list[Path]:
     """The files of tables ``names`` in ``out_dir``, checked writable (io.check_output)
     and, without ``force``, not a Snakemake workflow's outputs."""
-    from shcsnake.io import check_output
-
     out = Path(out_dir)
-    files = [out / f"{n}.{ext}" for n in names for ext in TABLE_FORMATS]
-    refuse_workflow_outputs(files, force)
-    return [check_output(f) for f in files]
+    return checked_outputs(
+        [out / f"{n}.{ext}" for n in names for ext in TABLE_FORMATS], force
+    )
 
 
 def _write_tables(tables: dict[str, object], out_dir: str) -> None:

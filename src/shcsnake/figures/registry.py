@@ -287,10 +287,21 @@ _RUNS = (layout.RUNS,)
 _CHANNELS = (layout.CHANNELS,)
 _WEIGHTS = (layout.WEIGHTS,)
 _OPEN_WATER_SERIES = (layout.series("open_water", "{open_water}"),)
-_STATS = ("seed", "stats.n_resamples", "stats.confidence")  # figS2, figS3
 
-#: Every figure, in ``shcsnake figures --help`` order. figS2 and figS3 draw the
-#: reported BCa interval when their ``bca`` file exists.
+
+def _convergence_spec(metric: str, draw: Callable, label: str) -> FigureSpec:
+    """Figs. S2 (COT) and S3 (v_avg): the uneven runs' bootstrap convergence, with the
+    reported BCa interval when its file exists."""
+    return FigureSpec(
+        inputs={"runs": _RUNS, "bca": (layout.stats_file(metric, "bca"),)},
+        reads=("seed", "stats.n_resamples", "stats.confidence"),
+        draw=draw,
+        subcategory="Supplementary",
+        label=label,
+    )
+
+
+#: Every figure, in ``shcsnake figures --help`` order.
 FIGURES: dict[str, FigureSpec] = {
     "fig04": FigureSpec(
         inputs={"channels": _CHANNELS},
@@ -366,20 +377,8 @@ FIGURES: dict[str, FigureSpec] = {
         subcategory="Supplementary",
         label="Figure S1",
     ),
-    "figS2": FigureSpec(
-        inputs={"runs": _RUNS, "bca": (layout.stats_file("cot", "bca"),)},
-        reads=_STATS,
-        draw=_figS2,
-        subcategory="Supplementary",
-        label="Figure S2",
-    ),
-    "figS3": FigureSpec(
-        inputs={"runs": _RUNS, "bca": (layout.stats_file("v_avg", "bca"),)},
-        reads=_STATS,
-        draw=_figS3,
-        subcategory="Supplementary",
-        label="Figure S3",
-    ),
+    "figS2": _convergence_spec("cot", _figS2, "Figure S2"),
+    "figS3": _convergence_spec("v_avg", _figS3, "Figure S3"),
     "figR1": FigureSpec(
         inputs={
             "table5": (layout.REPLICATE_TABLE5,),
