@@ -4,7 +4,7 @@
 
     shcsnake figures FIG --results DIR --out PATH.png [--config FILE] [--set KEY=VALUE]
 
-FIG is one of ``fig04 … fig10, figS1, figS2, figS3, figR1``: the figures of
+FIG is one of ``fig04 … fig10, figS1, figS2, figS3, figR1, figE1``: the figures of
 :data:`shcsnake.figures.registry.FIGURES`, which lists the files each reads (paths
 relative to DIR; the workflow's rules take their inputs from the same table, and
 ``shcsnake figures --help`` prints it) and draws them. The PNG is written to PATH.png
@@ -45,7 +45,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``figures`` parser to the ``shcsnake`` sub-commands."""
     p = subparsers.add_parser(
         "figures",
-        help="draw one of Figures 4-10, S1-S3 and R1 (Table 5 over channel draws; PNG + PDF)",
+        help="draw one of Figures 4-10, S1-S3, R1 (Table 5 over channel draws) and E1 "
+        "(energy accounts; PNG + PDF)",
         description=textwrap.fill(
             "Draw one figure of the paper from a results directory and write it as "
             "PNG and, beside it with the same stem, PDF (deterministic metadata), "

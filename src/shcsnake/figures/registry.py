@@ -281,6 +281,17 @@ def _figR1(cfg, files):
     return plot_figR1(_csv(_one(files, "table5")), _csv(_one(files, "spread")))
 
 
+def _figE1(cfg, files):
+    from shcsnake.figures.figE1 import plot_figE1
+
+    path = _one(files, "runs")
+    runs = _parquet(path)
+    try:
+        return plot_figE1(runs)
+    except ValueError as exc:  # runs without the energy accounts
+        raise FigureInputError(f"{path}: {exc}") from None
+
+
 # --------------------------------------------------------------------------- the table
 
 _RUNS = (layout.RUNS,)
@@ -388,5 +399,12 @@ FIGURES: dict[str, FigureSpec] = {
         draw=_figR1,
         subcategory="Uneven channels",
         label="Figure R1",
+    ),
+    "figE1": FigureSpec(
+        inputs={"runs": _RUNS},
+        reads=(),
+        draw=_figE1,
+        subcategory="Energy accounts",
+        label="Figure E1",
     ),
 }
