@@ -267,6 +267,12 @@ def _sensitivity(s: Path) -> str:
     return "\n".join(lines)
 
 
+def _energy(s: Path) -> str:
+    """The energy table of the full run (tables/energy.md), its title dropped."""
+    lines = (s / "tables" / "energy.md").read_text(encoding="utf-8").splitlines()
+    return "\n".join(line for line in lines if not line.startswith("#")).strip()
+
+
 #: The screening study's committed summary (reports/screening, issue 31 §3).
 SCREENING = "screening"
 
@@ -350,6 +356,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "table5": _table5,
     "stats": _stats,
     "inconsistent": _inconsistent,
+    "energy": _energy,
     "sensitivity": _sensitivity,
     "screening": _screening,
     "future_table": _future_table,

@@ -108,6 +108,8 @@ SUMMARIES: dict[str, Summary] = {
                 "fidelity.csv",
                 "tables/table4.csv",
                 "tables/table5.csv",
+                "tables/energy.csv",
+                "tables/energy.md",
                 "stats/v_avg/kruskal.csv",
                 "stats/v_avg/dunn.csv",
                 "stats/cot/kruskal.csv",
