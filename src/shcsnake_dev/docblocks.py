@@ -270,7 +270,52 @@ def _sensitivity(s: Path) -> str:
 def _energy(s: Path) -> str:
     """The energy table of the full run (tables/energy.md), its title dropped."""
     lines = (s / "tables" / "energy.md").read_text(encoding="utf-8").splitlines()
-    return "\n".join(line for line in lines if not line.startswith("#")).strip()
+    # the table's Eq. 20 header holds a bare |uφ̇|, which Markdown reads as cell
+    # borders: escaped here (the results file is fixed with the next change of code)
+    text = "\n".join(line for line in lines if not line.startswith("#")).strip()
+    return text.replace("Σ|uφ̇|", "Σ \\|uφ̇\\|")
+
+
+#: The sinks of the motors' positive work in the energy table, by their columns.
+_SINKS = (
+    ("drag", "e_drag_w"),
+    ("kinetic friction", "e_kinetic_friction_w"),
+    ("wall damping", "e_wall_damping_w"),
+    ("stiction", "e_stiction_w"),
+)
+
+
+def _energy_findings(s: Path) -> str:
+    """Per controller in the uneven channels: where the motors' positive work goes,
+    our power over the COT window against the power the paper's Table 5 implies
+    (COT · G · m · v at its intervals' midpoints), and how much larger each sink alone
+    would have to be to dissipate the difference."""
+    t = pd.read_csv(s / "tables" / "energy.csv")
+    t = t[t["experiment"] == "uneven"]
+    lines = [
+        "| controller | motor + (W) | into drag / kinetic friction / wall damping / "
+        "stiction / the motors' own negative work (% of motor +) | ours Σ \\|uφ̇\\| over "
+        "the COT window (W) | paper COT·G·m·v (W) | paper ÷ ours | that gap by drag "
+        "alone: drag × | by kinetic friction alone: × | by wall damping alone: × |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in t.itertuples(index=False):
+        pos = float(r.e_motor_pos_w)
+        shares = [-float(getattr(r, col)) / pos * 100.0 for _, col in _SINKS]
+        shares.append(-float(r.e_motor_neg_w) / pos * 100.0)
+        ours, paper = float(r.e_eq20_window_w), float(r.paper_eq20_implied_w)
+        gap = paper - ours
+
+        def factor(col: str, r=r, gap=gap) -> str:
+            sink = -float(getattr(r, col))
+            return _f((sink + gap) / sink, ".2g") if sink > 0 else "—"
+
+        lines.append(
+            f"| {r.label} | {pos:.2f} | {' / '.join(f'{x:.0f}' for x in shares)} | "
+            f"{ours:.2f} | {paper:.2f} | {paper / ours:.2f} | {factor('e_drag_w')} | "
+            f"{factor('e_kinetic_friction_w')} | {factor('e_wall_damping_w')} |"
+        )
+    return "\n".join(lines)
 
 
 #: The screening study's committed summary (reports/screening, issue 31 §3).
@@ -357,6 +402,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "stats": _stats,
     "inconsistent": _inconsistent,
     "energy": _energy,
+    "energy_findings": _energy_findings,
     "sensitivity": _sensitivity,
     "screening": _screening,
     "future_table": _future_table,
