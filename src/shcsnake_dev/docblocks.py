@@ -243,6 +243,8 @@ def _maybe_float(text: str) -> float | str:
 #: summary.csv over the default tree and every reading, committed beside reports/full
 #: (reports/sensitivity/, with its summary.md, claims.csv and heatmap).
 SENSITIVITY = "sensitivity"
+#: The default tree's name in the sensitivity study (shcsnake.readings).
+DEFAULT_TREE = "default"
 
 
 def _sensitivity(s: Path) -> str:
@@ -330,6 +332,64 @@ def _screening(s: Path) -> str:
     return "\n".join("##" + ln if ln.startswith("#") else ln for ln in lines).strip()
 
 
+#: The claims that test the channel generator against the paper's own description
+#: of its channels (§2.3.3 and the Discussion), issue 31 §6.
+CHANNEL_CLAIMS = ("disc.width_min", "disc.width_max", "disc.wander_low", "disc.wander")
+
+
+def _sensitivity_claims(s: Path) -> pd.DataFrame:
+    return pd.read_csv(s.parent / SENSITIVITY / "claims.csv", keep_default_na=False)
+
+
+def _channel_readings(s: Path) -> str:
+    """The channel claims under every reading whose channels differ from the
+    default's (the others reuse the default's channels), ours and the verdict."""
+    c = _sensitivity_claims(s)
+    c = c[c["id"].isin(CHANNEL_CLAIMS)]
+    wide = c.pivot_table(index="reading", columns="id", values="ours", aggfunc="first")
+    base = wide.loc[DEFAULT_TREE]
+    keep = [r for r in wide.index if r == DEFAULT_TREE or not wide.loc[r].equals(base)]
+    verdict = c.set_index(["reading", "id"])["sampling_verdict"]
+    paper = c.drop_duplicates("id").set_index("id")["paper"]
+    lines = [
+        "| reading | " + " | ".join(f"`{i}` (paper {paper[i]})" for i in CHANNEL_CLAIMS)
+        + " |",
+        "|---|" + "---|" * len(CHANNEL_CLAIMS),
+    ]  # fmt: skip
+    for r in keep:
+        cells = [
+            f"{float(wide.loc[r, i]):.2f} ({verdict[(r, i)]})" for i in CHANNEL_CLAIMS
+        ]
+        lines.append(f"| `{r}` | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _no_reading(s: Path) -> str:
+    """The claims inconsistent with the paper under every reading of the study."""
+    c = _sensitivity_claims(s)
+    n = c["reading"].nunique()
+    bad = c[c["sampling_verdict"] == "inconsistent"].groupby("id")["reading"].nunique()
+    ids = [i for i in dict.fromkeys(c["id"]) if bad.get(i, 0) == n]
+    first = c.drop_duplicates("id").set_index("id")
+    ours = c[c["reading"] == DEFAULT_TREE].set_index("id")["ours"]
+    lines = [
+        f"{len(ids)} claims are inconsistent under all {n} trees of the study (ours "
+        "under the default):",
+        "",
+        "| id | statement | paper | ours (default) |",
+        "|---|---|---|---|",
+    ]
+    from shcsnake.scorecard import format_cell
+
+    for i in ids:
+        lines.append(
+            f"| `{i}` | {format_cell(first.loc[i, 'statement'])} | "
+            f"{format_cell(_maybe_float(first.loc[i, 'paper']))} | "
+            f"{format_cell(_maybe_float(ours.get(i, '')))} |"
+        )
+    return "\n".join(lines)
+
+
 #: The S/T-channel experiment's committed summary (reports/future, issue 22).
 FUTURE = "future"
 
@@ -404,6 +464,8 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "energy": _energy,
     "energy_findings": _energy_findings,
     "sensitivity": _sensitivity,
+    "channel_readings": _channel_readings,
+    "no_reading": _no_reading,
     "screening": _screening,
     "future_table": _future_table,
     "future_kruskal": _future_kruskal,
