@@ -390,6 +390,52 @@ def _no_reading(s: Path) -> str:
     return "\n".join(lines)
 
 
+#: The claims whose metric issue 31 §6-§7 changed or added, and the commit whose
+#: reports/full was the last made before (the "before" column of the block).
+CHANGED_CLAIMS = (
+    "st.tactile_cot_lower.serpenoid",
+    "st.tactile_cot_lower.shc_lu",
+    "disc.width_min",
+    "disc.wander",
+    "disc.wander_low",
+)
+BEFORE_CLAIM_CHANGES = "f05a8e0"
+
+
+def _claim_changes(s: Path) -> str:
+    """Each changed claim's value and verdict before (reports/full at
+    :data:`BEFORE_CLAIM_CHANGES`, read from git) and after (today's reports/full)."""
+    import io
+    import subprocess
+
+    repo = s.resolve().parent.parent
+    old = subprocess.run(
+        ["git", "show", f"{BEFORE_CLAIM_CHANGES}:reports/full/fidelity.csv"],
+        cwd=repo, capture_output=True, text=True, check=True,
+    ).stdout  # fmt: skip
+    before = pd.read_csv(io.StringIO(old), keep_default_na=False).set_index("id")
+    after = pd.read_csv(s / "fidelity.csv", keep_default_na=False).set_index("id")
+    from shcsnake.scorecard import format_cell
+
+    lines = [
+        f"| id | statement | paper | before (reports/full at {BEFORE_CLAIM_CHANGES}) "
+        "| after |",
+        "|---|---|---|---|---|",
+    ]
+    for i in CHANGED_CLAIMS:
+        a = after.loc[i]
+
+        def cell(r) -> str:
+            return f"{format_cell(_maybe_float(r['ours']))} ({r['sampling_verdict']})"
+
+        was = cell(before.loc[i]) if i in before.index else "— (new claim)"
+        lines.append(
+            f"| `{i}` | {format_cell(a['statement'])} | "
+            f"{format_cell(_maybe_float(a['paper']))} | {was} | {cell(a)} |"
+        )
+    return "\n".join(lines)
+
+
 #: The S/T-channel experiment's committed summary (reports/future, issue 22).
 FUTURE = "future"
 
@@ -466,6 +512,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "sensitivity": _sensitivity,
     "channel_readings": _channel_readings,
     "no_reading": _no_reading,
+    "claim_changes": _claim_changes,
     "screening": _screening,
     "future_table": _future_table,
     "future_kruskal": _future_kruskal,
