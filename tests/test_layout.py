@@ -109,7 +109,7 @@ def _check(job: dict, stages: dict) -> list[str]:
 
 class TestEveryRuleWritesWhatTheLayoutSays:
     def test_every_job_of_every_target(self, jobs):
-        from shcsnake.cli.figures import FIGURES
+        from shcsnake.figures.registry import FIGURES
 
         stages = layout.stage_table(figures=FIGURES)
         problems = [p for job in jobs for p in _check(job, stages)]
@@ -119,7 +119,7 @@ class TestEveryRuleWritesWhatTheLayoutSays:
         assert set(stages) - ran == set()
 
     def test_the_check_sees_a_wrong_path(self, jobs):
-        from shcsnake.cli.figures import FIGURES
+        from shcsnake.figures.registry import FIGURES
 
         stages = layout.stage_table(figures=FIGURES)
         stages["aggregate_runs"] = layout.Stage({"runs": "all.parquet"}, "x.log")

@@ -34,7 +34,8 @@ SIMULATION_RULES = {
     "simulate:straight",
     "simulate_uneven_shard",
 }
-FIGURES = [f"fig{n:02d}" for n in range(4, 11)] + ["figS1", "figS2", "figS3", "figR1"]
+FIGURES = [f"fig{n:02d}" for n in range(4, 11)]
+FIGURES += ["figS1", "figS2", "figS3", "figR1", "figE1"]
 
 
 def _env(bin_dir: Path = BIN) -> dict[str, str]:
@@ -152,6 +153,7 @@ class TestDag:
             assert counts[rule] == 1
         assert counts["compute_stats"] == 2
         assert counts["make_tables"] == 1
+        assert counts["make_energy_table"] == 1
         # replicated channel draws: draw 0 is the study's; the others, one job each
         # for the channels, per controller, and the claims
         draws = cfg["replicates"]
@@ -452,6 +454,28 @@ class TestLint:
         )
         assert res.returncode == 0, res.stderr
 
+    def test_the_workflow_imports_no_cli_module(self):
+        """The rules read the package's own tables (layout, figures.registry, ...),
+        never a command's module: the CLI sits above what the workflow imports."""
+        cli_import = re.compile(
+            r"^\s*(?:from\s+shcsnake\.cli\b|import\s+shcsnake\.cli\b"
+            r"|from\s+shcsnake\s+import\s+(?:[^\n]*[\s,(])?cli\b)",
+            re.MULTILINE,
+        )
+        for old in (
+            "from shcsnake.cli.figures import FIGURE_READS, figure_inputs",
+            "import shcsnake.cli._common as common",
+            "from shcsnake import layout, cli",
+        ):
+            assert cli_import.search(old), old
+        assert not cli_import.search("from shcsnake.figures.registry import FIGURES")
+        files = [SNAKEFILE, *sorted((REPO / "workflow").rglob("*.smk"))]
+        assert len(files) > 10
+        importing = [
+            str(p.relative_to(REPO)) for p in files if cli_import.search(p.read_text())
+        ]
+        assert importing == []
+
     def test_conda_env_pins_the_lock_files_versions(self):
         """workflow/envs/shcsnake.yaml is requirements.lock's stack (issue 23): every
         package pinned to the locked version, and every dependency of the package."""
@@ -543,7 +567,8 @@ elif cmd == "stats":
 elif cmd == "power":
     write(out, "a,b\\n1,2\\n")
 elif cmd == "tables":
-    for name in ("table4", "table5"):
+    names = ("energy",) if "energy" in args else ("table4", "table5")
+    for name in names:
         for ext in ("csv", "md", "tex"):
             write(out / f"{{name}}.{{ext}}", "a,b\\n1,2\\n")
 elif cmd == "figures":
@@ -568,6 +593,8 @@ RUNS_DEPENDANTS = {
     "summarise_replicate",
     "collect_replicates",
     "plot_figR1",
+    "make_energy_table",
+    "plot_figE1",
 }
 
 
@@ -655,7 +682,7 @@ class TestMechanics:
         )
         walls = {"simulate:straight", "simulate_uneven_shard", "simulate_replicate"}
         assert walls <= planned
-        # a figure reruns for its inputs and the fields it reads (FIGURE_READS), not
+        # a figure reruns for its inputs and the fields it reads (its spec.reads), not
         # for every model edit: Figs. 5 and 7 read open water and the weights only
         assert planned.isdisjoint({"plot_fig05", "plot_fig07"})
         assert {"plot_fig08", "plot_fig10", "make_scorecard"} & planned

@@ -4,7 +4,7 @@ One module owns the layout (docs/interfaces.md). :func:`stage_table` is the tabl
 workflow's rules are written from: for every rule its outputs by role, its log, whether
 it keeps a benchmark and is sharded, and so its wildcards (the ``{fields}`` of its
 templates); tests/test_layout.py checks every rule of the workflow against it. The
-files a figure reads (``FIGURE_INPUTS``), the scorecard's default inputs
+files a figure reads (``shcsnake.figures.registry.FIGURES``), the scorecard's default inputs
 (``shcsnake.claim_metrics.Inputs``), an experiment's report
 (:mod:`shcsnake.experiment_report`) and the sensitivity study's tree sharing
 (``shcsnake.readings.tree_path``, through :func:`owner`) take their paths from here.
@@ -320,6 +320,14 @@ def _study_rows() -> dict[str, Stage]:
         ),  # fmt: skip
         "power_analysis": Stage({"power": POWER}, "stats/power.log", benchmark=True),
         "make_tables": Stage(tables, "tables/tables.log"),
+        "make_energy_table": Stage(
+            {
+                "csv": table("energy", "csv"),
+                "md": table("energy", "md"),
+                "tex": table("energy", "tex"),
+            },
+            "tables/energy.log",
+        ),  # fmt: skip
         "make_scorecard": Stage(
             {"md": FIDELITY_MD, "csv": FIDELITY_CSV}, "tables/scorecard.log"
         ),

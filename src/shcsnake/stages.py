@@ -18,9 +18,9 @@ stage give it byte-identical outputs. The same key decides
 
 Every other job that reads the config beyond its input files (a *consumer*: the
 aggregation, the power analysis, the scorecard, a draw's claims, a report, a figure)
-declares the fields it reads too (:data:`CONSUMERS`, ``FIGURE_READS`` of the figures,
-the screening's), and reruns by :func:`fields_key` of them: one mechanism, declared
-reads and their hash, for every job.
+declares the fields it reads too (:data:`CONSUMERS`, each figure's ``reads`` in
+``figures.registry``, the screening's), and reruns by :func:`fields_key` of them: one
+mechanism, declared reads and their hash, for every job.
 
 The declarations are derived from the code: tests/test_stages.py runs each stage's
 code on a config that records every field read and checks that a change of any field
@@ -107,7 +107,7 @@ READS: dict[str, tuple[str, ...]] = {
 
 #: The config fields each consumer job reads beyond its input files (its rerun param,
 #: :func:`fields_key`); ``*`` stands for every key of a mapping. tests/test_stages.py
-#: measures each one's reads. A figure's are ``FIGURE_READS``, the claims'
+#: measures each one's reads. A figure's are its registry spec's ``reads``, the claims'
 #: ``claim_metrics.CONFIG_READS`` (the scorecard and a draw's claims add them).
 CONSUMERS: dict[str, tuple[str, ...]] = {
     # v_avg and the COTs again under the metric readings of Eqs. (19)-(20) (the
@@ -125,10 +125,17 @@ CONSUMERS: dict[str, tuple[str, ...]] = {
     ),  # fmt: skip
     # a draw's claims (beyond the claims' own reads, claim_metrics.CONFIG_READS): its
     # runs aggregated as `aggregate` does, its statistics, its channels' width rule
-    "replicate_summary": (*_METRIC_READINGS, "robot", "sim.gravity",
-                          "controllers.*.id", "seed", "stats.n_resamples",
-                          "stats.confidence", "stats.alpha",
-                          "uneven.width_min_rule"),  # fmt: skip
+    "replicate_summary": (
+        *_METRIC_READINGS,
+        "robot",
+        "sim.gravity",
+        "controllers.*.id",
+        "seed",
+        "stats.n_resamples",
+        "stats.confidence",
+        "stats.alpha",
+        "uneven.width_min_rule",
+    ),  # fmt: skip
     # the scorecard (beyond the claims' own reads): the verdicts over draws (one
     # group per judged controller), the channels' width rule
     "scorecard": ("uneven.controllers", "uneven.width_min_rule"),

@@ -243,6 +243,8 @@ def _maybe_float(text: str) -> float | str:
 #: summary.csv over the default tree and every reading, committed beside reports/full
 #: (reports/sensitivity/, with its summary.md, claims.csv and heatmap).
 SENSITIVITY = "sensitivity"
+#: The default tree's name in the sensitivity study (shcsnake.readings).
+DEFAULT_TREE = "default"
 
 
 def _sensitivity(s: Path) -> str:
@@ -267,6 +269,57 @@ def _sensitivity(s: Path) -> str:
     return "\n".join(lines)
 
 
+def _energy(s: Path) -> str:
+    """The energy table of the full run (tables/energy.md), its title dropped."""
+    lines = (s / "tables" / "energy.md").read_text(encoding="utf-8").splitlines()
+    # the table's Eq. 20 header holds a bare |uφ̇|, which Markdown reads as cell
+    # borders: escaped here (the results file is fixed with the next change of code)
+    text = "\n".join(line for line in lines if not line.startswith("#")).strip()
+    return text.replace("Σ|uφ̇|", "Σ \\|uφ̇\\|")
+
+
+#: The sinks of the motors' positive work in the energy table, by their columns.
+_SINKS = (
+    ("drag", "e_drag_w"),
+    ("kinetic friction", "e_kinetic_friction_w"),
+    ("wall damping", "e_wall_damping_w"),
+    ("stiction", "e_stiction_w"),
+)
+
+
+def _energy_findings(s: Path) -> str:
+    """Per controller in the uneven channels: where the motors' positive work goes,
+    our power over the COT window against the power the paper's Table 5 implies
+    (COT · G · m · v at its intervals' midpoints), and how much larger each sink alone
+    would have to be to dissipate the difference."""
+    t = pd.read_csv(s / "tables" / "energy.csv")
+    t = t[t["experiment"] == "uneven"]
+    lines = [
+        "| controller | motor + (W) | into drag / kinetic friction / wall damping / "
+        "stiction / the motors' own negative work (% of motor +) | ours Σ \\|uφ̇\\| over "
+        "the COT window (W) | paper COT·G·m·v (W) | paper ÷ ours | that gap by drag "
+        "alone: drag × | by kinetic friction alone: × | by wall damping alone: × |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in t.itertuples(index=False):
+        pos = float(r.e_motor_pos_w)
+        shares = [-float(getattr(r, col)) / pos * 100.0 for _, col in _SINKS]
+        shares.append(-float(r.e_motor_neg_w) / pos * 100.0)
+        ours, paper = float(r.e_eq20_window_w), float(r.paper_eq20_implied_w)
+        gap = paper - ours
+
+        def factor(col: str, r=r, gap=gap) -> str:
+            sink = -float(getattr(r, col))
+            return _f((sink + gap) / sink, ".2g") if sink > 0 else "—"
+
+        lines.append(
+            f"| {r.label} | {pos:.2f} | {' / '.join(f'{x:.0f}' for x in shares)} | "
+            f"{ours:.2f} | {paper:.2f} | {paper / ours:.2f} | {factor('e_drag_w')} | "
+            f"{factor('e_kinetic_friction_w')} | {factor('e_wall_damping_w')} |"
+        )
+    return "\n".join(lines)
+
+
 #: The screening study's committed summary (reports/screening, issue 31 §3).
 SCREENING = "screening"
 
@@ -277,6 +330,110 @@ def _screening(s: Path) -> str:
     text = (s.parent / SCREENING / "summary.md").read_text(encoding="utf-8")
     lines = text.strip().splitlines()[1:]
     return "\n".join("##" + ln if ln.startswith("#") else ln for ln in lines).strip()
+
+
+#: The claims that test the channel generator against the paper's own description
+#: of its channels (§2.3.3 and the Discussion), issue 31 §6.
+CHANNEL_CLAIMS = ("disc.width_min", "disc.width_max", "disc.wander_low", "disc.wander")
+
+
+def _sensitivity_claims(s: Path) -> pd.DataFrame:
+    return pd.read_csv(s.parent / SENSITIVITY / "claims.csv", keep_default_na=False)
+
+
+def _channel_readings(s: Path) -> str:
+    """The channel claims under every reading whose channels differ from the
+    default's (the others reuse the default's channels), ours and the verdict."""
+    c = _sensitivity_claims(s)
+    c = c[c["id"].isin(CHANNEL_CLAIMS)]
+    wide = c.pivot_table(index="reading", columns="id", values="ours", aggfunc="first")
+    base = wide.loc[DEFAULT_TREE]
+    keep = [r for r in wide.index if r == DEFAULT_TREE or not wide.loc[r].equals(base)]
+    verdict = c.set_index(["reading", "id"])["sampling_verdict"]
+    paper = c.drop_duplicates("id").set_index("id")["paper"]
+    lines = [
+        "| reading | " + " | ".join(f"`{i}` (paper {paper[i]})" for i in CHANNEL_CLAIMS)
+        + " |",
+        "|---|" + "---|" * len(CHANNEL_CLAIMS),
+    ]  # fmt: skip
+    for r in keep:
+        cells = [
+            f"{float(wide.loc[r, i]):.2f} ({verdict[(r, i)]})" for i in CHANNEL_CLAIMS
+        ]
+        lines.append(f"| `{r}` | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _no_reading(s: Path) -> str:
+    """The claims inconsistent with the paper under every reading of the study."""
+    c = _sensitivity_claims(s)
+    n = c["reading"].nunique()
+    bad = c[c["sampling_verdict"] == "inconsistent"].groupby("id")["reading"].nunique()
+    ids = [i for i in dict.fromkeys(c["id"]) if bad.get(i, 0) == n]
+    first = c.drop_duplicates("id").set_index("id")
+    ours = c[c["reading"] == DEFAULT_TREE].set_index("id")["ours"]
+    lines = [
+        f"{len(ids)} claims are inconsistent under all {n} trees of the study (ours "
+        "under the default):",
+        "",
+        "| id | statement | paper | ours (default) |",
+        "|---|---|---|---|",
+    ]
+    from shcsnake.scorecard import format_cell
+
+    for i in ids:
+        lines.append(
+            f"| `{i}` | {format_cell(first.loc[i, 'statement'])} | "
+            f"{format_cell(_maybe_float(first.loc[i, 'paper']))} | "
+            f"{format_cell(_maybe_float(ours.get(i, '')))} |"
+        )
+    return "\n".join(lines)
+
+
+#: The claims whose metric issue 31 §6-§7 changed or added, and the commit whose
+#: reports/full was the last made before (the "before" column of the block).
+CHANGED_CLAIMS = (
+    "st.tactile_cot_lower.serpenoid",
+    "st.tactile_cot_lower.shc_lu",
+    "disc.width_min",
+    "disc.wander",
+    "disc.wander_low",
+)
+BEFORE_CLAIM_CHANGES = "f05a8e0"
+
+
+def _claim_changes(s: Path) -> str:
+    """Each changed claim's value and verdict before (reports/full at
+    :data:`BEFORE_CLAIM_CHANGES`, read from git) and after (today's reports/full)."""
+    import io
+    import subprocess
+
+    repo = s.resolve().parent.parent
+    old = subprocess.run(
+        ["git", "show", f"{BEFORE_CLAIM_CHANGES}:reports/full/fidelity.csv"],
+        cwd=repo, capture_output=True, text=True, check=True,
+    ).stdout  # fmt: skip
+    before = pd.read_csv(io.StringIO(old), keep_default_na=False).set_index("id")
+    after = pd.read_csv(s / "fidelity.csv", keep_default_na=False).set_index("id")
+    from shcsnake.scorecard import format_cell
+
+    lines = [
+        f"| id | statement | paper | before (reports/full at {BEFORE_CLAIM_CHANGES}) "
+        "| after |",
+        "|---|---|---|---|---|",
+    ]
+    for i in CHANGED_CLAIMS:
+        a = after.loc[i]
+
+        def cell(r) -> str:
+            return f"{format_cell(_maybe_float(r['ours']))} ({r['sampling_verdict']})"
+
+        was = cell(before.loc[i]) if i in before.index else "— (new claim)"
+        lines.append(
+            f"| `{i}` | {format_cell(a['statement'])} | "
+            f"{format_cell(_maybe_float(a['paper']))} | {was} | {cell(a)} |"
+        )
+    return "\n".join(lines)
 
 
 #: The S/T-channel experiment's committed summary (reports/future, issue 22).
@@ -350,7 +507,12 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "table5": _table5,
     "stats": _stats,
     "inconsistent": _inconsistent,
+    "energy": _energy,
+    "energy_findings": _energy_findings,
     "sensitivity": _sensitivity,
+    "channel_readings": _channel_readings,
+    "no_reading": _no_reading,
+    "claim_changes": _claim_changes,
     "screening": _screening,
     "future_table": _future_table,
     "future_kruskal": _future_kruskal,

@@ -18,7 +18,6 @@ import shcsnake.environments
 from shcsnake import layout
 from shcsnake.animate import VIDEOS
 from shcsnake.claim_metrics import CONFIG_READS as CLAIM_CONFIG_READS
-from shcsnake.cli.figures import FIGURE_READS, figure_inputs
 from shcsnake.config import (
     ConfigError,
     config_hash,
@@ -26,6 +25,7 @@ from shcsnake.config import (
     effective_config_text,
     normalize_config,
 )
+from shcsnake.figures.registry import FIGURES, figure_inputs
 from shcsnake.io import write_text_atomic
 from shcsnake.replicates import draw_seed
 from shcsnake.screening import config_reads as screening_reads
@@ -117,18 +117,13 @@ STATS_QUERY = shcsnake.VALID_UNEVEN_QUERY
 ##### figures #####
 
 
-def figure(subcategory, label):
-    """One figure: its report grouping.
-
-    The files it reads come from shcsnake.cli.figures.FIGURE_INPUTS (figure_files), the
-    config fields it reads from FIGURE_READS (its rerun param, figure_reads).
-    """
-    return {"subcategory": subcategory, "label": label}
+# The figures (shcsnake.figures.registry.FIGURES): the files each reads (figure_files),
+# the config fields (its rerun param, figure_reads), its report grouping.
 
 
 def figure_reads(fig):
-    """params: the key of the config fields figure ``fig`` reads (FIGURE_READS)."""
-    return fields_key(config, FIGURE_READS[fig])
+    """params: the key of the config fields figure ``fig`` reads (its spec's reads)."""
+    return fields_key(config, FIGURES[fig].reads)
 
 
 def figure_files(fig):
@@ -149,21 +144,6 @@ def figure_results(fig):
     return get
 
 
-FIGURES = {
-    "fig04": figure("Uneven channels", "Figure 4"),
-    "fig05": figure("Open water", "Figure 5"),
-    "fig06": figure("Open water", "Figure 6"),
-    "fig07": figure("Open water", "Figure 7"),
-    "fig08": figure("Straight channels", "Figure 8"),
-    "fig09": figure("Straight channels", "Figure 9"),
-    "fig10": figure("Uneven channels", "Figure 10"),
-    "figS1": figure("Supplementary", "Figure S1"),
-    "figS2": figure("Supplementary", "Figure S2"),
-    "figS3": figure("Supplementary", "Figure S3"),
-    "figR1": figure("Uneven channels", "Figure R1"),
-}
-
-
 FIGURE_NAMES = tuple(FIGURES)
 
 
@@ -181,6 +161,9 @@ REPORTED = {
     ),
     ("power_analysis", "power"): (
         "power", "Tables", "Uneven channels", {"table": "Power analysis"},
+    ),
+    ("make_energy_table", "csv"): (
+        "energy", "Tables", "Energy accounts", {"table": "Energy accounts"},
     ),
     ("make_scorecard", "md"): ("fidelity", "Fidelity", None, {"table": "Scorecard"}),
     ("collect_replicates", "table5"): (
@@ -210,7 +193,7 @@ for _name, _exp in EXPERIMENTS.items():
             )
 for _fig, _spec in FIGURES.items():
     REPORTED[(f"plot_{_fig}", "png")] = (
-        _fig, "Figures", _spec["subcategory"], {"figure": _spec["label"]},
+        _fig, "Figures", _spec.subcategory, {"figure": _spec.label},
     )  # fmt: skip
 
 
@@ -311,7 +294,7 @@ def get_effective_config(wildcards, input):
 def reads(consumer, *more, **fields):
     """params: the key of the config fields ``consumer`` reads beyond its input files
     (shcsnake.stages.CONSUMERS, and ``more``): its one rerun param, as a stage's is
-    its stage key (stage_param) and a figure's its FIGURE_READS."""
+    its stage key (stage_param) and a figure's its spec's reads."""
     return fields_key(config, (*consumer_reads(consumer, **fields), *more))
 
 
@@ -611,6 +594,7 @@ def get_final_output():
         + stats_files()
         + list(outputs("power_analysis").values())
         + list(outputs("make_tables").values())
+        + list(outputs("make_energy_table").values())
         + [str(p) for p in figures]
         + [
             output_path("simulate_replicate", "runs", draw=d, controller=c)
