@@ -240,7 +240,8 @@ def read_channels_table(path: str | Path, option: str) -> pd.DataFrame:
 def weights_for(
     cfg: dict[str, Any], controller: str, path: str | None = None
 ) -> np.ndarray | None:
-    """λ of a learned controller (``path``, default ``learning.weights_file``), else None.
+    """λ of a learned controller (``path``, default the default tree's
+    ``results/learning/weights.json``), else None.
 
     :func:`shcsnake.experiments.learned_weights`, with a bad file a usage error.
     """
@@ -250,7 +251,7 @@ def weights_for(
     try:
         return learned_weights(cfg, controller, path)
     except (FileNotFoundError, WeightsError) as exc:
-        option = "--weights" if path else "learning.weights_file"
+        option = "--weights" if path else "results/learning/weights.json"
         raise UsageError(f"{option}: {exc}") from None
 
 

@@ -139,6 +139,7 @@ def _learned_lambda(path: Path) -> np.ndarray:
 def _weights(cfg: dict[str, Any], weights: Path, controllers: list[str]) -> dict:
     """Weight matrices w (5 × 18) of the SHC controllers among ``controllers``."""
     from shcsnake.control.shc import controller_lambda, weight_matrix
+    from shcsnake.study import is_learned
 
     out = {}
     learned = None
@@ -147,7 +148,7 @@ def _weights(cfg: dict[str, Any], weights: Path, controllers: list[str]) -> dict
         if spec.get("family") != "shc":
             continue
         lam = None
-        if spec.get("weights") == "learned":
+        if is_learned(spec):
             learned = _learned_lambda(weights) if learned is None else learned
             lam = learned
         out[c] = weight_matrix(controller_lambda(cfg, spec, lam))
