@@ -67,3 +67,35 @@ def test_straight_summary_by_hand():
     assert s["first_forward_width"] == 0.30 and s["v_at_030"] == 0.02
     assert s["width_95pct_max_v"] == 0.35  # 0.095 >= 0.95 * 0.1
     assert s["widest"] == 0.40 and s["contact_at_widest"] == pytest.approx(0.6)
+
+
+def test_levels_block_by_hand(tmp_path):
+    """Three points: `base` at the paper's midpoints ×(0.5, 0.5), `p000` at ×(2, 1)
+    (both levels reached), `p001` at ×(1, 0.25); the counts and the nearest point
+    follow by hand (|ln 2| + 0 < 0 + |ln 4|)."""
+    from shcsnake.screening.analysis import _paper_midpoints
+
+    mid = _paper_midpoints()
+    screening = tmp_path / "screening"
+    screening.mkdir()
+    scale = {"base": (0.5, 0.5), "p000": (2.0, 1.0), "p001": (1.0, 0.25)}
+    rows = [{"point": p, "controller": c, "v_mean": sv * v, "v_se": 0.0,
+             "cot_mean": sc * cot, "cot_se": 0.0}
+            for p, (sv, sc) in scale.items() for c, (v, cot) in mid.items()]  # fmt: skip
+    pd.DataFrame(rows).to_csv(screening / "points.csv", index=False)
+    pd.DataFrame({"point": list(scale), "uneven.sigma": [0.03, 0.04, 0.02]}).to_csv(
+        screening / "design.csv", index=False
+    )
+    pd.DataFrame({"quantity": ["level.v_ratio", "level.cot_ratio"],
+                  "parameter": ["uneven.sigma"] * 2, "mu_star": [1.0, 0.5]}).to_csv(
+        screening / "morris.csv", index=False)  # fmt: skip
+    text = render("levels", tmp_path / "full")
+    assert "Over the screening's 2 points" in text
+    assert "velocity level 0.5, COT level 0.5" in text
+    assert "reached at **2 of 2** points, its COT level (cot_ratio ≥ 1) at **1 of 2**" in text
+    assert "both at once at **1 of 2**" in text
+    assert "largest COT level of any point is 1 (`p000`" in text
+    table = [ln for ln in text.splitlines() if ln.startswith("| `")]
+    assert table[0].startswith("| `base` | 0.5 | 0.5 | 0.03 |")
+    assert table[1].startswith("| `p000` | 2 | 1 | 0.04 |")
+    assert table[2].startswith("| `p001` | 1 | 0.25 | 0.02 |")

@@ -52,7 +52,9 @@ def _toy_repo(tmp_path: Path) -> Path:
     return repo
 
 
-TOY = Summary("toy", "reports/toy", ("table.csv",), make="make toy")
+TOY = Summary("toy", "reports/toy", ("table.csv",), make="make toy", ci_rerun=True)
+#: a study CI does not rerun (the sensitivity, screening and future studies)
+STUDY = Summary("toy", "reports/toy", ("table.csv",), make="make toy")
 
 
 def _results(tmp_path: Path, cfg: dict, commit: str, name="results") -> Path:
@@ -109,6 +111,19 @@ def test_a_summary_committed_after_its_run_is_unverified_until_reproduced(tmp_pa
     _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qam", "upd")
     _record(repo)  # a run at a commit that holds the bytes reproduces them
     assert summaries.problems(repo, TOY) == []
+
+
+def test_a_study_ci_does_not_rerun_is_bound_by_its_fingerprint_alone(tmp_path):
+    """The same history for a summary CI never reruns: committed after its run it is
+    current (no second run could ever verify it), but an edit still shows."""
+    repo = _toy_repo(tmp_path)
+    _record(repo, STUDY)
+    (repo / "reports/toy/table.csv").write_text("a,b\n1,9\n")
+    _record(repo, STUDY)
+    assert summaries.problems(repo, STUDY) == []
+    (repo / "reports/toy/table.csv").write_text("a,b\n1,8\n")
+    (found,) = summaries.problems(repo, STUDY)
+    assert "edited after its run" in found
 
 
 def test_a_foreign_commit_does_not_bind(tmp_path):

@@ -18,6 +18,7 @@ the docs of a checkout.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -332,6 +333,56 @@ def _screening(s: Path) -> str:
     return "\n".join("##" + ln if ln.startswith("#") else ln for ln in lines).strip()
 
 
+def _levels(s: Path) -> str:
+    """Issue 31 §4's question asked of the screening's points: how many reach the
+    paper's velocity level, its COT level, both; the largest COT level; and the
+    points nearest the paper's two levels at once (the sum of |ln ratio|), with the
+    values of the parameters the screening ranks first for either level."""
+    from shcsnake.screening.analysis import level_quantities
+
+    d = s.parent / SCREENING
+    points = pd.read_csv(d / "points.csv")
+    design = pd.read_csv(d / "design.csv").set_index("point")
+    morris = pd.read_csv(d / "morris.csv")
+    lv = level_quantities(points).set_index("point")
+    base = lv.loc["base"]
+    grid = lv.drop(index="base", errors="ignore").dropna(subset=["v_ratio", "cot_ratio"])
+    n = len(grid)
+    v_ok, c_ok = grid["v_ratio"] >= 1.0, grid["cot_ratio"] >= 1.0
+    top_params: list[str] = []
+    for q in ("level.v_ratio", "level.cot_ratio"):
+        m = morris[morris["quantity"] == q].sort_values("mu_star", ascending=False)
+        top_params += [p for p in m["parameter"].head(3) if p not in top_params]
+    dist = grid["v_ratio"].map(math.log).abs() + grid["cot_ratio"].map(math.log).abs()
+    near = dist.sort_values().index[:3]
+    best_cot = grid["cot_ratio"].idxmax()
+    lines = [
+        f"Over the screening's {n} points (the base: velocity level "
+        f"{_f(base['v_ratio'])}, COT level {_f(base['cot_ratio'])} of the paper's):",
+        "",
+        f"- the paper's velocity level (v_ratio ≥ 1) is reached at **{int(v_ok.sum())}"
+        f" of {n}** points, its COT level (cot_ratio ≥ 1) at **{int(c_ok.sum())} of "
+        f"{n}**, both at once at **{int((v_ok & c_ok).sum())} of {n}**;",
+        f"- the largest COT level of any point is {_f(grid.loc[best_cot, 'cot_ratio'])}"
+        f" (`{best_cot}`, velocity level {_f(grid.loc[best_cot, 'v_ratio'])}).",
+        "",
+        "The points nearest the paper's two levels at once, with the parameters the "
+        "screening ranks first for either level (the base's value in the first row):",
+        "",
+        "| point | v_ratio | cot_ratio | "
+        + " | ".join(f"`{p}`" for p in top_params)
+        + " |",
+        "|---|---|---|" + "---|" * len(top_params),
+    ]
+    for name in ["base", *near]:
+        row = lv.loc[name]
+        vals = " | ".join(_f(float(design.loc[name, p]), ".3g") for p in top_params)
+        lines.append(
+            f"| `{name}` | {_f(row['v_ratio'])} | {_f(row['cot_ratio'])} | {vals} |"
+        )
+    return "\n".join(lines)
+
+
 #: The claims that test the channel generator against the paper's own description
 #: of its channels (§2.3.3 and the Discussion), issue 31 §6.
 CHANNEL_CLAIMS = ("disc.width_min", "disc.width_max", "disc.wander_low", "disc.wander")
@@ -514,6 +565,7 @@ BLOCKS: dict[str, Callable[[Path], str]] = {
     "no_reading": _no_reading,
     "claim_changes": _claim_changes,
     "screening": _screening,
+    "levels": _levels,
     "future_table": _future_table,
     "future_kruskal": _future_kruskal,
     "future_findings": _future_findings,

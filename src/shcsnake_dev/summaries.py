@@ -16,9 +16,11 @@ holds a ``FINGERPRINT`` (:func:`write_fingerprint`) that binds together
 a full-scale run of the checkout's own default config at its HEAD with a clean working
 tree, and one whose scorecard is not what the scorecard command gives for its own
 inputs. :func:`problems` lists why a committed summary is not current: the code or the
-summary changed since, the provenance does not bind, or (``verified``) the summary's
-files changed after the commit its run was made at, so no run of a commit that holds
-them has reproduced them yet; CI reruns the full reproduction then (``.ci/run``).
+summary changed since, the provenance does not bind, or (for the full reproduction,
+which CI reruns) the summary's files changed after the commit its run was made at, so
+no run of a commit that holds them has reproduced them yet; CI reruns it then
+(``.ci/run``). The studies CI does not rerun (hours on 2 cores) are bound by their
+code fingerprint, digest and provenance alone.
 
 The repository is the working directory's checkout (or ``--repo``), never the one the
 package was installed from.
@@ -367,8 +369,8 @@ def read_fingerprint(directory: str | Path) -> dict[str, str]:
 
 def problems(repo: Path, summary: Summary, directory: Path | None = None) -> list[str]:
     """Why the committed summary is not current (empty: it is), one line each; a line
-    starting ``unverified:`` means only that no run of a commit holding the summary
-    has reproduced it yet."""
+    starting ``unverified:`` (a summary CI reruns, ``ci_rerun``) means only that no
+    run of a commit holding the summary has reproduced it yet."""
     directory = directory or repo / summary.directory
     rec = read_fingerprint(directory)
     if not directory.is_dir():
@@ -396,7 +398,9 @@ def problems(repo: Path, summary: Summary, directory: Path | None = None) -> lis
             f"{summary.directory} was made at commit {commit[:12] or '?'}, which "
             "this checkout's history does not hold"
         )
-    else:
+    elif summary.ci_rerun:
+        # only a summary CI reruns can be reproduced at a commit that holds it; a
+        # study too costly for CI is bound by its code, digest and provenance alone
         changed = _git(
             repo,
             "diff",
