@@ -92,7 +92,10 @@ def test_levels_block_by_hand(tmp_path):
     text = render("levels", tmp_path / "full")
     assert "Over the screening's 2 points" in text
     assert "velocity level 0.5, COT level 0.5" in text
-    assert "reached at **2 of 2** points, its COT level (cot_ratio ≥ 1) at **1 of 2**" in text
+    assert (
+        "reached at **2 of 2** points, its COT level (cot_ratio ≥ 1) at **1 of 2**"
+        in text
+    )
     assert "both at once at **1 of 2**" in text
     assert "largest COT level of any point is 1 (`p000`" in text
     table = [ln for ln in text.splitlines() if ln.startswith("| `")]

@@ -346,7 +346,9 @@ def _levels(s: Path) -> str:
     morris = pd.read_csv(d / "morris.csv")
     lv = level_quantities(points).set_index("point")
     base = lv.loc["base"]
-    grid = lv.drop(index="base", errors="ignore").dropna(subset=["v_ratio", "cot_ratio"])
+    grid = lv.drop(index="base", errors="ignore").dropna(
+        subset=["v_ratio", "cot_ratio"]
+    )
     n = len(grid)
     v_ok, c_ok = grid["v_ratio"] >= 1.0, grid["cot_ratio"] >= 1.0
     top_params: list[str] = []
