@@ -1,4 +1,5 @@
-"""Time the wall-contact kernel ``shcsnake.contact.contact_forces`` against NumPy.
+"""Time the x-monotone wall-contact kernel ``shcsnake.contact.monotone_wall_forces``
+against NumPy.
 
 A 6-link robot (config/config.yaml ``robot``) rests with every link pressed 0.5 mm
 (and 5 mm) into the lower wall: first in a straight 0.25 m channel, then in seeded
@@ -19,14 +20,14 @@ import numpy as np
 
 from shcsnake.channels import straight_channel, uneven_channel
 from shcsnake.config import load_config
-from shcsnake.contact import contact_forces, contact_forces_numpy, pack
+from shcsnake.contact import monotone_wall_forces, monotone_wall_forces_numpy, pack
 
 
 @numba.njit
 def _loop(reps, xc, yc, th, vx, vy, om, hl, e1, wx, wl, wh, p, fx, fy, tau, nc):
     count = 0
     for _ in range(reps):
-        count += contact_forces(
+        count += monotone_wall_forces(
             xc, yc, th, vx, vy, om, hl, e1, wx, wl, wh, p, fx, fy, tau, nc
         )
     return count
@@ -94,21 +95,21 @@ def main(argv=None) -> None:
         vx, vy, om = rng.normal(0.0, 0.01, (3, n))
         out = [np.empty(n) for _ in range(4)]
         a = (xc, yc, th, vx, vy, om, hl, e1, walls.x, walls.y_lower, walls.y_upper, p)
-        count = contact_forces(*a, *out)
-        ref = contact_forces_numpy(*a)
+        count = monotone_wall_forces(*a, *out)
+        ref = monotone_wall_forces_numpy(*a)
         assert count == ref[3] and np.allclose(out[0], ref[0], rtol=1e-12, atol=1e-12)
         _loop(10, *a, *out)  # warm-up
         t_loop = _time(lambda r, a=a, out=out: _loop(r, *a, *out), args.repeat)
 
         def py_calls(r, a=a, out=out):
             for _ in range(r):
-                contact_forces(*a, *out)
+                monotone_wall_forces(*a, *out)
 
         t_py = _time(py_calls, max(args.repeat // 10, 1))
 
         def np_calls(r, a=a):
             for _ in range(r):
-                contact_forces_numpy(*a)
+                monotone_wall_forces_numpy(*a)
 
         t_np = _time(np_calls, 50, rounds=3)
         print(f"{name:30s} {count:8d} {t_loop:8.2f}µs {t_py:6.2f}µs {t_np:7.0f}µs")

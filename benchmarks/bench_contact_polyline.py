@@ -1,5 +1,5 @@
-"""Time the polyline contact kernel (``shcsnake.polyline.contact_forces``) beside
-today's x-monotone kernel (``shcsnake.contact.contact_forces``).
+"""Time the polyline contact kernel (``shcsnake.contact.polyline_wall_forces``) beside
+today's x-monotone kernel (``shcsnake.contact.monotone_wall_forces``).
 
 Cases: a 6-link robot resting 0.5 mm into the lower wall of seeded uneven channel 0
 (today's kernel, and the same walls as polyline chains), a robot resting on the wall
@@ -20,9 +20,10 @@ import time
 import numba
 import numpy as np
 
-from shcsnake import contact, polyline
+from shcsnake import contact
 from shcsnake.channels import straight_channel, uneven_channel
 from shcsnake.config import load_config
+from shcsnake.contact import polyline
 
 
 @numba.njit

@@ -73,7 +73,7 @@ class TestGenerate:
             for j in range(i + 1, 3):
                 assert not _segments_cross(ch.chains[i], ch.chains[j])
         # the water is on the chains' left: the path's start is in the water
-        from shcsnake import polyline
+        from shcsnake.contact import polyline
 
         j, d_n = polyline.nearest_segment(ch.walls, 0.5, 0.0)
         assert j == -1 or d_n < 0

@@ -10,12 +10,12 @@ import pytest
 from shcsnake.channels import Walls, straight_channel, uneven_channel
 from shcsnake.contact import (
     ContactParams,
-    contact_forces,
-    contact_forces_numpy,
     friction_eq23,
     friction_eq23_numpy,
     link_contact_forces,
     link_outline,
+    monotone_wall_forces,
+    monotone_wall_forces_numpy,
     pack,
 )
 
@@ -38,7 +38,7 @@ def _call(walls, xc, yc, theta=0.0, vx=0.0, vy=0.0, om=0.0, hl=L, e1=E1, params=
 
     out = [np.full(n, np.nan) for _ in range(4)]
     w = walls if walls is not None else Walls(np.empty(0), np.empty(0), np.empty(0))
-    count = contact_forces(
+    count = monotone_wall_forces(
         xc, arr(yc), arr(theta), arr(vx), arr(vy), arr(om), arr(hl), float(e1),
         w.x, w.y_lower, w.y_upper, params, *out,
     )  # fmt: skip
@@ -298,9 +298,9 @@ class TestContactForcesAgainstNumpy:
             pose = _random_poses(rng, walls, n_links)
             args = (*pose[:6], pose[6], e1, walls.x, walls.y_lower, walls.y_upper, p)
             out = [np.full(n_links, np.nan) for _ in range(4)]
-            count = contact_forces(*args, *out)
+            count = monotone_wall_forces(*args, *out)
             counts = np.full(n_links, np.nan)
-            ref = contact_forces_numpy(*args, counts=counts)
+            ref = monotone_wall_forces_numpy(*args, counts=counts)
             assert count == ref[3] == out[3].sum()
             np.testing.assert_array_equal(out[3], counts)  # each link's share
             for got, exp in zip(out[:3], ref[:3], strict=True):
@@ -313,7 +313,7 @@ class TestContactForcesAgainstNumpy:
         z = np.zeros(1)
         out = [np.full(1, np.nan) for _ in range(3)]
         args = (z, np.array([_pressed_flat()]), z, z, z, z, np.array([L]), E1)
-        res = contact_forces_numpy(
+        res = monotone_wall_forces_numpy(
             *args, walls.x, walls.y_lower, walls.y_upper, P, *out
         )
         assert res[3] == N_SIDE
@@ -324,7 +324,8 @@ class TestSideSpan:
     """The points a side skips are exactly points the per-point test would skip."""
 
     def test_side_span_keeps_every_point_short_of_the_bound(self, rng):
-        from shcsnake.contact import _side, _side_span
+        from shcsnake.contact.monotone import _side_span
+        from shcsnake.contact.outline import Outline, outline_side
 
         kept = skipped = 0
         for _ in range(3000):
@@ -334,7 +335,8 @@ class TestSideSpan:
             # bounds near the outline, and one that some corner touches exactly
             bound = yc + rng.uniform(-0.15, 0.15)
             side = int(rng.integers(4))
-            a1, b1, sa, sb, ns, _ = _side(side, L, E1, 18, 18, 0.01, 0.01)
+            o = Outline(L, E1, 18, 18, 0.01, 0.01, 0.01)
+            a1, b1, sa, sb, ns, _ = outline_side(o, side)
             if rng.random() < 0.1:
                 bound = yc + (a1 * s + b1 * c)
             j0, j1 = _side_span(a1, b1, sa, sb, ns, c, s, yc, bound, sgn)
@@ -348,7 +350,7 @@ class TestSideSpan:
         assert skipped > kept / 4  # it does skip (most of the far sides)
 
     def test_side_span_keeps_the_whole_side_of_a_non_finite_state(self):
-        from shcsnake.contact import _side_span
+        from shcsnake.contact.monotone import _side_span
 
         assert _side_span(-L, -E1, 0.01, 0.0, 18, np.nan, 0.0, 0.0, 0.1, 1.0) == (0, 18)
         assert _side_span(-L, -E1, 0.01, 0.0, 18, 1.0, 0.0, np.nan, 0.1, 1.0) == (0, 18)
@@ -420,7 +422,7 @@ class TestForceFactorReading:
         p = P._replace(dx_segment=0.001, force_factor=0.01)
         fx, fy, tau, n = _call(walls, 0.0, _pressed_flat(), params=p)
         z = np.zeros(1)
-        ref = contact_forces_numpy(
+        ref = monotone_wall_forces_numpy(
             z, np.array([_pressed_flat()]), z, z, z, z, np.array([L]), E1,
             walls.x, walls.y_lower, walls.y_upper, p,
         )  # fmt: skip

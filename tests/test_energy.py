@@ -21,11 +21,11 @@ from shcsnake.config import load_config
 from shcsnake.contact import (
     N_PARTS,
     ContactParams,
-    contact_forces,
-    contact_forces_numpy,
+    monotone_wall_forces,
+    monotone_wall_forces_numpy,
 )
+from shcsnake.contact.polyline import from_walls
 from shcsnake.experiments import open_environment, run_row
-from shcsnake.polyline import from_walls
 from shcsnake.sim import _run, pack_run, run_numpy, series_columns, simulate
 
 DTS = (1e-3, 5e-4, 2.5e-4)  # s: each halves the last
@@ -207,9 +207,9 @@ class TestHandWorked:
                 np.array([0.09]), 0.09, *straight_channel(0.3), self.P)  # fmt: skip
         out = [np.zeros(1) for _ in range(4)]
         load = np.zeros((1, N_PARTS))
-        contact_forces(*args, *out, None, load)
+        monotone_wall_forces(*args, *out, None, load)
         ref = np.zeros((1, N_PARTS))
-        contact_forces_numpy(*args, load=ref)
+        monotone_wall_forces_numpy(*args, load=ref)
         np.testing.assert_allclose(load, ref, rtol=1e-12, atol=1e-15)
         return load[0], out[0][0], out[1][0]
 

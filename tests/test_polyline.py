@@ -9,9 +9,10 @@ import numba
 import numpy as np
 import pytest
 
-from shcsnake import contact, polyline
+from shcsnake import contact
 from shcsnake.channels import Walls, straight_channel, uneven_channel
 from shcsnake.config import load_config
+from shcsnake.contact import polyline
 
 CFG = load_config()
 HL = np.asarray(CFG["robot"]["half_length"], dtype=np.float64)
@@ -74,7 +75,7 @@ def _dispatch(xc, yc, th, vx, vy, om, hl, e1, walls, p, fx, fy, tau, nc):
 
 def _kernel(walls, xc, yc, th, v):
     out = [np.empty(xc.size) for _ in range(4)]
-    count = polyline.contact_forces(xc, yc, th, *v, HL, E1, walls, P, *out)
+    count = polyline.polyline_wall_forces(xc, yc, th, *v, HL, E1, walls, P, *out)
     return out, count
 
 
@@ -116,7 +117,7 @@ class TestContactForces:
         rng = np.random.default_rng(100 + seed)
         walls, xc, yc, th, v = _random_scene(rng)
         (fx, fy, tau, nc), count = _kernel(walls, xc, yc, th, v)
-        ref = polyline.contact_forces_numpy(xc, yc, th, *v, HL, E1, walls, P)
+        ref = polyline.polyline_wall_forces_numpy(xc, yc, th, *v, HL, E1, walls, P)
         np.testing.assert_allclose(fx, ref[0], rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(fy, ref[1], rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(tau, ref[2], rtol=1e-12, atol=1e-12)
@@ -137,7 +138,7 @@ class TestContactForces:
         xc, yc, th = _robot_on_wall(w, 2.0, depth)
         v = np.random.default_rng(channel).normal(0.0, 0.01, (3, 6))
         out = [np.empty(6) for _ in range(4)]
-        c_ref = contact.contact_forces(
+        c_ref = contact.monotone_wall_forces(
             xc, yc, th, *v, HL, E1, w.x, w.y_lower, w.y_upper, P, *out
         )
         got, count = _kernel(pw, xc, yc, th, v)
@@ -163,10 +164,10 @@ class TestContactForces:
         out1 = [np.empty(1) for _ in range(4)]
         w0 = polyline.build([lower, upper])
         w1 = polyline.build([np.column_stack(rot(*ch.T)) for ch in (lower, upper)])
-        n0 = polyline.contact_forces(xc, yc, th, *v, hl, E1, w0, P, *out0)
+        n0 = polyline.polyline_wall_forces(xc, yc, th, *v, hl, E1, w0, P, *out0)
         x1, y1 = rot(xc, yc)
         vx1, vy1 = rot(v[0], v[1])
-        n1 = polyline.contact_forces(
+        n1 = polyline.polyline_wall_forces(
             x1, y1, th + angle, vx1, vy1, v[2], hl, E1, w1, P, *out1
         )
         assert n0 == n1 > 0
@@ -182,7 +183,7 @@ class TestContactForces:
         z = np.zeros(1)
         out = [np.empty(1) for _ in range(4)]
         xc = np.array([0.3 - E1 + 0.001])
-        n = polyline.contact_forces(
+        n = polyline.polyline_wall_forces(
             xc, z, np.array([math.pi / 2]), z, z, z, hl, E1, walls, P, *out
         )
         assert n == 19
@@ -196,7 +197,7 @@ class TestContactForces:
         hl = HL[:1]
         a = [np.empty(1) for _ in range(4)]
         b = [np.empty(1) for _ in range(4)]
-        n_a = contact.contact_forces(
+        n_a = contact.monotone_wall_forces(
             xc, yc, th, *v, hl, E1, w.x, w.y_lower, w.y_upper, P, *a
         )
         n_b = _dispatch(xc, yc, th, *v, hl, E1, Walls(*w), P, *b)
@@ -279,9 +280,9 @@ class TestStictionDamping:
         v = self._slow(v)
         out = [np.empty(6) for _ in range(4)]
         damp = np.full((6, 6), np.nan)  # every row must be written
-        polyline.contact_forces(xc, yc, th, *v, HL, E1, walls, P, *out, damp)
+        polyline.polyline_wall_forces(xc, yc, th, *v, HL, E1, walls, P, *out, damp)
         ref = np.empty((6, 6))
-        polyline.contact_forces_numpy(xc, yc, th, *v, HL, E1, walls, P, damp=ref)
+        polyline.polyline_wall_forces_numpy(xc, yc, th, *v, HL, E1, walls, P, damp=ref)
         np.testing.assert_allclose(damp, ref, rtol=1e-12, atol=1e-9)
 
     def test_damping_x_monotone_walls_equal_todays_kernel(self):
@@ -291,13 +292,13 @@ class TestStictionDamping:
         v = self._slow(np.random.default_rng(2).normal(0.0, 0.01, (3, 6)))
         out = [np.empty(6) for _ in range(4)]
         d_ref = np.empty((6, 6))
-        contact.contact_forces(
+        contact.monotone_wall_forces(
             xc, yc, th, *v, HL, E1, w.x, w.y_lower, w.y_upper, P, *out, d_ref
         )
         assert np.abs(d_ref).max() > 0  # points on the ramp
         got = [np.empty(6) for _ in range(4)]
         d = np.empty((6, 6))
-        polyline.contact_forces(xc, yc, th, *v, HL, E1, pw, P, *got, d)
+        polyline.polyline_wall_forces(xc, yc, th, *v, HL, E1, pw, P, *got, d)
         np.testing.assert_allclose(d, d_ref, rtol=1e-12, atol=1e-12)
 
     def test_implicit_run_in_polyline_walls_equals_x_monotone_walls(self):

@@ -24,8 +24,8 @@ from shcsnake.config import ConfigError, load_config
 from shcsnake.contact import (
     ContactParams,
     add_stiction_damping,
-    contact_forces,
-    contact_forces_numpy,
+    monotone_wall_forces,
+    monotone_wall_forces_numpy,
     stiction_damping_numpy,
     stiction_mode,
 )
@@ -57,11 +57,11 @@ def _push(push, substeps, implicit, t_end=0.5, dt=1e-3):
                 WALLS.x, WALLS.y_lower, WALLS.y_upper, P, fx, fy, tau, counts)  # fmt: skip
         mm = np.diag([J, MASS, MASS])
         if implicit:
-            contact_forces(*args, damp)
+            monotone_wall_forces(*args, damp)
             cs[0, 0], cs[1, 0] = np.cos(q[0]), np.sin(q[0])
             add_stiction_damping(mm, cs, kl, damp, h)
         else:
-            contact_forces(*args)
+            monotone_wall_forces(*args)
         qdd = np.linalg.solve(mm, [tau[0], fx[0] + push, fy[0] - PRESS])
         qd += h * qdd
         q += h * qd
@@ -152,14 +152,14 @@ class TestTwins:
         args = (*state, walls.x, walls.y_lower, walls.y_upper, P)
         out = [np.zeros(n) for _ in range(4)]
         damp = np.zeros((n, 6))
-        contact_forces(*args, *out, damp)
+        monotone_wall_forces(*args, *out, damp)
         ref = np.zeros((n, 6))
-        got = contact_forces_numpy(*args, damp=ref)
+        got = monotone_wall_forces_numpy(*args, damp=ref)
         assert np.any(damp[:, 5] > 0) and np.any(damp == 0.0)  # ramp and beyond
         np.testing.assert_allclose(damp, ref, rtol=1e-12, atol=1e-9)
         # the forces are the explicit ones whether or not damp is asked for
         plain = [np.zeros(n) for _ in range(4)]
-        contact_forces(*args, *plain)
+        monotone_wall_forces(*args, *plain)
         for a, b in zip(out[:3], plain[:3], strict=True):
             assert np.array_equal(a, b)
         np.testing.assert_allclose(out[0], got[0], rtol=1e-12, atol=1e-12)

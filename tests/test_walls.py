@@ -7,7 +7,7 @@ import pytest
 from conftest import make_body
 
 from shcsnake.channels import generate_uneven_channels, straight_channel
-from shcsnake.contact import contact_forces, pack
+from shcsnake.contact import monotone_wall_forces, pack
 from shcsnake.dynamics import accelerations, link_states
 from shcsnake.experiments import run_environment, uneven_environment
 from shcsnake.fluid import coefficients
@@ -38,7 +38,7 @@ def _drop_onto_wall(cfg, vy0, t_end=0.6, dt=1e-3, added_mass=True):
         energy.append(
             0.5 * np.sum(robot.mass * (vx**2 + vy**2) + mu * vn**2 + jt * qd[:n] ** 2)
         )
-        count = contact_forces(
+        count = monotone_wall_forces(
             xc, yc, q[:n], vx, vy, qd[:n], robot.half_length, robot.e1,
             walls.x, walls.y_lower, walls.y_upper, cpar, fx, fy, tau, np.zeros(n),
         )  # fmt: skip

@@ -25,7 +25,7 @@ T channel ``c`` (``seeds.rng(seed, "channels_t", c)``)
     three chains: the stem's left wall with the +y exit's near bank, its right wall
     with the −y exit's near bank, and the far bank of both exits across the stem.
 
-The walls are :class:`shcsnake.polyline.PolyWalls` chains (water on their left), the
+The walls are :class:`shcsnake.contact.polyline.PolyWalls` chains (water on their left), the
 stem's start extended 1 m back along −x; the path is the centre line
 (:class:`shcsnake.environments.base.PolylinePath`; for T a
 :class:`~shcsnake.environments.base.BranchPath`, the stem and its two exits), arc
@@ -43,7 +43,8 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from shcsnake import _libm, polyline, seeds
+from shcsnake import _libm, seeds
+from shcsnake.contact import polyline
 from shcsnake.environments.base import BranchPath, PolylinePath
 
 __all__ = [

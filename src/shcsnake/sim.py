@@ -38,6 +38,7 @@ from shcsnake import energy as budget  # the energy accounts (`energy` is Eq. 20
 from shcsnake._jit import kernel
 from shcsnake.channels import Walls
 from shcsnake.config import config_hash
+from shcsnake.contact import PolyWalls
 from shcsnake.control import motor, steering
 from shcsnake.control.shc import N_KERNELS, controller_lambda
 from shcsnake.dynamics import (
@@ -54,7 +55,6 @@ from shcsnake.dynamics import (
 )
 from shcsnake.fluid import drag_forces, drag_forces_numpy
 from shcsnake.metrics import Readings, summarise
-from shcsnake.polyline import PolyWalls
 from shcsnake.robot import Robot
 from shcsnake.seeds import key_rng
 

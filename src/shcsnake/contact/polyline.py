@@ -1,14 +1,14 @@
 """Walls as general polylines, with a uniform grid over their segments (issue 22).
 
 The channels of :mod:`shcsnake.channels` are two walls over strictly increasing x, and
-:func:`shcsnake.contact.contact_forces` bisects on x. A channel with turns or branches
+:func:`shcsnake.contact.monotone_wall_forces` bisects on x. A channel with turns or branches
 (S and T channels, :mod:`shcsnake.channels_future`) has walls of any orientation: they
 are *chains*, polylines each oriented so that the water lies on their left. A
 :class:`PolyWalls` holds every chain's segments and a uniform grid over them, built once
-per channel (:func:`build`); :func:`contact_forces` (the contact kernel of these walls,
-chosen by :func:`shcsnake.contact.wall_forces` from the walls' type) applies the same
-per-point force law as the x-monotone kernel (``contact._point_force``: the penalty
-normal force and the friction of Eq. (23)).
+per channel (:func:`build`); :func:`polyline_wall_forces` (the contact kernel of these
+walls, chosen by :func:`shcsnake.contact.wall_forces` from the walls' type) applies the
+same point law as the x-monotone kernel (:func:`shcsnake.contact.law.point_load`: the
+penalty normal force and the friction of Eq. (23)).
 
 Nearest segment
     A point p is in contact when its nearest segment (over every chain: the chains of a
@@ -51,29 +51,40 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shcsnake import contact
 from shcsnake._jit import kernel
-from shcsnake.contact import (
+from shcsnake.contact.dispatch import register_walls
+from shcsnake.contact.law import (
+    N_PARTS,
     NO_PARTS,
-    _n_intervals,
-    _point_load,
-    _seg_d2_dn,
-    _side,
-    add_point_energy,
-    add_ramp_damping,
-    clear_outputs,
-    store_point_energy,
+    point_energy_numpy,
+    point_law,
+    point_load_numpy,
+    seg_d2_dn,
 )
+from shcsnake.contact.outline import (
+    Load,
+    add_point,
+    as_float_arrays,
+    clear_outputs,
+    fill_numpy,
+    link_points_numpy,
+    link_pose,
+    outline_point,
+    outline_side,
+    point_ds,
+    store_link,
+)
+from shcsnake.contact.stiction import ramp_damping_numpy
 
 __all__ = [
     "PolyWalls",
     "build",
     "chains_of",
-    "contact_forces",
-    "contact_forces_numpy",
     "from_walls",
     "nearest_segment",
     "nearest_segment_numpy",
+    "polyline_wall_forces",
+    "polyline_wall_forces_numpy",
 ]
 
 CELL = 0.05  # m, default grid cell side
@@ -221,7 +232,7 @@ def nearest_segment(w, px, py):
     jbest = -1
     for k in range(w.cell_start[c], w.cell_start[c + 1]):
         j = w.cell_seg[k]
-        d2, dn = _seg_d2_dn(
+        d2, dn = seg_d2_dn(
             px, py, w.ax[j], w.ay[j], w.bx[j], w.by[j], w.tx[j], w.ty[j],
             0.0, w.length[j], 1.0,
         )  # fmt: skip
@@ -285,90 +296,59 @@ def _link_near(w, xc, yc, ex, ey):
 
 
 @kernel
-def contact_forces(
-    xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params,
-    fx, fy, tau, counts, damp=None, load=None,
-):  # fmt: skip
+def polyline_wall_forces(xc, yc, theta, vxc, vyc, thetad, half_length, half_width,
+                         walls, params, fx, fy, tau, counts, damp=None,
+                         load=None):  # fmt: skip
     """Wall contact force and moment on every link against polyline walls.
 
-    The arguments are those of :func:`shcsnake.contact.contact_forces` with
+    The arguments are those of :func:`shcsnake.contact.monotone_wall_forces` with
     ``walls`` (a :class:`PolyWalls`) in place of the three wall arrays; the force on
-    each outline point is ``contact._point_load`` (§2.3.2, Eq. (23)) along the
-    nearest segment (module docstring). With ``damp`` (not None), each stiction-ramp
-    point's c a aᵀ is added to its link's row, as in the x-monotone kernel (the
-    ``implicit`` stiction step, :mod:`shcsnake.contact`); with ``load``, the rows of
-    the links in contact take their points' parts for the energy accounts
-    (``contact.add_point_energy``). Returns the number of points in contact.
+    each outline point is :func:`shcsnake.contact.law.point_load` (§2.3.2, Eq. (23))
+    along the nearest segment (module docstring). With ``damp`` (not None), each
+    stiction-ramp point's c a aᵀ is added to its link's row, as in the x-monotone
+    kernel (the ``implicit`` stiction step, :mod:`shcsnake.contact.stiction`); with
+    ``load``, the rows of the links in contact take their points' parts for the
+    energy accounts (:func:`shcsnake.contact.law.add_point_energy`). Returns the
+    number of points in contact.
     """
-    n = xc.size
     clear_outputs(fx, fy, tau, counts, damp)
     if walls.ax.size == 0:
         return 0
-    p = params
-    inv_v0 = 1.0 / p.v0
-    inv_dv = 1.0 / (p.v1 - p.v0)
+    law = point_law(params)
     e1 = half_width
     count = 0
-    for i in range(n):
+    for i in range(xc.size):
         l = half_length[i]
         c = math.cos(theta[i])
         s = math.sin(theta[i])
         ex = l * abs(c) + e1 * abs(s)
         ey = l * abs(s) + e1 * abs(c)
-        if not _link_near(walls, xc[i], yc[i], ex, ey):
-            continue
-        n_l = _n_intervals(2.0 * l, p.dx_segment)
-        n_s = _n_intervals(2.0 * e1, p.dx_segment)
-        h_l = 2.0 * l / n_l
-        h_s = 2.0 * e1 / n_s
-        h_c = 0.5 * (h_l + h_s)
-        f_x = 0.0
-        f_y = 0.0
-        t_z = 0.0
-        n_i = 0
-        om = thetad[i]
-        parts = NO_PARTS  # the energy accounts' split, with ``load``
-        for side in range(4):
-            a1, b1, sa, sb, ns, h = _side(side, l, e1, n_l, n_s, h_l, h_s)
-            for j in range(ns):
-                a = a1 + j * sa
-                b = b1 + j * sb
-                rx = a * c - b * s
-                ry = a * s + b * c
-                px = xc[i] + rx
-                py = yc[i] + ry
-                k, d_n = nearest_segment(walls, px, py)
-                if k < 0 or not d_n > 0.0:
-                    continue
-                vx = vxc[i] - om * ry
-                vy = vyc[i] + om * rx
-                if p.force_factor > 0.0:
-                    ds = p.force_factor
-                else:
-                    ds = h_c if j == 0 else h
-                tx = walls.tx[k]
-                ty = walls.ty[k]
-                fpx, fpy, f_n, v_t, f_t = _point_load(
-                    d_n, tx, ty, vx, vy, ds, 1.0, p, inv_v0, inv_dv
-                )
-                n_i += 1
-                f_x += fpx
-                f_y += fpy
-                t_z += rx * fpy - ry * fpx
-                if damp is not None:
-                    add_ramp_damping(damp, i, v_t, f_n, p, inv_v0, tx, ty, rx, ry)
-                if load is not None:
-                    parts = add_point_energy(
-                        parts, d_n, tx, ty, 1.0, ds, f_t, v_t, p, rx, ry
-                    )
-        if load is not None and n_i > 0:
-            store_point_energy(load, i, parts)
-        fx[i] = f_x
-        fy[i] = f_y
-        tau[i] = t_z
-        counts[i] = n_i
-        count += n_i
+        acc = Load(0.0, 0.0, 0.0, 0, NO_PARTS)  # parts: the energy accounts' split
+        if _link_near(walls, xc[i], yc[i], ex, ey):
+            pose = link_pose(i, xc, yc, vxc, vyc, thetad, c, s, l, e1,
+                             params.dx_segment)  # fmt: skip
+            acc = _link_contact(pose, walls, law, acc, damp, load)
+        store_link(fx, fy, tau, counts, load, i, acc)
+        count += acc.count
     return count
+
+
+@kernel
+def _link_contact(pose, walls, law, acc, damp, load):
+    """One link's outline points (``pose``) against every chain: ``acc`` plus the
+    load of each point in contact, in outline order."""
+    o = pose.o
+    for side in range(4):
+        a1, b1, sa, sb, ns, h = outline_side(o, side)
+        for j in range(ns):
+            rx, ry = outline_point(a1, b1, sa, sb, j, pose.c, pose.s)
+            k, d_n = nearest_segment(walls, pose.xc + rx, pose.yc + ry)
+            if k < 0 or not d_n > 0.0:
+                continue
+            ds = point_ds(law.p, o, j, h)
+            acc = add_point(acc, law, pose, rx, ry, ds, d_n, walls.tx[k],
+                            walls.ty[k], 1.0, damp, load)  # fmt: skip
+    return acc
 
 
 # --------------------------------------------------------------------------- NumPy
@@ -404,59 +384,28 @@ def nearest_segment_numpy(w: PolyWalls, px, py):
     return j.reshape(shape), d_n.reshape(shape)
 
 
-def contact_forces_numpy(
-    xc, yc, theta, vxc, vyc, thetad, half_length, half_width, walls, params,
-    fx=None, fy=None, tau=None, counts=None, damp=None, load=None,
-):  # fmt: skip
-    """Plain NumPy reference of :func:`contact_forces`: every outline point against
-    every segment (no grid, no bound). Returns ``(fx, fy, tau, count)``; fills
-    ``damp`` (n, 6) and ``load`` (n, N_PARTS) when given."""
-    xc, yc, theta, vxc, vyc, thetad, half_length = (
-        np.asarray(a, dtype=np.float64)
-        for a in (xc, yc, theta, vxc, vyc, thetad, half_length)
-    )
-    n = xc.size
+def polyline_wall_forces_numpy(xc, yc, theta, vxc, vyc, thetad, half_length,
+                               half_width, walls, params, fx=None, fy=None, tau=None,
+                               counts=None, damp=None, load=None):  # fmt: skip
+    """Plain NumPy reference of :func:`polyline_wall_forces`: every outline point
+    against every segment (no grid, no bound). Returns ``(fx, fy, tau, count)``;
+    fills ``damp`` (n, 6) and ``load`` (n, N_PARTS) when given."""
+    links = as_float_arrays(xc, yc, theta, vxc, vyc, thetad, half_length)
+    n = links[0].size
     out = np.zeros((4, n))
     out_d = np.zeros((n, 6))
-    out_e = np.zeros((n, contact.N_PARTS))
-    k_wall, c_wall, mu_s, mu_k, v0, v1 = params[:6]
+    out_e = np.zeros((n, N_PARTS))
     for i in range(n):
-        a, b, ds = contact.link_outline(
-            half_length[i], half_width, params.dx_segment, params.force_factor
-        )
-        c, s = np.cos(theta[i]), np.sin(theta[i])
-        rx, ry = a * c - b * s, a * s + b * c
-        px, py = xc[i] + rx, yc[i] + ry
-        vx, vy = vxc[i] - thetad[i] * ry, vyc[i] + thetad[i] * rx
+        rx, ry, px, py, vx, vy, ds = link_points_numpy(i, *links, half_width, params)
         j, d_n = nearest_segment_numpy(walls, px, py)
         hit = (j >= 0) & (d_n > 0)
         jj = np.maximum(j, 0)
         tx, ty = walls.tx[jj], walls.ty[jj]
-        nx, ny = -ty, tx
-        v_n = -(vx * nx + vy * ny)
-        f_n = np.maximum(0.0, k_wall * d_n + c_wall * v_n) * ds * hit
-        v_t = vx * tx + vy * ty
-        f_t = -np.sign(v_t) * contact.friction_eq23_numpy(
-            np.abs(v_t), mu_s * f_n, mu_k * f_n, v0, v1
-        )
-        gx, gy = f_n * nx + f_t * tx, f_n * ny + f_t * ty
+        gx, gy, cp, parts = point_load_numpy(d_n, tx, ty, vx, vy, ds, 1.0, hit, params)
         out[:, i] = gx.sum(), gy.sum(), (rx * gy - ry * gx).sum(), hit.sum()
-        parts = (nx, ny, d_n * hit, f_n, f_t, v_t, ds * hit)
-        out_e[i] = contact.point_energy_numpy(rx, ry, tx, ty, parts, params)
-        cp = contact.friction_slope_eq23_numpy(np.abs(v_t), mu_s * f_n, v0) * hit
-        aw = rx * ty - ry * tx
-        for k, (u, w) in enumerate(
-            ((tx, tx), (tx, ty), (tx, aw), (ty, ty), (ty, aw), (aw, aw))
-        ):
-            out_d[i, k] = (cp * u * w).sum()
-    for dst, src in zip((fx, fy, tau, counts), out, strict=True):
-        if dst is not None:
-            dst[:] = src
-    if damp is not None:
-        damp[:] = out_d
-    if load is not None:
-        load[:] = out_e
-    return out[0], out[1], out[2], int(out[3].sum())
+        out_e[i] = point_energy_numpy(rx, ry, tx, ty, parts, params)
+        out_d[i] = ramp_damping_numpy(cp, tx, ty, rx, ry)
+    return fill_numpy(out, out_d, out_e, fx, fy, tau, counts, damp, load)
 
 
-contact.register_walls(PolyWalls, contact_forces, contact_forces_numpy)
+register_walls(PolyWalls, polyline_wall_forces, polyline_wall_forces_numpy)
