@@ -255,15 +255,7 @@ def step_work(cs, vx, vy, qd, qdd, u, fx, fy, tau, fcx, fcy, tauc, kl, mu_n, lam
             by = cxy * ax + cyy * ay + cyw * qdd[i]
             bw = cxw * ax + cyw * ay + cww * qdd[i]
             w_implicit -= h * (bx * mx + by * my + bw * mw)
-    pos = 0.0
-    neg = 0.0
-    w_motor = 0.0
-    for i in range(n - 1):
-        rate0 = (qd[i + 1] - h * qdd[i + 1]) - (qd[i] - h * qdd[i])  # φ̇ at the start
-        p = u[i] * rate0
-        pos += max(p, 0.0)  # branch-free: the sign of u φ̇ is not predictable
-        neg += min(p, 0.0)
-        w_motor += u[i] * (rate0 + half * (qdd[i + 1] - qdd[i]))
+    pos, neg, w_motor = _motor_works(u, qd, qdd, h, half)
     acc[E_MOTOR_POS] += pos * h
     acc[E_MOTOR_NEG] += neg * h
     acc[E_MOTOR] += w_motor * h
@@ -274,6 +266,22 @@ def step_work(cs, vx, vy, qd, qdd, u, fx, fy, tau, fcx, fcy, tauc, kl, mu_n, lam
     acc[E_STICTION] += w_stiction * h
     acc[E_KINETIC] += w_kinetic * h
     acc[E_IMPLICIT] += w_implicit * h
+
+
+@kernel
+def _motor_works(u, qd, qdd, h, half):
+    """The motors' powers over a sub-step (:func:`step_work`): positive and negative
+    with φ̇ at the start (Eq. 20's pairing), and net at the midpoint velocity."""
+    pos = 0.0
+    neg = 0.0
+    w_motor = 0.0
+    for i in range(u.size):
+        rate0 = (qd[i + 1] - h * qdd[i + 1]) - (qd[i] - h * qdd[i])  # φ̇ at the start
+        p = u[i] * rate0
+        pos += max(p, 0.0)  # branch-free: the sign of u φ̇ is not predictable
+        neg += min(p, 0.0)
+        w_motor += u[i] * (rate0 + half * (qdd[i + 1] - qdd[i]))
+    return pos, neg, w_motor
 
 
 @kernel

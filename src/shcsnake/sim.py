@@ -191,12 +191,73 @@ def _record(rec, r, t, q, ref, ws, z_t, power, energy, half_length):
         ws.joint_energy_rec[i] = ws.joint_energy[i]
 
 
+@numba.njit(cache=True)
+def _initial_state(sp, ctrl, n):
+    """The run's state at t = 0: q, q̇ (n+2,) (CM and its velocity; the links
+    straight along +x), q̈, the sensors (:class:`shcsnake.contact.Sensors`), the
+    family's state, the steering memory, φ*, φ̇* (n−1,) and the heading error e, ė,
+    ë (3,)."""
+    q = np.zeros(n + 2)
+    qd = np.zeros(n + 2)
+    q[n] = sp.x0
+    q[n + 1] = sp.y0
+    qd[n] = sp.vx0
+    qd[n + 1] = sp.vy0
+    return (q, qd, np.zeros(n + 2), wall_contact.init_sensors(n),
+            control.init_state(ctrl, n - 1), steering.init_state(), np.zeros(n - 1),
+            np.zeros(n - 1), np.zeros(3))  # fmt: skip
+
+
+@kernel
+def _energy_at(end, q, qd, ws, body, epar, walls, contact, load, acc):
+    """The kinetic and the walls' elastic energy of the state (q, q̇) into the start
+    (``end`` = 0) or end (1) accounts (:func:`shcsnake.energy.kinetic`). At the start
+    the kinematics and contact of the state come first (the first step computes them
+    again; the contact kernel has no other effect); the end takes the last step's."""
+    n = body.kl.shape[0]
+    if end == 0:
+        kinematics(body.kl, q, qd, ws.cs, ws.xc, ws.yc, ws.vx, ws.vy)
+        wall_contact.wall_forces(ws.xc, ws.yc, q[:n], ws.vx, ws.vy, qd[:n],
+                                 body.half_length, body.half_width, walls, contact,
+                                 ws.fcx, ws.fcy, ws.tauc, ws.counts, None,
+                                 load)  # fmt: skip
+    budget.kinetic(ws.vx, ws.vy, qd[:n], ws.cs, body.mass, epar.inertia, body.mu_n,
+                   epar.lambda1, load, ws.counts, acc, end)  # fmt: skip
+
+
 @numba.njit(cache=True, nogil=True)
 def _run(sp, body, mot, ctrl, steer, contact, walls, epar, rng, rec):
-    """The time loop. Returns (status, last step, steps in contact, rows, joint energy,
-    energy accounts (:data:`shcsnake.energy.ACCOUNTS`)).
+    """One run: its state, scratch and energy accounts, the energies at the start,
+    the time loop (:func:`_steps`) and the energies at the end. Returns (status, last
+    step, steps in contact, rows, joint energy, energy accounts
+    (:data:`shcsnake.energy.ACCOUNTS`)).
 
     rec : (n_steps // decimation + 1, len(series_columns)) NaN-filled output.
+    """
+    n = body.kl.shape[0]
+    state = _initial_state(sp, ctrl, n)
+    ws = _workspace(n)
+    # the energy accounts (shcsnake.energy), apart from the state
+    acc = np.zeros(len(budget.ACCOUNTS))
+    load = np.zeros((n, wall_contact.N_PARTS))  # contact load parts
+    q, qd = state[0], state[1]
+    _energy_at(0, q, qd, ws, body, epar, walls, contact, load, acc)
+    status, step, contact_steps, r = _steps(
+        sp, body, mot, ctrl, steer, contact, walls, epar, rng, rec, state, ws, acc,
+        load,
+    )  # fmt: skip
+    if status == STATUS_OK:  # the last step's kinematics and contact: the end
+        _energy_at(1, q, qd, ws, body, epar, walls, contact, load, acc)
+    return status, step, contact_steps, r, ws.joint_energy_rec, acc
+
+
+@numba.njit(cache=True, nogil=True)
+def _steps(sp, body, mot, ctrl, steer, contact, walls, epar, rng, rec, state, ws, acc,
+           load):  # fmt: skip
+    """The time loop from ``state`` (:func:`_initial_state`), with the workspace ``ws``,
+    the energy accounts ``acc`` and the contact load parts ``load``. Returns (status,
+    last step, steps in contact, rows).
+
     The records' arrays are unpacked once, here: taking an array out of a record
     inside the step loop would cost an atomic reference-count pair per use.
     """
@@ -204,46 +265,22 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, epar, rng, rec):
     nj = n - 1
     dt = sp.dt
     h = dt / sp.substeps
-    q = np.zeros(n + 2)
-    qd = np.zeros(n + 2)
-    qdd = np.zeros(n + 2)
-    q[n] = sp.x0
-    q[n + 1] = sp.y0
-    qd[n] = sp.vx0
-    qd[n + 1] = sp.vy0
+    q, qd, qdd, sensors, cst, sst, ref, ref_d, err = state
     theta = q[:n]
     thetad = qd[:n]
-    ws = _workspace(n)
     cs, xc, yc, vx, vy = ws.cs, ws.xc, ws.yc, ws.vx, ws.vy
     fx, fy, tau, fcx, fcy, tauc = ws.fx, ws.fy, ws.tau, ws.fcx, ws.fcy, ws.tauc
     phi, phid, u, power, joint_energy = ws.phi, ws.phid, ws.u, ws.power, ws.joint_energy
     counts, touch, damp = ws.counts, ws.touch, ws.damp
-    # the energy accounts (shcsnake.energy), apart from the state
-    acc = np.zeros(len(budget.ACCOUNTS))
-    load = np.zeros((n, wall_contact.N_PARTS))  # contact load parts
-    mass, mu_n, kirchhoff = body.mass, body.mu_n, body.kirchhoff_links
-    inertia, lambda1 = epar.inertia, epar.lambda1
+    mu_n, kirchhoff, lambda1 = body.mu_n, body.kirchhoff_links, epar.lambda1
     implicit = sp.stiction == 1
     l, kl, e1 = body.half_length, body.kl, body.half_width
-    cst = control.init_state(ctrl, nj)
-    sst = steering.init_state()
-    ref = np.zeros(nj)
-    ref_d = np.zeros(nj)
-    err = np.zeros(3)
-    sensors = wall_contact.init_sensors(n)
     z_t = sensors.z_t  # (1,) z_T sensed on the previous step
     energy = 0.0
     contact_steps = 0
     status = STATUS_OK
     r = 0
     step = 0
-    # the energies at the start: kinematics and contact of the initial state (the
-    # first step computes them again; the contact kernel has no other effect)
-    kinematics(kl, q, qd, cs, xc, yc, vx, vy)
-    wall_contact.wall_forces(xc, yc, theta, vx, vy, thetad, l, e1, walls, contact, fcx,
-                             fcy, tauc, counts, None, load)  # fmt: skip
-    budget.kinetic(vx, vy, thetad, cs, mass, inertia, mu_n, lambda1, load, counts, acc,
-                   0)  # fmt: skip
     for step in range(sp.n_steps + 1):
         t = step * dt
         # 1. controller output: heading error (Eqs. 2-3), joint reference
@@ -300,10 +337,7 @@ def _run(sp, body, mot, ctrl, steer, contact, walls, epar, rng, rec):
         wall_contact.sense(sensors, touch, fcx, fcy)
         if z_t[0] > 0.0:
             contact_steps += 1
-    if status == STATUS_OK:  # the last step's kinematics and contact: the end
-        budget.kinetic(vx, vy, thetad, cs, mass, inertia, mu_n, lambda1, load, counts,
-                       acc, 1)  # fmt: skip
-    return status, step, contact_steps, r, ws.joint_energy_rec, acc
+    return status, step, contact_steps, r
 
 
 # ---- Python side ---------------------------------------------------------------------
