@@ -26,8 +26,8 @@ T channel ``c`` (``seeds.rng(seed, "channels_t", c)``)
     three chains: the stem's left wall with the +y exit's near bank, its right wall
     with the −y exit's near bank, and the far bank of both exits across the stem.
 
-The walls are :class:`shcsnake.polyline.PolyWalls` chains (water on their left), the
-stem's start extended 1 m back along −x; the path is the centre line
+The walls are :class:`shcsnake.contact.polyline.PolyWalls` chains (water on their
+left), the stem's start extended 1 m back along −x; the path is the centre line
 (:class:`shcsnake.paths.PolylinePath`; for T a
 :class:`~shcsnake.paths.BranchPath`, the stem and its two exits), arc
 length 0 at x = 0. A table (:func:`generate_table`) has one row per vertex:
@@ -44,7 +44,8 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from shcsnake import _libm, polyline, seeds
+from shcsnake import _libm, seeds
+from shcsnake.contact import polyline
 from shcsnake.paths import BranchPath, PolylinePath
 
 __all__ = [
