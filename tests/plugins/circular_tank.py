@@ -21,7 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from shcsnake import environments, polyline
+from shcsnake import environments
+from shcsnake.contact import polyline
 from shcsnake.environments import Environment, Experiment
 
 
