@@ -492,29 +492,32 @@ def format_markdown(
             head,
             "|---" * head.count(" |") + "|",
         ]
-        for r in sub.itertuples(index=False):
-            verdict = {"holds": "holds", "fails": "**fails**"}.get(r.verdict, r.verdict)
-            cells = [
-                f"`{r.id}`",
-                format_cell(r.statement),
-                format_cell(r.paper),
-                format_cell(r.ours),
-                format_cell(r.diff_abs) if np.isfinite(r.diff_abs) else "",
-                format_cell(r.diff_pct) if np.isfinite(r.diff_pct) else "",
-                format_cell(r.tolerance),
-                verdict,
-                format_cell(r.note),
-            ]
-            if sampled:
-                sv = r.sampling_verdict
-                mark = f"**{sv}**" if sv == "inconsistent" else sv
-                cells.append(
-                    mark
-                    + (f": {format_cell(r.sampling_note)}" if r.sampling_note else "")
-                )
-            lines.append("| " + " | ".join(cells) + " |")
+        lines += [_markdown_row(r, sampled) for r in sub.itertuples(index=False)]
         lines.append("")
     return "\n".join(lines)
+
+
+def _markdown_row(r: Any, sampled: bool) -> str:
+    """One claim's row of :func:`format_markdown`'s table (``r``: a row of the card)."""
+    verdict = {"holds": "holds", "fails": "**fails**"}.get(r.verdict, r.verdict)
+    cells = [
+        f"`{r.id}`",
+        format_cell(r.statement),
+        format_cell(r.paper),
+        format_cell(r.ours),
+        format_cell(r.diff_abs) if np.isfinite(r.diff_abs) else "",
+        format_cell(r.diff_pct) if np.isfinite(r.diff_pct) else "",
+        format_cell(r.tolerance),
+        verdict,
+        format_cell(r.note),
+    ]
+    if sampled:
+        sv = r.sampling_verdict
+        mark = f"**{sv}**" if sv == "inconsistent" else sv
+        cells.append(
+            mark + (f": {format_cell(r.sampling_note)}" if r.sampling_note else "")
+        )
+    return "| " + " | ".join(cells) + " |"
 
 
 def _csv(card: pd.DataFrame) -> str:
