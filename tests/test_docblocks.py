@@ -71,8 +71,9 @@ def test_straight_summary_by_hand():
 
 def test_levels_block_by_hand(tmp_path):
     """Three points: `base` at the paper's midpoints ×(0.5, 0.5), `p000` at ×(2, 1)
-    (both levels reached), `p001` at ×(1, 0.25); the counts and the nearest point
-    follow by hand (|ln 2| + 0 < 0 + |ln 4|)."""
+    (both levels reached), `p001` at ×(1, 0.25); the counts, r and the nearest point
+    follow by hand (|ln 2| + 0 < 0 + |ln 4|; two points: r = +1), and an effect within
+    the noise floor gets no arrow."""
     from shcsnake.screening.analysis import _paper_midpoints
 
     mid = _paper_midpoints()
@@ -83,11 +84,13 @@ def test_levels_block_by_hand(tmp_path):
              "cot_mean": sc * cot, "cot_se": 0.0}
             for p, (sv, sc) in scale.items() for c, (v, cot) in mid.items()]  # fmt: skip
     pd.DataFrame(rows).to_csv(screening / "points.csv", index=False)
-    pd.DataFrame({"point": list(scale), "uneven.sigma": [0.03, 0.04, 0.02]}).to_csv(
-        screening / "design.csv", index=False
-    )
-    pd.DataFrame({"quantity": ["level.v_ratio", "level.cot_ratio"],
-                  "parameter": ["uneven.sigma"] * 2, "mu_star": [1.0, 0.5]}).to_csv(
+    pd.DataFrame({"point": list(scale), "uneven.sigma": [0.03, 0.04, 0.02],
+                  "contact.force_factor": ["spacing", "0.01", "spacing"]}).to_csv(
+        screening / "design.csv", index=False)  # fmt: skip
+    pd.DataFrame({"quantity": ["level.v_ratio", "level.cot_ratio"] * 2,
+                  "parameter": ["uneven.sigma"] * 2 + ["contact.force_factor"] * 2,
+                  "mu": [1.0, -0.5, 0.01, 0.2], "mu_star": [1.0, 0.5, 0.01, 0.2],
+                  "noise_ee": [0.1] * 4}).to_csv(
         screening / "morris.csv", index=False)  # fmt: skip
     text = render("levels", tmp_path / "full")
     assert "Over the screening's 2 points" in text
@@ -97,8 +100,14 @@ def test_levels_block_by_hand(tmp_path):
         in text
     )
     assert "both at once at **1 of 2**" in text
-    assert "largest COT level of any point is 1 (`p000`" in text
-    table = [ln for ln in text.splitlines() if ln.startswith("| `")]
-    assert table[0].startswith("| `base` | 0.5 | 0.5 | 0.03 |")
-    assert table[1].startswith("| `p000` | 2 | 1 | 0.04 |")
-    assert table[2].startswith("| `p001` | 1 | 0.25 | 0.02 |")
+    assert "v_ratio and cot_ratio is +1.00" in text
+    assert "| `uneven.sigma` | 0.02 – 0.04 | +1 | -0.5 | v ↑ / COT ↓ |" in text
+    assert (
+        "| `contact.force_factor` | `0.01`, `spacing` | +0.01 | +0.2 | · / COT ↑ |"
+        in text
+    )
+    assert text.index("`uneven.sigma` |") < text.index("`contact.force_factor` |")
+    table = [ln for ln in text.splitlines() if ln.startswith("| `") and "±" in ln]
+    assert table[0].startswith("| `base` | 0.5 ± 0 | 0.5 ± 0 | 0.03 | spacing |")
+    assert table[1].startswith("| `p000` | 2 ± 0 | 1 ± 0 | 0.04 | 0.01 |")
+    assert table[2].startswith("| `p001` | 1 ± 0 | 0.25 ± 0 | 0.02 | spacing |")

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -333,11 +333,41 @@ def _screening(s: Path) -> str:
     return "\n".join("##" + ln if ln.startswith("#") else ln for ln in lines).strip()
 
 
+def _pearson(x: Sequence[float], y: Sequence[float]) -> float:
+    """Pearson's r by its definition, in plain float arithmetic."""
+    n = len(x)
+    mx, my = sum(x) / n, sum(y) / n
+    sxy = sum((a - mx) * (b - my) for a, b in zip(x, y, strict=True))
+    sxx = sum((a - mx) ** 2 for a in x)
+    syy = sum((b - my) ** 2 for b in y)
+    return sxy / math.sqrt(sxx * syy)
+
+
+def _value(x: object) -> str:
+    try:
+        return _f(float(x), ".3g")  # type: ignore[arg-type]
+    except ValueError:
+        return str(x)
+
+
+def _range(values: pd.Series) -> str:
+    """lo – hi of a numeric design column; its levels in order of first use else."""
+    num = pd.to_numeric(values, errors="coerce")
+    if num.notna().all():
+        return f"{_value(num.min())} – {_value(num.max())}"
+    return ", ".join(f"`{v}`" for v in pd.unique(values))
+
+
+def _direction(mu: float, noise: float, up: str, down: str) -> str:
+    return "·" if abs(mu) <= noise else (up if mu > 0 else down)
+
+
 def _levels(s: Path) -> str:
     """Issue 31 §4's question asked of the screening's points: how many reach the
-    paper's velocity level, its COT level, both; the largest COT level; and the
-    points nearest the paper's two levels at once (the sum of |ln ratio|), with the
-    values of the parameters the screening ranks first for either level."""
+    paper's velocity level, its COT level, both; how the two levels move together;
+    each parameter's signed mean effect on both levels (mu, beyond the channel-sample
+    noise floor or not), and the points nearest the paper's two levels at once (the
+    sum of |ln ratio|), with the values of the parameters ranked first."""
     from shcsnake.screening.analysis import level_quantities
 
     d = s.parent / SCREENING
@@ -346,18 +376,20 @@ def _levels(s: Path) -> str:
     morris = pd.read_csv(d / "morris.csv")
     lv = level_quantities(points).set_index("point")
     base = lv.loc["base"]
-    grid = lv.drop(index="base", errors="ignore").dropna(
-        subset=["v_ratio", "cot_ratio"]
-    )
+    grid = lv.drop(index="base", errors="ignore")
+    grid = grid.dropna(subset=["v_ratio", "cot_ratio"])
     n = len(grid)
     v_ok, c_ok = grid["v_ratio"] >= 1.0, grid["cot_ratio"] >= 1.0
-    top_params: list[str] = []
-    for q in ("level.v_ratio", "level.cot_ratio"):
-        m = morris[morris["quantity"] == q].sort_values("mu_star", ascending=False)
-        top_params += [p for p in m["parameter"].head(3) if p not in top_params]
-    dist = grid["v_ratio"].map(math.log).abs() + grid["cot_ratio"].map(math.log).abs()
-    near = dist.sort_values().index[:3]
-    best_cot = grid["cot_ratio"].idxmax()
+    r = _pearson(list(grid["v_ratio"]), list(grid["cot_ratio"]))
+    eff = {
+        q: morris[morris["quantity"] == f"level.{q}"].set_index("parameter")
+        for q in ("v_ratio", "cot_ratio")
+    }
+    order = sorted(
+        eff["v_ratio"].index,
+        key=lambda p: -max(eff["v_ratio"].loc[p, "mu_star"],
+                           eff["cot_ratio"].loc[p, "mu_star"]),
+    )  # fmt: skip
     lines = [
         f"Over the screening's {n} points (the base: velocity level "
         f"{_f(base['v_ratio'])}, COT level {_f(base['cot_ratio'])} of the paper's):",
@@ -365,22 +397,44 @@ def _levels(s: Path) -> str:
         f"- the paper's velocity level (v_ratio ≥ 1) is reached at **{int(v_ok.sum())}"
         f" of {n}** points, its COT level (cot_ratio ≥ 1) at **{int(c_ok.sum())} of "
         f"{n}**, both at once at **{int((v_ok & c_ok).sum())} of {n}**;",
-        f"- the largest COT level of any point is {_f(grid.loc[best_cot, 'cot_ratio'])}"
-        f" (`{best_cot}`, velocity level {_f(grid.loc[best_cot, 'v_ratio'])}).",
+        f"- over the points the two levels move against each other: Pearson's r of "
+        f"v_ratio and cot_ratio is {_f(r, '+.2f')}.",
         "",
-        "The points nearest the paper's two levels at once, with the parameters the "
-        "screening ranks first for either level (the base's value in the first row):",
+        "Each parameter's signed mean elementary effect on the two levels (mu, per "
+        "whole range; ↑/↓ when |mu| exceeds the channel-sample noise floor of an "
+        "elementary effect, · when not). Both levels lie below the paper's, so a "
+        "parameter moves Table 5 toward the paper's only where both arrows point up:",
         "",
-        "| point | v_ratio | cot_ratio | "
-        + " | ".join(f"`{p}`" for p in top_params)
-        + " |",
-        "|---|---|---|" + "---|" * len(top_params),
+        "| parameter | range | mu, v_ratio | mu, cot_ratio | v / COT |",
+        "|---|---|---|---|---|",
     ]
-    for name in ["base", *near]:
-        row = lv.loc[name]
-        vals = " | ".join(_f(float(design.loc[name, p]), ".3g") for p in top_params)
+    for p in order:
+        ev, ec = eff["v_ratio"].loc[p], eff["cot_ratio"].loc[p]
+        arrows = (
+            _direction(float(ev["mu"]), float(ev["noise_ee"]), "v ↑", "v ↓")
+            + " / "
+            + _direction(float(ec["mu"]), float(ec["noise_ee"]), "COT ↑", "COT ↓")
+        )
         lines.append(
-            f"| `{name}` | {_f(row['v_ratio'])} | {_f(row['cot_ratio'])} | {vals} |"
+            f"| `{p}` | {_range(design[p].drop(index='base'))} | {_f(float(ev['mu']), '+.3g')} | "
+            f"{_f(float(ec['mu']), '+.3g')} | {arrows} |"
+        )
+    top = order[:5]
+    dist = grid["v_ratio"].map(math.log).abs() + grid["cot_ratio"].map(math.log).abs()
+    lines += [
+        "",
+        "The points nearest the paper's two levels at once (the base first), with "
+        "the values of the five parameters above:",
+        "",
+        "| point | v_ratio | cot_ratio | " + " | ".join(f"`{p}`" for p in top) + " |",
+        "|---|---|---|" + "---|" * len(top),
+    ]
+    for name in ["base", *dist.sort_values().index[:3]]:
+        row = lv.loc[name]
+        vals = " | ".join(_value(design.loc[name, p]) for p in top)
+        lines.append(
+            f"| `{name}` | {_f(row['v_ratio'])} ± {_f(row['v_ratio_se'], '.2g')} | "
+            f"{_f(row['cot_ratio'])} ± {_f(row['cot_ratio_se'], '.2g')} | {vals} |"
         )
     return "\n".join(lines)
 
