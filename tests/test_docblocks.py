@@ -107,6 +107,9 @@ def test_levels_block_by_hand(tmp_path):
         in text
     )
     assert text.index("`uneven.sigma` |") < text.index("`contact.force_factor` |")
+    assert "(v ↑ / COT ↑): none;" in text
+    assert "(· / COT ↑): `contact.force_factor`;" in text
+    assert "COT ↓ or v ↓ / COT ↑): 1 of 2 parameters." in text
     table = [ln for ln in text.splitlines() if ln.startswith("| `") and "±" in ln]
     assert table[0].startswith("| `base` | 0.5 ± 0 | 0.5 ± 0 | 0.03 | spacing |")
     assert table[1].startswith("| `p000` | 2 ± 0 | 1 ± 0 | 0.04 | 0.01 |")

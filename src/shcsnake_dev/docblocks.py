@@ -318,6 +318,18 @@ def _energy_findings(s: Path) -> str:
             f"{ours:.2f} | {paper:.2f} | {paper / ours:.2f} | {factor('e_drag_w')} | "
             f"{factor('e_kinetic_friction_w')} | {factor('e_wall_damping_w')} |"
         )
+    largest = sum(
+        max(_SINKS, key=lambda s, r=r: -float(getattr(r, s[1])))[0] == "drag"
+        for r in t.itertuples(index=False)
+    )
+    ratio = t["paper_eq20_implied_w"].astype(float) / t["e_eq20_window_w"].astype(float)
+    lines += [
+        "",
+        f"The paper's implied power is {_f(ratio.min(), '.2f')}–{_f(ratio.max(), '.2f')}"
+        f"× ours; drag takes the largest share of the motors' positive work for "
+        f"{largest} of {len(t)} controllers (so it is the sink that alone would need "
+        "the smallest factor).",
+    ]
     return "\n".join(lines)
 
 
@@ -419,6 +431,30 @@ def _levels(s: Path) -> str:
             f"| `{p}` | {_range(design[p].drop(index='base'))} | {_f(float(ev['mu']), '+.3g')} | "
             f"{_f(float(ec['mu']), '+.3g')} | {arrows} |"
         )
+    kinds: dict[str, list[str]] = {}
+    for p in order:
+        ev, ec = eff["v_ratio"].loc[p], eff["cot_ratio"].loc[p]
+        key = (
+            _direction(float(ev["mu"]), float(ev["noise_ee"]), "v ↑", "v ↓")
+            + " / "
+            + _direction(float(ec["mu"]), float(ec["noise_ee"]), "COT ↑", "COT ↓")
+        )
+        kinds.setdefault(key, []).append(f"`{p}`")
+
+    def named(key: str) -> str:
+        return ", ".join(kinds.get(key, [])) or "none"
+
+    lines += [
+        "",
+        f"- toward both of the paper's levels (v ↑ / COT ↑): {named('v ↑ / COT ↑')};",
+        f"- the COT level up with no velocity effect beyond the noise (· / COT ↑): "
+        f"{named('· / COT ↑')};",
+        f"- the velocity level up with no COT effect beyond the noise (v ↑ / ·): "
+        f"{named('v ↑ / ·')};",
+        f"- trading one level against the other (v ↑ / COT ↓ or v ↓ / COT ↑): "
+        f"{len(kinds.get('v ↑ / COT ↓', [])) + len(kinds.get('v ↓ / COT ↑', []))} of "
+        f"{len(order)} parameters.",
+    ]
     top = order[:5]
     dist = grid["v_ratio"].map(math.log).abs() + grid["cot_ratio"].map(math.log).abs()
     lines += [
