@@ -114,3 +114,34 @@ def test_levels_block_by_hand(tmp_path):
     assert table[0].startswith("| `base` | 0.5 ± 0 | 0.5 ± 0 | 0.03 | spacing |")
     assert table[1].startswith("| `p000` | 2 ± 0 | 1 ± 0 | 0.04 | 0.01 |")
     assert table[2].startswith("| `p001` | 1 ± 0 | 0.25 ± 0 | 0.02 | spacing |")
+
+
+def test_sensitivity_block_by_hand(tmp_path):
+    """Two readings beside the default: the table's rows and the sentence under it
+    (mean z over the two controllers: default -5, `a` +3, `b` -8; the most holds or
+    consistent: `a`, 90 + 10)."""
+    d = tmp_path / "sensitivity"
+    d.mkdir()
+    rows = [("default", 80, 5, 15, -4.0, -6.0, 9.0), ("a", 90, 10, 0, 2.0, 4.0, 30.0),
+            ("b", 70, 5, 25, -7.0, -9.0, 8.0)]  # fmt: skip
+    pd.DataFrame(
+        [
+            {
+                "reading": r,
+                "holds": h,
+                "consistent": c,
+                "inconsistent": i,
+                "claims": 100,
+                "table4_mean_abs_error_pct": 1.0,
+                "table4_max_abs_error_pct": 2.0,
+                "table5_category_mae_pp": mae,
+                "v_z.serpenoid": z1,
+                "v_z.shc_lu": z2,
+            }
+            for r, h, c, i, z1, z2, mae in rows
+        ]  # fmt: skip
+    ).to_csv(d / "summary.csv", index=False)
+    text = render("sensitivity", tmp_path / "full")
+    assert "| `a` | 90 | 10 | 0 | 100 of 100 | 1 (2) | 30 | +2.0 | +4.0 |" in text
+    assert "`default` -5.0; highest under `a` (+3.0), lowest under `b` (-8.0)" in text
+    assert "under `a`: 100 of 100 (Table 5 category MAE 30 pp)." in text

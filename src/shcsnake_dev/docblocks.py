@@ -267,7 +267,33 @@ def _sensitivity(s: Path) -> str:
             f"({_f(r['table4_max_abs_error_pct'])}) | "
             f"{_f(r['table5_category_mae_pp'])} | {z} |"
         )
-    return "\n".join(lines)
+    return "\n".join(lines + ["", _sensitivity_extremes(summ, z_cols)])
+
+
+def _sensitivity_extremes(summ: pd.DataFrame, z_cols: list[str]) -> str:
+    """One sentence on the table: the mean z(v) over the controllers under the
+    default and the readings that move it most either way; the most holds or
+    consistent, with its Table 5 category error."""
+    mean_z = {
+        str(r["reading"]): sum(float(r[c]) for c in z_cols) / len(z_cols)
+        for _, r in summ.iterrows()
+    }
+    good = {
+        str(r["reading"]): (int(r["holds"]) + int(r["consistent"]), r)
+        for _, r in summ.iterrows()
+    }
+    up = max(mean_z, key=mean_z.__getitem__)
+    down = min(mean_z, key=mean_z.__getitem__)
+    best = max(good, key=lambda k: good[k][0])
+    n, row = good[best]
+    return (
+        f"Mean z(v) over the controllers: `{DEFAULT_TREE}` "
+        f"{_f(mean_z.get(DEFAULT_TREE, float('nan')), '+.1f')}; highest under `{up}` "
+        f"({_f(mean_z[up], '+.1f')}), lowest under `{down}` "
+        f"({_f(mean_z[down], '+.1f')}). The most claims hold or are consistent under "
+        f"`{best}`: {n} of {row['claims']} (Table 5 category MAE "
+        f"{_f(row['table5_category_mae_pp'])} pp)."
+    )
 
 
 def _energy(s: Path) -> str:
