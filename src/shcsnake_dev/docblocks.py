@@ -400,35 +400,20 @@ def _direction(mu: float, noise: float, up: str, down: str) -> str:
     return "·" if abs(mu) <= noise else (up if mu > 0 else down)
 
 
-def _levels(s: Path) -> str:
-    """Issue 31 §4's question asked of the screening's points: how many reach the
-    paper's velocity level, its COT level, both; how the two levels move together;
-    each parameter's signed mean effect on both levels (mu, beyond the channel-sample
-    noise floor or not), and the points nearest the paper's two levels at once (the
-    sum of |ln ratio|), with the values of the parameters ranked first."""
-    from shcsnake.screening.analysis import level_quantities
+def _arrows(ev: pd.Series, ec: pd.Series) -> str:
+    """↑/↓ of an effect on v and on COT beyond its noise floor, · within it."""
+    return (
+        _direction(float(ev["mu"]), float(ev["noise_ee"]), "v ↑", "v ↓")
+        + " / "
+        + _direction(float(ec["mu"]), float(ec["noise_ee"]), "COT ↑", "COT ↓")
+    )
 
-    d = s.parent / SCREENING
-    points = pd.read_csv(d / "points.csv")
-    design = pd.read_csv(d / "design.csv").set_index("point")
-    morris = pd.read_csv(d / "morris.csv")
-    lv = level_quantities(points).set_index("point")
-    base = lv.loc["base"]
-    grid = lv.drop(index="base", errors="ignore")
-    grid = grid.dropna(subset=["v_ratio", "cot_ratio"])
-    n = len(grid)
+
+def _levels_counts(lv: pd.DataFrame, grid: pd.DataFrame) -> list[str]:
+    n, base = len(grid), lv.loc["base"]
     v_ok, c_ok = grid["v_ratio"] >= 1.0, grid["cot_ratio"] >= 1.0
     r = _pearson(list(grid["v_ratio"]), list(grid["cot_ratio"]))
-    eff = {
-        q: morris[morris["quantity"] == f"level.{q}"].set_index("parameter")
-        for q in ("v_ratio", "cot_ratio")
-    }
-    order = sorted(
-        eff["v_ratio"].index,
-        key=lambda p: -max(eff["v_ratio"].loc[p, "mu_star"],
-                           eff["cot_ratio"].loc[p, "mu_star"]),
-    )  # fmt: skip
-    lines = [
+    return [
         f"Over the screening's {n} points (the base: velocity level "
         f"{_f(base['v_ratio'])}, COT level {_f(base['cot_ratio'])} of the paper's):",
         "",
@@ -437,6 +422,13 @@ def _levels(s: Path) -> str:
         f"{n}**, both at once at **{int((v_ok & c_ok).sum())} of {n}**;",
         f"- over the points the two levels move against each other: Pearson's r of "
         f"v_ratio and cot_ratio is {_f(r, '+.2f')}.",
+    ]
+
+
+def _levels_effects(
+    eff: dict[str, pd.DataFrame], order: list[str], design: pd.DataFrame
+) -> list[str]:
+    lines = [
         "",
         "Each parameter's signed mean elementary effect on the two levels (mu, per "
         "whole range; ↑/↓ when |mu| exceeds the channel-sample noise floor of an "
@@ -446,31 +438,22 @@ def _levels(s: Path) -> str:
         "| parameter | range | mu, v_ratio | mu, cot_ratio | v / COT |",
         "|---|---|---|---|---|",
     ]
-    for p in order:
-        ev, ec = eff["v_ratio"].loc[p], eff["cot_ratio"].loc[p]
-        arrows = (
-            _direction(float(ev["mu"]), float(ev["noise_ee"]), "v ↑", "v ↓")
-            + " / "
-            + _direction(float(ec["mu"]), float(ec["noise_ee"]), "COT ↑", "COT ↓")
-        )
-        lines.append(
-            f"| `{p}` | {_range(design[p].drop(index='base'))} | {_f(float(ev['mu']), '+.3g')} | "
-            f"{_f(float(ec['mu']), '+.3g')} | {arrows} |"
-        )
     kinds: dict[str, list[str]] = {}
     for p in order:
         ev, ec = eff["v_ratio"].loc[p], eff["cot_ratio"].loc[p]
-        key = (
-            _direction(float(ev["mu"]), float(ev["noise_ee"]), "v ↑", "v ↓")
-            + " / "
-            + _direction(float(ec["mu"]), float(ec["noise_ee"]), "COT ↑", "COT ↓")
+        arrows = _arrows(ev, ec)
+        kinds.setdefault(arrows, []).append(f"`{p}`")
+        lines.append(
+            f"| `{p}` | {_range(design[p].drop(index='base'))} | "
+            f"{_f(float(ev['mu']), '+.3g')} | {_f(float(ec['mu']), '+.3g')} | "
+            f"{arrows} |"
         )
-        kinds.setdefault(key, []).append(f"`{p}`")
 
     def named(key: str) -> str:
         return ", ".join(kinds.get(key, [])) or "none"
 
-    lines += [
+    trading = len(kinds.get("v ↑ / COT ↓", [])) + len(kinds.get("v ↓ / COT ↑", []))
+    return lines + [
         "",
         f"- toward both of the paper's levels (v ↑ / COT ↑): {named('v ↑ / COT ↑')};",
         f"- the COT level up with no velocity effect beyond the noise (· / COT ↑): "
@@ -478,12 +461,15 @@ def _levels(s: Path) -> str:
         f"- the velocity level up with no COT effect beyond the noise (v ↑ / ·): "
         f"{named('v ↑ / ·')};",
         f"- trading one level against the other (v ↑ / COT ↓ or v ↓ / COT ↑): "
-        f"{len(kinds.get('v ↑ / COT ↓', [])) + len(kinds.get('v ↓ / COT ↑', []))} of "
-        f"{len(order)} parameters.",
+        f"{trading} of {len(order)} parameters.",
     ]
-    top = order[:5]
+
+
+def _levels_nearest(
+    lv: pd.DataFrame, grid: pd.DataFrame, design: pd.DataFrame, top: list[str]
+) -> list[str]:
     dist = grid["v_ratio"].map(math.log).abs() + grid["cot_ratio"].map(math.log).abs()
-    lines += [
+    lines = [
         "",
         "The points nearest the paper's two levels at once (the base first), with "
         "the values of the five parameters above:",
@@ -498,7 +484,34 @@ def _levels(s: Path) -> str:
             f"| `{name}` | {_f(row['v_ratio'])} ± {_f(row['v_ratio_se'], '.2g')} | "
             f"{_f(row['cot_ratio'])} ± {_f(row['cot_ratio_se'], '.2g')} | {vals} |"
         )
-    return "\n".join(lines)
+    return lines
+
+
+def _levels(s: Path) -> str:
+    """Issue 31 §4's question asked of the screening's points: how many reach the
+    paper's velocity level, its COT level, both; how the two levels move together;
+    each parameter's signed mean effect on both levels (mu, beyond the channel-sample
+    noise floor or not), and the points nearest the paper's two levels at once (the
+    sum of |ln ratio|), with the values of the parameters ranked first."""
+    from shcsnake.screening.analysis import level_quantities
+
+    d = s.parent / SCREENING
+    design = pd.read_csv(d / "design.csv").set_index("point")
+    morris = pd.read_csv(d / "morris.csv")
+    lv = level_quantities(pd.read_csv(d / "points.csv")).set_index("point")
+    grid = lv.drop(index="base", errors="ignore")
+    grid = grid.dropna(subset=["v_ratio", "cot_ratio"])
+    eff = {
+        q: morris[morris["quantity"] == f"level.{q}"].set_index("parameter")
+        for q in ("v_ratio", "cot_ratio")
+    }
+    order = sorted(
+        eff["v_ratio"].index,
+        key=lambda p: -max(eff["v_ratio"].loc[p, "mu_star"],
+                           eff["cot_ratio"].loc[p, "mu_star"]),
+    )  # fmt: skip
+    lines = _levels_counts(lv, grid) + _levels_effects(eff, order, design)
+    return "\n".join(lines + _levels_nearest(lv, grid, design, order[:5]))
 
 
 #: The claims that test the channel generator against the paper's own description

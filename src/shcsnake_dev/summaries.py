@@ -152,7 +152,13 @@ SUMMARIES: dict[str, Summary] = {
         Summary(
             "future",
             "reports/future",
-            ("table.csv", "table.md", "kruskal.txt", "stats/*/*/*.csv", "figures/*.png"),
+            (
+                "table.csv",
+                "table.md",
+                "kruskal.txt",
+                "stats/*/*/*.csv",
+                "figures/*.png",
+            ),
             make="snakemake --cores 2 future && shcsnake docs --update results "
             "--study future",
             source="future",
