@@ -87,3 +87,54 @@ def test_experiment_cli_writes_rows_and_series(tmp_path):
 def test_experiment_cli_bad_input_exits_2(capsys, tmp_path, args, needle):
     assert main(["experiment", *args, "--out", str(tmp_path / "o.parquet")]) == 2
     assert needle in capsys.readouterr().err
+
+
+def _reordered(cfg: dict, ids: dict[str, int] | None = None) -> dict:
+    """``cfg`` with its controllers' entries written in the reverse order (and,
+    given ``ids``, those controllers' ids replaced)."""
+    import copy
+
+    from shcsnake.config import normalize_config
+
+    out = copy.deepcopy(cfg)
+    out["controllers"] = {
+        c: {**spec, **({"id": ids[c]} if ids and c in ids else {})}
+        for c, spec in reversed(list(cfg["controllers"].items()))
+    }
+    return normalize_config(out)
+
+
+def _straight_rows(cfg: dict, controller: str) -> pd.DataFrame:
+    small = {
+        **cfg,
+        "straight": {**cfg["straight"], "width_step": 0.25, "duration": 2.0},
+    }
+    return run_experiment(small, "straight", controller, progress=False)[0]
+
+
+def test_reordering_the_controllers_changes_no_output(cfg):
+    """The order of the controllers' entries in the config is not read: their ids
+    give the order, the seeds and the config hash, so the runs are the same bytes."""
+    from shcsnake.config import config_hash
+    from shcsnake.study import study
+
+    back = _reordered(cfg)
+    assert list(back["controllers"]) == list(reversed(list(cfg["controllers"])))
+    assert study(back).order == study(cfg).order
+    assert config_hash(back) == config_hash(cfg)
+    for c in ("serpenoid_T", "shc_lu_T"):
+        pd.testing.assert_frame_equal(_straight_rows(back, c), _straight_rows(cfg, c))
+
+
+def test_swapping_two_ids_moves_order_and_seeds(cfg):
+    """The control for the test above: the ids, not the entries' order, are read
+    (a straight run draws nothing, so its numbers stay; its spawn key does not)."""
+    from shcsnake.study import study
+
+    ids = {"serpenoid": cfg["controllers"]["serpenoid_T"]["id"],
+           "serpenoid_T": cfg["controllers"]["serpenoid"]["id"]}  # fmt: skip
+    swapped = _reordered(cfg, ids)
+    order = study(swapped).order
+    assert order.index("serpenoid_T") < order.index("serpenoid")
+    new, old = (_straight_rows(c, "serpenoid_T") for c in (swapped, cfg))
+    assert (new["spawn_key"] != old["spawn_key"]).all()
