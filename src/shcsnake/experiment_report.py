@@ -138,6 +138,11 @@ def _row(
     return row, shown
 
 
+def _stats(stats_dir: str | Path, group: str, metric: str, name: str) -> Path:
+    """Statistics table ``name`` of ``metric`` over ``group`` in ``stats_dir``."""
+    return Path(layout.stats_file(metric, name, Path(stats_dir) / group))
+
+
 def report_table(
     exp: Experiment, runs: pd.DataFrame, stats_dir: str | Path, order: Sequence[str]
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -146,8 +151,8 @@ def report_table(
     for group in exp.report_groups:
         mine = _group(exp, runs, group)
         stats = {
-            m: (pd.read_csv(Path(stats_dir) / group / m / "kruskal.csv").iloc[0],
-                pd.read_csv(Path(stats_dir) / group / m / "bca.csv"))
+            m: (pd.read_csv(_stats(stats_dir, group, m, "kruskal")).iloc[0],
+                pd.read_csv(_stats(stats_dir, group, m, "bca")))
             for m in METRICS
         }  # fmt: skip
         for c in order:
@@ -173,7 +178,7 @@ def kruskal_lines(exp: Experiment, stats_dir: str | Path) -> list[str]:
     out = []
     for group in exp.report_groups:
         for m in METRICS:
-            k = pd.read_csv(Path(stats_dir) / group / m / "kruskal.csv").iloc[0]
+            k = pd.read_csv(_stats(stats_dir, group, m, "kruskal")).iloc[0]
             out.append(f"{group} {m}: H = {k['H']:.3g}, p = {k['p']:.3g}, "
                        f"n = {int(k['n_total'])} ({int(k['n_groups'])} controllers)")  # fmt: skip
     return out

@@ -6,8 +6,10 @@ it keeps a benchmark and is sharded, and so its wildcards (the ``{fields}`` of i
 templates); tests/test_layout.py checks every rule of the workflow against it. The
 files a figure reads (``shcsnake.figures.registry.FIGURES``), the scorecard's default inputs
 (``shcsnake.claim_metrics.Inputs``), an experiment's report
-(:mod:`shcsnake.experiment_report`) and the sensitivity study's tree sharing
-(``shcsnake.readings.tree_path``, through :func:`owner`) take their paths from here.
+(:mod:`shcsnake.experiment_report`), the sensitivity study's tree sharing
+(``shcsnake.readings.tree_path``, through :func:`owner`) and every command's file
+names and default outputs take their paths from here: no other module of the package
+spells a result file's name (tests/test_layout.py reads their strings).
 The experiments' rows come from the registry (:data:`shcsnake.environments.EXPERIMENTS`)
 when the table is asked for, so a plugin experiment has its rows too.
 
@@ -40,11 +42,16 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CHANNELS",
+    "CHECKPOINT",
     "FIDELITY_CSV",
     "FIDELITY_MD",
     "ITERATIONS",
+    "LEARNING",
+    "LEARNING_FILES",
     "POWER",
+    "REPLICATES",
     "REPLICATE_CLAIMS",
+    "REPLICATE_FILES",
     "REPLICATE_SPREAD",
     "REPLICATE_TABLE5",
     "REPORT_STATS",
@@ -53,6 +60,8 @@ __all__ = [
     "SCREENING",
     "SCREENING_POINTS",
     "SCREENING_RUNS",
+    "SENSITIVITY",
+    "SENSITIVITY_FILES",
     "STATS",
     "STATS_FILES",
     "TABLES",
@@ -60,6 +69,7 @@ __all__ = [
     "WEIGHTS",
     "Stage",
     "channels",
+    "default_path",
     "draw",
     "effective_config",
     "figure",
@@ -73,16 +83,23 @@ __all__ = [
     "shard",
     "stage_table",
     "stats_file",
+    "stats_table",
     "table",
+    "table_file",
 ]
 
 #: The default results tree (a reading's is ``results/readings/<name>``).
 ROOT = "results"
 #: Stage 1: the uneven channels' wall vertices (:func:`channels` of ``uneven``).
 CHANNELS = "channels/uneven.parquet"
-#: Stage 3: the descent's iterations and the learned weights.
-ITERATIONS = "learning/iterations.parquet"
-WEIGHTS = "learning/weights.json"
+#: Stage 3: the descent's directory, its files (``learning/<file>``: the iterations and
+#: the learned weights) and, beside them, the checkpoint a rerun resumes from (not an
+#: output, ``shcsnake.learn.CHECKPOINT``).
+LEARNING = "learning"
+LEARNING_FILES = {"iterations": "iterations.parquet", "weights": "weights.json"}
+CHECKPOINT = "iterations.checkpoint.parquet"
+ITERATIONS = f"{LEARNING}/{LEARNING_FILES['iterations']}"
+WEIGHTS = f"{LEARNING}/{LEARNING_FILES['weights']}"
 #: Stage 6: every run row of the study.
 RUNS = "runs.parquet"
 #: Stage 7: the statistics (``stats/<metric>/<name>.csv``) and the power analysis.
@@ -94,13 +111,20 @@ TABLES = "tables"
 TABLE_NAMES = ("table4", "table5")
 FIDELITY_MD = "fidelity.md"
 FIDELITY_CSV = "fidelity.csv"
-#: Stage 5b: the channel draws stacked.
-REPLICATE_CLAIMS = "replicates/claims.csv"
-REPLICATE_TABLE5 = "replicates/table5.csv"
-REPLICATE_SPREAD = "replicates/table5_spread.csv"
-#: The sensitivity study's files (``sensitivity/<file>``).
-SENSITIVITY = {"claims": "claims.csv", "summary": "summary.csv", "md": "summary.md",
-               "heatmap": "heatmap.png", "pdf": "heatmap.pdf"}  # fmt: skip
+#: Stage 5b: the channel draws (``replicates/<draw>/``, :func:`draw`); each draw's
+#: claims and Table 5 (``replicates/<draw>/<file>``), and the draws stacked
+#: (``replicates/<file>``, with the spread of Table 5's intervals).
+REPLICATES = "replicates"
+REPLICATE_FILES = {"claims": "claims.csv", "table5": "table5.csv",
+                   "spread": "table5_spread.csv"}  # fmt: skip
+REPLICATE_CLAIMS = f"{REPLICATES}/{REPLICATE_FILES['claims']}"
+REPLICATE_TABLE5 = f"{REPLICATES}/{REPLICATE_FILES['table5']}"
+REPLICATE_SPREAD = f"{REPLICATES}/{REPLICATE_FILES['spread']}"
+#: The sensitivity study's directory and files (``sensitivity/<file>``).
+SENSITIVITY = "sensitivity"
+SENSITIVITY_FILES = {"claims": "claims.csv", "summary": "summary.csv",
+                     "md": "summary.md", "heatmap": "heatmap.png",
+                     "pdf": "heatmap.pdf"}  # fmt: skip
 #: The screening study (issue 31 §3): the design, the points' quantities, the report
 #: (``screening/<file>``); each point a results tree of its own (:func:`screening_point`).
 SCREENING = "screening"
@@ -163,15 +187,30 @@ def channels(experiment: str) -> str:
     return f"channels/{experiment}.parquet"
 
 
+def stats_table(name: str) -> str:
+    """The file of statistics table ``name`` (``kruskal``, ``dunn``, ``bca``) in a
+    metric's directory."""
+    return f"{name}.csv"
+
+
 def stats_file(metric: str, name: str, stats: str | PathLike[str] = STATS) -> str:
     """One statistics table (``kruskal``, ``dunn``, ``bca``) of ``metric``, in the
     statistics directory ``stats`` (default: the tree's)."""
-    return f"{stats}/{metric}/{name}.csv"
+    return f"{stats}/{metric}/{stats_table(name)}"
+
+
+def table_file(name: str, ext: str) -> str:
+    """The file of table ``name`` as ``ext`` in a tables directory.
+
+    >>> table_file("energy", "md"), table("table5", "csv")
+    ('energy.md', 'tables/table5.csv')
+    """
+    return f"{name}.{ext}"
 
 
 def table(name: str, ext: str) -> str:
     """Table ``name`` (table4, table5) as ``ext`` (csv, md, tex)."""
-    return f"{TABLES}/{name}.{ext}"
+    return f"{TABLES}/{table_file(name, ext)}"
 
 
 def figure(name: str, ext: str = "png") -> str:
@@ -181,7 +220,7 @@ def figure(name: str, ext: str = "png") -> str:
 
 def draw(number: int | str, rel: str) -> str:
     """``rel`` of channel draw ``number``: draw 0 is the study's own (``rel`` itself)."""
-    return rel if str(number) == "0" else f"replicates/{number}/{rel}"
+    return rel if str(number) == "0" else f"{REPLICATES}/{number}/{rel}"
 
 
 def screening_point(point: str, rel: str = "") -> str:
@@ -194,10 +233,19 @@ def screening_point(point: str, rel: str = "") -> str:
     return f"{tree}/{rel}" if rel else tree
 
 
+def default_path(rel: str) -> str:
+    """``rel`` in the default results tree :data:`ROOT` (a command's default output).
+
+    >>> default_path(FIDELITY_MD), default_path(SENSITIVITY)
+    ('results/fidelity.md', 'results/sensitivity')
+    """
+    return f"{ROOT}/{rel}"
+
+
 def effective_config(config_hash: str) -> str:
     """The effective config file of the config of hash ``config_hash`` (in the
     default tree, whichever tree the config writes to)."""
-    return f"{ROOT}/config/{config_hash}.yaml"
+    return default_path(f"config/{config_hash}.yaml")
 
 
 def report_figure(name: str, ext: str = "png") -> str:
@@ -333,8 +381,8 @@ def _study_rows() -> dict[str, Stage]:
         ),
         "summarise_replicate": Stage(
             {
-                "claims": draw("{draw}", REPLICATE_CLAIMS.removeprefix("replicates/")),
-                "table5": draw("{draw}", REPLICATE_TABLE5.removeprefix("replicates/")),
+                "claims": draw("{draw}", REPLICATE_FILES["claims"]),
+                "table5": draw("{draw}", REPLICATE_FILES["table5"]),
             },
             "replicates/{draw}/summary.log",
             benchmark=True,
@@ -351,7 +399,8 @@ def _study_rows() -> dict[str, Stage]:
             {"video": "videos/{video}.{format}"}, "videos/{video}.log"
         ),
         "sensitivity": Stage(
-            {k: f"sensitivity/{v}" for k, v in SENSITIVITY.items()}, "sensitivity.log"
+            {k: f"{SENSITIVITY}/{v}" for k, v in SENSITIVITY_FILES.items()},
+            "sensitivity.log",
         ),
     }
 

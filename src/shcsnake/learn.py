@@ -42,6 +42,7 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from shcsnake import layout
 from shcsnake._fixed import fixed_norm
 from shcsnake.io import atomic_path, output_set, read_parquet_metadata, write_parquet
 from shcsnake.seeds import spawn_key
@@ -89,7 +90,7 @@ N_LAMBDA = 4
 #: The checkpoint in the output directory: the iterations so far, rewritten after every
 #: iteration. It is not an output (Snakemake deletes the outputs of a failed or killed
 #: job, never this file), so a rerun resumes from it.
-CHECKPOINT = "iterations.checkpoint.parquet"
+CHECKPOINT = layout.CHECKPOINT
 
 
 def lambda_columns(n_joints: int, prefix: str = "lambda") -> list[str]:
@@ -692,7 +693,8 @@ def _write_outputs(
         "seed_key": list(LEARN_KEY),
         "version": __version__,
     }
-    it_path, w_path = out / "iterations.parquet", out / "weights.json"
+    it_path = out / layout.LEARNING_FILES["iterations"]
+    w_path = out / layout.LEARNING_FILES["weights"]
     with output_set(it_path, w_path) as (it_tmp, w_tmp):
         _write_iterations(it_tmp, result.records, meta)
         write_weights(w_tmp, result.lam, info)

@@ -74,7 +74,7 @@ def _units(cfg: dict[str, Any]) -> list[tuple[str, str | None]]:
 def tree_configs(
     base: dict[str, Any],
     overlays: dict[str, dict[str, Any]],
-    root: str = "results",
+    root: str = layout.ROOT,
     subdir: str = "readings",
 ) -> dict[str, dict[str, Any]]:
     """The config of every reading: its overlay over ``base``, with a ``tree`` section.
@@ -107,7 +107,7 @@ def tree_configs(
 
 
 def tree_config(
-    base: dict[str, Any], overlay: dict[str, Any], name: str, root: str = "results"
+    base: dict[str, Any], overlay: dict[str, Any], name: str, root: str = layout.ROOT
 ) -> dict[str, Any]:
     """:func:`tree_configs` of one reading ``name`` (sharing with the default only)."""
     return tree_configs(base, {name: overlay}, root)[name]

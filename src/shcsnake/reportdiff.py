@@ -100,6 +100,8 @@ from fnmatch import fnmatch
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from shcsnake import layout
+
 if TYPE_CHECKING:  # loaded where used: start-up
     import numpy as np
 
@@ -182,7 +184,7 @@ EXCLUDED: tuple[tuple[str, str], ...] = (
         "not a result",
     ),
     (
-        "learning/weights.json",
+        layout.WEIGHTS,
         "the learned SHC weights: an intermediate whose effect "
         "is in tables/table4.csv (shc_learned), the uneven runs and the scorecard",
     ),
@@ -217,8 +219,9 @@ _MISSING = "(missing)"
 #: to the results directory): the BCa bootstrap bounds and their Monte-Carlo errors
 #: (``*_mcse``). What a column *is* decides its tolerance, not its name.
 MONTE_CARLO_COLUMNS: dict[str, tuple[str, ...]] = {
-    "stats/*/bca.csv": ("lower", "upper", "lower_mcse", "upper_mcse"),
-    "*table5.csv": tuple(  # tables/, replicates/ and replicates/<draw>/
+    layout.stats_file("*", "bca"): ("lower", "upper", "lower_mcse", "upper_mcse"),
+    # Table 5 in tables/, replicates/ and replicates/<draw>/
+    f"*{layout.table_file('table5', 'csv')}": tuple(
         f"{bound}{suffix}"
         for bound in ("cot_lower", "cot_upper", "v_lower", "v_upper")
         for suffix in ("", "_mcse")

@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from shcsnake import layout
 from shcsnake.tables import TABLE4_COLUMNS
 
 __all__ = [
@@ -126,9 +127,9 @@ def parse_readings(specs: Sequence[str]) -> list[Reading]:
         if name in {r.name for r in out}:
             raise SensitivityError(f"reading {name!r} given twice")
         reading = Reading(name, Path(root))
-        if not reading.path("fidelity.csv").is_file():
+        if not reading.path(layout.FIDELITY_CSV).is_file():
             raise SensitivityError(
-                f"reading {name!r}: no scorecard {reading.path('fidelity.csv')}"
+                f"reading {name!r}: no scorecard {reading.path(layout.FIDELITY_CSV)}"
             )
         out.append(reading)
     if not out:
@@ -138,12 +139,11 @@ def parse_readings(specs: Sequence[str]) -> list[Reading]:
 
 def _scorecard(reading: Reading) -> pd.DataFrame:
     """A tree's ``fidelity.csv``, every cell as its text (``ours`` exactly as written)."""
-    card = pd.read_csv(reading.path("fidelity.csv"), dtype=str, keep_default_na=False)
+    path = reading.path(layout.FIDELITY_CSV)
+    card = pd.read_csv(path, dtype=str, keep_default_na=False)
     missing = {"id", "verdict", "ours"} - set(card.columns)
     if missing:
-        raise SensitivityError(
-            f"{reading.path('fidelity.csv')}: no column(s) {sorted(missing)}"
-        )
+        raise SensitivityError(f"{path}: no column(s) {sorted(missing)}")
     return card
 
 
@@ -334,13 +334,13 @@ def summary(
     over_counts = {n: over[n].value_counts() for n in names}
     rows = []
     zs = {
-        r.name: velocity_z(_optional_csv(r.path("replicates", "table5_spread.csv")))
+        r.name: velocity_z(_optional_csv(r.path(layout.REPLICATE_SPREAD)))
         for r in readings
     }
     z_cols = [f"v_z.{c}" for c in dict.fromkeys(c for z in zs.values() for c in z)]
     for r in readings:
-        t4 = _optional_csv(r.path("tables", "table4.csv"))
-        t5 = _optional_csv(r.path("tables", "table5.csv"))
+        t4 = _optional_csv(r.path(layout.table("table4", "csv")))
+        t5 = _optional_csv(r.path(layout.table("table5", "csv")))
         mean4, max4, n4 = table4_errors(t4)
         mae5, n5 = table5_category_mae(t5)
         overlap, compared = ci_overlaps(t5)

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shcsnake import controller_label
+from shcsnake import controller_label, layout
 from shcsnake.io import write_text_atomic
 from shcsnake.progress import progress_percentages
 from shcsnake.stats import format_with_error, round_to_error
@@ -350,7 +350,11 @@ def write_table(
     csv = df.to_csv(index=False, float_format="%.6g", lineterminator="\n")
     shown = df if display is None else display
     return [
-        write_text_atomic(out / f"{name}.csv", csv),
-        write_text_atomic(out / f"{name}.md", format_markdown(shown, title)),
-        write_text_atomic(out / f"{name}.tex", format_latex(shown, title)),
+        write_text_atomic(out / layout.table_file(name, "csv"), csv),
+        write_text_atomic(
+            out / layout.table_file(name, "md"), format_markdown(shown, title)
+        ),
+        write_text_atomic(
+            out / layout.table_file(name, "tex"), format_latex(shown, title)
+        ),
     ]

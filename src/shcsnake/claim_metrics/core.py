@@ -92,7 +92,7 @@ class Inputs:
         used instead of files (tests).
     """
 
-    results: str | Path = "results"
+    results: str | Path = layout.ROOT
     runs: str | Path | None = None
     stats: str | Path | None = None
     weights: str | Path | None = None
@@ -209,7 +209,7 @@ def experiment_runs(inp: Inputs, name: str) -> pd.DataFrame:
             raise Missing(f"runs.parquet has no '{col}' column")
     sel = runs[as_str(runs["experiment"]) == name]
     if sel.empty:
-        raise Missing(f"no {name} runs in runs.parquet")
+        raise Missing(f"no {name} runs in {layout.RUNS}")
     return sel
 
 

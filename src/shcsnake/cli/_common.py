@@ -245,13 +245,13 @@ def weights_for(
 
     :func:`shcsnake.experiments.learned_weights`, with a bad file a usage error.
     """
-    from shcsnake.experiments import learned_weights
+    from shcsnake.experiments import DEFAULT_WEIGHTS, learned_weights
     from shcsnake.weights import WeightsError
 
     try:
         return learned_weights(cfg, controller, path)
     except (FileNotFoundError, WeightsError) as exc:
-        option = "--weights" if path else "results/learning/weights.json"
+        option = "--weights" if path else DEFAULT_WEIGHTS
         raise UsageError(f"{option}: {exc}") from None
 
 

@@ -22,6 +22,7 @@ import argparse
 import textwrap
 from pathlib import Path
 
+from shcsnake import layout
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import add_config_options, config_from_args, to_json
 from shcsnake.figures.registry import FIGURES, FigureInputError, figure_inputs
@@ -61,7 +62,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--results",
-        default="results",
+        default=layout.ROOT,
         metavar="DIR",
         help="results directory (layout of docs/interfaces.md; default: results)",
     )

@@ -14,6 +14,7 @@ import argparse
 import json
 import math
 
+from shcsnake import layout
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_file_option,
@@ -108,7 +109,8 @@ def run(args: argparse.Namespace) -> int:
     check_workers("--workers", args.workers)
     cfg = config_of(args, args.overrides)
     out = out_dir(args.out)
-    checked_outputs([out / "iterations.parquet", out / "weights.json"], args.force)
+    files = [out / name for name in layout.LEARNING_FILES.values()]
+    checked_outputs(files, args.force)
     lc = cfg["learning"]
     check_duration("learning.duration", lc["duration"], cfg)
     _check_start(cfg)
@@ -120,13 +122,13 @@ def run(args: argparse.Namespace) -> int:
         progress=args.progress,
     )
     if not math.isfinite(result.v_avg):
-        for name in ("iterations.parquet", "weights.json"):
-            (out / name).unlink(missing_ok=True)
+        for path in files:
+            path.unlink(missing_ok=True)
         raise UsageError(
             f"learning ended (iteration {result.iterations}) at weights whose run "
             "diverges or makes no progress, where every evaluation scores the same "
             "penalty; no weights written"
         )
-    weights = json.loads((out / "weights.json").read_text())
+    weights = json.loads((out / layout.LEARNING_FILES["weights"]).read_text())
     print(json.dumps(weights, separators=(", ", ": ")))
     return 0

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from shcsnake import layout
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -76,10 +77,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _write(out: Path, tables: dict) -> list[Path]:
+    """Write each of ``tables`` (role in :data:`shcsnake.layout.REPLICATE_FILES` ->
+    frame) as its CSV file in ``out``, all of them or none."""
     from shcsnake.io import check_output, output_set, write_text_atomic
 
     out = out_dir(out)
-    paths = [check_output(out / f"{name}.csv") for name in tables]
+    paths = [check_output(out / layout.REPLICATE_FILES[role]) for role in tables]
     with output_set(*paths) as temps:
         for tmp, frame in zip(temps, tables.values(), strict=True):
             write_text_atomic(tmp, csv_text(frame))
@@ -126,12 +129,14 @@ def run_draw(args: argparse.Namespace) -> int:
 def run_collect(args: argparse.Namespace) -> int:
     from shcsnake.replicates import CLAIM_COLUMNS, collect, table5_spread
 
+    files = layout.REPLICATE_FILES
     claims = [
-        read_csv_table(Path(d) / "claims.csv", "draws", CLAIM_COLUMNS)
+        read_csv_table(Path(d) / files["claims"], "draws", CLAIM_COLUMNS)
         for d in args.draws
     ]
     tables = [
-        read_csv_table(Path(d) / "table5.csv", "draws", ("draw",)) for d in args.draws
+        read_csv_table(Path(d) / files["table5"], "draws", ("draw",))
+        for d in args.draws
     ]
     seen = [int(c["draw"].iloc[0]) for c in claims if len(c)]
     if len(set(seen)) != len(seen):
@@ -140,7 +145,7 @@ def run_collect(args: argparse.Namespace) -> int:
     out = {
         "claims": all_claims,
         "table5": all_t5,
-        "table5_spread": table5_spread(all_t5),
+        "spread": table5_spread(all_t5),
     }
     paths = _write(Path(args.out), out)
     print(to_json({"draws": len(seen), "out": [str(p) for p in paths]}))

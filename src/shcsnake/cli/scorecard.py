@@ -14,6 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from shcsnake import layout
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_file_option,
@@ -41,13 +42,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--results",
-        default="results",
+        default=layout.ROOT,
         metavar="DIR",
         help="results directory with runs.parquet, stats/, learning/, channels/",
     )
     p.add_argument(
         "--out",
-        default="results/fidelity.md",
+        default=layout.default_path(layout.FIDELITY_MD),
         metavar="FILE.md",
         help="Markdown output; the CSV goes beside it",
     )
@@ -98,9 +99,9 @@ def _check_inputs(args: argparse.Namespace, inp) -> None:
         "--weights": (args.weights, inp.weights_path, read_weights_file),
     }
     stats = [
-        inp.stats_dir / m / f"{n}.csv"
+        Path(layout.stats_file(m, n, inp.stats_dir))
         for m in ("v_avg", "cot")
-        for n in ("kruskal", "dunn", "bca")
+        for n in layout.STATS_FILES
     ]
     missing = []
     for option, (given, path, read) in named.items():

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 
+from shcsnake import layout
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -39,8 +40,12 @@ from shcsnake.cli._common import (
 
 __all__ = ["register", "run_collect", "run_design", "run_point", "run_report"]
 
-REPORT_FILES = ("morris.csv", "robustness.csv", "robustness.md", "summary.md")
-FIGURE = "mu_star.png"
+#: The report's text files, its figure (PNG) and the figure's PDF twin.
+REPORT_FILES = tuple(
+    layout.SCREENING_FILES[k]
+    for k in ("morris", "robustness", "robustness_md", "summary")
+)
+FIGURE, FIGURE_PDF = layout.SCREENING_FILES["figure"], layout.SCREENING_FILES["pdf"]
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -118,7 +123,7 @@ def _register_collect(sub: argparse._SubParsersAction) -> None:
     )
     c.add_argument(
         "--root",
-        default="results",
+        default=layout.ROOT,
         metavar="DIR",
         help="the results tree the points' trees lie in (default: results)",
     )
@@ -287,13 +292,14 @@ def run_report(args: argparse.Namespace) -> int:
     with usage_errors(ScreeningError):
         morris = morris_indices(cfg, table, points)
         rob = robustness(points)
+    report = layout.SCREENING_FILES
     texts = {
-        "morris.csv": csv_text(morris),
-        "robustness.csv": csv_text(rob),
-        "robustness.md": format_robustness(rob, cfg),
-        "summary.md": format_summary(cfg, points, morris, rob),
+        report["morris"]: csv_text(morris),
+        report["robustness"]: csv_text(rob),
+        report["robustness_md"]: format_robustness(rob, cfg),
+        report["summary"]: format_summary(cfg, points, morris, rob),
     }
-    files = [out / n for n in (*REPORT_FILES, FIGURE, "mu_star.pdf")]
+    files = [out / n for n in (*REPORT_FILES, FIGURE, FIGURE_PDF)]
     with output_set(*files) as temps:
         for name, tmp in zip(REPORT_FILES, temps, strict=False):
             write_text_atomic(tmp, texts[name])

@@ -16,6 +16,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from shcsnake import layout
 from shcsnake.cli._common import out_dir, to_json, usage_errors
 
 if TYPE_CHECKING:
@@ -23,7 +24,8 @@ if TYPE_CHECKING:
 
 __all__ = ["register", "run", "write_sensitivity"]
 
-OUTPUTS = ("claims.csv", "summary.csv", "summary.md", "heatmap.png", "heatmap.pdf")
+#: The files it writes (claims, summary, Markdown, heatmap PNG and PDF), in order.
+OUTPUTS = tuple(layout.SENSITIVITY_FILES.values())
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -46,7 +48,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--out",
-        default="results/sensitivity",
+        default=layout.default_path(layout.SENSITIVITY),
         metavar="DIR",
         help="output directory (default: results/sensitivity)",
     )
@@ -111,18 +113,18 @@ def write_sensitivity(
         readings = parse_readings([f"{k}={v}" for k, v in readings.items()])
     claims = claims_matrix(readings)
     summ = summary(readings, claims, reference)
-    out = Path(out_dir)
+    out, files = Path(out_dir), layout.SENSITIVITY_FILES
     paths = {
         "claims": write_text_atomic(
-            out / "claims.csv", claims.to_csv(index=False, lineterminator="\n")
+            out / files["claims"], claims.to_csv(index=False, lineterminator="\n")
         ),
         "summary": write_text_atomic(
-            out / "summary.csv",
+            out / files["summary"],
             summ.to_csv(index=False, float_format="%.6g", lineterminator="\n"),
         ),
         "markdown": write_text_atomic(
-            out / "summary.md", format_markdown(claims, summ, reference)
+            out / files["md"], format_markdown(claims, summ, reference)
         ),
     }
-    png, pdf = save_figure(plot_sensitivity(claims, summ), out / "heatmap.png")
+    png, pdf = save_figure(plot_sensitivity(claims, summ), out / files["heatmap"])
     return paths | {"heatmap": png, "heatmap_pdf": pdf}

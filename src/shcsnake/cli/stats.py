@@ -24,6 +24,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from shcsnake import layout
 from shcsnake.cli import UsageError
 from shcsnake.cli._common import (
     add_config_options,
@@ -40,7 +41,6 @@ if TYPE_CHECKING:  # loaded where used: start-up
 
 __all__ = ["register", "run", "run_power"]
 
-STATS_FILES = ("kruskal", "dunn", "bca")
 #: At most this many Monte-Carlo bootstrap seeds per BCa bound (the study: 20); each
 #: reruns the bootstrap of every group.
 MAX_MC_REPLICATES = 100
@@ -179,7 +179,7 @@ def run(args: argparse.Namespace) -> int:
         order = _parse_order(args.order, df[args.group])
 
     out = out_dir(args.out)
-    files = [out / f"{name}.csv" for name in STATS_FILES]
+    files = [out / layout.stats_table(name) for name in layout.STATS_FILES]
     with output_set(*files) as temps:  # all three or none
         res = run_stats(
             df,

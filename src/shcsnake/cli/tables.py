@@ -58,7 +58,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     q.add_argument(
         "--out",
-        default=f"results/{layout.TABLES}",
+        default=layout.default_path(layout.TABLES),
         metavar="DIR",
         help="directory of table4.csv/.md/.tex",
     )

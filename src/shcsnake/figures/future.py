@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from shcsnake import layout
 from shcsnake.figures._style import (
     controller_color,
     controller_label,
@@ -80,7 +81,7 @@ def plot_future_metrics(
             mine = ok if column is None else ok[ok[column] == kind]
             for i, m in enumerate(metrics):
                 ax = axes[i, j]
-                bca = pd.read_csv(Path(stats_dir) / kind / m / "bca.csv")
+                bca = pd.read_csv(layout.stats_file(m, "bca", Path(stats_dir) / kind))
                 for g, c in enumerate(order):
                     v = mine[mine["controller"].astype(str) == c][m].to_numpy()
                     x = g + jitter.uniform(-0.15, 0.15, v.size)

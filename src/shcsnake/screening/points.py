@@ -66,7 +66,7 @@ def _plain(v: Any) -> Any:
 
 
 def point_configs(
-    cfg: Mapping[str, Any], root: str = "results"
+    cfg: Mapping[str, Any], root: str = layout.ROOT
 ) -> dict[str, dict[str, Any]]:
     """The config of every point, validated (its contact and channel generator too),
     with its results tree.

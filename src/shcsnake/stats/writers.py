@@ -17,6 +17,7 @@ from typing import TypedDict, Unpack
 
 import pandas as pd
 
+from shcsnake import layout
 from shcsnake.io import write_text_atomic
 from shcsnake.stats.bca import BCA_COLUMNS, MC_REPLICATES, BCaResult, bca_by_group
 from shcsnake.stats.dunn import DunnResult, dunn_sidak
@@ -34,8 +35,8 @@ __all__ = [
     "write_power",
 ]
 
-#: The tables of one metric's statistics (``stats/<metric>/<name>.csv``).
-STATS_TABLES = ("kruskal", "dunn", "bca")
+#: The tables of one metric's statistics (``stats/<metric>/<name>.csv``, the layout's).
+STATS_TABLES = layout.STATS_FILES
 
 
 @dataclass(frozen=True)
@@ -176,7 +177,7 @@ def run_stats(
     res = compute_stats(df, value, group, seed=seed, n_resamples=n_resamples, **options)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    paths = {name: out / f"{name}.csv" for name in STATS_TABLES}
+    paths = {name: out / layout.stats_table(name) for name in STATS_TABLES}
     for name, frame in stats_frames(res).items():
         _write_csv_atomic(frame, paths[name])
     return StatsResult(kruskal=res.kruskal, dunn=res.dunn, bca=res.bca, paths=paths)
