@@ -10,6 +10,7 @@ with the table's templates filled with the job's wildcards.
 
 from __future__ import annotations
 
+import ast
 import os
 import re
 import string
@@ -150,3 +151,99 @@ def test_no_rule_file_spells_a_results_path():
             if _LITERAL.search(code) and not code.lstrip().startswith(('"""', "``")):
                 hits.append(f"{path.relative_to(REPO)}:{n}: {line.strip()}")
     assert hits == []
+
+
+# ------------------------------------------- no result-file literal outside layout.py
+
+SRC = REPO / "src" / "shcsnake"
+#: A result file's suffixes (and the tree's root): what the package may spell only in
+#: ``layout.py``.
+_RESULT_SUFFIXES = (".csv", ".parquet", ".json", ".md", ".png", ".pdf", ".txt",
+                    ".yaml", ".tex")  # fmt: skip
+#: A string that is a format alone (``.csv``) or every file of one (``*.parquet``)
+#: names no file: ``path.suffix != ".png"``, ``with_suffix(".pdf")``, a glob. Inside an
+#: f-string the same text is the end of a file name (``f"{name}.csv"``) and counts.
+_FORMAT = re.compile(r"\*?\.[a-z]+")
+#: Strings that end like a result file but are none, by (file, string), each with why.
+_NOT_RESULTS = {
+    ("config.py", "config.yaml"): "the packaged default config (package data)",
+    ("config.py", "config.schema.yaml"): "the packaged config schema (package data)",
+    ("scorecard.py", "data/claims.yaml"): "the packaged claims (package data)",
+    ("scorecard.py", "claims.yaml"): "the packaged claims' name in an error message",
+    ("cli/aggregate.py", "IN.parquet"): "the positional argument's metavar, naming "
+    "it in an error message",
+    ("cli/stats.py", "RUNS.parquet"): "the positional argument's metavar, naming it "
+    "in an error message",
+}  # fmt: skip
+
+
+def _docstrings(tree: ast.AST) -> set[int]:
+    """The ids of the module's, classes' and functions' docstring nodes."""
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(
+            node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
+        ):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr):
+                if isinstance(body[0].value, ast.Constant):
+                    out.add(id(body[0].value))
+    return out
+
+
+def result_literals(path: Path) -> list[tuple[int, str]]:
+    """The string constants of ``path`` that look like a result file or path: ending
+    in a result suffix or starting with ``results/``; not in a docstring, not in an
+    argparse ``metavar=`` or ``help=`` value (documentation), not a format alone."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    skip = _docstrings(tree)
+    in_fstring = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.keyword) and node.arg in ("metavar", "help"):
+            skip |= {id(n) for n in ast.walk(node.value)}
+        if isinstance(node, ast.JoinedStr):
+            in_fstring |= {id(n) for n in node.values}
+    hits = []
+    for node in ast.walk(tree):
+        if not (isinstance(node, ast.Constant) and isinstance(node.value, str)):
+            continue
+        s = node.value
+        if id(node) in skip or (_FORMAT.fullmatch(s) and id(node) not in in_fstring):
+            continue
+        if s.endswith(_RESULT_SUFFIXES) or s.startswith(f"{layout.ROOT}/"):
+            hits.append((node.lineno, s))
+    return sorted(hits)
+
+
+def test_no_result_file_literal_outside_the_layout():
+    hits, allowed = [], set()
+    for path in sorted(SRC.rglob("*.py")):
+        rel = path.relative_to(SRC).as_posix()
+        if rel == "layout.py":
+            continue
+        for line, s in result_literals(path):
+            if (rel, s) in _NOT_RESULTS:
+                allowed.add((rel, s))
+            else:
+                hits.append(f"src/shcsnake/{rel}:{line}: {s!r}")
+    assert hits == [], "result paths belong in shcsnake.layout:\n" + "\n".join(hits)
+    assert allowed == set(_NOT_RESULTS), "stale allow-list entries"
+
+
+def test_the_literal_check_sees_a_result_path(tmp_path):
+    src = tmp_path / "m.py"
+    src.write_text(
+        '"""Writes ``out/claims.csv``."""\n'
+        "import argparse\n"
+        "def f(p: argparse.ArgumentParser, out, name):\n"
+        '    """Reads results/runs.parquet."""\n'
+        '    p.add_argument("--out", metavar="FILE.md", help="like results/x.md")\n'
+        '    if out.suffix != ".csv" or out.match("*.pdf"):\n'
+        "        return None\n"
+        '    return out / "claims.csv", out / f"{name}.tex", "results/sensitivity"\n'
+    )
+    assert result_literals(src) == [
+        (8, ".tex"),
+        (8, "claims.csv"),
+        (8, "results/sensitivity"),
+    ]
