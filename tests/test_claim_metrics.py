@@ -123,3 +123,35 @@ def test_metrics_registered_by_their_section_module():
                        "shcsnake.claim_metrics.uneven"):  # fmt: skip
         metric(dunn_p)
     assert core.METRICS == before
+
+
+def test_the_claims_compare_the_configs_controllers(cfg):
+    """The controllers a claim compares are the run's config's (its judged
+    experiment's, ``Study.judged_controllers``) in the config's order, not the
+    packaged config's; for the default config the paper's five, as before."""
+    from shcsnake import STUDY_CONTROLLERS
+
+    five = ("serpenoid", "serpenoid_T", "shc_lu", "shc_lu_T", "shc_learned_T")
+    assert Inputs(cfg=cfg).controllers == STUDY_CONTROLLERS == five
+    speeds = dict(zip(five, (0.5, 0.4, 0.3, 0.2, 0.1), strict=True))
+    straight = pd.DataFrame(
+        [{"experiment": "straight", "controller": c, "width": w, "status": "ok",
+          "v_avg": v * w} for c, v in speeds.items() for w in (0.3, 0.4)]
+    )  # fmt: skip
+    uneven = pd.DataFrame(
+        [{"experiment": "uneven", "controller": c, "channel": k, "status": "ok",
+          "v_avg": v, "progress": "continual" if k < 10 * v else "ceased"}
+         for c, v in speeds.items() for k in range(4)]
+    )  # fmt: skip
+    runs = pd.concat([straight, uneven], ignore_index=True)
+    two = {**cfg, "uneven": {**cfg["uneven"], "controllers": ["shc_lu_T", "shc_lu"]}}
+    default, mine = (Inputs(cfg=c, frames={"runs": runs}) for c in (cfg, two))
+    assert mine.controllers == ("shc_lu_T", "shc_lu")
+    assert METRICS["fastest_share"](default, controller="shc_lu").value == 0.0
+    assert METRICS["fastest_share"](mine, controller="shc_lu").value == 100.0
+    best = METRICS["most_continual"](default, controller="shc_lu")
+    assert best.ok is False and best.note.startswith("serpenoid 100")
+    best = METRICS["most_continual"](mine, controller="shc_lu")
+    assert best.ok is True and best.note == "shc_lu_T 50, shc_lu 75"
+    rho = METRICS["velocity_width_correlation"](mine).note
+    assert rho == "Spearman ρ(width, v): shc_lu_T 1.00, shc_lu 1.00"

@@ -17,12 +17,15 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
 from shcsnake import layout
+
+if TYPE_CHECKING:
+    from shcsnake.study import Study
 
 __all__ = [
     "ALPHA",
@@ -42,8 +45,9 @@ __all__ = [
 #: The config fields the claims' metrics read (``Inputs.config``; a section stands for
 #: every field under it), beyond their files: the workflow's rerun param of the
 #: scorecard and of a draw's claims (:func:`shcsnake.stages.fields_key`).
-#: tests/test_stages.py evaluates every claim on a config that records its reads.
-CONFIG_READS = ("robot", "shc.lambda", "uneven.lead_in_length")
+#: tests/test_stages.py evaluates every claim on a config that records its reads. The
+#: controllers a claim compares are the config's (:attr:`Inputs.controllers`).
+CONFIG_READS = ("robot", "shc.lambda", "uneven.controllers", "uneven.lead_in_length")
 
 ALPHA = 0.05  # significance level of the p-value claims
 
@@ -167,6 +171,20 @@ class Inputs:
         from shcsnake.config import load_config
 
         return load_config()
+
+    @cached_property
+    def study(self) -> Study:
+        """The study of :attr:`config` (:class:`shcsnake.study.Study`)."""
+        from shcsnake.study import Study
+
+        return Study.from_config(self.config)
+
+    @property
+    def controllers(self) -> tuple[str, ...]:
+        """The controllers the claims compare, in the study's order: the judged
+        experiment's of the run's config (``Study.judged_controllers``; the paper's
+        five in the default config)."""
+        return self.study.judged_controllers
 
 
 # --------------------------------------------------------------------------- registry

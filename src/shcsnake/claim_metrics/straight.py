@@ -10,7 +10,6 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from shcsnake import STUDY_CONTROLLERS
 from shcsnake.claim_metrics.core import (
     Inputs,
     Missing,
@@ -23,10 +22,10 @@ from shcsnake.claim_metrics.core import (
 )
 
 
-def _study_order(*groups: Sequence[str]) -> list[str]:
+def _study_order(inp: Inputs, *groups: Sequence[str]) -> list[str]:
     """The controllers of ``groups``, once each, in the study's order."""
     wanted = {c for g in groups for c in g}
-    return [c for c in STUDY_CONTROLLERS if c in wanted]
+    return [c for c in inp.controllers if c in wanted]
 
 
 def _straight(inp: Inputs, col: str, controllers: Sequence[str]) -> pd.DataFrame:
@@ -48,7 +47,7 @@ def _straight(inp: Inputs, col: str, controllers: Sequence[str]) -> pd.DataFrame
 @metric
 def narrowest_max_velocity(inp: Inputs) -> Ours:
     """Highest velocity of any controller in the narrowest channel (m/s)."""
-    tab = _straight(inp, "v_avg", STUDY_CONTROLLERS)
+    tab = _straight(inp, "v_avg", inp.controllers)
     w0 = tab.index.min()
     v = tab.loc[w0]
     return Ours(
@@ -113,7 +112,7 @@ def tactile_cot_lower_share(inp: Inputs, base: str) -> Ours:
 @metric
 def fastest_share(inp: Inputs, controller: str) -> Ours:
     """% of widths where ``controller`` is the fastest study controller."""
-    tab = _straight(inp, "v_avg", STUDY_CONTROLLERS).dropna()
+    tab = _straight(inp, "v_avg", inp.controllers).dropna()
     best = tab.idxmax(axis=1)
     return Ours(100.0 * float((best == controller).mean()), None, f"{len(tab)} widths")
 
@@ -164,7 +163,7 @@ def margin_at_width(
     inp: Inputs, top: Sequence[str], rest: Sequence[str], width: float
 ) -> Ours:
     """Slowest of ``top`` minus fastest of ``rest`` in the channel of ``width`` (m/s)."""
-    v = _at_width(inp, _study_order(top, rest), width)
+    v = _at_width(inp, _study_order(inp, top, rest), width)
     margin = min(v[c] for c in top) - max(v[c] for c in rest)
     return Ours(float(margin), None, ", ".join(f"{c} {x:.3g}" for c, x in v.items()))
 
@@ -172,7 +171,7 @@ def margin_at_width(
 @metric
 def velocity_width_correlation(inp: Inputs) -> Ours:
     """Smallest Spearman ρ(width, v) over the study controllers."""
-    tab = _straight(inp, "v_avg", STUDY_CONTROLLERS)
+    tab = _straight(inp, "v_avg", inp.controllers)
     rho = {}
     for c in tab.columns:
         v = tab[c].dropna()

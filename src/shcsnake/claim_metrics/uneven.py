@@ -12,7 +12,6 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from shcsnake import STUDY_CONTROLLERS
 from shcsnake.claim_metrics.core import (
     ALPHA,
     Inputs,
@@ -161,7 +160,7 @@ def paired_further(inp: Inputs, base: str) -> Ours:
 @metric
 def most_continual(inp: Inputs, controller: str) -> Ours:
     """``controller``'s continual %; ok when no study controller has more."""
-    pct = {c: _progress_pct(inp, c, "continual") for c in STUDY_CONTROLLERS}
+    pct = {c: _progress_pct(inp, c, "continual") for c in inp.controllers}
     best = max(pct, key=lambda c: -np.inf if np.isnan(pct[c]) else pct[c])
     return Ours(
         pct[controller],
@@ -187,7 +186,7 @@ def untrapped_velocity_gap(inp: Inputs, a: str, b: str) -> Ours:
 @metric
 def untrapped_best(inp: Inputs, controller: str) -> Ours:
     """Mean velocity of ``controller``'s continual runs; ok when it is the highest."""
-    v = {c: _untrapped_mean(inp, c) for c in STUDY_CONTROLLERS}
+    v = {c: _untrapped_mean(inp, c) for c in inp.controllers}
     finite = {c: x for c, x in v.items() if np.isfinite(x)}
     best = max(finite, key=finite.get) if finite else None
     return Ours(
