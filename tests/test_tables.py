@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -148,6 +150,14 @@ class TestEnergyTable:
         }
         md = (out / "energy.md").read_text()
         assert "| experiment | controller | n | motor + |" in md
+        # a | in a heading is escaped in the Markdown (else it ends the cell): every
+        # line has as many cells as the table has columns; the CSV keeps its names
+        head, _, *body = md.split("\n\n", 1)[1].splitlines()
+        assert " | Eq. 20 Σ\\|uφ̇\\| | " in head
+        cells = [len(re.split(r"(?<!\\)\|", line)) for line in (head, *body)]
+        assert len(set(cells)) == 1
+        assert "e_eq20_w" in (out / "energy.csv").read_text().splitlines()[0]
+        assert "Σ|uφ̇|" in (out / "energy.tex").read_text()
         _energy_runs().drop(columns=["e_stiction"]).to_parquet(runs)
         assert cli.main([*argv[:-1], str(tmp_path / "u")]) == 2
         assert "e_stiction" in capsys.readouterr().err

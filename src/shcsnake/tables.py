@@ -303,11 +303,19 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
+def _md_cell(text: str) -> str:
+    """``text`` as one Markdown table cell: a ``|`` in it escaped (``Σ\\|uφ̇\\|``), so
+    it does not end the cell."""
+    return text.replace("|", r"\|")
+
+
 def format_markdown(df: pd.DataFrame, title: str = "") -> str:
-    head = "| " + " | ".join(df.columns) + " |"
+    """``df`` as a Markdown table (under ``## title`` when given); a ``|`` in a heading
+    or a cell is escaped (the CSV keeps the names as they are)."""
+    head = "| " + " | ".join(_md_cell(str(c)) for c in df.columns) + " |"
     sep = "|" + "|".join("---" for _ in df.columns) + "|"
     body = [
-        "| " + " | ".join(_fmt(v) for v in row) + " |"
+        "| " + " | ".join(_md_cell(_fmt(v)) for v in row) + " |"
         for row in df.itertuples(index=False)
     ]
     text = "\n".join([head, sep, *body]) + "\n"
