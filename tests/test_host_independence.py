@@ -310,6 +310,21 @@ def test_solve_pivots_and_rejects_singular():
         _fixed.fixed_solve([[1.0, 2.0], [2.0, 4.0]], [1.0, 1.0])
 
 
+def test_sum_is_the_ordered_sum(rng, cfg):
+    x = rng.normal(size=(5, 4))
+    assert _fixed.fixed_sum(x) == _sequential(x.ravel())
+    assert math.isclose(_fixed.fixed_sum(x), float(x.sum()), rel_tol=1e-14)
+    assert _fixed.fixed_sum([]) == 0.0
+    # the robot's sums (m_t of KL, the total mass, the length): for the paper's six
+    # links the same floats as NumPy's sum, which they replaced
+    from shcsnake.robot import Robot
+
+    r = Robot.from_config(cfg)
+    assert r.total_mass == float(r.mass.sum()) == 3.44
+    assert r.length == float(2.0 * r.half_length.sum())
+    assert _fixed.fixed_sum(r.mass).hex() == float(np.sum(r.mass)).hex()
+
+
 def test_line_slope_is_polyfit(rng):
     x, y = np.arange(1.0, 6.0), rng.normal(size=5)
     assert math.isclose(_fixed.line_slope(x, y), np.polyfit(x, y, 1)[0], rel_tol=1e-13)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["fixed_matmul", "fixed_norm", "fixed_solve", "line_slope"]
+__all__ = ["fixed_matmul", "fixed_norm", "fixed_solve", "fixed_sum", "line_slope"]
 
 
 def fixed_matmul(a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
@@ -52,6 +52,16 @@ def fixed_matmul(a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
     if b.ndim == 1:
         out = out[..., 0]
     return out
+
+
+def fixed_sum(x: ArrayLike) -> float:
+    """Σ x_k over all entries (in C order), one IEEE addition at a time in order
+    k = 0, 1, …, starting from 0 (Python floats: no NumPy reduction, whatever its
+    dispatch or blocking)."""
+    total = 0.0
+    for v in np.asarray(x, dtype=np.float64).ravel().tolist():
+        total += v
+    return total
 
 
 def fixed_norm(x: ArrayLike, axis: int | None = None) -> NDArray[np.float64] | float:

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from shcsnake._fixed import fixed_matmul, fixed_solve
+from shcsnake._fixed import fixed_matmul, fixed_solve, fixed_sum
 
 __all__ = ["Robot", "difference_matrix", "kl_matrix", "link_centres", "link_endpoints"]
 
@@ -46,7 +46,7 @@ def kl_matrix(
     a = np.abs(d)
     e = np.ones(n)
     # KL = (I − e mᵀ/m_t) Dᵀ (D Dᵀ)⁻¹ A L (SPEC §2), in fixed-order arithmetic (_fixed)
-    centre = np.eye(n) - np.outer(e, m) / m.sum()
+    centre = np.eye(n) - np.outer(e, m) / fixed_sum(m)
     k = fixed_matmul(fixed_matmul(centre, d.T), fixed_solve(fixed_matmul(d, d.T), a))
     return np.ascontiguousarray(k * l[None, :])
 
@@ -86,11 +86,11 @@ class Robot:
 
     @property
     def total_mass(self) -> float:
-        return float(self.mass.sum())
+        return fixed_sum(self.mass)
 
     @property
     def length(self) -> float:
-        return float(2.0 * self.half_length.sum())
+        return 2.0 * fixed_sum(self.half_length)
 
     @property
     def kl(self) -> NDArray[np.float64]:
