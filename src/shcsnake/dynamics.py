@@ -60,6 +60,7 @@ __all__ = [
     "mass_system",
     "pack_body",
     "solve_mass_system",
+    "velocity_map_numpy",
 ]
 
 
@@ -224,6 +225,21 @@ def link_states_numpy(
         -(kl * s[None, :]) @ thetad + q_dot[n],
         (kl * c[None, :]) @ thetad + q_dot[n + 1],
     )
+
+
+def velocity_map_numpy(
+    theta: NDArray[np.float64], kl: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """cos θ, sin θ and G(θ) (2n × n+2) of ṙ = G q̇: rows (x_1, y_1, x_2, y_2, …),
+    columns q = [θ, p_x, p_y] (the matrix form of the twins)."""
+    n = theta.size
+    c, s = np.cos(theta), np.sin(theta)
+    g = np.zeros((2 * n, n + 2))
+    g[0::2, :n] = -kl * s[None, :]
+    g[1::2, :n] = kl * c[None, :]
+    g[0::2, n] = 1.0
+    g[1::2, n + 1] = 1.0
+    return c, s, g
 
 
 @kernel
@@ -405,13 +421,7 @@ def generalised_acceleration_numpy(
     stiction step, :func:`shcsnake.contact.stiction_damping_numpy`).
     """
     n = theta.size
-    c, s = np.cos(theta), np.sin(theta)
-    # G: rows (x_1, y_1, x_2, y_2, ...), columns q = [θ, p_x, p_y]
-    g = np.zeros((2 * n, n + 2))
-    g[0::2, :n] = -kl * s[None, :]
-    g[1::2, :n] = kl * c[None, :]
-    g[0::2, n] = 1.0
-    g[1::2, n + 1] = 1.0
+    c, s, g = velocity_map_numpy(theta, kl)
     gamma = np.zeros(2 * n)
     gamma[0::2] = -(kl * c[None, :]) @ thetad**2
     gamma[1::2] = -(kl * s[None, :]) @ thetad**2

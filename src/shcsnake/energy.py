@@ -77,7 +77,7 @@ from numpy.typing import NDArray
 
 from shcsnake._fixed import fixed_matmul as mm
 from shcsnake._jit import kernel
-from shcsnake.dynamics import link_states_numpy
+from shcsnake.dynamics import link_states_numpy, velocity_map_numpy
 from shcsnake.fluid import (
     added_mass_rotation_numpy,
     drag_forces_numpy,
@@ -331,12 +331,7 @@ def accounts(acc: NDArray[np.float64] | None) -> dict[str, float]:
 def _g_gamma_numpy(theta, thetad, kl):
     """G (2n × n+2, rows x_1, y_1, …) and γ (2n,) of r̈ = G q̈ + γ."""
     n = theta.size
-    c, s = np.cos(theta), np.sin(theta)
-    g = np.zeros((2 * n, n + 2))
-    g[0::2, :n] = -kl * s[None, :]
-    g[1::2, :n] = kl * c[None, :]
-    g[0::2, n] = 1.0
-    g[1::2, n + 1] = 1.0
+    c, s, g = velocity_map_numpy(theta, kl)
     gamma = np.zeros(2 * n)
     gamma[0::2] = -mm(kl * c[None, :], thetad**2)
     gamma[1::2] = -mm(kl * s[None, :], thetad**2)
