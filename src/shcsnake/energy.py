@@ -125,17 +125,9 @@ E_WALL_SPRING, E_WALL_DAMPING, E_STICTION, E_KINETIC, E_IMPLICIT = 5, 6, 7, 8, 9
 KE, KE_FLUID, PE_WALL = 10, 12, 14  # + 0 at the start, + 1 at the end
 N_ACCOUNTS = len(ACCOUNTS)
 
-#: The works whose sum is ke_end − ke_start (the balance).
-BALANCE_WORKS = (
-    "e_motor",
-    "e_drag",
-    "e_added_mass",
-    "e_wall_spring",
-    "e_wall_damping",
-    "e_stiction",
-    "e_kinetic_friction",
-    "e_stiction_implicit",
-)
+#: The works whose sum is ke_end − ke_start (the balance): ``e_motor`` to
+#: ``e_stiction_implicit``.
+BALANCE_WORKS = ACCOUNTS[E_MOTOR : E_IMPLICIT + 1]
 
 #: The run-row columns (:func:`accounts`), in order.
 COLUMNS = (*ACCOUNTS[:10], "e_friction", *ACCOUNTS[10:], "e_residual")
