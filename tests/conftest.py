@@ -64,7 +64,11 @@ def numpy_host_features() -> str:
 def _run_at_numpy_baseline(code: str) -> str:
     """stdout of ``python -c code`` with every dispatched CPU feature of NumPy off
     (``NPY_DISABLE_CPU_FEATURES``): what a host without SIMD dispatch computes."""
-    env = {**os.environ, "NPY_DISABLE_CPU_FEATURES": numpy_host_features()}
+    # a parent already run with dispatch off (NPY_DISABLE_CPU_FEATURES set) reports
+    # those features as absent: keep its list, or the child would turn them back on
+    off = os.environ.get("NPY_DISABLE_CPU_FEATURES", "").split()
+    off += [f for f in numpy_host_features().split() if f not in off]
+    env = {**os.environ, "NPY_DISABLE_CPU_FEATURES": " ".join(off)}
     done = subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True
     )
