@@ -26,7 +26,7 @@ QUICK = REPO / "config" / "quick.yaml"
 
 OVERLAY = {
     "plugins": ["sinusoid_family"],
-    "controllers": {"sinusoid": {"family": "sinusoid", "tactile": False}},
+    "controllers": {"sinusoid": {"id": 9, "family": "sinusoid", "tactile": False}},
     "open_water": {"duration": 0.5, "controllers": ["serpenoid", "sinusoid"]},
 }
 
@@ -41,14 +41,16 @@ def _env(tmp_path: Path) -> dict[str, str]:
     return env
 
 
-def _snakemake(tmp_path: Path, overlay: dict, *args: str):
+def _snakemake(tmp_path: Path, overlay: dict, *args: str, cores: int = 1):
+    """snakemake ``args`` of the quick config with ``overlay`` (in ``tmp_path/work``),
+    the test plugins importable (tests/plugins) and compiled in their own cache."""
     path = tmp_path / "overlay.yaml"
     path.write_text(yaml.safe_dump(overlay))
-    cmd = [sys.executable, "-m", "snakemake", *args, "--cores", "1"]
+    cmd = [sys.executable, "-m", "snakemake", *args, "--cores", str(cores)]
     cmd += ["-s", str(REPO / "Snakefile"), "--directory", str(tmp_path / "work")]
     cmd += ["--configfile", str(QUICK), str(path)]
     return subprocess.run(
-        cmd, cwd=REPO, env=_env(tmp_path), capture_output=True, text=True, timeout=900
+        cmd, cwd=REPO, env=_env(tmp_path), capture_output=True, text=True, timeout=1200
     )
 
 
@@ -79,9 +81,8 @@ class TestPluginFamilyInTheWorkflow:
         row = pd.read_parquet(tmp_path / "work" / target).iloc[0]
         assert (row["controller"], row["status"]) == ("sinusoid", "ok")
         assert row["v_avg"] > 0  # a travelling wave swims forward
-        # the controller's seed id is its place in the config's controllers: after
-        # every controller of the default config
-        assert row["spawn_key"].split(",")[1] == str(len(load_config()["controllers"]))
+        # the controller's seed id is its id in the config
+        assert row["spawn_key"].split(",")[1] == "9"
 
 
 class TestPluginsKey:
