@@ -76,9 +76,11 @@ def _read_text(p: Path) -> str:
     try:
         return p.read_text(encoding="utf-8")
     except FileNotFoundError:
+        from shcsnake.layout import WEIGHTS  # lazily: layout reads the config
+
         raise FileNotFoundError(
             f"learned weights not found: {p}; run `shcsnake learn --out {p.parent}` "
-            f"or `snakemake results/learning/weights.json` first"
+            f"or `snakemake results/{WEIGHTS}` first"
         ) from None
     except IsADirectoryError:
         raise WeightsError(f"learned weights file {p} is a directory") from None

@@ -127,7 +127,8 @@ def controller_lambda(
     if kind == "learned":
         raise ValueError(
             "a learned controller needs its weights: pass weights= (the λ array of "
-            "results/learning/weights.json, read with shcsnake.learn.load_weights)"
+            "the learning stage's weights file, shcsnake.layout.WEIGHTS, read with "
+            "shcsnake.learn.load_weights)"
         )
     lam = lu_lambda(cfg)
     if kind == "anguilliform":
