@@ -590,32 +590,20 @@ def merge_config(base: dict[str, Any], overlay: dict[str, Any]) -> dict[str, Any
 
 def read_yaml(p: Path) -> dict[str, Any]:
     """The mapping in the YAML file ``p``; a clear ConfigError when it has none."""
-    from shcsnake.io import input_problem
+    from shcsnake.io import read_input_text
 
-    problem = input_problem(p)
-    if problem:
-        raise ConfigError(f"config file {p} {problem}")
-    try:
-        size = p.stat().st_size
-    except OSError:
-        size = 0  # the read below says what is wrong
-    if size > MAX_CONFIG_BYTES:
-        raise ConfigError(
-            f"config file {p} is "
-            + (f"{size / 1e9:.3g} GB" if size >= 1e9 else f"{size / 1e6:.3g} MB")
-            + f"; a config is at most "
-            f"{MAX_CONFIG_BYTES / 1e6:g} MB (config/config.yaml is under 10 kB)"
-        )
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"config file not found: {p}") from None
-    except IsADirectoryError:
-        raise ConfigError(f"config file {p} is a directory") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"config file {p} is not text (UTF-8)") from None
-    except OSError as exc:
-        raise ConfigError(f"cannot read config file {p}: {exc.strerror}") from None
+    text = read_input_text(
+        p,
+        what="config file",
+        limit=MAX_CONFIG_BYTES,
+        error=ConfigError,
+        too_big=lambda size: (
+            (f"{size / 1e9:.3g} GB" if size >= 1e9 else f"{size / 1e6:.3g} MB")
+            + f"; a config is at most {MAX_CONFIG_BYTES / 1e6:g} MB "
+            "(config/config.yaml is under 10 kB)"
+        ),
+        missing=lambda p: ConfigError(f"config file not found: {p}"),
+    )
     try:
         cfg = _yaml_load(text)
     except yaml.YAMLError as exc:

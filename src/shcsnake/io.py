@@ -7,6 +7,9 @@ together or not at all:
 * :func:`input_problem` says why an input path that exists cannot be read as a file
   (a directory, a FIFO, a device), so that a reader refuses it rather than blocking
   on a FIFO with no writer; every reader of a named input file asks it first;
+* :func:`read_input_text` is the one reader of a small named text input (a config,
+  a weights file): it refuses a non-file and an oversized file before reading, and
+  turns each way a read fails into the caller's error class, naming the file;
 * :func:`check_output` refuses a target that exists and is not a regular file (a
   directory, a device such as ``/dev/full``, a FIFO), before anything is computed;
 * :func:`output_set` hands out temporary paths for a set of targets and, when the
@@ -53,6 +56,7 @@ __all__ = [
     "json_depth",
     "output_set",
     "output_tree",
+    "read_input_text",
     "read_parquet_metadata",
     "remove_stale_temporaries",
     "write_parquet",
@@ -85,6 +89,44 @@ def input_problem(path: str | Path) -> str | None:
     if p.is_dir():
         return "is a directory"
     return "is not a regular file (a FIFO, socket or device)"
+
+
+def read_input_text(
+    p: Path,
+    *,
+    what: str,
+    limit: int,
+    error: type[Exception],
+    too_big: Callable[[int], str],
+    missing: Callable[[Path], Exception],
+) -> str:
+    """The UTF-8 text of the input file ``p``, whose kind ``what`` names it in errors.
+
+    Raises ``error`` ("{what} {p} is a directory", "... is not text (UTF-8)", "cannot
+    read {what} {p}: ...") when ``p`` is no readable text file, and
+    "{what} {p} is {too_big(size)}" when it holds more than ``limit`` bytes (checked
+    before reading, so a huge file costs nothing); ``missing(p)`` is raised when
+    ``p`` does not exist.
+    """
+    problem = input_problem(p)
+    if problem:
+        raise error(f"{what} {p} {problem}")
+    try:
+        size = p.stat().st_size
+    except OSError:
+        size = 0  # the read below says what is wrong
+    if size > limit:
+        raise error(f"{what} {p} is {too_big(size)}")
+    try:
+        return p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise missing(p) from None
+    except IsADirectoryError:
+        raise error(f"{what} {p} is a directory") from None
+    except UnicodeDecodeError:
+        raise error(f"{what} {p} is not text (UTF-8)") from None
+    except OSError as exc:
+        raise error(f"cannot read {what} {p}: {exc.strerror}") from None
 
 
 _JSON_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')

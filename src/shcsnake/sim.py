@@ -537,7 +537,7 @@ def simulate(
         ``SeedSequence(cfg["seed"], spawn_key=seed_key)``, made by
         ``shcsnake.seeds.spawn_key``); weights (λ 5 × 4 of an SHC
         controller; required for the learned controllers, which
-        ``shcsnake.weights.load_weights`` reads; overrides the others' λ); rho (18 × 18
+        ``shcsnake.weights.read_weights`` reads; overrides the others' λ); rho (18 × 18
         inhibition matrix overriding Eqs. 9–10).
     """
     return simulate_many(cfg, controller, duration, [RunSpec(**spec)], record=record)[0]

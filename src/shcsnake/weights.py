@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from shcsnake.io import input_problem, json_depth, write_text_atomic
+from shcsnake.io import json_depth, read_input_text, write_text_atomic
 
 __all__ = [
     "LAMBDA_SHAPE",
@@ -60,34 +60,13 @@ def json_float(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def _read_text(p: Path) -> str:
-    problem = input_problem(p)
-    if problem:
-        raise WeightsError(f"learned weights file {p} {problem}")
-    try:
-        size = p.stat().st_size
-    except OSError:
-        size = 0  # the read below says what is wrong
-    if size > MAX_WEIGHTS_BYTES:
-        raise WeightsError(
-            f"learned weights file {p} is {size:,} bytes; a weights file is at most "
-            f"{MAX_WEIGHTS_BYTES:,}"
-        )
-    try:
-        return p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        from shcsnake.layout import WEIGHTS  # lazily: layout reads the config
+def _missing(p: Path) -> FileNotFoundError:
+    from shcsnake.layout import WEIGHTS  # lazily: layout reads the config
 
-        raise FileNotFoundError(
-            f"learned weights not found: {p}; run `shcsnake learn --out {p.parent}` "
-            f"or `snakemake results/{WEIGHTS}` first"
-        ) from None
-    except IsADirectoryError:
-        raise WeightsError(f"learned weights file {p} is a directory") from None
-    except UnicodeDecodeError:
-        raise WeightsError(f"learned weights file {p} is not text (UTF-8)") from None
-    except OSError as exc:
-        raise WeightsError(f"cannot read learned weights {p}: {exc.strerror}") from None
+    return FileNotFoundError(
+        f"learned weights not found: {p}; run `shcsnake learn --out {p.parent}` "
+        f"or `snakemake results/{WEIGHTS}` first"
+    )
 
 
 def read_weights(path: str | Path) -> np.ndarray:
@@ -101,7 +80,16 @@ def read_weights(path: str | Path) -> np.ndarray:
         Anything else that makes the file unusable (the message says what).
     """
     p = Path(path)
-    text = _read_text(p)
+    text = read_input_text(
+        p,
+        what="learned weights file",
+        limit=MAX_WEIGHTS_BYTES,
+        error=WeightsError,
+        too_big=lambda size: (
+            f"{size:,} bytes; a weights file is at most {MAX_WEIGHTS_BYTES:,}"
+        ),
+        missing=_missing,
+    )
     if not text.strip():
         raise WeightsError(f"learned weights file {p} is empty")
     if json_depth(text) > MAX_WEIGHTS_DEPTH:

@@ -128,7 +128,7 @@ def controller_lambda(
         raise ValueError(
             "a learned controller needs its weights: pass weights= (the λ array of "
             "the learning stage's weights file, shcsnake.layout.WEIGHTS, read with "
-            "shcsnake.learn.load_weights)"
+            "shcsnake.weights.read_weights)"
         )
     lam = lu_lambda(cfg)
     if kind == "anguilliform":
