@@ -18,12 +18,17 @@
 # root or apt-get, or when apt-get cannot install the packages (no mirror reachable);
 # under CI=true each of those is a failure (issue 28 §3: a skipped check must not pass),
 # except on a machine that demonstrably has no package manager at all, which it says.
+# With --install-only it stops after installing the packages (what .ci/run does in the
+# background while the venv is built: apt's download and dpkg are I/O, not CPU).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
 local_results=
+install_only=0
 if [ "${1:-}" = --local-results ]; then
   local_results=${2:?--local-results needs a directory}
+elif [ "${1:-}" = --install-only ]; then
+  install_only=1
 fi
 
 fail() {
@@ -77,6 +82,10 @@ else
     || skip "apt-get could not install ${PKGS[*]} (no package mirror reachable?)"
 fi
 slurmctld -V
+if [ "$install_only" = 1 ]; then
+  echo "== slurm: installed in $(( $(date +%s) - start )) s"
+  exit 0
+fi
 
 # the cluster's state, logs and the runs' working directories
 STATE=$(mktemp -d /tmp/shcsnake-slurm.XXXXXX)
