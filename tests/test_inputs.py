@@ -73,12 +73,23 @@ def test_not_utf8_refused(tmp_path):
         _read(p)
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root reads a mode-000 file")
-def test_unreadable_names_the_file(tmp_path):
+def test_unreadable_names_the_file(tmp_path, monkeypatch):
+    # A read that fails with an OSError (here EACCES, as for a mode-000 file read by
+    # a non-root user) is the caller's error naming the file. The failure is injected
+    # rather than made with chmod, so the test runs as root too (root reads mode 000).
     p = tmp_path / "a.txt"
     p.write_text("x")
-    p.chmod(0)
-    with pytest.raises(BadInput, match="cannot read thing file .*a.txt"):
+    real = Path.read_text
+
+    def refuse(self, *args, **kwargs):
+        if self == p:
+            raise PermissionError(13, "Permission denied", str(self))
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "read_text", refuse)
+    with pytest.raises(
+        BadInput, match=r"cannot read thing file .*a\.txt: Permission denied"
+    ):
         _read(p)
 
 

@@ -73,7 +73,8 @@ class TestEq19Eq20:
 
 class TestApplyReadings:
     @pytest.fixture(scope="class")
-    def rows(self, cfg):
+    @classmethod
+    def rows(cls, cfg):
         import pandas as pd
 
         from shcsnake.experiments import run_environment, run_row, uneven_environment

@@ -630,6 +630,8 @@ class TestStableFrom:
 # ------------------------------------- the library steps computed host-independently
 
 
+# statsmodels' own log1p(-p) warns at p = 1 (the case the last element pins)
+@pytest.mark.filterwarnings("ignore:divide by zero encountered in log1p")
 def test_sidak_adjust_is_statsmodels_sidak(rng):
     """st.sidak_adjust is multipletests(method="sidak")'s formula and values (its
     NumPy expm1/log1p are CPU-dispatched; ours are libm's)."""
