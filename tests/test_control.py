@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from numba_cache import seeded_numba_cache
 
 from shcsnake import control
 from shcsnake.contact import Sensors
@@ -312,7 +313,7 @@ class TestRegistry:
         # not unpickle it without tests/ on their path)
         env = {
             **os.environ,
-            "NUMBA_CACHE_DIR": str(tmp_path),
+            "NUMBA_CACHE_DIR": str(seeded_numba_cache(tmp_path)),
             "PYTHONPATH": os.pathsep.join(
                 [str(Path(__file__).parent), os.environ.get("PYTHONPATH", "")]
             ),

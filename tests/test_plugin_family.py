@@ -17,6 +17,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from numba_cache import seeded_numba_cache
 
 from shcsnake.config import ConfigError, load_config
 
@@ -35,7 +36,7 @@ def _env(tmp_path: Path) -> dict[str, str]:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(PLUGINS), env.get("PYTHONPATH", "")])
     # the loop specialised for the test family stays out of the project's numba cache
-    env["NUMBA_CACHE_DIR"] = str(tmp_path / "numba")
+    env["NUMBA_CACHE_DIR"] = str(seeded_numba_cache(tmp_path / "numba"))
     env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
     env.pop("SNAKEMAKE_PROFILE", None)
     return env

@@ -903,17 +903,53 @@ def test_one_and_two_cores_give_identical_tables(quick_run, tmp_path):
     assert _outputs(work)
 
 
-def _start_quick_run(work: Path, *extra: str) -> subprocess.Popen:
-    """The quick workflow in ``work``, in the background, in its own process group."""
+def _start_quick_run(
+    work: Path, *extra: str, log: Path | None = None
+) -> subprocess.Popen:
+    """The quick workflow in ``work``, in the background, in its own process group
+    (Snakemake's log, which it writes to stderr, in ``log`` if given)."""
     cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "-s", str(SNAKEFILE)]
     cmd += ["--directory", str(work), "--configfile", str(QUICK), *extra]
-    return subprocess.Popen(
-        cmd,
-        cwd=REPO,
-        env=_env(),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
+    with open(log or os.devnull, "wb") as err:
+        return subprocess.Popen(
+            cmd,
+            cwd=REPO,
+            env=_env(),
+            stdout=subprocess.DEVNULL,
+            stderr=err,
+            start_new_session=True,
+        )
+
+
+#: What Snakemake logs when it takes a SIGINT (scheduling/job_scheduler.py).
+TERMINATING = "Terminating processes on user request"
+
+
+def _interrupt(proc: subprocess.Popen, log: Path, tries: int = 3) -> None:
+    """SIGINT the run's process group, as Ctrl-C does, and wait for it to end.
+
+    Snakemake 9 can lose a SIGINT: its log handler's ``emit`` swallows
+    KeyboardInterrupt (logging.py: ``except (KeyboardInterrupt, SystemExit): pass``),
+    and a job's end, which this test waits for, is when it logs. So, as a user would
+    press Ctrl-C again, the interrupt is sent again while the log does not show that
+    Snakemake took it; an interrupt never taken fails the test."""
+    for _ in range(tries):
+        os.killpg(proc.pid, signal.SIGINT)  # the group of the process started here
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline and proc.poll() is None:
+            if TERMINATING in log.read_text(errors="replace"):
+                break
+            time.sleep(0.1)
+        if TERMINATING in log.read_text(errors="replace") or proc.poll() is not None:
+            break
+    try:
+        proc.wait(timeout=120)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert TERMINATING in log.read_text(errors="replace"), (
+        f"Snakemake never took the interrupt (exit {proc.returncode}):\n"
+        + log.read_text(errors="replace")[-3000:]
     )
 
 
@@ -934,19 +970,15 @@ def test_interrupted_run_resumes_to_identical_outputs(quick_run, tmp_path):
     the first new shard is written, then resumed: the outputs equal a clean run's."""
     work = _copy_run(quick_run, tmp_path / "w")
     started = time.time()
-    proc = _start_quick_run(work, "--forcerun", "simulate_uneven_shard")
+    log = tmp_path / "snakemake.log"
+    proc = _start_quick_run(work, "--forcerun", "simulate_uneven_shard", log=log)
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and proc.poll() is None:
         if _any_newer((work / "results").glob("uneven/*/shard*.parquet"), started):
             break
         time.sleep(0.2)
     assert proc.poll() is None, "the run ended before it was interrupted"
-    os.killpg(proc.pid, signal.SIGINT)  # the group of the process started here
-    try:
-        proc.wait(timeout=120)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
+    _interrupt(proc, log)
     left = snakemake(work, "-n", "--cores", "2", "--rerun-incomplete")
     assert "Nothing to be done" not in left.stdout + left.stderr  # it was cut short
     res = snakemake(work, "--cores", "2", "--rerun-incomplete", timeout=1800)

@@ -1,0 +1,55 @@
+"""Compile the project's numba cache once, before its parallel consumers.
+
+On a fresh clone the cache is empty, and the test suite's two workers (and every
+subprocess they start) would each compile the same kernels at once: about 100 s of a
+cold CI's test run. This runs every controller of the paper's config for a few steps
+in each kind of environment (open water, a straight channel, an uneven channel, an S
+and a T channel: x-monotone and polyline walls), so each kernel is compiled for the
+types the runs give it, once, on one core (.ci/run gives the other one to the linters).
+It asserts nothing: the tests and the workflow check what the runs compute.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from shcsnake.bend_channels import generate_table
+from shcsnake.channels import generate_uneven_channels
+from shcsnake.config import load_config
+from shcsnake.environments.bends import bends_environment
+from shcsnake.experiments import (
+    open_environment,
+    run_environment,
+    straight_environment,
+    uneven_environment,
+)
+from shcsnake.study import Study
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def main() -> None:
+    t0 = time.perf_counter()
+    cfg = load_config(REPO / "config" / "quick.yaml")
+    study = Study.from_config(cfg)
+    uneven = generate_uneven_channels(1, cfg["seed"], cfg["uneven"])
+    bends = generate_table(cfg["seed"], cfg["bends"])
+    envs = [
+        open_environment(),
+        straight_environment(0.25),
+        uneven_environment(cfg, uneven, 0),
+        bends_environment(cfg, bends, "s", 0),
+        bends_environment(cfg, bends, "t", 0),
+    ]
+    for name in study.controllers:
+        weights = np.zeros((5, 4)) if study.controller(name).learned else None
+        for env in envs:
+            run_environment(cfg, name, env, 0.02, weights=weights)
+    print(f"numba cache compiled in {time.perf_counter() - t0:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
