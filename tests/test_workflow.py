@@ -918,7 +918,15 @@ def _start_quick_run(
             stdout=subprocess.DEVNULL,
             stderr=err,
             start_new_session=True,
+            # SIGINT at its default, so Python turns it into KeyboardInterrupt: a
+            # test run started in the background by a non-interactive shell
+            # (`pytest &`) has SIGINT ignored, and children inherit that
+            preexec_fn=_default_sigint,
         )
+
+
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 #: What Snakemake logs when it takes a SIGINT (scheduling/job_scheduler.py).
@@ -933,7 +941,8 @@ def _interrupt(proc: subprocess.Popen, log: Path, tries: int = 3) -> None:
     and a job's end, which this test waits for, is when it logs. So, as a user would
     press Ctrl-C again, the interrupt is sent again while the log does not show that
     Snakemake took it and it still runs. A run that neither took an interrupt nor
-    failed (a job of the group killed) fails the test: it was not cut short."""
+    failed (a job of the group killed) fails the test: it was not cut short (the run
+    that showed it had SIGINT ignored: see :func:`_start_quick_run`)."""
     for _ in range(tries):
         os.killpg(proc.pid, signal.SIGINT)  # the group of the process started here
         deadline = time.monotonic() + 5
