@@ -44,12 +44,8 @@ JOB_ID = re.compile(r"submitted with SLURM jobid (\d+)")
 
 def warm_numba_cache() -> None:
     """Load (or build) the numba cache that every simulation job uses."""
-    for controller in ("shc_lu_T", "serpenoid_T"):
-        subprocess.run(
-            [sys.executable, "-m", "shcsnake", "simulate", "--controller", controller,
-             "--duration", "0.05", "--environment", "straight:0.25"],
-            check=True, capture_output=True,
-        )  # fmt: skip
+    subprocess.run([sys.executable, str(REPO / "tools" / "warm_numba.py")],
+                   check=True, capture_output=True)  # fmt: skip
 
 
 def run_workflow(how: str, work: Path, args: argparse.Namespace) -> float:

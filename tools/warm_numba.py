@@ -1,13 +1,16 @@
 """Compile the project's numba cache once, before its parallel consumers.
 
+    python tools/warm_numba.py    # about 55 s on a cold cache, 2 s on a warm one
+
 On a fresh clone the cache is empty, and the test suite's two workers (and every
 subprocess they start) would each compile the same kernels at once: about 100 s of a
-cold CI's test run. This runs every controller of the quick config (the paper's) a few steps
-in each kind of environment (open water, a straight channel, an uneven channel, an S
-and a T channel: x-monotone and polyline walls), so each kernel is compiled for the
-types the runs give it, once (the x-monotone and the polyline walls in two processes;
-.ci/run runs the linters beside them).
-It asserts nothing: the tests and the workflow check what the runs compute.
+cold CI's test run. This runs every controller of the quick config (the paper's) a few
+steps in each kind of environment (open water, a straight channel, an uneven channel,
+an S and a T channel: x-monotone and polyline walls), so each kernel is compiled for
+the types the runs give it, once (the x-monotone and the polyline walls in two
+processes). .ci/run runs it beside the linters; benchmarks/bench_slurm.py before it
+times anything. It asserts nothing: the tests and the workflow check what the runs
+compute.
 """
 
 from __future__ import annotations
@@ -57,7 +60,7 @@ def main() -> None:
     # controller kernels (both compile those), and each compiles its own walls' loop
     with ProcessPoolExecutor(2) as pool:
         list(pool.map(_run_all, ("monotone", "polyline")))
-    print(f"numba cache compiled in {time.perf_counter() - t0:.0f} s")
+    print(f"numba cache ready in {time.perf_counter() - t0:.0f} s")
 
 
 if __name__ == "__main__":
