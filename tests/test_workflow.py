@@ -936,28 +936,30 @@ TERMINATING = "Terminating processes on user request"
 def _interrupt(proc: subprocess.Popen, log: Path, tries: int = 3) -> None:
     """SIGINT the run's process group, as Ctrl-C does, and wait for it to end.
 
-    Snakemake 9 can lose a SIGINT: its log handler's ``emit`` swallows
-    KeyboardInterrupt (logging.py: ``except (KeyboardInterrupt, SystemExit): pass``),
-    and a job's end, which this test waits for, is when it logs. So, as a user would
-    press Ctrl-C again, the interrupt is sent again while the log does not show that
-    Snakemake took it and it still runs. A run that neither took an interrupt nor
-    failed (a job of the group killed) fails the test: it was not cut short (the run
-    that showed it had SIGINT ignored: see :func:`_start_quick_run`)."""
+    The interrupt is sent again, as a user presses Ctrl-C again, while Snakemake still
+    runs and its ``log`` does not show it took one: Snakemake 9's log handler swallows
+    a KeyboardInterrupt that lands while it writes (logging.py, ``emit``: ``except
+    (KeyboardInterrupt, SystemExit): pass``), and a job's end, which this test waits
+    for, is when it writes. A run that neither took an interrupt nor failed (a job of
+    the group killed) fails the test: it was not cut short (as when SIGINT was
+    ignored, see :func:`_start_quick_run`)."""
+
+    def taken() -> bool:
+        return TERMINATING in log.read_text(errors="replace")
+
     for _ in range(tries):
         os.killpg(proc.pid, signal.SIGINT)  # the group of the process started here
         deadline = time.monotonic() + 5
-        while time.monotonic() < deadline and proc.poll() is None:
-            if TERMINATING in log.read_text(errors="replace"):
-                break
+        while time.monotonic() < deadline and proc.poll() is None and not taken():
             time.sleep(0.1)
-        if TERMINATING in log.read_text(errors="replace") or proc.poll() is not None:
+        if taken() or proc.poll() is not None:
             break
     try:
         proc.wait(timeout=120)
     except subprocess.TimeoutExpired:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
-    assert TERMINATING in log.read_text(errors="replace") or proc.returncode != 0, (
+    assert taken() or proc.returncode != 0, (
         f"the run was not interrupted (exit {proc.returncode}):\n"
         + log.read_text(errors="replace")[-3000:]
     )
